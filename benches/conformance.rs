@@ -1,0 +1,54 @@
+//! Speed of the four conformance scenarios: simulated seconds per wall second
+//! and right-hand-side evaluations per simulated second, at the default
+//! tolerance and at 1e-8. Medians of repeated runs, all in this one process.
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use std::time::Instant;
+
+const VECTORS: [&str; 4] = ["iha_valve_step", "maestro_sine_gravity", "maestro_load_steps", "maestro_position_loop"];
+const REPEATS: usize = 21;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// One replay at 1 ms communication steps; returns (wall seconds, simulated seconds, RHS evaluations).
+fn run(name: &str, table: &waterjoint::table::Table, rtol: f64) -> (f64, f64, u64) {
+    let mut joint = common::vector_joint(name, rtol);
+    let start = Instant::now();
+    for row in &table.rows {
+        joint.advance_to(row[0]).unwrap();
+        joint.inputs.u = if name == "maestro_position_loop" {
+            let y = joint.outputs();
+            common::position_loop_command(row[0], y.theta, y.omega)
+        } else {
+            row[1]
+        };
+        joint.inputs.tau_ext = row[2];
+    }
+    let wall = start.elapsed().as_secs_f64();
+    (wall, joint.time(), joint.stats.rhs_evals)
+}
+
+fn main() {
+    println!("{:<24} {:>8} {:>16} {:>18} {:>12}", "scenario", "rtol", "x real time", "RHS evals/sim s", "median ms");
+    let mut worst = [f64::INFINITY; 2];
+    for name in VECTORS {
+        let table = common::load_vector(name);
+        for (slot, rtol) in [(0, waterjoint::joint::DEFAULT_TOLERANCE), (1, 1e-8)] {
+            let runs: Vec<(f64, f64, u64)> = (0..REPEATS).map(|_| run(name, &table, rtol)).collect();
+            let wall = median(runs.iter().map(|r| r.0).collect());
+            let (_, sim, rhs) = runs[0];
+            let speed = sim / wall;
+            worst[slot] = worst[slot].min(speed);
+            println!("{name:<24} {rtol:>8.0e} {speed:>16.0} {:>18.0} {:>12.3}", rhs as f64 / sim, wall * 1e3);
+        }
+    }
+    println!(
+        "slowest: {:.0}x real time at default tolerance (target 1000x), {:.0}x at 1e-8 (target 100x)",
+        worst[0], worst[1]
+    );
+}

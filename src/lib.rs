@@ -1,0 +1,9 @@
+//! WaterJoint: a water-hydraulic robot joint (four-way servovalve driving a
+//! rotary vane actuator) as a simulation component.
+
+pub mod integrator;
+pub mod joint;
+pub mod physics;
+pub mod simulate;
+pub mod table;
+pub mod cli;
