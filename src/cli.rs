@@ -34,6 +34,14 @@ enum Command {
         #[arg(long, default_value_t = 1e-3)]
         step: f64,
     },
+    /// Package the FMI 2.0 Co-Simulation FMU (after cargo build --release).
+    Package {
+        #[arg(long, default_value = "fmu/WaterJoint.fmu")]
+        out: PathBuf,
+        /// The shared library to ship; default: libwaterjoint.so next to this executable.
+        #[arg(long)]
+        library: Option<PathBuf>,
+    },
 }
 
 /// Exit code for bad input (files, arguments, parameters), as clap uses for usage errors.
@@ -69,6 +77,21 @@ pub fn configure(preset: &str, settings: &[String]) -> Result<(Params, crate::ph
 
 pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
+        Command::Package { out, library } => {
+            let Some(library) = library.or_else(crate::package::default_library) else {
+                return bad_input("cannot locate libwaterjoint.so; pass --library");
+            };
+            match crate::package::write_fmu(&library, &out) {
+                Ok(size) => {
+                    eprintln!("wrote {} ({size} bytes)", out.display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(EXIT_FAILED)
+                }
+            }
+        }
         Command::Simulate { preset, input, out, settings, tolerance, step } => {
             if !(step.is_finite() && step > 0.0) {
                 return bad_input(format!("--step {step}: must be finite and > 0"));

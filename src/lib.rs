@@ -7,3 +7,6 @@ pub mod physics;
 pub mod simulate;
 pub mod table;
 pub mod cli;
+pub mod fmi;
+pub mod package;
+pub mod param_info;

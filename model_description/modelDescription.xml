@@ -1,0 +1,238 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{ce81202f-d486-f2df-35c2-24cb7480c8ed}" description="Water-hydraulic robot joint: four-way servovalve driving a rotary vane actuator with its load (spec v1)" author="WaterJoint" version="0.1.0" generationTool="WaterJoint build.rs" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="WaterJoint" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+      <DisplayUnit name="bar" factor="1e-5"/>
+    </Unit>
+    <Unit name="m3/s">
+      <BaseUnit m="3" s="-1"/>
+      <DisplayUnit name="L/min" factor="60000"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
+      <DisplayUnit name="rpm" factor="9.549296585513721"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="Hz">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="m3">
+      <BaseUnit m="3"/>
+      <DisplayUnit name="L" factor="1000"/>
+    </Unit>
+    <Unit name="m3/rad">
+      <BaseUnit m="3" rad="-1"/>
+      <DisplayUnit name="cm3/rad" factor="1000000"/>
+    </Unit>
+    <Unit name="m3/(s.Pa)">
+      <BaseUnit kg="-1" m="4" s="1"/>
+      <DisplayUnit name="(L/min)/bar" factor="6e9"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="N.m.s/rad">
+      <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
+    </Unit>
+    <Unit name="N.m/rad">
+      <BaseUnit kg="1" m="2" s="-2" rad="-1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Initialisation, reset, termination and state save/restore"/>
+    <Category name="logStatusWarning" description="Calls that return fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Steps the integrator could not complete (fmi2Discard)"/>
+    <Category name="logStatusError" description="Calls that return fmi2Error: bad arguments, illegal call sequence"/>
+    <Category name="logStatusFatal" description="Calls that return fmi2Fatal"/>
+    <Category name="logAll" description="Every call"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="10" tolerance="1e-6" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="u" valueReference="0" description="Servovalve command, normalised; saturates at +-1" causality="input" variability="continuous">
+      <Real start="0" nominal="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_ext" valueReference="1" description="External torque on the joint" causality="input" variability="continuous">
+      <Real unit="N.m" start="0" nominal="100"/>
+    </ScalarVariable>
+    <ScalarVariable name="p_S" valueReference="2" description="Supply pressure (absolute); must exceed p_T" causality="input" variability="continuous">
+      <Real unit="Pa" displayUnit="bar" start="2.11e7" min="0" nominal="1e7"/>
+    </ScalarVariable>
+    <ScalarVariable name="p_T" valueReference="3" description="Tank pressure (absolute); at least fluid.p_vap" causality="input" variability="continuous">
+      <Real unit="Pa" displayUnit="bar" start="100000" min="0" nominal="100000"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta" valueReference="10" description="Vane angle, 0 at mid stroke" causality="output" variability="continuous">
+      <Real unit="rad" displayUnit="deg" nominal="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega" valueReference="11" description="Angular velocity" causality="output" variability="continuous">
+      <Real unit="rad/s" displayUnit="deg/s" nominal="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="p_A" valueReference="12" description="Pressure in chamber A (absolute)" causality="output" variability="continuous">
+      <Real unit="Pa" displayUnit="bar" nominal="1e7"/>
+    </ScalarVariable>
+    <ScalarVariable name="p_B" valueReference="13" description="Pressure in chamber B (absolute)" causality="output" variability="continuous">
+      <Real unit="Pa" displayUnit="bar" nominal="1e7"/>
+    </ScalarVariable>
+    <ScalarVariable name="x_v" valueReference="14" description="Spool position seen by the metering edges, clamped to +-1" causality="output" variability="continuous">
+      <Real nominal="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_hyd" valueReference="15" description="Hydraulic torque D*(p_A - p_B)" causality="output" variability="continuous">
+      <Real unit="N.m" nominal="100"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_fric" valueReference="16" description="Friction torque" causality="output" variability="continuous">
+      <Real unit="N.m" nominal="10"/>
+    </ScalarVariable>
+    <ScalarVariable name="Q_A" valueReference="17" description="Net valve flow into chamber A" causality="output" variability="continuous">
+      <Real unit="m3/s" displayUnit="L/min" nominal="1e-4"/>
+    </ScalarVariable>
+    <ScalarVariable name="Q_B" valueReference="18" description="Net valve flow into chamber B" causality="output" variability="continuous">
+      <Real unit="m3/s" displayUnit="L/min" nominal="1e-4"/>
+    </ScalarVariable>
+    <ScalarVariable name="Q_S" valueReference="19" description="Flow drawn from supply" causality="output" variability="continuous">
+      <Real unit="m3/s" displayUnit="L/min" nominal="1e-4"/>
+    </ScalarVariable>
+    <ScalarVariable name="Q_T" valueReference="20" description="Flow returned to tank" causality="output" variability="continuous">
+      <Real unit="m3/s" displayUnit="L/min" nominal="1e-4"/>
+    </ScalarVariable>
+    <ScalarVariable name="Q_L" valueReference="21" description="Cross-vane leakage flow from A to B" causality="output" variability="continuous">
+      <Real unit="m3/s" displayUnit="L/min" nominal="1e-5"/>
+    </ScalarVariable>
+    <ScalarVariable name="explicit_start_pressures" valueReference="0" description="false: both chambers start at the null-valve balance (p_S+p_T)/2; true: at p_A_0 and p_B_0" causality="parameter" variability="fixed">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="x_v_0" valueReference="30" description="Initial spool position" causality="parameter" variability="fixed">
+      <Real start="0" nominal="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="p_A_0" valueReference="31" description="Initial pressure in chamber A, used when explicit_start_pressures is true" causality="parameter" variability="fixed">
+      <Real unit="Pa" displayUnit="bar" start="1.06e7" min="0" nominal="1e7"/>
+    </ScalarVariable>
+    <ScalarVariable name="p_B_0" valueReference="32" description="Initial pressure in chamber B, used when explicit_start_pressures is true" causality="parameter" variability="fixed">
+      <Real unit="Pa" displayUnit="bar" start="1.06e7" min="0" nominal="1e7"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_0" valueReference="33" description="Initial vane angle" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="deg" start="0" nominal="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_0" valueReference="34" description="Initial angular velocity" causality="parameter" variability="fixed">
+      <Real unit="rad/s" displayUnit="deg/s" start="0" nominal="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="valve.Q_rated" valueReference="100" description="Rated flow of the servovalve at dp_rated (5.5 L/min)" causality="parameter" variability="fixed">
+      <Real unit="m3/s" displayUnit="L/min" start="9.166666666666667e-5" min="0" nominal="9.166666666666667e-5"/>
+    </ScalarVariable>
+    <ScalarVariable name="valve.dp_rated" valueReference="101" description="Rated pressure drop over both lands" causality="parameter" variability="fixed">
+      <Real unit="Pa" displayUnit="bar" start="7000000" min="0" nominal="7000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="valve.f_n" valueReference="102" description="Spool natural frequency" causality="parameter" variability="fixed">
+      <Real unit="Hz" start="80" min="0" nominal="80"/>
+    </ScalarVariable>
+    <ScalarVariable name="valve.zeta" valueReference="103" description="Spool damping ratio" causality="parameter" variability="fixed">
+      <Real start="0.7" min="0" nominal="0.7"/>
+    </ScalarVariable>
+    <ScalarVariable name="valve.x_leak" valueReference="104" description="Leakage opening of every land, normalised" causality="parameter" variability="fixed">
+      <Real start="0.025" min="0" nominal="0.025"/>
+    </ScalarVariable>
+    <ScalarVariable name="valve.p_tr" valueReference="105" description="Laminar/turbulent transition pressure of the orifice law" causality="parameter" variability="fixed">
+      <Real unit="Pa" displayUnit="bar" start="100000" min="0" nominal="100000"/>
+    </ScalarVariable>
+    <ScalarVariable name="valve.u_0" valueReference="106" description="Extension: valve null bias added to the command (0 = baseline)" causality="parameter" variability="tunable">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="valve.x_d" valueReference="107" description="Extension: spool overlap dead band, normalised (0 = baseline)" causality="parameter" variability="fixed">
+      <Real start="0" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="actuator.D" valueReference="108" description="Vane displacement" causality="parameter" variability="fixed">
+      <Real unit="m3/rad" displayUnit="cm3/rad" start="6.2e-5" min="0" nominal="6.2e-5"/>
+    </ScalarVariable>
+    <ScalarVariable name="actuator.theta_min" valueReference="109" description="Lower end of stroke" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="deg" start="-2.35619449" nominal="2.35619449"/>
+    </ScalarVariable>
+    <ScalarVariable name="actuator.theta_max" valueReference="110" description="Upper end of stroke" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="deg" start="2.35619449" nominal="2.35619449"/>
+    </ScalarVariable>
+    <ScalarVariable name="actuator.V_0" valueReference="111" description="Dead volume per chamber" causality="parameter" variability="fixed">
+      <Real unit="m3" displayUnit="L" start="3e-5" min="0" nominal="3e-5"/>
+    </ScalarVariable>
+    <ScalarVariable name="actuator.C_L" valueReference="112" description="Cross-vane laminar leakage coefficient" causality="parameter" variability="fixed">
+      <Real unit="m3/(s.Pa)" displayUnit="(L/min)/bar" start="5e-13" min="0" nominal="5e-13"/>
+    </ScalarVariable>
+    <ScalarVariable name="fluid.beta" valueReference="113" description="Effective bulk modulus of the fluid" causality="parameter" variability="fixed">
+      <Real unit="Pa" displayUnit="bar" start="1.5e9" min="0" nominal="1.5e9"/>
+    </ScalarVariable>
+    <ScalarVariable name="fluid.p_vap" valueReference="114" description="Vapour pressure (cavitation floor)" causality="parameter" variability="fixed">
+      <Real unit="Pa" displayUnit="bar" start="2300" min="0" nominal="2300"/>
+    </ScalarVariable>
+    <ScalarVariable name="fluid.alpha_air" valueReference="115" description="Extension: entrained air volume fraction at 1 bar (0 = baseline)" causality="parameter" variability="fixed">
+      <Real start="0" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load.J" valueReference="116" description="Inertia of joint and link" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="10" min="0" nominal="10"/>
+    </ScalarVariable>
+    <ScalarVariable name="load.M_x" valueReference="117" description="Gravity torque amplitude, sin(theta) term" causality="parameter" variability="tunable">
+      <Real unit="N.m" start="260" nominal="260"/>
+    </ScalarVariable>
+    <ScalarVariable name="load.M_y" valueReference="118" description="Gravity torque amplitude, cos(theta) term" causality="parameter" variability="tunable">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load.tau_offset" valueReference="119" description="Constant load torque offset" causality="parameter" variability="tunable">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.b_v" valueReference="120" description="Viscous friction coefficient" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" start="60.1" min="0" nominal="60.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.b_c" valueReference="121" description="Coulomb friction torque" causality="parameter" variability="fixed">
+      <Real unit="N.m" start="17.3" min="0" nominal="17.3"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.b_s" valueReference="122" description="Static (Stribeck peak) friction torque" causality="parameter" variability="fixed">
+      <Real unit="N.m" start="17.3" min="0" nominal="17.3"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.omega_s" valueReference="123" description="Stribeck velocity" causality="parameter" variability="fixed">
+      <Real unit="rad/s" displayUnit="deg/s" start="0.05" min="0" nominal="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction.omega_reg" valueReference="124" description="Regularisation velocity of sign(omega)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" displayUnit="deg/s" start="0.002" min="0" nominal="0.002"/>
+    </ScalarVariable>
+    <ScalarVariable name="stop.k" valueReference="125" description="End-stop stiffness" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" start="1000000" min="0" nominal="1000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="stop.d" valueReference="126" description="End-stop damping" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" start="10000" min="0" nominal="10000"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="5" dependencies=""/>
+      <Unknown index="6" dependencies=""/>
+      <Unknown index="7" dependencies=""/>
+      <Unknown index="8" dependencies=""/>
+      <Unknown index="9" dependencies=""/>
+      <Unknown index="10" dependencies=""/>
+      <Unknown index="11" dependencies=""/>
+      <Unknown index="12" dependencies="3 4"/>
+      <Unknown index="13" dependencies="3 4"/>
+      <Unknown index="14" dependencies="3 4"/>
+      <Unknown index="15" dependencies="3 4"/>
+      <Unknown index="16" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="5" dependencies="21"/>
+      <Unknown index="6" dependencies="22"/>
+      <Unknown index="7" dependencies="3 4 17 19"/>
+      <Unknown index="8" dependencies="3 4 17 20"/>
+      <Unknown index="9" dependencies="18"/>
+      <Unknown index="10" dependencies="3 4 17 19 20 31"/>
+      <Unknown index="11" dependencies="22 43 44 45 46 47"/>
+      <Unknown index="12" dependencies="3 4 17 18 19 23 24 27 28 30"/>
+      <Unknown index="13" dependencies="3 4 17 18 20 23 24 27 28 30"/>
+      <Unknown index="14" dependencies="3 4 17 18 19 20 23 24 27 28 30"/>
+      <Unknown index="15" dependencies="3 4 17 18 19 20 23 24 27 28 30"/>
+      <Unknown index="16" dependencies="3 4 17 19 20 35"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,574 @@
+//! One FMU instance: the FMI 2.0 Co-Simulation state machine, value access by
+//! value reference, stepping, FMU states and logging. Safe Rust; the C entry
+//! points in `exports.rs` only check pointers and convert arguments.
+
+use super::types::*;
+use super::var_table::{self, Causality, Kind, Role, Var, Variability, LOG_CATEGORIES};
+use crate::joint::{Joint, DEFAULT_TOLERANCE};
+use crate::physics::{InitialState, Inputs, ParamError, Params, Supply, PARAMS};
+use serde::{Deserialize, Serialize};
+use std::ffi::CString;
+use std::path::PathBuf;
+use std::sync::LazyLock;
+
+/// Every variable, built once from the variables table (immutable, shared by all instances).
+pub static VARIABLES: LazyLock<Vec<Var>> = LazyLock::new(|| var_table::variables(PARAMS));
+
+fn find_var(kind: Kind, vr: u32) -> Option<&'static Var> {
+    VARIABLES.iter().find(|v| v.kind == kind && v.vr == vr)
+}
+
+/// FMI 2.0 Co-Simulation states.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Phase {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+    Fatal,
+}
+
+impl Phase {
+    const fn bit(self) -> u32 {
+        1 << self as u32
+    }
+}
+
+/// Allowed-state masks, after the FMI 2.0 Co-Simulation state machine.
+pub mod mask {
+    use super::Phase::*;
+    pub const INSTANTIATED: u32 = Instantiated.bit();
+    pub const INIT: u32 = InitializationMode.bit();
+    pub const STEP_COMPLETE: u32 = StepComplete.bit();
+    pub const STEP_FAILED: u32 = StepFailed.bit();
+    pub const TERMINATED: u32 = Terminated.bit();
+    pub const ERROR: u32 = Error.bit();
+    pub const FATAL: u32 = Fatal.bit();
+    pub const ANY: u32 = INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR | FATAL;
+    pub const ANY_BUT_FATAL: u32 = ANY & !FATAL;
+    pub const SETUP: u32 = INSTANTIATED;
+    pub const ENTER_INIT: u32 = INSTANTIATED;
+    pub const EXIT_INIT: u32 = INIT;
+    pub const TERMINATE: u32 = STEP_COMPLETE | STEP_FAILED;
+    pub const RESET: u32 = ANY_BUT_FATAL;
+    pub const GET: u32 = INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
+    pub const SET: u32 = INSTANTIATED | INIT | STEP_COMPLETE;
+    pub const DO_STEP: u32 = STEP_COMPLETE;
+    pub const FMU_STATE: u32 = INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED;
+    pub const FREE_FMU_STATE: u32 = ANY_BUT_FATAL;
+    pub const DIRECTIONAL: u32 = INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED;
+    pub const INPUT_DERIVATIVES: u32 = INSTANTIATED | INIT | STEP_COMPLETE;
+    pub const OUTPUT_DERIVATIVES: u32 = STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
+    pub const STATUS: u32 = STEP_COMPLETE | STEP_FAILED | TERMINATED;
+    /// fmi2CancelStep needs a step in progress, which never exists (no asynchronous stepping).
+    pub const CANCEL_STEP: u32 = 0;
+}
+
+/// The part of an instance that an FMU state saves and restores.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModelData {
+    pub params: Params,
+    pub inputs: Inputs,
+    /// x_v_0, p_A_0, p_B_0, theta_0, omega_0
+    pub initial: [f64; 5],
+    pub explicit_start_pressures: bool,
+    pub tolerance: f64,
+    pub start_time: f64,
+    /// The running joint, from fmi2ExitInitializationMode on.
+    pub joint: Option<Joint>,
+    pub last_successful_time: f64,
+    /// Set by doStep's noSetFMUStatePriorToCurrentPoint: the master promised not to go back before it.
+    pub no_restore_before: Option<f64>,
+}
+
+impl ModelData {
+    fn start_values() -> Self {
+        let mut inputs = [0.0; 4];
+        let mut initial = [0.0; 5];
+        let mut explicit = false;
+        let mut params = Params::maestro_water();
+        for v in VARIABLES.iter() {
+            let start = v.start.unwrap_or(0.0);
+            match v.role {
+                Role::Input(i) => inputs[i] = start,
+                Role::Initial(i) => initial[i] = start,
+                Role::Param(i) => *params.slot_index(i).expect("table index") = start,
+                Role::ExplicitStartPressures => explicit = start != 0.0,
+                Role::Output(_) => {}
+            }
+        }
+        ModelData {
+            params,
+            inputs: Inputs { u: inputs[0], tau_ext: inputs[1], p_s: inputs[2], p_t: inputs[3] },
+            initial,
+            explicit_start_pressures: explicit,
+            tolerance: DEFAULT_TOLERANCE,
+            start_time: 0.0,
+            joint: None,
+            last_successful_time: 0.0,
+            no_restore_before: None,
+        }
+    }
+
+    fn params(&self) -> &Params {
+        self.joint.as_ref().map_or(&self.params, |j| &j.params)
+    }
+
+    fn supply(&self) -> Supply {
+        Supply { p_s: self.inputs.p_s, p_t: self.inputs.p_t }
+    }
+
+    fn initial_state(&self) -> InitialState {
+        let [x_v, p_a, p_b, theta, omega] = self.initial;
+        let (p_a, p_b) = if self.explicit_start_pressures { (Some(p_a), Some(p_b)) } else { (None, None) };
+        InitialState { x_v, p_a, p_b, theta, omega }
+    }
+
+    fn time(&self) -> f64 {
+        self.joint.as_ref().map_or(self.start_time, Joint::time)
+    }
+
+    /// Outputs now: of the running joint, or, during initialisation, of the initial state.
+    fn outputs(&self) -> Result<[f64; 12], ParamError> {
+        if let Some(joint) = &self.joint {
+            return Ok(joint.outputs().values());
+        }
+        let joint = Joint::new(self.params.clone(), self.supply(), &self.initial_state(), self.tolerance, self.start_time)?;
+        let mut joint = joint;
+        joint.inputs = self.inputs;
+        Ok(joint.outputs().values())
+    }
+
+    fn real(&self, v: &Var, outputs: &mut Option<[f64; 12]>) -> Result<f64, String> {
+        Ok(match v.role {
+            Role::Input(i) => [self.inputs.u, self.inputs.tau_ext, self.inputs.p_s, self.inputs.p_t][i],
+            Role::Output(i) => {
+                if outputs.is_none() {
+                    *outputs = Some(self.outputs().map_err(|e| format!("cannot evaluate the outputs: {e}"))?);
+                }
+                outputs.expect("just computed")[i]
+            }
+            Role::Param(i) => self.params().get_index(i).expect("table index"),
+            Role::Initial(i) => self.initial[i],
+            Role::ExplicitStartPressures => unreachable!("Boolean variable in the Real table"),
+        })
+    }
+
+    fn set_real(&mut self, v: &Var, value: f64) {
+        match v.role {
+            Role::Input(0) => self.inputs.u = value,
+            Role::Input(1) => self.inputs.tau_ext = value,
+            Role::Input(2) => self.inputs.p_s = value,
+            Role::Input(_) => self.inputs.p_t = value,
+            Role::Param(i) => {
+                *self.params.slot_index(i).expect("table index") = value;
+                if let Some(joint) = &mut self.joint {
+                    *joint.params.slot_index(i).expect("table index") = value;
+                }
+            }
+            Role::Initial(i) => self.initial[i] = value,
+            Role::Output(_) | Role::ExplicitStartPressures => unreachable!("checked by the caller"),
+        }
+    }
+}
+
+/// A saved FMU state (fmi2FMUstate points to one of these).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Snapshot {
+    pub phase: Phase,
+    pub model: ModelData,
+}
+
+/// Bytes of a serialized FMU state: magic, format version, payload length, payload (JSON), checksum.
+const STATE_MAGIC: &[u8; 8] = b"WJFMUST\0";
+pub const STATE_FORMAT_VERSION: u32 = 1;
+
+fn fnv64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf29ce484222325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x100000001b3))
+}
+
+impl Snapshot {
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let payload = serde_json::to_vec(self).expect("a snapshot always serializes");
+        let mut out = Vec::with_capacity(payload.len() + 28);
+        out.extend_from_slice(STATE_MAGIC);
+        out.extend_from_slice(&STATE_FORMAT_VERSION.to_le_bytes());
+        out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+        out.extend_from_slice(&payload);
+        out.extend_from_slice(&fnv64(&payload).to_le_bytes());
+        out
+    }
+
+    pub fn from_bytes(bytes: &[u8]) -> Result<Snapshot, String> {
+        let header = 8 + 4 + 8;
+        if bytes.len() < header + 8 {
+            return Err(format!("serialized state too short ({} bytes)", bytes.len()));
+        }
+        if &bytes[..8] != STATE_MAGIC {
+            return Err("not a WaterJoint FMU state (bad magic)".into());
+        }
+        let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
+        if version != STATE_FORMAT_VERSION {
+            return Err(format!("serialized state has format version {version}; this FMU reads version {STATE_FORMAT_VERSION}"));
+        }
+        let len = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes"));
+        if len != (bytes.len() - header - 8) as u64 {
+            return Err(format!("serialized state is truncated or padded: payload {len} bytes, {} present", bytes.len() - header - 8));
+        }
+        let payload = &bytes[header..bytes.len() - 8];
+        let checksum = u64::from_le_bytes(bytes[bytes.len() - 8..].try_into().expect("8 bytes"));
+        if checksum != fnv64(payload) {
+            return Err("serialized state is corrupted (checksum mismatch)".into());
+        }
+        let snapshot: Snapshot = serde_json::from_slice(payload).map_err(|e| format!("serialized state unreadable: {e}"))?;
+        snapshot.check()?;
+        Ok(snapshot)
+    }
+
+    /// A restored state must be one this FMU could have produced.
+    fn check(&self) -> Result<(), String> {
+        let m = &self.model;
+        m.params.validate().map_err(|e| e.to_string())?;
+        let finite = m.initial.iter().chain([&m.tolerance, &m.start_time, &m.last_successful_time]).all(|v| v.is_finite());
+        let inputs = [m.inputs.u, m.inputs.tau_ext, m.inputs.p_s, m.inputs.p_t];
+        if !finite || !inputs.iter().all(|v| v.is_finite()) {
+            return Err("serialized state holds non-finite values".into());
+        }
+        if let Some(joint) = &m.joint {
+            let s = &joint.state;
+            if !(s.t.is_finite() && s.h.is_finite() && s.h > 0.0 && s.y.iter().all(|v| v.is_finite())) {
+                return Err("serialized integrator state is not finite".into());
+            }
+            joint.params.validate().map_err(|e| e.to_string())?;
+        }
+        if matches!(self.phase, Phase::Error | Phase::Fatal) {
+            return Err("serialized state is in an error state".into());
+        }
+        if m.joint.is_some() != matches!(self.phase, Phase::StepComplete | Phase::StepFailed | Phase::Terminated) {
+            return Err("serialized state is inconsistent (phase and integrator state disagree)".into());
+        }
+        Ok(())
+    }
+}
+
+/// Sends one already formatted message to the importer's logger, if it has one.
+pub fn log_raw(logger: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment, name: &str, status: Status, category: &str, message: &str) {
+    let Some(logger) = logger else { return };
+    let clean = |s: &str| CString::new(s.replace('\0', " ")).expect("NULs removed");
+    let (name, category, message) = (clean(name), clean(category), clean(message));
+    // The message goes through "%s" so that a '%' in it is never read as a format.
+    unsafe { logger(environment, name.as_ptr(), status as i32, category.as_ptr(), c"%s".as_ptr(), message.as_ptr()) };
+}
+
+const INSTANCE_MAGIC: u64 = 0x5741_5445_524a_4f49; // "WATERJOI"
+
+pub struct Instance {
+    magic: u64,
+    pub name: String,
+    logger: Fmi2CallbackLogger,
+    environment: Fmi2ComponentEnvironment,
+    /// Enabled log categories, in the order of `LOG_CATEGORIES`.
+    categories: [bool; LOG_CATEGORIES.len()],
+    pub phase: Phase,
+    pub model: ModelData,
+    pub resource_dir: Option<PathBuf>,
+}
+
+const CAT_EVENTS: usize = 0;
+const CAT_ALL: usize = 5;
+
+impl Instance {
+    pub fn new(name: String, logger: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment, logging_on: bool, resource_dir: Option<PathBuf>) -> Self {
+        let mut categories = [true; LOG_CATEGORIES.len()];
+        categories[CAT_EVENTS] = logging_on;
+        categories[CAT_ALL] = logging_on;
+        Instance {
+            magic: INSTANCE_MAGIC,
+            name,
+            logger,
+            environment,
+            categories,
+            phase: Phase::Instantiated,
+            model: ModelData::start_values(),
+            resource_dir,
+        }
+    }
+
+    pub fn is_valid(&self) -> bool {
+        self.magic == INSTANCE_MAGIC
+    }
+
+    pub fn log(&self, status: Status, category: usize, message: &str) {
+        if self.categories[category] {
+            log_raw(self.logger, self.environment, &self.name, status, LOG_CATEGORIES[category].0, message);
+        }
+    }
+
+    fn log_status(&self, status: Status, message: &str) {
+        let category = match status {
+            Status::Ok | Status::Pending => CAT_ALL,
+            Status::Warning => 1,
+            Status::Discard => 2,
+            Status::Error => 3,
+            Status::Fatal => 4,
+        };
+        self.log(status, category, message);
+    }
+
+    /// Logs an error and moves the instance to the error state, as FMI 2.0 prescribes.
+    pub fn fail(&mut self, call: &str, message: impl AsRef<str>) -> Status {
+        self.log_status(Status::Error, &format!("{call}: {}", message.as_ref()));
+        if self.phase != Phase::Fatal {
+            self.phase = Phase::Error;
+        }
+        Status::Error
+    }
+
+    pub fn fatal(&mut self, call: &str, message: impl AsRef<str>) -> Status {
+        self.log_status(Status::Fatal, &format!("{call}: {}", message.as_ref()));
+        self.phase = Phase::Fatal;
+        Status::Fatal
+    }
+
+    /// Checks the call against its allowed-state mask.
+    pub fn allowed(&mut self, call: &str, allowed: u32) -> Result<(), Status> {
+        if self.categories[CAT_ALL] {
+            self.log(Status::Ok, CAT_ALL, &format!("{call} in state {:?}", self.phase));
+        }
+        if allowed & self.phase.bit() != 0 {
+            Ok(())
+        } else {
+            Err(self.fail(call, format!("illegal call sequence: not allowed in state {:?}", self.phase)))
+        }
+    }
+
+    pub fn unsupported(&mut self, call: &str, why: &str) -> Status {
+        self.fail(call, format!("not supported: {why}"))
+    }
+
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Status {
+        if categories.is_empty() {
+            self.categories = [on; LOG_CATEGORIES.len()];
+            return Status::Ok;
+        }
+        for name in categories {
+            match LOG_CATEGORIES.iter().position(|(c, _)| c == name) {
+                Some(i) => self.categories[i] = on,
+                None => {
+                    let known: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.0).collect();
+                    return self.fail("fmi2SetDebugLogging", format!("unknown log category '{name}'; known: {}", known.join(", ")));
+                }
+            }
+        }
+        Status::Ok
+    }
+
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>) -> Status {
+        const CALL: &str = "fmi2SetupExperiment";
+        if let Some(tol) = tolerance {
+            if !(tol.is_finite() && tol > 0.0 && tol < 1.0) {
+                return self.fail(CALL, format!("tolerance {tol} must be in (0, 1)"));
+            }
+        }
+        if !start_time.is_finite() {
+            return self.fail(CALL, format!("startTime {start_time} is not finite"));
+        }
+        if let Some(stop) = stop_time {
+            if !(stop.is_finite() && stop >= start_time) {
+                return self.fail(CALL, format!("stopTime {stop} must be finite and >= startTime {start_time}"));
+            }
+        }
+        if let Some(tol) = tolerance {
+            self.model.tolerance = tol;
+        }
+        self.model.start_time = start_time;
+        self.model.last_successful_time = start_time;
+        Status::Ok
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Status {
+        self.phase = Phase::InitializationMode;
+        self.log(Status::Ok, CAT_EVENTS, "entered initialization mode");
+        Status::Ok
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Status {
+        let m = &self.model;
+        match Joint::new(m.params.clone(), m.supply(), &m.initial_state(), m.tolerance, m.start_time) {
+            Ok(mut joint) => {
+                joint.inputs = self.model.inputs;
+                self.model.joint = Some(joint);
+                self.model.last_successful_time = self.model.start_time;
+                self.phase = Phase::StepComplete;
+                self.log(Status::Ok, CAT_EVENTS, &format!("initialised at t = {} s, tolerance {}", self.model.start_time, self.model.tolerance));
+                Status::Ok
+            }
+            Err(e) => self.fail("fmi2ExitInitializationMode", e.to_string()),
+        }
+    }
+
+    pub fn terminate(&mut self) -> Status {
+        self.phase = Phase::Terminated;
+        self.log(Status::Ok, CAT_EVENTS, "terminated");
+        Status::Ok
+    }
+
+    pub fn reset(&mut self) -> Status {
+        self.model = ModelData::start_values();
+        self.phase = Phase::Instantiated;
+        self.log(Status::Ok, CAT_EVENTS, "reset to start values");
+        Status::Ok
+    }
+
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Status {
+        const CALL: &str = "fmi2GetReal";
+        let mut outputs = None;
+        for (k, &vr) in vrs.iter().enumerate() {
+            let Some(v) = find_var(Kind::Real, vr) else {
+                return self.fail(CALL, format!("unknown Real value reference {vr}"));
+            };
+            match self.model.real(v, &mut outputs) {
+                Ok(x) => values[k] = x,
+                Err(e) => return self.fail(CALL, format!("{}: {e}", v.name)),
+            }
+        }
+        Status::Ok
+    }
+
+    /// Checks that `v` may be set now to `value`.
+    fn settable(&self, v: &Var, value: f64) -> Result<(), String> {
+        if v.causality == Causality::Output {
+            return Err(format!("{} is an output and cannot be set", v.name));
+        }
+        if self.phase == Phase::StepComplete && v.causality == Causality::Parameter && v.variability == Variability::Fixed {
+            return Err(format!("{} is a fixed parameter and cannot be set after initialisation", v.name));
+        }
+        if !value.is_finite() {
+            return Err(format!("{} = {value} is not finite", v.name));
+        }
+        if let (Role::Param(i), Phase::StepComplete) = (v.role, self.phase) {
+            // A tunable parameter takes effect at once, so its range is checked at once.
+            let bound = PARAMS[i].bound;
+            if !bound.admits(value) {
+                return Err(format!("parameter {} = {value} is out of range: must be {}", v.name, bound.describe()));
+            }
+        }
+        Ok(())
+    }
+
+    /// Sets all values or none.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+        const CALL: &str = "fmi2SetReal";
+        let mut targets = Vec::with_capacity(vrs.len());
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let Some(v) = find_var(Kind::Real, vr) else {
+                return self.fail(CALL, format!("unknown Real value reference {vr}"));
+            };
+            if let Err(e) = self.settable(v, value) {
+                return self.fail(CALL, e);
+            }
+            targets.push((v, value));
+        }
+        for (v, value) in targets {
+            self.model.set_real(v, value);
+        }
+        if let Some(joint) = &mut self.model.joint {
+            joint.inputs = self.model.inputs;
+        }
+        Status::Ok
+    }
+
+    pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [Fmi2Boolean]) -> Status {
+        for (k, &vr) in vrs.iter().enumerate() {
+            match find_var(Kind::Boolean, vr).map(|v| v.role) {
+                Some(Role::ExplicitStartPressures) => {
+                    values[k] = if self.model.explicit_start_pressures { FMI2_TRUE } else { FMI2_FALSE }
+                }
+                _ => return self.fail("fmi2GetBoolean", format!("unknown Boolean value reference {vr}")),
+            }
+        }
+        Status::Ok
+    }
+
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[Fmi2Boolean]) -> Status {
+        const CALL: &str = "fmi2SetBoolean";
+        for &vr in vrs {
+            let Some(v) = find_var(Kind::Boolean, vr) else {
+                return self.fail(CALL, format!("unknown Boolean value reference {vr}"));
+            };
+            if self.phase == Phase::StepComplete {
+                return self.fail(CALL, format!("{} is a fixed parameter and cannot be set after initialisation", v.name));
+            }
+        }
+        for &value in values {
+            self.model.explicit_start_pressures = value != FMI2_FALSE;
+        }
+        Status::Ok
+    }
+
+    /// The model has no Integer or String variables: every reference is unknown.
+    pub fn no_such_variables(&mut self, call: &str, type_name: &str, vrs: &[u32]) -> Status {
+        match vrs.first() {
+            Some(vr) => self.fail(call, format!("unknown {type_name} value reference {vr} (the model has no {type_name} variables)")),
+            None => Status::Ok,
+        }
+    }
+
+    pub fn do_step(&mut self, current: f64, h: f64, no_set_prior: bool) -> Status {
+        const CALL: &str = "fmi2DoStep";
+        let time = self.model.time();
+        if !(h.is_finite() && h > 0.0) {
+            return self.fail(CALL, format!("communicationStepSize {h} must be finite and > 0"));
+        }
+        if !current.is_finite() || (current - time).abs() > 1e-9 * time.abs().max(1.0) {
+            return self.fail(CALL, format!("currentCommunicationPoint {current} differs from the FMU's time {time}"));
+        }
+        if let Err(e) = self.model.supply().validate(self.model.params().p_vap) {
+            return self.fail(CALL, e.to_string());
+        }
+        if no_set_prior {
+            self.model.no_restore_before = Some(current);
+        }
+        let joint = self.model.joint.as_mut().expect("a joint exists in StepComplete");
+        match joint.advance_to(current + h) {
+            Ok(()) => {
+                self.model.last_successful_time = current + h;
+                Status::Ok
+            }
+            Err(e) => {
+                let reached = joint.time();
+                self.model.last_successful_time = reached;
+                self.phase = Phase::StepFailed;
+                self.log_status(Status::Discard, &format!("{CALL}: {e}; the state is kept at t = {reached} s"));
+                Status::Discard
+            }
+        }
+    }
+
+    pub fn last_successful_time(&self) -> f64 {
+        self.model.last_successful_time
+    }
+
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot { phase: self.phase, model: self.model.clone() }
+    }
+
+    pub fn restore(&mut self, snapshot: &Snapshot) -> Status {
+        let mut status = Status::Ok;
+        if let Some(limit) = self.model.no_restore_before {
+            if snapshot.model.time() < limit {
+                status = Status::Warning;
+                self.log_status(status, &format!(
+                    "fmi2SetFMUstate: restoring t = {} s although doStep was told noSetFMUStatePriorToCurrentPoint at t = {limit} s",
+                    snapshot.model.time()
+                ));
+            }
+        }
+        self.model = snapshot.model.clone();
+        self.phase = snapshot.phase;
+        self.log(Status::Ok, CAT_EVENTS, &format!("FMU state restored at t = {} s", self.model.time()));
+        status
+    }
+}

@@ -1,0 +1,274 @@
+//! The FMU's variables: one table that gives value references, the
+//! modelDescription.xml (build.rs includes this file) and the get/set code.
+//! It depends only on `crate::param_info`, which build.rs provides too.
+
+use crate::param_info::{Bound, ParamInfo};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    Real,
+    Boolean,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    Input,
+    Output,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    Fixed,
+    Tunable,
+    Continuous,
+}
+
+/// What a variable maps to inside the model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// Index into [u, tau_ext, p_S, p_T].
+    Input(usize),
+    /// Index into `physics::OUTPUT_NAMES`.
+    Output(usize),
+    /// Index into `physics::PARAMS`.
+    Param(usize),
+    /// Index into `physics::INITIAL_NAMES`.
+    Initial(usize),
+    /// Boolean: start from p_A_0/p_B_0 instead of the null-valve balance.
+    ExplicitStartPressures,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Var {
+    pub name: &'static str,
+    pub vr: u32,
+    pub kind: Kind,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub role: Role,
+    /// Start value; Booleans use 0/1.
+    pub start: Option<f64>,
+    pub unit: &'static str,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub nominal: Option<f64>,
+    pub description: &'static str,
+    /// Inputs an output depends on directly at communication points.
+    pub step_deps: Vec<&'static str>,
+    /// Knowns an output depends on at initialisation.
+    pub init_deps: Vec<&'static str>,
+}
+
+pub const INPUT_VR_BASE: u32 = 0;
+pub const OUTPUT_VR_BASE: u32 = 10;
+pub const INITIAL_VR_BASE: u32 = 30;
+pub const PARAM_VR_BASE: u32 = 100;
+pub const EXPLICIT_START_PRESSURES_VR: u32 = 0;
+
+/// (name, unit, start, min, nominal, description)
+const INPUTS: [(&str, &str, f64, Option<f64>, f64, &str); 4] = [
+    ("u", "1", 0.0, None, 1.0, "Servovalve command, normalised; saturates at +-1"),
+    ("tau_ext", "N.m", 0.0, None, 100.0, "External torque on the joint"),
+    ("p_S", "Pa", 211e5, Some(0.0), 1e7, "Supply pressure (absolute); must exceed p_T"),
+    ("p_T", "Pa", 1e5, Some(0.0), 1e5, "Tank pressure (absolute); at least fluid.p_vap"),
+];
+
+/// (unit, nominal, description), in the order of `physics::OUTPUT_NAMES`.
+const OUTPUTS: [(&str, &str, f64, &str); 12] = [
+    ("theta", "rad", 1.0, "Vane angle, 0 at mid stroke"),
+    ("omega", "rad/s", 1.0, "Angular velocity"),
+    ("p_A", "Pa", 1e7, "Pressure in chamber A (absolute)"),
+    ("p_B", "Pa", 1e7, "Pressure in chamber B (absolute)"),
+    ("x_v", "1", 1.0, "Spool position seen by the metering edges, clamped to +-1"),
+    ("tau_hyd", "N.m", 100.0, "Hydraulic torque D*(p_A - p_B)"),
+    ("tau_fric", "N.m", 10.0, "Friction torque"),
+    ("Q_A", "m3/s", 1e-4, "Net valve flow into chamber A"),
+    ("Q_B", "m3/s", 1e-4, "Net valve flow into chamber B"),
+    ("Q_S", "m3/s", 1e-4, "Flow drawn from supply"),
+    ("Q_T", "m3/s", 1e-4, "Flow returned to tank"),
+    ("Q_L", "m3/s", 1e-5, "Cross-vane leakage flow from A to B"),
+];
+
+/// (name, unit, start, nominal, description), in the order of `physics::INITIAL_NAMES`.
+const INITIALS: [(&str, &str, f64, f64, &str); 5] = [
+    ("x_v_0", "1", 0.0, 1.0, "Initial spool position"),
+    ("p_A_0", "Pa", 106e5, 1e7, "Initial pressure in chamber A, used when explicit_start_pressures is true"),
+    ("p_B_0", "Pa", 106e5, 1e7, "Initial pressure in chamber B, used when explicit_start_pressures is true"),
+    ("theta_0", "rad", 0.0, 1.0, "Initial vane angle"),
+    ("omega_0", "rad/s", 0.0, 1.0, "Initial angular velocity"),
+];
+
+const START_P_A: [&str; 4] = ["p_S", "p_T", "p_A_0", "explicit_start_pressures"];
+const START_P_B: [&str; 4] = ["p_S", "p_T", "p_B_0", "explicit_start_pressures"];
+const VALVE: [&str; 6] = ["x_v_0", "valve.Q_rated", "valve.dp_rated", "valve.x_leak", "valve.p_tr", "valve.x_d"];
+const FRICTION: [&str; 6] =
+    ["omega_0", "friction.b_v", "friction.b_c", "friction.b_s", "friction.omega_s", "friction.omega_reg"];
+
+/// Knowns each output depends on at initialisation (inputs, parameters, start values).
+fn output_init_deps(name: &str) -> Vec<&'static str> {
+    let cat = |parts: &[&[&'static str]]| parts.iter().flat_map(|p| p.iter().copied()).collect::<Vec<_>>();
+    match name {
+        "theta" => vec!["theta_0"],
+        "omega" => vec!["omega_0"],
+        "p_A" => START_P_A.to_vec(),
+        "p_B" => START_P_B.to_vec(),
+        "x_v" => vec!["x_v_0"],
+        "tau_hyd" => cat(&[&START_P_A, &START_P_B, &["actuator.D"]]),
+        "tau_fric" => FRICTION.to_vec(),
+        "Q_A" => cat(&[&START_P_A, &VALVE]),
+        "Q_B" => cat(&[&START_P_B, &VALVE]),
+        "Q_S" | "Q_T" => cat(&[&START_P_A, &START_P_B, &VALVE]),
+        "Q_L" => cat(&[&START_P_A, &START_P_B, &["actuator.C_L"]]),
+        _ => unreachable!("no such output {name}"),
+    }
+}
+
+/// Inputs each output depends on directly at communication points.
+fn output_step_deps(name: &str) -> Vec<&'static str> {
+    match name {
+        "Q_A" | "Q_B" | "Q_S" | "Q_T" => vec!["p_S", "p_T"],
+        _ => vec![],
+    }
+}
+
+/// Every variable of the FMU, in modelDescription order.
+pub fn variables(params: &[ParamInfo]) -> Vec<Var> {
+    let mut vars = Vec::new();
+    for (i, &(name, unit, start, min, nominal, description)) in INPUTS.iter().enumerate() {
+        vars.push(Var {
+            name,
+            vr: INPUT_VR_BASE + i as u32,
+            kind: Kind::Real,
+            causality: Causality::Input,
+            variability: Variability::Continuous,
+            role: Role::Input(i),
+            start: Some(start),
+            unit,
+            min,
+            max: None,
+            nominal: Some(nominal),
+            description,
+            step_deps: vec![],
+            init_deps: vec![],
+        });
+    }
+    for (i, &(name, unit, nominal, description)) in OUTPUTS.iter().enumerate() {
+        vars.push(Var {
+            name,
+            vr: OUTPUT_VR_BASE + i as u32,
+            kind: Kind::Real,
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            role: Role::Output(i),
+            start: None,
+            unit,
+            min: None,
+            max: None,
+            nominal: Some(nominal),
+            description,
+            step_deps: output_step_deps(name),
+            init_deps: output_init_deps(name),
+        });
+    }
+    vars.push(Var {
+        name: "explicit_start_pressures",
+        vr: EXPLICIT_START_PRESSURES_VR,
+        kind: Kind::Boolean,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        role: Role::ExplicitStartPressures,
+        start: Some(0.0),
+        unit: "",
+        min: None,
+        max: None,
+        nominal: None,
+        description: "false: both chambers start at the null-valve balance (p_S+p_T)/2; true: at p_A_0 and p_B_0",
+        step_deps: vec![],
+        init_deps: vec![],
+    });
+    for (i, &(name, unit, start, nominal, description)) in INITIALS.iter().enumerate() {
+        let is_pressure = unit == "Pa";
+        vars.push(Var {
+            name,
+            vr: INITIAL_VR_BASE + i as u32,
+            kind: Kind::Real,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            role: Role::Initial(i),
+            start: Some(start),
+            unit,
+            min: if is_pressure { Some(0.0) } else { None },
+            max: None,
+            nominal: Some(nominal),
+            description,
+            step_deps: vec![],
+            init_deps: vec![],
+        });
+    }
+    for (i, p) in params.iter().enumerate() {
+        vars.push(Var {
+            name: p.name,
+            vr: PARAM_VR_BASE + i as u32,
+            kind: Kind::Real,
+            causality: Causality::Parameter,
+            variability: if p.tunable { Variability::Tunable } else { Variability::Fixed },
+            role: Role::Param(i),
+            start: Some(p.default),
+            unit: p.unit,
+            min: match p.bound {
+                Bound::Positive | Bound::NonNegative => Some(0.0),
+                Bound::Finite => None,
+            },
+            max: None,
+            nominal: (p.default != 0.0).then(|| p.default.abs()),
+            description: p.description,
+            step_deps: vec![],
+            init_deps: vec![],
+        });
+    }
+    vars
+}
+
+/// A unit used by the variables: (name, SI base-unit exponents kg,m,s,rad, display units (name, factor)).
+pub struct UnitDef {
+    pub name: &'static str,
+    pub kg: i32,
+    pub m: i32,
+    pub s: i32,
+    pub rad: i32,
+    pub display: &'static [(&'static str, f64)],
+}
+
+const DEG_PER_RAD: f64 = 57.295779513082320876798;
+
+pub const UNITS: &[UnitDef] = &[
+    UnitDef { name: "Pa", kg: 1, m: -1, s: -2, rad: 0, display: &[("bar", 1e-5)] },
+    UnitDef { name: "m3/s", kg: 0, m: 3, s: -1, rad: 0, display: &[("L/min", 60000.0)] },
+    UnitDef { name: "rad", kg: 0, m: 0, s: 0, rad: 1, display: &[("deg", DEG_PER_RAD)] },
+    UnitDef { name: "rad/s", kg: 0, m: 0, s: -1, rad: 1, display: &[("deg/s", DEG_PER_RAD), ("rpm", 30.0 / std::f64::consts::PI)] },
+    UnitDef { name: "N.m", kg: 1, m: 2, s: -2, rad: 0, display: &[] },
+    UnitDef { name: "Hz", kg: 0, m: 0, s: -1, rad: 0, display: &[] },
+    UnitDef { name: "m3", kg: 0, m: 3, s: 0, rad: 0, display: &[("L", 1000.0)] },
+    UnitDef { name: "m3/rad", kg: 0, m: 3, s: 0, rad: -1, display: &[("cm3/rad", 1e6)] },
+    UnitDef { name: "m3/(s.Pa)", kg: -1, m: 4, s: 1, rad: 0, display: &[("(L/min)/bar", 6e9)] },
+    UnitDef { name: "kg.m2", kg: 1, m: 2, s: 0, rad: 0, display: &[] },
+    UnitDef { name: "N.m.s/rad", kg: 1, m: 2, s: -1, rad: -1, display: &[] },
+    UnitDef { name: "N.m/rad", kg: 1, m: 2, s: -2, rad: -1, display: &[] },
+];
+
+/// Units that are dimensionless and carry no unit attribute.
+pub fn has_unit(unit: &str) -> bool {
+    !unit.is_empty() && unit != "1"
+}
+
+/// Log categories the FMU reports under (see src/fmi/instance.rs).
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    ("logEvents", "Initialisation, reset, termination and state save/restore"),
+    ("logStatusWarning", "Calls that return fmi2Warning"),
+    ("logStatusDiscard", "Steps the integrator could not complete (fmi2Discard)"),
+    ("logStatusError", "Calls that return fmi2Error: bad arguments, illegal call sequence"),
+    ("logStatusFatal", "Calls that return fmi2Fatal"),
+    ("logAll", "Every call"),
+];
+

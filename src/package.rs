@@ -1,0 +1,168 @@
+//! Packaging: writes the FMU archive (modelDescription.xml, the shared library,
+//! documentation and preset parameter files).
+
+use crate::fmi::instance::VARIABLES;
+use crate::fmi::var_table::{Causality, Kind, Variability};
+use crate::physics::{Params, PARAMS, PRESETS};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// The generated model description (build.rs), embedded so that the packager
+/// always ships the one that matches the library's GUID.
+pub const MODEL_DESCRIPTION: &str = include_str!(concat!(env!("OUT_DIR"), "/modelDescription.xml"));
+
+/// The cdylib next to the running executable (cargo puts both in target/<profile>/).
+pub fn default_library() -> Option<PathBuf> {
+    let exe = std::env::current_exe().ok()?;
+    Some(exe.parent()?.join("libwaterjoint.so"))
+}
+
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+/// A preset as an SSP parameter set (.ssv), which OMSimulator and other SSP tools read.
+pub fn preset_ssv(name: &str) -> Option<String> {
+    let (params, supply) = Params::preset(name)?;
+    let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    s += &format!(
+        "<ssv:ParameterSet xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" version=\"1.0\" name=\"{name}\">\n  <ssv:Parameters>\n"
+    );
+    let mut entry = |pname: &str, value: f64, unit: &str| {
+        let unit = if unit.is_empty() || unit == "1" { String::new() } else { format!(" unit=\"{}\"", escape(unit)) };
+        s += &format!("    <ssv:Parameter name=\"{pname}\"><ssv:Real value=\"{value:e}\"{unit}/></ssv:Parameter>\n");
+    };
+    entry("p_S", supply.p_s, "Pa");
+    entry("p_T", supply.p_t, "Pa");
+    for (i, info) in PARAMS.iter().enumerate() {
+        entry(info.name, params.get_index(i).expect("table index"), info.unit);
+    }
+    s += "  </ssv:Parameters>\n</ssv:ParameterSet>\n";
+    Some(s)
+}
+
+/// documentation/index.html: what the model is, its equations, variables and presets, and fmpy usage.
+pub fn documentation() -> String {
+    let mut rows = String::new();
+    for v in VARIABLES.iter() {
+        let causality = match v.causality {
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Parameter => "parameter",
+        };
+        let variability = match v.variability {
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Continuous => "continuous",
+        };
+        let start = match (v.kind, v.start) {
+            (Kind::Boolean, Some(s)) => (if s != 0.0 { "true" } else { "false" }).to_string(),
+            (_, Some(s)) => format!("{s:e}"),
+            (_, None) => String::new(),
+        };
+        rows += &format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{causality}</td><td>{variability}</td><td>{}</td><td>{start}</td><td>{}</td></tr>\n",
+            escape(v.name),
+            v.vr,
+            escape(v.unit),
+            escape(v.description)
+        );
+    }
+    let mut presets = String::new();
+    for name in PRESETS {
+        let (params, supply) = Params::preset(name).expect("listed preset");
+        let (base, base_supply) = Params::preset(PRESETS[0]).expect("default preset");
+        let mut diffs = vec![];
+        if supply.p_s != base_supply.p_s {
+            diffs.push(format!("p_S = {:e}", supply.p_s));
+        }
+        for (i, info) in PARAMS.iter().enumerate() {
+            let (a, b) = (params.get_index(i).unwrap(), base.get_index(i).unwrap());
+            if a != b {
+                diffs.push(format!("{} = {a:e}", info.name));
+            }
+        }
+        let what = if diffs.is_empty() { "the defaults".to_string() } else { diffs.join(", ") };
+        presets += &format!("<li><code>{name}</code> (<code>resources/{name}.ssv</code>): {}</li>\n", escape(&what));
+    }
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>WaterJoint FMU</title>
+<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}td,th{{border-bottom:1px solid #ccc;padding:2px 6px;text-align:left}}pre{{background:#f4f4f4;padding:8px}}</style></head>
+<body>
+<h1>WaterJoint</h1>
+<p>A water-hydraulic robot joint as an FMI 2.0 Co-Simulation FMU: a four-way flow servovalve drives a rotary
+vane actuator carrying a load (the CEA LIST Maestro elbow on demineralised water; Conrad &amp; Roli's tap-water
+vane actuator). The FMU integrates its own stiff ODE (RODAS4, error-controlled, relative tolerance from
+<code>fmi2SetupExperiment</code>, default 1e-6) exactly to each communication point, with the inputs held over the step.</p>
+
+<h2>Equations (spec v1)</h2>
+<pre>
+Spool:      u_c = clamp(u + valve.u_0, -1, 1);  x_v'' = wn^2 (u_c - x_v) - 2 zeta wn x_v';  x = clamp(x_v, -1, 1)
+Metering:   K_v = Q_rated / sqrt(dp_rated/2)
+            a_PA = a_BT = max(x,0) + x_leak;   a_AT = a_PB = max(-x,0) + x_leak
+            Q_PA = K_v a_PA g(p_S - p_A),  Q_AT = K_v a_AT g(p_A - p_T),  Q_PB = K_v a_PB g(p_S - p_B),  Q_BT = K_v a_BT g(p_B - p_T)
+Orifice:    g(dp) = sign(dp) sqrt|dp|  for |dp| >= p_tr;  dp (3 p_tr - |dp|) / (2 p_tr^1.5) below (C1 blend)
+Chambers:   V_A = V_0 + D (theta - theta_min),  V_B = V_0 + D (theta_max - theta),  Q_L = C_L (p_A - p_B)
+            p_A' = beta/V_A (Q_PA - Q_AT - D omega - Q_L),  p_B' = beta/V_B (Q_PB - Q_BT + D omega + Q_L)
+            cavitation floor: no chamber pressure falls below p_vap
+Mechanics:  tau_f = b_v omega + tanh(omega/omega_reg) (b_c + (b_s - b_c) exp(-|omega|/omega_s))
+            tau_g = M_x sin(theta) + M_y cos(theta),  tau_hyd = D (p_A - p_B),  end stops: k, d beyond theta_min/max
+            J omega' = tau_hyd - tau_f - tau_g - tau_offset + tau_ext + tau_stop
+Extensions (off by default): valve.u_0 null bias, valve.x_d spool overlap (opening = sign(x) max(|x| - x_d, 0)),
+            fluid.alpha_air entrained air (1/beta_eff = 1/beta + alpha_air 1e5 / p^2)
+</pre>
+
+<h2>Start pressures</h2>
+<p>With <code>explicit_start_pressures = false</code> (default) both chambers start at the null-valve balance
+(p_S + p_T)/2 of whatever supply is set; with <code>true</code> they start at <code>p_A_0</code> and <code>p_B_0</code>.</p>
+
+<h2>Presets</h2>
+<ul>
+{presets}</ul>
+<p>Apply one by setting its values as start values (the .ssv files are SSP parameter sets).</p>
+
+<h2>Variables</h2>
+<table><tr><th>name</th><th>value reference</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>
+{rows}</table>
+
+<h2>Use from fmpy</h2>
+<pre>
+from fmpy import simulate_fmu
+result = simulate_fmu("WaterJoint.fmu", stop_time=2.0, output_interval=1e-3,
+                      start_values={{"u": 0.2, "load.M_x": 0.0}})
+print(result["theta"][-1])
+</pre>
+<p>Stepping it yourself with <code>fmpy.fmi2.FMU2Slave</code>: instantiate, <code>setupExperiment(tolerance=1e-8)</code>,
+<code>enterInitializationMode</code>, <code>exitInitializationMode</code>, then per step <code>setReal</code> the inputs and
+<code>doStep(t, h)</code>. A step the integrator cannot finish returns fmi2Discard with the state at the last good time
+(<code>fmi2GetRealStatus(fmi2LastSuccessfulTime)</code>).</p>
+</body></html>
+"#
+    )
+}
+
+/// Writes the FMU to `out` from the shared library at `library`.
+pub fn write_fmu(library: &Path, out: &Path) -> Result<u64, String> {
+    let binary = std::fs::read(library).map_err(|e| format!("cannot read {}: {e} (run cargo build --release first)", library.display()))?;
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    }
+    let file = std::fs::File::create(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    let mut entries: Vec<(String, Vec<u8>)> = vec![
+        ("modelDescription.xml".into(), MODEL_DESCRIPTION.as_bytes().to_vec()),
+        ("binaries/linux64/WaterJoint.so".into(), binary),
+        ("documentation/index.html".into(), documentation().into_bytes()),
+    ];
+    for name in PRESETS {
+        entries.push((format!("resources/{name}.ssv"), preset_ssv(name).expect("listed preset").into_bytes()));
+    }
+    for (name, data) in entries {
+        zip.start_file(name.as_str(), options).map_err(|e| format!("zip {name}: {e}"))?;
+        zip.write_all(&data).map_err(|e| format!("zip {name}: {e}"))?;
+    }
+    zip.finish().map_err(|e| format!("cannot finish {}: {e}", out.display()))?;
+    std::fs::metadata(out).map(|m| m.len()).map_err(|e| e.to_string())
+}
