@@ -179,6 +179,21 @@ fn guid_of(text: &str) -> String {
     format!("{{{}-{}-{}-{}-{}}}", &h[0..8], &h[8..12], &h[12..16], &h[16..20], &h[20..32])
 }
 
+/// Links the unwinder statically, so the FMU's library needs nothing beyond libc and libm:
+/// a `libgcc_s.a` (a copy of gcc's static unwinder libgcc_eh.a) found before the shared libgcc_s.
+fn link_unwinder_statically(out_dir: &std::path::Path) {
+    let Ok(output) = std::process::Command::new("cc").arg("-print-file-name=libgcc_eh.a").output() else { return };
+    let eh = std::path::PathBuf::from(String::from_utf8_lossy(&output.stdout).trim());
+    if !eh.is_absolute() || !eh.exists() {
+        println!("cargo:warning=libgcc_eh.a not found; the library will depend on libgcc_s.so");
+        return;
+    }
+    let dir = out_dir.join("static-unwind");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(&eh, dir.join("libgcc_s.a")).unwrap();
+    println!("cargo:rustc-link-search=native={}", dir.display());
+}
+
 fn main() {
     for path in ["build.rs", "src/param_list.rs", "src/param_info.rs", "src/fmi/var_table.rs"] {
         println!("cargo:rerun-if-changed={path}");
@@ -186,6 +201,9 @@ fn main() {
     let guid = guid_of(&write_description(GUID_PLACEHOLDER));
     let xml = write_description(&guid);
     let out_dir = std::path::PathBuf::from(std::env::var("OUT_DIR").unwrap());
+    if std::env::var("CARGO_CFG_TARGET_OS").as_deref() == Ok("linux") && std::env::var("CARGO_CFG_TARGET_ENV").as_deref() == Ok("gnu") {
+        link_unwinder_statically(&out_dir);
+    }
     std::fs::write(out_dir.join("modelDescription.xml"), &xml).unwrap();
     std::fs::write(out_dir.join("guid.rs"), format!("pub const GUID: &str = \"{guid}\";\n")).unwrap();
     // A copy in the source tree, for readers and for `waterjoint package`; written only when it changed.
