@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{ce81202f-d486-f2df-35c2-24cb7480c8ed}" description="Water-hydraulic robot joint: four-way servovalve driving a rotary vane actuator with its load (spec v1)" author="WaterJoint" version="0.1.0" generationTool="WaterJoint build.rs" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{03038d86-b5eb-79b6-c6b7-cb4f5e81bc78}" description="Water-hydraulic robot joint: four-way servovalve driving a rotary vane actuator with its load (spec v1)" author="WaterJoint" version="0.1.0" generationTool="WaterJoint build.rs" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WaterJoint" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -216,8 +216,8 @@
       <Unknown index="11" dependencies=""/>
       <Unknown index="12" dependencies="3 4"/>
       <Unknown index="13" dependencies="3 4"/>
-      <Unknown index="14" dependencies="3 4"/>
-      <Unknown index="15" dependencies="3 4"/>
+      <Unknown index="14" dependencies="3"/>
+      <Unknown index="15" dependencies="4"/>
       <Unknown index="16" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
@@ -226,13 +226,13 @@
       <Unknown index="7" dependencies="3 4 17 19"/>
       <Unknown index="8" dependencies="3 4 17 20"/>
       <Unknown index="9" dependencies="18"/>
-      <Unknown index="10" dependencies="3 4 17 19 20 31"/>
+      <Unknown index="10" dependencies="17 19 20 31"/>
       <Unknown index="11" dependencies="22 43 44 45 46 47"/>
       <Unknown index="12" dependencies="3 4 17 18 19 23 24 27 28 30"/>
       <Unknown index="13" dependencies="3 4 17 18 20 23 24 27 28 30"/>
       <Unknown index="14" dependencies="3 4 17 18 19 20 23 24 27 28 30"/>
       <Unknown index="15" dependencies="3 4 17 18 19 20 23 24 27 28 30"/>
-      <Unknown index="16" dependencies="3 4 17 19 20 35"/>
+      <Unknown index="16" dependencies="17 19 20 35"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -34,6 +34,41 @@ enum Command {
         #[arg(long, default_value_t = 1e-3)]
         step: f64,
     },
+    /// Diagnose a test-rig recording: where it differs from the model, which physics is missing, fitted.
+    Diagnose {
+        /// Recording CSV: time,u,theta[,omega][,p_A][,p_B][,p_S][,p_T][,tau_ext], SI units.
+        recording: PathBuf,
+        #[arg(long, default_value = "maestro_water")]
+        preset: String,
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        settings: Vec<String>,
+        /// Directory for the report (index.html, report.md, SVG plots).
+        #[arg(long)]
+        report: Option<PathBuf>,
+        /// File for the machine-readable result.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
+    /// Write a test-rig-like recording with one concealed effect (or none).
+    Record {
+        #[arg(long, default_value = "maestro_water")]
+        preset: String,
+        /// Effect id (coulomb_friction, internal_leakage, valve_offset, valve_overlap, entrained_air, gravity_load) or none.
+        #[arg(long, default_value = "none")]
+        effect: String,
+        /// Effect parameter, NAME=VALUE (defaults: typical magnitudes).
+        #[arg(long = "param", value_name = "NAME=VALUE")]
+        params: Vec<String>,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[arg(long)]
+        out: PathBuf,
+        /// Also write what was concealed (effect, parameters, nuisance) to this JSON file.
+        #[arg(long)]
+        truth: Option<PathBuf>,
+        #[arg(long, default_value_t = 12.0)]
+        duration: f64,
+    },
     /// Package the FMI 2.0 Co-Simulation FMU (after cargo build --release).
     Package {
         #[arg(long, default_value = "fmu/WaterJoint.fmu")]
@@ -75,8 +110,108 @@ pub fn configure(preset: &str, settings: &[String]) -> Result<(Params, crate::ph
     Ok((params, supply, init))
 }
 
+fn write_file(path: &std::path::Path, content: &str) -> Result<(), ExitCode> {
+    std::fs::write(path, content).map_err(|e| {
+        eprintln!("error: cannot write {}: {e}", path.display());
+        ExitCode::from(EXIT_FAILED)
+    })
+}
+
+fn record(preset: &str, effect: &str, params: &[String], seed: u64, out: &std::path::Path, truth: Option<&std::path::Path>, duration: f64) -> ExitCode {
+    use crate::diagnose::effects::Effect;
+    let Some((base, _)) = Params::preset(preset) else {
+        return bad_input(format!("unknown preset '{preset}'; known presets: {}", PRESETS.join(", ")));
+    };
+    if !(duration.is_finite() && duration >= 1.0 && duration <= 3600.0) {
+        return bad_input(format!("--duration {duration}: must be between 1 and 3600 s"));
+    }
+    let effect = match effect {
+        "none" => None,
+        id => match Effect::from_id(id) {
+            Some(e) => Some(e),
+            None => {
+                let ids: Vec<&str> = Effect::ALL.iter().map(|e| e.id()).collect();
+                return bad_input(format!("unknown effect '{id}'; known: none, {}", ids.join(", ")));
+            }
+        },
+    };
+    let mut values = effect.map(|e| e.typical()).unwrap_or_default();
+    for setting in params {
+        let Some((name, value)) = setting.split_once('=') else {
+            return bad_input(format!("--param '{setting}': expected NAME=VALUE"));
+        };
+        let Ok(value) = value.trim().parse::<f64>() else {
+            return bad_input(format!("--param '{setting}': '{value}' is not a number"));
+        };
+        let Some(e) = effect else {
+            return bad_input(format!("--param '{setting}': effect none takes no parameters"));
+        };
+        match e.params().iter().position(|p| p.name == name.trim()) {
+            Some(i) if value.is_finite() => values[i] = value,
+            Some(_) => return bad_input(format!("--param '{setting}': not finite")),
+            None => {
+                let names: Vec<&str> = e.params().iter().map(|p| p.name).collect();
+                return bad_input(format!("--param '{setting}': {} takes {}", e.id(), names.join(", ")));
+            }
+        }
+    }
+    match crate::diagnose::record::record(&base, effect.map(|e| (e, values.as_slice())), seed, duration) {
+        Ok((table, concealed)) => {
+            if let Err(e) = table.write(out) {
+                eprintln!("error: cannot write {}: {e}", out.display());
+                return ExitCode::from(EXIT_FAILED);
+            }
+            if let Some(path) = truth {
+                if let Err(code) = write_file(path, &serde_json::to_string_pretty(&concealed).expect("serializable")) {
+                    return code;
+                }
+            }
+            eprintln!("wrote {} ({} samples)", out.display(), table.rows.len());
+            ExitCode::SUCCESS
+        }
+        Err(e) => bad_input(e),
+    }
+}
+
+fn diagnose(recording: &std::path::Path, preset: &str, settings: &[String], report: Option<&std::path::Path>, json: Option<&std::path::Path>) -> ExitCode {
+    use crate::diagnose::{diagnose, recording::Recording, report::write_report, Settings};
+    let (params, supply, _) = match configure(preset, settings) {
+        Ok(c) => c,
+        Err(e) => return bad_input(e),
+    };
+    if let Err(e) = params.validate() {
+        return bad_input(e);
+    }
+    let rec = match Recording::read(recording) {
+        Ok(r) => r,
+        Err(e) => return bad_input(e),
+    };
+    let result = diagnose(&rec, &params, supply, &Settings::default());
+    println!("verdict: {}\n{}", result.verdict, result.details.summary);
+    if let Some(path) = json {
+        if let Err(code) = write_file(path, &serde_json::to_string_pretty(&result).expect("serializable")) {
+            return code;
+        }
+    }
+    if let Some(dir) = report {
+        let name = recording.file_name().map_or_else(|| recording.display().to_string(), |n| n.to_string_lossy().into_owned());
+        if let Err(e) = write_report(dir, &result, &name) {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_FAILED);
+        }
+        println!("report: {}", dir.join("index.html").display());
+    }
+    ExitCode::SUCCESS
+}
+
 pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
+        Command::Diagnose { recording, preset, settings, report, json } => {
+            diagnose(&recording, &preset, &settings, report.as_deref(), json.as_deref())
+        }
+        Command::Record { preset, effect, params, seed, out, truth, duration } => {
+            record(&preset, &effect, &params, seed, &out, truth.as_deref(), duration)
+        }
         Command::Package { out, library } => {
             let Some(library) = library.or_else(crate::package::default_library) else {
                 return bad_input("cannot locate libwaterjoint.so; pass --library");

@@ -7,6 +7,7 @@ pub mod physics;
 pub mod simulate;
 pub mod table;
 pub mod cli;
+pub mod diagnose;
 pub mod fmi;
 pub mod package;
 pub mod param_info;

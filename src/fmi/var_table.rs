@@ -114,12 +114,13 @@ fn output_init_deps(name: &str) -> Vec<&'static str> {
         "p_A" => START_P_A.to_vec(),
         "p_B" => START_P_B.to_vec(),
         "x_v" => vec!["x_v_0"],
-        "tau_hyd" => cat(&[&START_P_A, &START_P_B, &["actuator.D"]]),
+        // p_A - p_B is 0 at the balance and p_A_0 - p_B_0 otherwise: the supply never enters.
+        "tau_hyd" => vec!["p_A_0", "p_B_0", "explicit_start_pressures", "actuator.D"],
         "tau_fric" => FRICTION.to_vec(),
         "Q_A" => cat(&[&START_P_A, &VALVE]),
         "Q_B" => cat(&[&START_P_B, &VALVE]),
         "Q_S" | "Q_T" => cat(&[&START_P_A, &START_P_B, &VALVE]),
-        "Q_L" => cat(&[&START_P_A, &START_P_B, &["actuator.C_L"]]),
+        "Q_L" => vec!["p_A_0", "p_B_0", "explicit_start_pressures", "actuator.C_L"],
         _ => unreachable!("no such output {name}"),
     }
 }
@@ -127,7 +128,9 @@ fn output_init_deps(name: &str) -> Vec<&'static str> {
 /// Inputs each output depends on directly at communication points.
 fn output_step_deps(name: &str) -> Vec<&'static str> {
     match name {
-        "Q_A" | "Q_B" | "Q_S" | "Q_T" => vec!["p_S", "p_T"],
+        "Q_A" | "Q_B" => vec!["p_S", "p_T"],
+        "Q_S" => vec!["p_S"],
+        "Q_T" => vec!["p_T"],
         _ => vec![],
     }
 }

@@ -1,0 +1,55 @@
+"""The diagnosis, end to end through the CLI: the practice recordings, the
+acceptance run on generated recordings, and bad recordings."""
+import json
+import subprocess
+
+import pytest
+
+from conftest import BINARY, ROOT, SHARED
+
+PRACTICE = SHARED / "recordings" / "practice"
+TRUTH = json.loads((PRACTICE / "truth.json").read_text())
+
+
+@pytest.mark.parametrize("case", sorted(TRUTH))
+def test_practice_recording_gets_the_right_verdict(case, tmp_path):
+    truth = TRUTH[case]
+    out = tmp_path / "d.json"
+    subprocess.run([BINARY, "diagnose", PRACTICE / f"{case}.csv", "--preset", truth["preset"], "--json", out],
+                   check=True, capture_output=True)
+    d = json.loads(out.read_text())
+    assert d["verdict"] == truth["effect"], d["findings"][:2]
+    assert set(d) == {"verdict", "findings", "mismatch_windows", "noise"}
+    if truth["effect"] == "none":
+        # Nothing missing: no window where an equation exceeds the sensor noise.
+        assert d["mismatch_windows"] == []
+    else:
+        best = d["findings"][0]
+        assert best["effect"] == truth["effect"]
+        assert best["delta_bic"] < -10
+        assert any(w["t_end"] > w["t_start"] for w in d["mismatch_windows"])
+
+
+def test_generated_recordings_meet_the_acceptance(tmp_path):
+    """42 recordings (6 per effect and 6 without) with random magnitudes and seeds (python_checks/evaluate_diagnosis.py)."""
+    out = ROOT / "out" / "diagnosis_evaluation.md"
+    result = subprocess.run([ROOT / ".venv" / "bin" / "python", ROOT / "python_checks" / "evaluate_diagnosis.py",
+                             "--count", "42", "--seed", "7", "--out", out], capture_output=True, text=True)
+    print(result.stdout)
+    assert result.returncode == 0, result.stdout + result.stderr
+
+
+@pytest.mark.parametrize("content,expected", [
+    ("time,u\n" + "".join(f"{k/1000},0\n" for k in range(2000)), "missing required column 'theta'"),
+    ("time,u,theta,p_A\n" + "".join(f"{k/1000},0,0,106\n" for k in range(2000)), "looks like bar"),
+    ("time,u,theta\n" + "".join(f"{k/1000},0,{'x' if k == 500 else 0}\n" for k in range(2000)), ":502:3:"),
+    ("time,u,theta\n" + "".join(f"{k/1000},0,0\n" for k in range(20)), "at least 1000"),
+    ("time,u,theta\n" + "".join(f"{k/1000 if k != 900 else 0.9005},0,0\n" for k in range(2000)), "not uniform"),
+    ("time,u,theta\n" + "".join(f"{k/1000},0,{90 if k == 7 else 0}\n" for k in range(2000)), "degrees"),
+])
+def test_bad_recordings_are_named_by_line_and_column(tmp_path, content, expected):
+    path = tmp_path / "bad.csv"
+    path.write_text(content)
+    result = subprocess.run([BINARY, "diagnose", path], capture_output=True, text=True)
+    assert result.returncode == 2
+    assert expected in result.stderr and "bad.csv" in result.stderr, result.stderr

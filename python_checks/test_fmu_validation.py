@@ -1,0 +1,384 @@
+"""The packaged FMU (fmu/WaterJoint.fmu) against FMI 2.0 and the issue's
+requirements: fmpy's validation, a default simulation, the modelDescription
+(descriptions, units, display units, capability flags, GUID, spec names and
+defaults), true ModelStructure dependencies and the start-pressure switch."""
+import math
+import re
+import zipfile
+
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+from fmpy.validation import validate_fmu
+
+from conftest import ROOT, SHARED
+from fmu_helpers import INITIALS, INPUTS, OUTPUTS, Fmu, LogCapture, require_fmu
+
+DEG = 180.0 / math.pi
+
+
+@pytest.fixture(scope="module")
+def fmu():
+    f = Fmu(require_fmu())
+    yield f
+    f.close()
+
+
+# ---------------------------------------------------------------- validation and simulation
+
+def test_fmpy_validation_reports_no_problems():
+    problems = validate_fmu(str(require_fmu()))
+    assert problems == [], "fmpy.validation.validate_fmu:\n" + "\n".join(problems)
+
+
+def test_simulate_fmu_default_experiment_runs_to_10_s_with_finite_outputs(fmu):
+    result = simulate_fmu(str(fmu.path))  # DefaultExperiment: 0..10 s, step 1e-3, tolerance 1e-6
+    assert result["time"][0] == pytest.approx(0.0)
+    assert result["time"][-1] == pytest.approx(10.0, abs=1e-9)
+    names = result.dtype.names
+    for out in OUTPUTS:
+        assert out in names, f"output {out} not recorded by simulate_fmu"
+        assert np.all(np.isfinite(result[out])), f"{out} is not finite"
+    # At rest with the valve closed, gravity at theta = 0 exerts no torque: the joint stays near 0.
+    assert np.max(np.abs(result["theta"])) < 1e-2
+
+
+# ---------------------------------------------------------------- modelDescription
+
+def test_model_description_header_and_default_experiment(fmu):
+    md = fmu.md
+    assert md.fmiVersion == "2.0"
+    assert md.variableNamingConvention == "structured"
+    assert md.coSimulation is not None and md.coSimulation.modelIdentifier == "WaterJoint"
+    assert md.modelExchange is None
+    de = md.defaultExperiment
+    assert (float(de.startTime), float(de.stopTime), float(de.stepSize), float(de.tolerance)) == (0.0, 10.0, 1e-3, 1e-6)
+    categories = {c.name for c in md.logCategories}
+    for needed in ["logStatusError", "logStatusWarning", "logAll"]:
+        assert needed in categories, f"log category {needed} missing: {sorted(categories)}"
+
+
+def test_capability_flags(fmu):
+    cs = fmu.md.coSimulation
+    assert cs.canHandleVariableCommunicationStepSize is True
+    assert cs.canGetAndSetFMUstate is True
+    assert cs.canSerializeFMUstate is True
+    # Not implemented (fmi2SetRealInputDerivatives/fmi2GetDirectionalDerivative return fmi2Error): must be false.
+    assert not cs.canInterpolateInputs
+    assert not cs.providesDirectionalDerivative
+    assert not cs.maxOutputDerivativeOrder
+
+
+def test_every_variable_has_a_description(fmu):
+    missing = [v.name for v in fmu.md.modelVariables if not (v.description and v.description.strip())]
+    assert missing == [], f"variables without description: {missing}"
+
+
+def test_every_real_unit_is_defined_with_consistent_display_units(fmu):
+    units = {u.name: u for u in fmu.md.unitDefinitions}
+    undefined, bad_display = [], []
+    for v in fmu.md.modelVariables:
+        if v.type != "Real" or v.unit is None:
+            continue
+        if v.unit not in units:
+            undefined.append((v.name, v.unit))
+        elif v.displayUnit is not None and v.displayUnit not in {d.name for d in units[v.unit].displayUnits}:
+            bad_display.append((v.name, v.unit, v.displayUnit))
+    assert undefined == [], f"units not in UnitDefinitions: {undefined}"
+    assert bad_display == [], f"displayUnit not defined for its unit: {bad_display}"
+
+
+def _display(units, unit, name):
+    assert unit in units, f"unit {unit} missing from UnitDefinitions"
+    d = {x.name: x for x in units[unit].displayUnits}
+    assert name in d, f"{unit} has no display unit {name}: {sorted(d)}"
+    return d[name]
+
+
+def test_display_units(fmu):
+    units = {u.name: u for u in fmu.md.unitDefinitions}
+    checks = [("Pa", "bar", 1e-5), ("m3/s", "L/min", 6e4), ("rad", "deg", DEG)]
+    for unit, name, factor in checks:
+        d = _display(units, unit, name)
+        assert d.factor == pytest.approx(factor, rel=1e-12), f"{unit} -> {name} factor {d.factor}"
+        assert d.offset == 0.0
+    rads = {x.name: x for x in units["rad/s"].displayUnits} if "rad/s" in units else {}
+    assert {"rpm", "deg/s"} & set(rads), f"rad/s needs rpm or deg/s, has {sorted(rads)}"
+    if "rpm" in rads:
+        assert rads["rpm"].factor == pytest.approx(30.0 / math.pi, rel=1e-12)
+    if "deg/s" in rads:
+        assert rads["deg/s"].factor == pytest.approx(DEG, rel=1e-12)
+    # The base units say what the unit is.
+    pa = units["Pa"].baseUnit
+    assert (pa.kg, pa.m, pa.s) == (1, -1, -2)
+    q = units["m3/s"].baseUnit
+    assert (q.m, q.s) == (3, -1)
+
+
+def test_guid_in_xml_is_the_one_the_binary_accepts(fmu):
+    guid = fmu.md.guid
+    assert re.fullmatch(r"\{[0-9a-f]{8}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{12}\}", guid), guid
+    good = fmu.slave("right_guid")
+    good.freeInstance()
+    # One hex digit changed: fmi2Instantiate must return NULL and say why.
+    digit = guid[1]
+    wrong = guid[0] + ("0" if digit != "0" else "1") + guid[2:]
+    log = LogCapture()
+    with pytest.raises(Exception, match="Failed to instantiate"):
+        fmu.slave("wrong_guid", guid=wrong, callbacks=log.callbacks)
+    assert any("GUID" in m for _, _, m in log.messages), f"no GUID message logged: {log.messages}"
+
+
+def _spec_parameters():
+    """(name, default, unit) rows of the spec's parameter table."""
+    text = (SHARED / "spec" / "model-v1.md").read_text()
+    section = text.split("## Parameters and their defaults", 1)[1].split("\n## ", 1)[0]
+    rows = []
+    for line in section.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) < 3 or "`" not in cells[0]:
+            continue
+        names = re.findall(r"`([^`]+)`", cells[0])
+        numbers = re.findall(r"[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?", cells[1].split("(")[0])
+        assert len(numbers) == len(names), f"cannot read defaults of {names}: {cells[1]!r}"
+        for n, x in zip(names, numbers):
+            rows.append((n, float(x), cells[2]))
+    assert len(rows) >= 25, f"spec table parsed to only {len(rows)} rows"
+    return rows
+
+
+def test_variables_are_named_as_the_spec_with_its_defaults_and_units(fmu):
+    for name in INPUTS:
+        assert fmu.var(name).causality == "input" and fmu.var(name).type == "Real"
+    for name in OUTPUTS:
+        assert fmu.var(name).causality == "output" and fmu.var(name).type == "Real"
+    for name in INITIALS:
+        v = fmu.var(name)
+        assert v.causality == "parameter"
+    assert fmu.var("explicit_start_pressures").type == "Boolean"
+    assert fmu.var("explicit_start_pressures").causality == "parameter"
+    mismatches = []
+    for name, default, unit in _spec_parameters():
+        v = fmu.var(name)
+        if not (name in INPUTS or v.causality == "parameter"):
+            mismatches.append(f"{name}: causality {v.causality}")
+        if v.start is None or float(v.start) != pytest.approx(default, rel=1e-4):
+            mismatches.append(f"{name}: start {v.start}, spec {default}")
+        spec_unit = None if unit == "1" else unit.replace("·", ".")
+        if v.unit != spec_unit:
+            mismatches.append(f"{name}: unit {v.unit!r}, spec {unit!r}")
+    assert mismatches == [], "\n".join(mismatches)
+    # Initial state defaults (spec): x_v = theta = omega = 0.
+    for name in ["x_v_0", "theta_0", "omega_0"]:
+        assert float(fmu.var(name).start) == 0.0
+
+
+def test_start_values_are_the_maestro_water_preset_file(fmu):
+    preset = fmu.ssv("maestro_water")
+    diffs = {n: (x, fmu.var(n).start) for n, x in preset.items() if float(fmu.var(n).start) != pytest.approx(x, rel=1e-12)}
+    assert diffs == {}, f"resources/maestro_water.ssv differs from the start values: {diffs}"
+    iha = fmu.ssv("iha_tapwater")
+    assert iha["p_S"] == 141e5 and iha["load.J"] == 31.2  # spec's iha_tapwater preset
+
+
+def test_archive_has_documentation_and_presets(fmu):
+    with zipfile.ZipFile(fmu.path) as zf:
+        names = zf.namelist()
+        doc = zf.read("documentation/index.html").decode()
+    assert "binaries/linux64/WaterJoint.so" in names
+    for s in ["explicit_start_pressures", "iha_tapwater", "fmpy", "p_A_0"]:
+        assert s in doc, f"documentation/index.html does not mention {s}"
+
+
+def test_packaged_fmu_is_the_current_build(fmu):
+    """fmu/WaterJoint.fmu must hold what `cargo build --release` just built, or every check
+    here tests a stale FMU: run `./target/release/waterjoint package` after the build."""
+    library = ROOT / "target" / "release" / "libwaterjoint.so"
+    description = ROOT / "model_description" / "modelDescription.xml"
+    assert library.is_file(), f"{library} missing: run cargo build --release"
+    with zipfile.ZipFile(fmu.path) as zf:
+        packaged_so = zf.read("binaries/linux64/WaterJoint.so")
+        packaged_md = zf.read("modelDescription.xml")
+    same_md = packaged_md == description.read_bytes()
+    assert same_md, "fmu/WaterJoint.fmu has an old modelDescription.xml: re-run `waterjoint package`"
+    built = library.read_bytes()
+    same_so = packaged_so == built
+    assert same_so, (f"fmu/WaterJoint.fmu holds a WaterJoint.so ({len(packaged_so)} bytes) that is not "
+                     f"target/release/libwaterjoint.so ({len(built)} bytes): re-run `waterjoint package`")
+
+
+# ---------------------------------------------------------------- true dependencies
+
+def _knowns(fmu):
+    """Inputs and parameters: what InitialUnknowns may depend on."""
+    return [v for v in fmu.md.modelVariables if v.causality in ("input", "parameter")]
+
+
+def _perturbed(v, base):
+    if v.type == "Boolean":
+        return not base
+    nominal = abs(float(v.nominal)) if v.nominal else 1.0
+    return base + 1e-3 * max(abs(base), nominal)
+
+
+# Base points: the defaults, and a generic point where every listed dependency can show:
+# explicit start pressures near supply/tank (laminar orifice region, so valve.p_tr matters),
+# the spool open, a slow velocity (friction's regularised/Stribeck region) and b_s != b_c.
+BASE_POINTS = {
+    "defaults": {},
+    "generic": {"explicit_start_pressures": True, "p_A_0": 211e5 - 0.5e5, "p_B_0": 1e5 + 0.5e5,
+                "x_v_0": 0.3, "omega_0": 2e-3, "theta_0": 0.4, "friction.b_s": 30.0},
+}
+
+
+def _init_outputs(fmu, slave, values):
+    """Outputs in initialization mode, with `values` set before entering it."""
+    slave.setupExperiment(tolerance=1e-8, startTime=0.0)
+    fmu.set_values(slave, values)
+    slave.enterInitializationMode()
+    return slave.getReal(fmu.vrs(OUTPUTS))
+
+
+def _deps(unknowns):
+    """output name -> set of dependency names (None: depends on everything)."""
+    out = {}
+    for u in unknowns:
+        out[u.variable.name] = None if u.dependencies is None else {d.name for d in u.dependencies}
+    return out
+
+
+@pytest.fixture(scope="module")
+def init_observations(fmu):
+    """For each base point and known: which outputs change in initialization mode
+    when that known alone is perturbed. Uses one instance and fmi2Reset between runs,
+    checking that a reset instance gives exactly the fresh instance's outputs."""
+    knowns = _knowns(fmu)
+    observed = {}  # (base point, known) -> set of changed outputs
+    for label, base in BASE_POINTS.items():
+        fresh = fmu.slave(f"fresh_{label}")
+        reference = _init_outputs(fmu, fresh, base)
+        fresh.freeInstance()
+        s = fmu.slave(f"deps_{label}")
+        try:
+            for k in knowns:
+                s.reset()
+                y0 = _init_outputs(fmu, s, base)
+                assert y0 == reference, f"after fmi2Reset ({label}) the outputs differ from a fresh instance's"
+                current = base.get(k.name, (k.start == "true") if k.type == "Boolean" else float(k.start))
+                fmu.set_values(s, {k.name: _perturbed(k, current)})
+                y1 = s.getReal(fmu.vrs(OUTPUTS))
+                observed[(label, k.name)] = {o for o, a, b in zip(OUTPUTS, y0, y1) if a != b}
+        finally:
+            s.freeInstance()
+    return observed
+
+
+def test_initial_unknowns_list_every_true_dependency(fmu, init_observations):
+    listed = _deps(fmu.md.initialUnknowns)
+    assert set(listed) >= set(OUTPUTS), f"InitialUnknowns miss outputs: {set(OUTPUTS) - set(listed)}"
+    missing = []
+    for (label, known), changed in init_observations.items():
+        for out in changed:
+            if listed[out] is not None and known not in listed[out]:
+                missing.append(f"{out} changes with {known} ({label} point) but InitialUnknowns does not list it")
+    assert missing == [], "\n".join(missing)
+
+
+def test_initial_unknowns_list_no_false_dependency(fmu, init_observations):
+    """The listed dependencies are the true ones: each shows at one of the base points."""
+    listed = _deps(fmu.md.initialUnknowns)
+    seen = {out: set() for out in OUTPUTS}
+    for (_, known), changed in init_observations.items():
+        for out in changed:
+            seen[out].add(known)
+    spurious = {out: sorted(listed[out] - seen[out]) for out in OUTPUTS
+                if listed[out] is not None and listed[out] - seen[out]}
+    assert spurious == {}, f"InitialUnknowns list dependencies no perturbation shows: {spurious}"
+
+
+def _stepped_slave(fmu):
+    """A running instance at the generic point, with the valve open and an external torque, after 50 steps."""
+    s = fmu.slave("step_deps")
+    s.setupExperiment(tolerance=1e-8, startTime=0.0)
+    fmu.set_values(s, BASE_POINTS["generic"])
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    fmu.set_values(s, {"u": 0.3, "tau_ext": 50.0})
+    t = 0.0
+    for _ in range(50):
+        s.doStep(t, 1e-3)
+        t += 1e-3
+    return s
+
+
+@pytest.fixture(scope="module")
+def step_observations(fmu):
+    """input -> outputs that change at a communication point when only that input changes."""
+    s = _stepped_slave(fmu)
+    observed = {}
+    try:
+        out_vrs = fmu.vrs(OUTPUTS)
+        y0 = s.getReal(out_vrs)
+        for name in INPUTS:
+            v = fmu.var(name)
+            value = s.getReal([v.valueReference])[0]
+            fmu.set_values(s, {name: _perturbed(v, value)})
+            y1 = s.getReal(out_vrs)
+            fmu.set_values(s, {name: value})
+            assert s.getReal(out_vrs) == y0, f"restoring {name} does not restore the outputs"
+            observed[name] = {o for o, a, b in zip(OUTPUTS, y0, y1) if a != b}
+    finally:
+        s.freeInstance()
+    return observed
+
+
+def test_outputs_list_every_direct_input_dependency(fmu, step_observations):
+    listed = _deps(fmu.md.outputs)
+    assert set(listed) == set(OUTPUTS), f"ModelStructure/Outputs: {sorted(listed)}"
+    missing = [f"{out} changes at once with {inp} but Outputs does not list it"
+               for inp, changed in step_observations.items() for out in changed
+               if listed[out] is not None and inp not in listed[out]]
+    assert missing == [], "\n".join(missing)
+
+
+def test_outputs_list_no_false_direct_dependency(fmu, step_observations):
+    listed = _deps(fmu.md.outputs)
+    spurious = {out: sorted(inp for inp in deps if out not in step_observations.get(inp, set()))
+                for out, deps in listed.items() if deps}
+    spurious = {o: d for o, d in spurious.items() if d}
+    assert spurious == {}, f"Outputs list direct dependencies that do not exist: {spurious}"
+
+
+# ---------------------------------------------------------------- start pressures
+
+def _start_pressures(fmu, values):
+    """p_A, p_B in initialization mode and right after fmi2ExitInitializationMode."""
+    s = fmu.slave("start_pressures")
+    try:
+        s.setupExperiment(tolerance=1e-8, startTime=0.0)
+        fmu.set_values(s, values)
+        s.enterInitializationMode()
+        during = s.getReal(fmu.vrs(["p_A", "p_B"]))
+        s.exitInitializationMode()
+        after = s.getReal(fmu.vrs(["p_A", "p_B"]))
+    finally:
+        s.freeInstance()
+    return during, after
+
+
+def test_balanced_start_pressures_follow_the_supply(fmu):
+    p_s, p_t = 150e5, 2e5
+    assert float(fmu.var("p_S").start) != p_s
+    assert fmu.var("explicit_start_pressures").start == "false"
+    # explicit false (default): p_A_0/p_B_0 are ignored, both start at (p_S + p_T)/2.
+    during, after = _start_pressures(fmu, {"p_S": p_s, "p_T": p_t, "p_A_0": 120e5, "p_B_0": 40e5})
+    balance = (p_s + p_t) / 2
+    assert during == pytest.approx([balance, balance], rel=1e-15)
+    assert after == pytest.approx([balance, balance], rel=1e-15)
+    during, after = _start_pressures(fmu, {"p_S": p_s, "explicit_start_pressures": False})
+    assert during == pytest.approx([(p_s + 1e5) / 2] * 2, rel=1e-15) and after == during
+    # explicit true: p_A_0 and p_B_0, whatever the supply.
+    during, after = _start_pressures(fmu, {"p_S": p_s, "p_T": p_t, "explicit_start_pressures": True,
+                                           "p_A_0": 120e5, "p_B_0": 40e5})
+    assert during == pytest.approx([120e5, 40e5], rel=1e-15)
+    assert after == pytest.approx([120e5, 40e5], rel=1e-15)

@@ -1,0 +1,139 @@
+//! The library of candidate physics: each a parametrised extension of the
+//! baseline model, off by default, fitted on top of the nuisance parameters.
+
+use crate::physics::Params;
+use serde::Serialize;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Effect {
+    CoulombFriction,
+    InternalLeakage,
+    ValveOffset,
+    ValveOverlap,
+    EntrainedAir,
+    GravityLoad,
+}
+
+/// One fitted parameter of an effect.
+#[derive(Debug, Clone, Copy)]
+pub struct EffectParam {
+    /// Name in reports and in `waterjoint record --param`.
+    pub name: &'static str,
+    /// Finite-difference step, and the scale of the parameter.
+    pub step: f64,
+    pub lower: f64,
+    pub upper: f64,
+}
+
+const fn p(name: &'static str, step: f64, lower: f64, upper: f64) -> EffectParam {
+    EffectParam { name, step, lower, upper }
+}
+
+impl Effect {
+    pub const ALL: [Effect; 6] = [
+        Effect::CoulombFriction,
+        Effect::InternalLeakage,
+        Effect::ValveOffset,
+        Effect::ValveOverlap,
+        Effect::EntrainedAir,
+        Effect::GravityLoad,
+    ];
+
+    pub fn id(self) -> &'static str {
+        match self {
+            Effect::CoulombFriction => "coulomb_friction",
+            Effect::InternalLeakage => "internal_leakage",
+            Effect::ValveOffset => "valve_offset",
+            Effect::ValveOverlap => "valve_overlap",
+            Effect::EntrainedAir => "entrained_air",
+            Effect::GravityLoad => "gravity_load",
+        }
+    }
+
+    pub fn from_id(id: &str) -> Option<Effect> {
+        Effect::ALL.into_iter().find(|e| e.id() == id)
+    }
+
+    /// What the effect is, in words for the report.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Effect::CoulombFriction => "Coulomb and Stribeck friction in the vane seals (torque against motion, peaking at low speed)",
+            Effect::InternalLeakage => "extra laminar leakage across the vane from the high- to the low-pressure chamber (C_L adds to actuator.C_L)",
+            Effect::ValveOffset => "a null bias of the servovalve: flow at zero command",
+            Effect::ValveOverlap => "spool overlap: a dead band around null where the valve passes no metered flow",
+            Effect::EntrainedAir => "entrained air: an effective bulk modulus that falls at low pressure",
+            Effect::GravityLoad => "an unmodelled payload: extra gravity torque dM_x*sin(theta) on top of load.M_x",
+        }
+    }
+
+    pub fn params(self) -> &'static [EffectParam] {
+        const COULOMB: [EffectParam; 3] = [p("b_c", 0.5, 0.0, 1e4), p("b_s", 0.5, 0.0, 1e4), p("omega_s", 1e-3, 1e-3, 2.0)];
+        const LEAKAGE: [EffectParam; 1] = [p("C_L", 2e-14, -1e-9, 1e-9)];
+        const OFFSET: [EffectParam; 1] = [p("u0", 1e-4, -0.5, 0.5)];
+        const OVERLAP: [EffectParam; 1] = [p("x_d", 1e-4, 0.0, 0.5)];
+        const AIR: [EffectParam; 1] = [p("alpha", 1e-4, 0.0, 1.0)];
+        const GRAVITY: [EffectParam; 1] = [p("dM_x", 0.5, -1e5, 1e5)];
+        match self {
+            Effect::CoulombFriction => &COULOMB,
+            Effect::InternalLeakage => &LEAKAGE,
+            Effect::ValveOffset => &OFFSET,
+            Effect::ValveOverlap => &OVERLAP,
+            Effect::EntrainedAir => &AIR,
+            Effect::GravityLoad => &GRAVITY,
+        }
+    }
+
+    /// Typical magnitudes, used by `waterjoint record` when a parameter is not given.
+    pub fn typical(self) -> Vec<f64> {
+        match self {
+            Effect::CoulombFriction => vec![30.0, 50.0, 0.04],
+            Effect::InternalLeakage => vec![2e-12],
+            Effect::ValveOffset => vec![0.03],
+            Effect::ValveOverlap => vec![0.05],
+            Effect::EntrainedAir => vec![0.05],
+            Effect::GravityLoad => vec![300.0],
+        }
+    }
+
+    /// Values of the effect's parameters that leave the model as it is.
+    pub fn neutral(self, base: &Params) -> Vec<f64> {
+        match self {
+            Effect::CoulombFriction => vec![base.b_c, base.b_s, base.omega_s],
+            Effect::InternalLeakage => vec![0.0],
+            Effect::ValveOffset => vec![base.u_0],
+            Effect::ValveOverlap => vec![base.x_d],
+            Effect::EntrainedAir => vec![base.alpha_air],
+            Effect::GravityLoad => vec![0.0],
+        }
+    }
+
+    /// Starting points of a fit: neutral values pushed off the boundary where
+    /// the effect's gradient vanishes there.
+    pub fn starts(self, base: &Params) -> Vec<Vec<f64>> {
+        let n = self.neutral(base);
+        match self {
+            Effect::CoulombFriction => vec![vec![n[0].max(10.0), n[1].max(20.0), 0.05], vec![n[0].max(30.0), n[1].max(60.0), 0.03]],
+            Effect::InternalLeakage => vec![vec![n[0] + base.c_l]],
+            Effect::ValveOffset => vec![vec![0.0]],
+            Effect::ValveOverlap => vec![vec![0.01], vec![0.05]],
+            Effect::EntrainedAir => vec![vec![0.01], vec![0.05]],
+            Effect::GravityLoad => vec![vec![0.0]],
+        }
+    }
+
+    /// Puts the effect's parameter values into a parameter set built on `base`.
+    pub fn apply(self, base: &Params, values: &[f64], out: &mut Params) {
+        match self {
+            Effect::CoulombFriction => {
+                out.b_c = values[0];
+                out.b_s = values[1];
+                out.omega_s = values[2];
+            }
+            Effect::InternalLeakage => out.c_l = base.c_l + values[0],
+            Effect::ValveOffset => out.u_0 = values[0],
+            Effect::ValveOverlap => out.x_d = values[0],
+            Effect::EntrainedAir => out.alpha_air = values[0],
+            Effect::GravityLoad => out.m_x = base.m_x + values[0],
+        }
+    }
+}

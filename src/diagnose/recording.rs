@@ -1,0 +1,87 @@
+//! A test-rig recording: loading and plausibility checks.
+
+use crate::table::{InputError, Table};
+use std::path::Path;
+
+pub const REQUIRED: &[&str] = &["time", "u", "theta"];
+pub const OPTIONAL: &[&str] = &["omega", "p_A", "p_B", "p_S", "p_T", "tau_ext"];
+
+/// Signals of one recording, SI units, absolute pressures.
+#[derive(Debug, Clone)]
+pub struct Recording {
+    pub time: Vec<f64>,
+    pub u: Vec<f64>,
+    pub theta: Vec<f64>,
+    pub omega: Option<Vec<f64>>,
+    pub p_a: Option<Vec<f64>>,
+    pub p_b: Option<Vec<f64>>,
+    pub p_s: Option<Vec<f64>>,
+    pub p_t: Option<Vec<f64>>,
+    pub tau_ext: Option<Vec<f64>>,
+}
+
+impl Recording {
+    pub fn len(&self) -> usize {
+        self.time.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.time.is_empty()
+    }
+
+    /// Sampling interval; the recording must be uniformly sampled.
+    pub fn dt(&self) -> f64 {
+        (self.time[self.len() - 1] - self.time[0]) / (self.len() - 1) as f64
+    }
+
+    pub fn read(path: &Path) -> Result<Recording, InputError> {
+        let table = Table::read(path, REQUIRED, OPTIONAL)?;
+        let err = |line: usize, column: &str, message: String| InputError {
+            file: path.to_path_buf(),
+            line: line as u64 + 2, // data row i is file line i + 2 (header is line 1)
+            column: table.column_index(column).map_or(0, |c| c + 1),
+            message,
+        };
+        if table.rows.len() < 1000 {
+            return Err(InputError { file: path.to_path_buf(), line: 1, column: 0, message: format!("{} samples: a diagnosis needs at least 1000 (1 s at 1 kHz)", table.rows.len()) });
+        }
+        let time = table.column("time").expect("required");
+        let dt = (time[time.len() - 1] - time[0]) / (time.len() - 1) as f64;
+        for (i, pair) in time.windows(2).enumerate() {
+            let step = pair[1] - pair[0];
+            if (step - dt).abs() > 0.01 * dt {
+                return Err(err(i + 1, "time", format!("sampling is not uniform: step {step} s where the mean step is {dt} s")));
+            }
+        }
+        for name in ["p_A", "p_B", "p_S", "p_T"] {
+            if let Some(values) = table.column(name) {
+                let (imax, max) = values.iter().copied().enumerate().fold((0, f64::MIN), |a, b| if b.1 > a.1 { b } else { a });
+                if max < 2000.0 {
+                    return Err(err(imax, name, format!("{name} peaks at {max}: pressures must be absolute, in Pa (this looks like bar)")));
+                }
+                // Readings a little below zero are sensor noise near the vapour pressure; far below is not absolute.
+                if let Some((i, v)) = values.iter().copied().enumerate().find(|(_, v)| *v < -1e5) {
+                    return Err(err(i, name, format!("{name} = {v} Pa is below -1 bar: pressures must be absolute, in Pa")));
+                }
+                if let Some((i, v)) = values.iter().copied().enumerate().find(|(_, v)| *v > 1e9) {
+                    return Err(err(i, name, format!("{name} = {v} Pa is implausible (above 10 kbar)")));
+                }
+            }
+        }
+        let theta = table.column("theta").expect("required");
+        if let Some((i, v)) = theta.iter().copied().enumerate().find(|(_, v)| v.abs() > 2.0 * std::f64::consts::PI) {
+            return Err(err(i, "theta", format!("theta = {v} exceeds a full turn: angles must be in rad (degrees?)")));
+        }
+        Ok(Recording {
+            time,
+            u: table.column("u").expect("required"),
+            theta,
+            omega: table.column("omega"),
+            p_a: table.column("p_A"),
+            p_b: table.column("p_B"),
+            p_s: table.column("p_S"),
+            p_t: table.column("p_T"),
+            tau_ext: table.column("tau_ext"),
+        })
+    }
+}

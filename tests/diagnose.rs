@@ -1,0 +1,68 @@
+//! Diagnosis building blocks: the rig recordings, the candidate library, and one
+//! end-to-end diagnosis.
+
+use waterjoint::diagnose::effects::Effect;
+use waterjoint::diagnose::record::record;
+use waterjoint::diagnose::recording::Recording;
+use waterjoint::diagnose::{diagnose, Settings};
+use waterjoint::physics::Params;
+
+fn maestro() -> Params {
+    Params::preset("maestro_water").unwrap().0
+}
+
+#[test]
+fn every_effect_is_off_at_its_neutral_values() {
+    for preset in ["maestro_water", "iha_tapwater"] {
+        let base = Params::preset(preset).unwrap().0;
+        for effect in Effect::ALL {
+            let mut p = base.clone();
+            effect.apply(&base, &effect.neutral(&base), &mut p);
+            assert_eq!(p, base, "{} at neutral changes {preset}", effect.id());
+            // And a typical magnitude does change the model.
+            effect.apply(&base, &effect.typical(), &mut p);
+            assert_ne!(p, base, "{} at typical values changes nothing", effect.id());
+            assert_eq!(Effect::from_id(effect.id()), Some(effect));
+        }
+    }
+}
+
+#[test]
+fn recordings_are_reproducible_and_name_nothing() {
+    let base = maestro();
+    let (a, truth) = record(&base, Some((Effect::GravityLoad, &[200.0])), 4, 3.0).unwrap();
+    let (b, _) = record(&base, Some((Effect::GravityLoad, &[200.0])), 4, 3.0).unwrap();
+    let (c, _) = record(&base, Some((Effect::GravityLoad, &[200.0])), 5, 3.0).unwrap();
+    assert_eq!(a, b);
+    assert_ne!(a, c);
+    assert_eq!(a.columns, ["time", "u", "theta", "p_A", "p_B", "p_S", "p_T"]);
+    assert_eq!(a.rows.len(), 3001);
+    assert_eq!(truth.effect, "gravity_load");
+    // Resolver quantisation: every angle is a multiple of 2 pi / 65536.
+    let q = 2.0 * std::f64::consts::PI / 65536.0;
+    assert!(a.rows.iter().all(|r| ((r[2] / q) - (r[2] / q).round()).abs() < 1e-6));
+    // Nuisance within the rig's bands, supply within 60..210 bar.
+    assert!((truth.nuisance["J"] / base.j - 1.0).abs() <= 0.02);
+    assert!((truth.nuisance["beta"] / base.beta - 1.0).abs() <= 0.03);
+    assert!((60e5..=210e5).contains(&truth.nuisance["p_S"]));
+}
+
+#[test]
+fn a_concealed_valve_offset_is_found_with_an_honest_interval() {
+    let base = maestro();
+    let u0 = -0.025;
+    let (table, _) = record(&base, Some((Effect::ValveOffset, &[u0])), 21, 12.0).unwrap();
+    let path = std::env::temp_dir().join(format!("waterjoint-offset-{}.csv", std::process::id()));
+    table.write(&path).unwrap();
+    let rec = Recording::read(&path).unwrap();
+    let d = diagnose(&rec, &base, Params::preset("maestro_water").unwrap().1, &Settings::default());
+    assert_eq!(d.verdict, "valve_offset");
+    let best = &d.findings[0];
+    let [lo, hi] = best.ci95["u0"];
+    assert!(lo <= u0 && u0 <= hi, "u0 {u0} outside [{lo}, {hi}]");
+    for (signal, before) in &best.heldout_nrmse_before {
+        assert!(best.heldout_nrmse_after[signal] < 0.5 * before, "{signal} did not improve");
+    }
+    assert!(!d.mismatch_windows.is_empty());
+    std::fs::remove_file(path).ok();
+}
