@@ -1,7 +1,7 @@
 //! A joint being simulated: physics, held inputs and the integrator's state.
 
 use crate::integrator::{self, IntegrationError, IntegratorState, OdeSystem, Stats, Tolerances};
-use crate::physics::{self, InitialState, Inputs, Outputs, ParamError, Params, StateVec, Supply, N_STATES};
+use crate::physics::{self, InitialState, Inputs, Outputs, ParamError, Params, StateVec, Supply, N_STATES, OMEGA, THETA};
 use serde::{Deserialize, Serialize};
 
 pub const DEFAULT_TOLERANCE: f64 = 1e-6;
@@ -26,6 +26,39 @@ impl OdeSystem<N_STATES> for HeldInputs<'_> {
     }
 }
 
+/// Motion coupling: the vane angle and speed are imposed from outside (an arm
+/// model integrates the mechanics); over a step the speed is held and the angle
+/// advances with it, while the chambers and the valve evolve as usual.
+struct ImposedMotion<'a> {
+    held: HeldInputs<'a>,
+    omega: f64,
+}
+
+impl OdeSystem<N_STATES> for ImposedMotion<'_> {
+    fn rhs(&self, y: &StateVec) -> StateVec {
+        let mut f = self.held.rhs(y);
+        f[THETA] = self.omega;
+        f[OMEGA] = 0.0;
+        f
+    }
+    fn jacobian(&self, y: &StateVec) -> physics::Jacobian {
+        let mut jac = self.held.jacobian(y);
+        jac[THETA] = [0.0; N_STATES];
+        jac[OMEGA] = [0.0; N_STATES];
+        jac
+    }
+    fn project(&self, y: &mut StateVec) {
+        self.held.project(y)
+    }
+}
+
+/// The imposed angle and speed of motion coupling.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Motion {
+    pub theta: f64,
+    pub omega: f64,
+}
+
 /// Absolute tolerances: rtol times a nominal magnitude per state.
 fn tolerances(params: &Params, rtol: f64) -> Tolerances<N_STATES> {
     let wn = 2.0 * std::f64::consts::PI * params.f_n;
@@ -39,6 +72,8 @@ pub struct Joint {
     pub state: IntegratorState<N_STATES>,
     pub rtol: f64,
     pub stats: Stats,
+    /// `Some` in motion coupling: the angle and speed the next step starts from.
+    pub motion: Option<Motion>,
 }
 
 impl Joint {
@@ -67,6 +102,7 @@ impl Joint {
             state: IntegratorState { t: t0, y, h: INITIAL_STEP },
             rtol,
             stats: Stats::default(),
+            motion: None,
         })
     }
 
@@ -76,9 +112,17 @@ impl Joint {
 
     /// Integrates with the current inputs held, to exactly `t_end`.
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), IntegrationError> {
-        let system = HeldInputs { params: &self.params, inputs: self.inputs };
+        let held = HeldInputs { params: &self.params, inputs: self.inputs };
         let tol = tolerances(&self.params, self.rtol);
-        integrator::integrate_to(&system, &mut self.state, t_end, &tol, &mut self.stats)
+        match self.motion {
+            None => integrator::integrate_to(&held, &mut self.state, t_end, &tol, &mut self.stats),
+            Some(motion) => {
+                self.state.y[THETA] = motion.theta;
+                self.state.y[OMEGA] = motion.omega;
+                let system = ImposedMotion { held, omega: motion.omega };
+                integrator::integrate_to(&system, &mut self.state, t_end, &tol, &mut self.stats)
+            }
+        }
     }
 
     pub fn outputs(&self) -> Outputs {

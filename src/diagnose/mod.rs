@@ -120,12 +120,32 @@ fn windows(from: usize, to: usize, len: usize) -> Vec<(usize, usize)> {
     (0..n).map(|i| (from + i * len, if i + 1 == n { to } else { from + (i + 1) * len })).collect()
 }
 
-/// Lag-1 autocorrelation of the standardized residuals, pooled over windows and signals.
-fn lag1_autocorrelation(problem: &Problem, fit: &Fit) -> f64 {
+/// Per signal: lag-1 autocorrelation and mean square of the standardized residuals.
+struct Whiteness {
+    rho: Vec<f64>,
+    mean_square: Vec<f64>,
+}
+
+impl Whiteness {
+    /// Lag-1 autocorrelation pooled over the signals (0 for white residuals).
+    fn pooled_rho(&self) -> f64 {
+        mean(&self.rho)
+    }
+
+    /// Factor on a covariance for residuals that are not white unit noise. The worst
+    /// signal counts, because a parameter's information may come from that one alone.
+    fn inflation(&self) -> f64 {
+        let variance = self.mean_square.iter().fold(1.0f64, |a, &b| a.max(b));
+        let correlation = self.rho.iter().fold(1.0f64, |a, &r| a.max((1.0 + r) / (1.0 - r).max(1e-3)));
+        variance * correlation
+    }
+}
+
+fn whiteness(problem: &Problem, fit: &Fit) -> Whiteness {
     let params = problem.params_of(&fit.globals);
     let spool = problem.spool(&params);
     let ns = problem.signals.len();
-    let (mut num, mut den) = (0.0, 0.0);
+    let (mut num, mut den, mut sq, mut count) = (vec![0.0; ns], vec![0.0; ns], vec![0.0; ns], vec![0usize; ns]);
     for w in 0..problem.windows.len() {
         let mut r = vec![0.0; problem.window_len(w)];
         problem.window_residuals(&params, &spool, w, &fit.locals[w], &mut r);
@@ -133,12 +153,17 @@ fn lag1_autocorrelation(problem: &Problem, fit: &Fit) -> f64 {
             let series: Vec<f64> = r.iter().skip(s).step_by(ns).copied().collect();
             let m = mean(&series);
             for k in 1..series.len() {
-                num += (series[k] - m) * (series[k - 1] - m);
+                num[s] += (series[k] - m) * (series[k - 1] - m);
             }
-            den += series.iter().map(|x| (x - m) * (x - m)).sum::<f64>();
+            den[s] += series.iter().map(|x| (x - m) * (x - m)).sum::<f64>();
+            sq[s] += series.iter().map(|x| x * x).sum::<f64>();
+            count[s] += series.len();
         }
     }
-    if den > 0.0 { num / den } else { 0.0 }
+    Whiteness {
+        rho: (0..ns).map(|s| if den[s] > 0.0 { num[s] / den[s] } else { 0.0 }).collect(),
+        mean_square: (0..ns).map(|s| sq[s] / count[s].max(1) as f64).collect(),
+    }
 }
 
 /// Held-out evaluation: globals frozen, window initial states fitted, NRMSE per signal.
@@ -234,7 +259,7 @@ pub fn diagnose(rec: &Recording, base: &Params, preset_supply: Supply, settings:
     let test = Problem { windows: windows(split, n, settings.window), ..train.clone() };
 
     let baseline = train.fit(train.neutral_globals(), train.guess_locals(), true, settings.max_iterations);
-    let whiteness_before = lag1_autocorrelation(&train, &baseline);
+    let whiteness_before = whiteness(&train, &baseline).pooled_rho();
     let baseline_heldout = heldout(&test, &baseline.globals, settings);
     let n_train = baseline.n_residuals as f64;
 
@@ -273,10 +298,10 @@ pub fn diagnose(rec: &Recording, base: &Params, preset_supply: Supply, settings:
             let effect = *effect;
             let k = effect.params().len() as f64;
             let delta_chi2 = fit.chi2 - baseline.chi2;
-            let rho = lag1_autocorrelation(candidate, &fit);
-            let dof = (fit.n_residuals as f64 - fit.globals.len() as f64 - 4.0 * candidate.windows.len() as f64).max(1.0);
+            let white = whiteness(candidate, &fit);
+            let rho = white.pooled_rho();
             // Honest intervals: scaled by the residual variance and by residual correlation.
-            let inflation = (fit.chi2 / dof).max(1.0) * ((1.0 + rho) / (1.0 - rho)).max(1.0);
+            let inflation = white.inflation();
             let test_c = Problem { effect: Some(effect), ..test.clone() };
             let ho = heldout(&test_c, &fit.globals, settings);
             let mut params = BTreeMap::new();

@@ -15,24 +15,30 @@ pub fn summary(d: &Diagnosis) -> String {
     let where_ = if d.mismatch_windows.is_empty() {
         "no time window where the prediction error exceeds the sensor noise".to_string()
     } else {
-        let mut regimes: Vec<String> = vec![];
-        let mut equations: Vec<String> = vec![];
+        // Time spent per equation and per regime word, largest first.
+        let mut equations: Vec<(String, f64)> = vec![];
+        let mut regimes: Vec<(String, f64)> = vec![];
+        let add = |list: &mut Vec<(String, f64)>, key: &str, dt: f64| match list.iter_mut().find(|(k, _)| k == key) {
+            Some(entry) => entry.1 += dt,
+            None => list.push((key.to_string(), dt)),
+        };
         for w in &d.mismatch_windows {
-            if !equations.contains(&w.equation) {
-                equations.push(w.equation.clone());
-            }
+            let dt = w.t_end - w.t_start;
+            add(&mut equations, &w.equation, dt);
             for r in w.regime.split(", ") {
-                if !regimes.iter().any(|x| x == r) {
-                    regimes.push(r.to_string());
-                }
+                add(&mut regimes, r, dt);
             }
         }
+        let by_time = |mut list: Vec<(String, f64)>| {
+            list.sort_by(|a, b| b.1.total_cmp(&a.1));
+            list.iter().map(|(k, t)| format!("{k} {t:.1} s")).collect::<Vec<_>>().join(", ")
+        };
         let total: f64 = d.mismatch_windows.iter().map(|w| w.t_end - w.t_start).sum();
         format!(
-            "{} window(s), {total:.2} s in all, in the {} equation(s); regimes: {}",
+            "{} window(s), {total:.1} s in all; by equation: {}; by regime: {}",
             d.mismatch_windows.len(),
-            equations.join(", "),
-            regimes.join(", ")
+            by_time(equations),
+            by_time(regimes)
         )
     };
     match d.findings.first().filter(|_| d.verdict != "none") {
@@ -69,9 +75,17 @@ pub fn summary(d: &Diagnosis) -> String {
             }
         }
     }
-    let [j, dj] = d.details.nuisance["J"];
-    let [b, db] = d.details.nuisance["beta"];
-    s += &format!("Nuisance recalibration (not missing physics): J = {j:.4} +- {dj:.4} kg.m2, beta = {b:.4e} +- {db:.2e} Pa.\n");
+    match d.findings.first().filter(|_| d.verdict != "none") {
+        Some(f) => s += &format!(
+            "Nuisance recalibration with it (not missing physics): J = {:.4} kg.m2, beta = {:.4e} Pa.\n",
+            f.nuisance[0], f.nuisance[1]
+        ),
+        None => {
+            let [j, dj] = d.details.nuisance["J"];
+            let [b, db] = d.details.nuisance["beta"];
+            s += &format!("Nuisance recalibration (not missing physics): J = {j:.4} +- {dj:.4} kg.m2, beta = {b:.4e} +- {db:.2e} Pa.\n");
+        }
+    }
     s
 }
 

@@ -3,6 +3,9 @@
 //! ever crosses into the importer; a panic becomes fmi2Fatal with a log message.
 
 #![allow(non_snake_case)] // the FMI function names are fixed by the standard
+// The entry points are safe `extern "C"` functions called from C: each checks its
+// pointers (NULL, magic) before it dereferences them, as far as a C ABI allows.
+#![allow(clippy::not_unsafe_ptr_arg_deref)]
 
 use super::instance::{log_raw, mask, Instance, Phase, Snapshot, STATE_FORMAT_VERSION};
 use super::types::*;
@@ -12,7 +15,13 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
 /// Runs `body` on the instance behind `c` if the call is allowed in its state.
-pub(crate) fn with_instance(c: Fmi2Component, call: &str, allowed: u32, body: impl FnOnce(&mut Instance) -> Status) -> Status {
+///
+/// Every entry point goes through here. A NULL (or unrecognised) component gives
+/// fmi2Error without any dereference beyond the magic check; a panic in `body`
+/// is caught and turned into fmi2Fatal with a log message, so that it never
+/// unwinds into the importer. Public (hidden) only so that tests can inject a panic.
+#[doc(hidden)]
+pub fn with_instance(c: Fmi2Component, call: &str, allowed: u32, body: impl FnOnce(&mut Instance) -> Status) -> Status {
     if c.is_null() {
         return Status::Error;
     }
@@ -35,7 +44,14 @@ pub(crate) fn with_instance(c: Fmi2Component, call: &str, allowed: u32, body: im
             .or_else(|| panic.downcast_ref::<String>().cloned())
             .unwrap_or_else(|| "unknown panic".into());
         let instance = unsafe { &mut *instance };
-        instance.fatal(call, format!("internal error (panic: {what}); the instance must be freed"))
+        // Reporting must not unwind either: if it panics too, the instance is still marked Fatal.
+        let reported = catch_unwind(AssertUnwindSafe(|| {
+            instance.fatal(call, format!("internal error (panic: {what}); the instance must be freed"))
+        }));
+        if reported.is_err() {
+            instance.phase = Phase::Fatal;
+        }
+        Status::Fatal
     })
 }
 
@@ -65,8 +81,10 @@ unsafe fn string(ptr: Fmi2String) -> Option<String> {
 }
 
 /// The local path of a `file:` URI (`file:///p`, `file:/p`, `file://localhost/p`), percent-decoded.
+/// Anything else (another scheme or host, a relative path, a malformed escape) gives None.
 pub fn resource_path(uri: &str) -> Option<PathBuf> {
-    let rest = uri.strip_prefix("file:")?;
+    // The scheme is case-insensitive (RFC 3986).
+    let rest = uri.get(..5).filter(|scheme| scheme.eq_ignore_ascii_case("file:")).and(uri.get(5..))?;
     let path = if let Some(after) = rest.strip_prefix("//") {
         let slash = after.find('/')?;
         let host = &after[..slash];
@@ -85,15 +103,28 @@ pub fn resource_path(uri: &str) -> Option<PathBuf> {
     let mut i = 0;
     while i < bytes.len() {
         if bytes[i] == b'%' {
-            let hex = std::str::from_utf8(bytes.get(i + 1..i + 3)?).ok()?;
-            decoded.push(u8::from_str_radix(hex, 16).ok()?);
+            // Exactly two hex digits (u8::from_str_radix alone would also take "+1").
+            let hex = bytes.get(i + 1..i + 3)?;
+            let digit = |b: u8| (b as char).to_digit(16);
+            decoded.push((digit(hex[0])? * 16 + digit(hex[1])?) as u8);
             i += 3;
         } else {
             decoded.push(bytes[i]);
             i += 1;
         }
     }
-    Some(PathBuf::from(String::from_utf8(decoded).ok()?))
+    if decoded.contains(&0) {
+        return None;
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::ffi::OsStringExt;
+        Some(PathBuf::from(std::ffi::OsString::from_vec(decoded)))
+    }
+    #[cfg(not(unix))]
+    {
+        Some(PathBuf::from(String::from_utf8(decoded).ok()?))
+    }
 }
 
 const TYPES_PLATFORM: &CStr = c"default";
@@ -120,6 +151,9 @@ pub extern "C" fn fmi2Instantiate(
     logging_on: Fmi2Boolean,
 ) -> Fmi2Component {
     const CALL: &str = "fmi2Instantiate";
+    // Read before anything can panic, so that a panic can still be reported.
+    // SAFETY: non-NULL, points to the importer's callback struct for the duration of the call.
+    let (logger, env) = if functions.is_null() { (None, std::ptr::null_mut()) } else { unsafe { ((*functions).logger, (*functions).component_environment) } };
     let result = catch_unwind(|| {
         if functions.is_null() {
             return std::ptr::null_mut();
@@ -144,7 +178,8 @@ pub extern "C" fn fmi2Instantiate(
         }
         match unsafe { string(guid) } {
             Some(g) if g == GUID => {}
-            g => return refuse(format!("GUID {:?} does not match this FMU's {GUID}", g.unwrap_or_default())),
+            Some(g) => return refuse(format!("GUID {g:?} does not match this FMU's {GUID}")),
+            None => return refuse(format!("fmuGUID is NULL; this FMU's GUID is {GUID}")),
         }
         let resources = unsafe { string(resource_location) };
         let resource_dir = resources.as_deref().and_then(resource_path);
@@ -154,7 +189,10 @@ pub extern "C" fn fmi2Instantiate(
         }
         Box::into_raw(Box::new(instance)) as Fmi2Component
     });
-    result.unwrap_or(std::ptr::null_mut())
+    result.unwrap_or_else(|_| {
+        let _ = catch_unwind(|| log_raw(logger, env, "", Status::Fatal, "logStatusFatal", &format!("{CALL}: internal error (panic)")));
+        std::ptr::null_mut()
+    })
 }
 
 #[unsafe(no_mangle)]
@@ -167,7 +205,13 @@ pub extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
         return;
     }
     // SAFETY: created by Box::into_raw in fmi2Instantiate; the importer frees it once.
-    let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(instance) })));
+    // The magic is cleared first so that a stale pointer is not taken for a live instance
+    // while the memory has not been reused.
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        let mut boxed = unsafe { Box::from_raw(instance) };
+        boxed.invalidate();
+        drop(boxed);
+    }));
 }
 
 #[unsafe(no_mangle)]
@@ -285,7 +329,9 @@ pub extern "C" fn fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueReference,
     })
 }
 
-/// An FMU state as handed to the importer: a checked box around a snapshot.
+/// An FMU state as handed to the importer: a checked box around a snapshot
+/// (repr(C): the magic is the first 8 bytes, all that is read of a foreign pointer).
+#[repr(C)]
 struct StateBox {
     magic: u64,
     snapshot: Snapshot,
@@ -308,7 +354,7 @@ fn new_state(snapshot: Snapshot) -> Fmi2FmuState {
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Status {
-    with_instance(c, "fmi2GetFMUstate", mask::FMU_STATE, |inst| {
+    with_instance(c, "fmi2GetFMUstate", mask::GET_FMU_STATE, |inst| {
         if state.is_null() {
             return inst.fail("fmi2GetFMUstate", "FMUstate pointer is NULL");
         }
@@ -344,7 +390,9 @@ pub extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -
             return inst.fail("fmi2FreeFMUstate", "FMUstate is not a state of this FMU");
         }
         // SAFETY: checked above to be a StateBox made by new_state.
-        drop(unsafe { Box::from_raw(*state as *mut StateBox) });
+        let mut boxed = unsafe { Box::from_raw(*state as *mut StateBox) };
+        boxed.magic = 0;
+        drop(boxed);
         unsafe { *state = std::ptr::null_mut() };
         Status::Ok
     })
@@ -395,7 +443,12 @@ pub extern "C" fn fmi2DeSerializeFMUstate(c: Fmi2Component, bytes: *const Fmi2By
         };
         match Snapshot::from_bytes(data) {
             Ok(snapshot) => {
-                unsafe { *state = new_state(snapshot) };
+                // Like fmi2GetFMUstate, a non-NULL *FMUstate that is one of ours is reused (fmpy
+                // passes one for re-use); anything else is replaced by a new allocation.
+                match unsafe { state_ref(*state) } {
+                    Some(boxed) => boxed.snapshot = snapshot,
+                    None => unsafe { *state = new_state(snapshot) },
+                }
                 Status::Ok
             }
             Err(e) => inst.fail(CALL, format!("{e} (this FMU writes format version {STATE_FORMAT_VERSION})")),
@@ -455,6 +508,8 @@ pub extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Status {
 }
 
 /// Shared shape of the status queries: check the output pointer, then answer.
+/// A status this FMU cannot give returns fmi2Discard (FMI 2.0, fmi2GetStatus) and
+/// leaves the instance's state alone.
 fn status_call<T>(c: Fmi2Component, call: &'static str, kind: c_int, out: *mut T, answer: impl FnOnce(&Instance, c_int) -> Option<T>) -> Status {
     with_instance(c, call, mask::STATUS, |inst| {
         if out.is_null() {
@@ -465,7 +520,7 @@ fn status_call<T>(c: Fmi2Component, call: &'static str, kind: c_int, out: *mut T
                 unsafe { *out = value };
                 Status::Ok
             }
-            None => inst.fail(call, format!("status kind {kind} is not available: steps are never asynchronous")),
+            None => inst.status_unavailable(call, &format!("status kind {kind} is not available here: steps are never asynchronous")),
         }
     })
 }
@@ -502,4 +557,62 @@ pub extern "C" fn fmi2GetStringStatus(c: Fmi2Component, kind: c_int, value: *mut
 pub fn phase_of(c: Fmi2Component) -> Option<Phase> {
     let instance = c as *const Instance;
     (!instance.is_null() && unsafe { &*instance }.is_valid()).then(|| unsafe { &*instance }.phase)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn resource_path_accepts_the_file_uri_forms() {
+        let p = |s: &str| resource_path(s).map(|p| p.to_string_lossy().into_owned());
+        assert_eq!(p("file:///tmp/wj/resources").as_deref(), Some("/tmp/wj/resources"));
+        assert_eq!(p("file:/tmp/wj/resources").as_deref(), Some("/tmp/wj/resources"));
+        assert_eq!(p("file://localhost/tmp/wj").as_deref(), Some("/tmp/wj"));
+        assert_eq!(p("file://LOCALHOST/tmp/wj").as_deref(), Some("/tmp/wj"));
+        assert_eq!(p("file:///tmp/my%20dir/res%2Fx").as_deref(), Some("/tmp/my dir/res/x"));
+        assert_eq!(p("file:///tmp/%C3%A9t%C3%A9/").as_deref(), Some("/tmp/été/"));
+        assert_eq!(p("file:///tmp/a%2fb%2Cc").as_deref(), Some("/tmp/a/b,c"));
+        assert_eq!(p("file:///").as_deref(), Some("/"));
+        assert_eq!(p("FILE:///tmp/x").as_deref(), Some("/tmp/x"), "the scheme is case-insensitive");
+    }
+
+    #[test]
+    fn resource_path_rejects_what_is_not_a_local_file_uri() {
+        for bad in [
+            "",
+            "/tmp/plain/path",
+            "http://example.com/resources",
+            "file://otherhost/tmp/x",
+            "file:relative/path",
+            "file://",
+            "file:///tmp/bad%2",
+            "file:///tmp/bad%zz",
+            "file:///tmp/bad%+1",
+            "file:///tmp/bad%",
+            "file:///tmp/nul%00byte",
+        ] {
+            assert_eq!(resource_path(bad), None, "{bad:?} must be refused");
+        }
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn resource_path_keeps_non_utf8_bytes() {
+        use std::os::unix::ffi::OsStrExt;
+        let path = resource_path("file:///tmp/%FF%FE").expect("any bytes are a unix path");
+        assert_eq!(path.as_os_str().as_bytes(), b"/tmp/\xff\xfe");
+    }
+
+    #[test]
+    fn a_panic_inside_an_entry_point_becomes_fatal() {
+        // Without a logger fmi2Instantiate refuses, so the instance is built directly.
+        let instance = Box::into_raw(Box::new(Instance::new("unit".into(), None, std::ptr::null_mut(), false, None)));
+        let c = instance as Fmi2Component;
+        let status = with_instance(c, "fmi2DoStep", mask::ANY, |_| panic!("injected"));
+        assert_eq!(status, Status::Fatal);
+        assert_eq!(phase_of(c), Some(Phase::Fatal));
+        assert_eq!(fmi2Reset(c), Status::Fatal, "only fmi2FreeInstance is left in Fatal");
+        fmi2FreeInstance(c);
+    }
 }

@@ -5,17 +5,82 @@
 use super::types::*;
 use super::var_table::{self, Causality, Kind, Role, Var, Variability, LOG_CATEGORIES};
 use crate::joint::{Joint, DEFAULT_TOLERANCE};
-use crate::physics::{InitialState, Inputs, ParamError, Params, Supply, PARAMS};
+use crate::physics::{InitialState, Inputs, Params, Supply, OUTPUT_NAMES, PARAMS};
 use serde::{Deserialize, Serialize};
 use std::ffi::CString;
 use std::path::PathBuf;
-use std::sync::LazyLock;
+use std::sync::atomic::{AtomicPtr, Ordering};
 
 /// Every variable, built once from the variables table (immutable, shared by all instances).
-pub static VARIABLES: LazyLock<Vec<Var>> = LazyLock::new(|| var_table::variables(PARAMS));
+pub static VARIABLES: Variables = Variables { table: AtomicPtr::new(std::ptr::null_mut()) };
+
+/// The lazily built variables table. Unlike a `LazyLock`, it is freed when the shared
+/// library is unloaded (`dlclose`, as fmpy does after fmi2FreeInstance) or the process
+/// ends, so that loading and unloading the FMU repeatedly leaks nothing.
+pub struct Variables {
+    table: AtomicPtr<Vec<Var>>,
+}
+
+impl std::ops::Deref for Variables {
+    type Target = Vec<Var>;
+
+    fn deref(&self) -> &Vec<Var> {
+        let current = self.table.load(Ordering::Acquire);
+        if !current.is_null() {
+            // SAFETY: set below from Box::into_raw, freed only when the library is unloaded.
+            return unsafe { &*current };
+        }
+        let built = Box::into_raw(Box::new(var_table::variables(PARAMS)));
+        match self.table.compare_exchange(std::ptr::null_mut(), built, Ordering::AcqRel, Ordering::Acquire) {
+            Ok(_) => unsafe { &*built },
+            Err(other) => {
+                // Another thread was first: use its table, drop ours.
+                drop(unsafe { Box::from_raw(built) });
+                unsafe { &*other }
+            }
+        }
+    }
+}
+
+/// Frees the variables table; the ELF loader runs it at dlclose and at exit. No FMI call
+/// can be in progress then (the importer has freed its instances before unloading).
+#[cfg(target_os = "linux")]
+extern "C" fn free_variables_table() {
+    let table = VARIABLES.table.swap(std::ptr::null_mut(), Ordering::AcqRel);
+    if !table.is_null() {
+        drop(unsafe { Box::from_raw(table) });
+    }
+}
+
+#[cfg(target_os = "linux")]
+#[used]
+#[unsafe(link_section = ".fini_array")]
+static FREE_VARIABLES_TABLE: extern "C" fn() = free_variables_table;
 
 fn find_var(kind: Kind, vr: u32) -> Option<&'static Var> {
     VARIABLES.iter().find(|v| v.kind == kind && v.vr == vr)
+}
+
+/// Why `vr` is not a variable of type `type_name`: unknown, or the variable(s) of
+/// other types that have this value reference, named.
+pub fn unknown_vr(type_name: &str, vr: u32) -> String {
+    let others: Vec<String> = VARIABLES
+        .iter()
+        .filter(|v| v.vr == vr)
+        .map(|v| {
+            let kind = match v.kind {
+                Kind::Real => "Real",
+                Kind::Boolean => "Boolean",
+            };
+            format!("{kind} '{}'", v.name)
+        })
+        .collect();
+    if others.is_empty() {
+        format!("unknown {type_name} value reference {vr}")
+    } else {
+        let article = if type_name.starts_with(['I', 'a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
+        format!("value reference {vr} is not {article} {type_name} variable (it is {}): wrong type", others.join(", "))
+    }
 }
 
 /// FMI 2.0 Co-Simulation states.
@@ -53,11 +118,17 @@ pub mod mask {
     pub const EXIT_INIT: u32 = INIT;
     pub const TERMINATE: u32 = STEP_COMPLETE | STEP_FAILED;
     pub const RESET: u32 = ANY_BUT_FATAL;
+    /// In Error, values may still be inquired (for debugging), as FMI 2.0 allows.
     pub const GET: u32 = INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
     pub const SET: u32 = INSTANTIATED | INIT | STEP_COMPLETE;
     pub const DO_STEP: u32 = STEP_COMPLETE;
-    pub const FMU_STATE: u32 = INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED;
-    pub const FREE_FMU_STATE: u32 = ANY_BUT_FATAL;
+    /// Saving a state: only of a healthy instance (a state saved in Error could not be restored).
+    pub const GET_FMU_STATE: u32 = INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED;
+    /// Restoring and (de)serializing: also in Error, since FMI 2.0 names fmi2SetFMUstate as the
+    /// way to continue after an fmi2Error from a state saved before it.
+    pub const FMU_STATE: u32 = GET_FMU_STATE | ERROR;
+    /// Releasing memory is always allowed, also in Fatal (like fmi2FreeInstance).
+    pub const FREE_FMU_STATE: u32 = ANY;
     pub const DIRECTIONAL: u32 = INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED;
     pub const INPUT_DERIVATIVES: u32 = INSTANTIATED | INIT | STEP_COMPLETE;
     pub const OUTPUT_DERIVATIVES: u32 = STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
@@ -131,14 +202,22 @@ impl ModelData {
     }
 
     /// Outputs now: of the running joint, or, during initialisation, of the initial state.
-    fn outputs(&self) -> Result<[f64; 12], ParamError> {
-        if let Some(joint) = &self.joint {
-            return Ok(joint.outputs().values());
+    /// Never non-finite: an output that overflows (absurd but finite start values or
+    /// parameters) is an error naming it, not a value handed to the importer.
+    fn outputs(&self) -> Result<[f64; 12], String> {
+        let values = match &self.joint {
+            Some(joint) => joint.outputs().values(),
+            None => {
+                let mut joint = Joint::new(self.params.clone(), self.supply(), &self.initial_state(), self.tolerance, self.start_time)
+                    .map_err(|e| e.to_string())?;
+                joint.inputs = self.inputs;
+                joint.outputs().values()
+            }
+        };
+        match values.iter().position(|v| !v.is_finite()) {
+            Some(i) => Err(format!("output {} = {} is not finite", OUTPUT_NAMES[i], values[i])),
+            None => Ok(values),
         }
-        let joint = Joint::new(self.params.clone(), self.supply(), &self.initial_state(), self.tolerance, self.start_time)?;
-        let mut joint = joint;
-        joint.inputs = self.inputs;
-        Ok(joint.outputs().values())
     }
 
     fn real(&self, v: &Var, outputs: &mut Option<[f64; 12]>) -> Result<f64, String> {
@@ -230,18 +309,35 @@ impl Snapshot {
     /// A restored state must be one this FMU could have produced.
     fn check(&self) -> Result<(), String> {
         let m = &self.model;
-        m.params.validate().map_err(|e| e.to_string())?;
+        // Before initialisation, parameters need only be finite (SetReal's rule): their ranges
+        // are checked at fmi2ExitInitializationMode. After it, they were validated then.
+        if m.joint.is_some() {
+            m.params.validate().map_err(|e| e.to_string())?;
+        } else if let Some(i) = (0..PARAMS.len()).find(|&i| !m.params.get_index(i).is_some_and(f64::is_finite)) {
+            return Err(format!("serialized state has a non-finite parameter {}", PARAMS[i].name));
+        }
         let finite = m.initial.iter().chain([&m.tolerance, &m.start_time, &m.last_successful_time]).all(|v| v.is_finite());
         let inputs = [m.inputs.u, m.inputs.tau_ext, m.inputs.p_s, m.inputs.p_t];
-        if !finite || !inputs.iter().all(|v| v.is_finite()) {
+        if !finite || !inputs.iter().all(|v| v.is_finite()) || !m.no_restore_before.is_none_or(f64::is_finite) {
             return Err("serialized state holds non-finite values".into());
+        }
+        let tolerance_ok = |tol: f64| tol > 0.0 && tol < 1.0;
+        if !tolerance_ok(m.tolerance) {
+            return Err(format!("serialized state has tolerance {} outside (0, 1)", m.tolerance));
         }
         if let Some(joint) = &m.joint {
             let s = &joint.state;
-            if !(s.t.is_finite() && s.h.is_finite() && s.h > 0.0 && s.y.iter().all(|v| v.is_finite())) {
+            let inputs = [joint.inputs.u, joint.inputs.tau_ext, joint.inputs.p_s, joint.inputs.p_t];
+            if !(s.t.is_finite() && s.h.is_finite() && s.h > 0.0 && s.y.iter().chain(&inputs).all(|v| v.is_finite())) {
                 return Err("serialized integrator state is not finite".into());
             }
+            if !tolerance_ok(joint.rtol) {
+                return Err(format!("serialized integrator tolerance {} is outside (0, 1)", joint.rtol));
+            }
             joint.params.validate().map_err(|e| e.to_string())?;
+            if !joint.outputs().values().iter().all(|v| v.is_finite()) {
+                return Err("serialized integrator state gives non-finite outputs".into());
+            }
         }
         if matches!(self.phase, Phase::Error | Phase::Fatal) {
             return Err("serialized state is in an error state".into());
@@ -264,6 +360,9 @@ pub fn log_raw(logger: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment
 
 const INSTANCE_MAGIC: u64 = 0x5741_5445_524a_4f49; // "WATERJOI"
 
+/// repr(C): the magic is the first 8 bytes, all that the entry points read of a pointer
+/// before they trust it.
+#[repr(C)]
 pub struct Instance {
     magic: u64,
     pub name: String,
@@ -332,16 +431,32 @@ impl Instance {
         Status::Fatal
     }
 
-    /// Checks the call against its allowed-state mask.
+    /// Checks the call against its allowed-state mask. An illegal call returns
+    /// fmi2Error and moves the instance to Error; in Fatal it returns fmi2Fatal
+    /// (the instance stays Fatal: only fmi2FreeInstance is left).
     pub fn allowed(&mut self, call: &str, allowed: u32) -> Result<(), Status> {
         if self.categories[CAT_ALL] {
             self.log(Status::Ok, CAT_ALL, &format!("{call} in state {:?}", self.phase));
         }
         if allowed & self.phase.bit() != 0 {
             Ok(())
+        } else if self.phase == Phase::Fatal {
+            Err(self.fatal(call, "illegal call sequence: not allowed in state Fatal; the instance must be freed"))
         } else {
             Err(self.fail(call, format!("illegal call sequence: not allowed in state {:?}", self.phase)))
         }
+    }
+
+    /// A status inquiry the FMU cannot answer: fmi2Discard, as FMI 2.0 prescribes for
+    /// fmi2GetXXXStatus; the instance's state does not change.
+    pub fn status_unavailable(&self, call: &str, message: &str) -> Status {
+        self.log_status(Status::Discard, &format!("{call}: {message}"));
+        Status::Discard
+    }
+
+    /// Makes the instance unrecognisable to the entry points (before it is freed).
+    pub(crate) fn invalidate(&mut self) {
+        self.magic = 0;
     }
 
     pub fn unsupported(&mut self, call: &str, why: &str) -> Status {
@@ -394,11 +509,40 @@ impl Instance {
         Status::Ok
     }
 
+    /// Checks what `Joint::new` cannot know about: the declared ranges of the start values.
+    fn check_initial_values(&self) -> Result<(), String> {
+        let m = &self.model;
+        for v in VARIABLES.iter() {
+            let Role::Initial(i) = v.role else { continue };
+            let value = m.initial[i];
+            if let Some(min) = v.min.filter(|&min| value < min) {
+                return Err(format!("parameter {} = {value} is out of range: must be >= {min}", v.name));
+            }
+            let is_pressure = v.unit == "Pa";
+            if is_pressure && m.explicit_start_pressures && value < m.params.p_vap {
+                return Err(format!(
+                    "parameter {} = {value} is out of range: must be >= fluid.p_vap = {} (explicit_start_pressures is true)",
+                    v.name, m.params.p_vap
+                ));
+            }
+        }
+        Ok(())
+    }
+
     pub fn exit_initialization_mode(&mut self) -> Status {
+        if let Err(e) = self.check_initial_values() {
+            return self.fail("fmi2ExitInitializationMode", e);
+        }
         let m = &self.model;
         match Joint::new(m.params.clone(), m.supply(), &m.initial_state(), m.tolerance, m.start_time) {
             Ok(mut joint) => {
                 joint.inputs = self.model.inputs;
+                if let Some(i) = joint.outputs().values().iter().position(|v| !v.is_finite()) {
+                    return self.fail(
+                        "fmi2ExitInitializationMode",
+                        format!("the start values and parameters give a non-finite output {} at t = {} s", OUTPUT_NAMES[i], self.model.start_time),
+                    );
+                }
                 self.model.joint = Some(joint);
                 self.model.last_successful_time = self.model.start_time;
                 self.phase = Phase::StepComplete;
@@ -427,7 +571,7 @@ impl Instance {
         let mut outputs = None;
         for (k, &vr) in vrs.iter().enumerate() {
             let Some(v) = find_var(Kind::Real, vr) else {
-                return self.fail(CALL, format!("unknown Real value reference {vr}"));
+                return self.fail(CALL, unknown_vr("Real", vr));
             };
             match self.model.real(v, &mut outputs) {
                 Ok(x) => values[k] = x,
@@ -448,6 +592,15 @@ impl Instance {
         if !value.is_finite() {
             return Err(format!("{} = {value} is not finite", v.name));
         }
+        if v.causality == Causality::Input {
+            // An input takes effect at once, so its declared range is checked at once.
+            if let Some(min) = v.min.filter(|&min| value < min) {
+                return Err(format!("input {} = {value} is out of range: must be >= {min}", v.name));
+            }
+            if let Some(max) = v.max.filter(|&max| value > max) {
+                return Err(format!("input {} = {value} is out of range: must be <= {max}", v.name));
+            }
+        }
         if let (Role::Param(i), Phase::StepComplete) = (v.role, self.phase) {
             // A tunable parameter takes effect at once, so its range is checked at once.
             let bound = PARAMS[i].bound;
@@ -464,7 +617,7 @@ impl Instance {
         let mut targets = Vec::with_capacity(vrs.len());
         for (&vr, &value) in vrs.iter().zip(values) {
             let Some(v) = find_var(Kind::Real, vr) else {
-                return self.fail(CALL, format!("unknown Real value reference {vr}"));
+                return self.fail(CALL, unknown_vr("Real", vr));
             };
             if let Err(e) = self.settable(v, value) {
                 return self.fail(CALL, e);
@@ -486,7 +639,7 @@ impl Instance {
                 Some(Role::ExplicitStartPressures) => {
                     values[k] = if self.model.explicit_start_pressures { FMI2_TRUE } else { FMI2_FALSE }
                 }
-                _ => return self.fail("fmi2GetBoolean", format!("unknown Boolean value reference {vr}")),
+                _ => return self.fail("fmi2GetBoolean", unknown_vr("Boolean", vr)),
             }
         }
         Status::Ok
@@ -496,7 +649,7 @@ impl Instance {
         const CALL: &str = "fmi2SetBoolean";
         for &vr in vrs {
             let Some(v) = find_var(Kind::Boolean, vr) else {
-                return self.fail(CALL, format!("unknown Boolean value reference {vr}"));
+                return self.fail(CALL, unknown_vr("Boolean", vr));
             };
             if self.phase == Phase::StepComplete {
                 return self.fail(CALL, format!("{} is a fixed parameter and cannot be set after initialisation", v.name));
@@ -511,7 +664,7 @@ impl Instance {
     /// The model has no Integer or String variables: every reference is unknown.
     pub fn no_such_variables(&mut self, call: &str, type_name: &str, vrs: &[u32]) -> Status {
         match vrs.first() {
-            Some(vr) => self.fail(call, format!("unknown {type_name} value reference {vr} (the model has no {type_name} variables)")),
+            Some(&vr) => self.fail(call, format!("{} (the model has no {type_name} variables)", unknown_vr(type_name, vr))),
             None => Status::Ok,
         }
     }
@@ -531,20 +684,32 @@ impl Instance {
         if no_set_prior {
             self.model.no_restore_before = Some(current);
         }
-        let joint = self.model.joint.as_mut().expect("a joint exists in StepComplete");
-        match joint.advance_to(current + h) {
-            Ok(()) => {
-                self.model.last_successful_time = current + h;
-                Status::Ok
-            }
-            Err(e) => {
-                let reached = joint.time();
-                self.model.last_successful_time = reached;
-                self.phase = Phase::StepFailed;
-                self.log_status(Status::Discard, &format!("{CALL}: {e}; the state is kept at t = {reached} s"));
-                Status::Discard
-            }
+        let Some(joint) = self.model.joint.as_mut() else {
+            return self.fatal(CALL, "internal error: no integrator state in StepComplete; the instance must be freed");
+        };
+        let before = (joint.state, joint.stats);
+        let finite = |joint: &Joint| joint.state.y.iter().chain(&joint.outputs().values()).all(|v| v.is_finite());
+        let failure = match joint.advance_to(current + h) {
+            Ok(()) if finite(joint) => None,
+            Ok(()) => Some("the state or outputs became non-finite".to_string()),
+            Err(e) => Some(e.to_string()),
+        };
+        let Some(why) = failure else {
+            self.model.last_successful_time = joint.time();
+            return Status::Ok;
+        };
+        if !finite(joint) {
+            // Never leave a non-finite state behind: go back to the start of this step.
+            (joint.state, joint.stats) = before;
         }
+        let reached = joint.time();
+        self.model.last_successful_time = reached;
+        self.phase = Phase::StepFailed;
+        self.log_status(
+            Status::Discard,
+            &format!("{CALL}: cannot reach t = {} s: {why}; the state is kept at the last good point t = {reached} s (fmi2LastSuccessfulTime)", current + h),
+        );
+        Status::Discard
     }
 
     pub fn last_successful_time(&self) -> f64 {
