@@ -11,70 +11,9 @@
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::traits::{FmiImport, FmiStatus};
-use std::path::{Path, PathBuf};
-use std::process::Command;
 
-/// A directory under the system temp dir, removed when dropped.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(tag: &str) -> Self {
-        let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap().as_nanos();
-        let dir = std::env::temp_dir().join(format!("waterjoint-{tag}-{}-{nanos}", std::process::id()));
-        std::fs::create_dir_all(&dir).expect("create temp dir");
-        TempDir(dir)
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-/// The cdylib of the profile under test. `cargo test` builds it next to the test
-/// executable (target/<profile>/deps/) and does not copy it up to target/<profile>/
-/// (only `cargo build` does, so that copy may be stale); prefer the fresh one.
-fn cdylib() -> PathBuf {
-    let test_dir = std::env::current_exe().expect("test executable path").parent().expect("deps dir").to_path_buf();
-    let profile_dir = PathBuf::from(env!("CARGO_BIN_EXE_waterjoint")).parent().expect("target/<profile>").to_path_buf();
-    let candidates = [test_dir.join("libwaterjoint.so"), profile_dir.join("libwaterjoint.so")];
-    candidates.iter().find(|p| p.exists()).cloned().unwrap_or_else(|| {
-        panic!("libwaterjoint.so not found in {candidates:?}: the crate's cdylib was not built")
-    })
-}
-
-/// Packages the FMU with the `waterjoint package` subcommand of this profile's binary
-/// and the cdylib next to it.
-fn package_fmu(dir: &Path) -> PathBuf {
-    let exe = PathBuf::from(env!("CARGO_BIN_EXE_waterjoint"));
-    let library = cdylib();
-    let out = dir.join("WaterJoint.fmu");
-    let status = Command::new(&exe)
-        .arg("package")
-        .arg("--library")
-        .arg(&library)
-        .arg("--out")
-        .arg(&out)
-        .status()
-        .expect("run waterjoint package");
-    assert!(status.success(), "waterjoint package failed: {status}");
-    assert!(out.exists(), "waterjoint package wrote no {}", out.display());
-    out
-}
-
-/// A conformance vector: header names and rows.
-fn load_vector(name: &str) -> (Vec<String>, Vec<Vec<f64>>) {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/conformance").join(format!("{name}.csv"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
-    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-    let header: Vec<String> = lines.next().expect("header").split(',').map(|s| s.trim().to_string()).collect();
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|s| s.trim().parse::<f64>().unwrap_or_else(|e| panic!("{name}: bad number {s:?}: {e}"))).collect())
-        .collect();
-    assert!(rows.iter().all(|r| r.len() == header.len()), "{name}: ragged rows");
-    (header, rows)
-}
+mod common;
+use common::{package_fmu, TempDir};
 
 #[test]
 fn fmi_crate_replays_maestro_sine_gravity_within_spec_bounds() {
@@ -98,7 +37,8 @@ fn fmi_crate_replays_maestro_sine_gravity_within_spec_bounds() {
     Common::enter_initialization_mode(&mut inst).expect("fmi2EnterInitializationMode");
     Common::exit_initialization_mode(&mut inst).expect("fmi2ExitInitializationMode");
 
-    let (header, rows) = load_vector("maestro_sine_gravity");
+    let table = common::load_vector("maestro_sine_gravity");
+    let (header, rows) = (table.columns, table.rows);
     let col = |c: &str| header.iter().position(|h| h == c).unwrap_or_else(|| panic!("column {c}"));
     let (it, iu, itau) = (col("time"), col("u"), col("tau_ext"));
     let iref: Vec<usize> = out_names.iter().map(|n| col(n)).collect();

@@ -10,6 +10,9 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod common;
+use common::{package_fmu, TempDir};
+
 /// Every FMI 2.0 common and co-simulation function (fmi2Functions.h), 34 in all.
 const FMI2_CS_FUNCTIONS: [&str; 34] = [
     "fmi2GetTypesPlatform",
@@ -50,51 +53,6 @@ const FMI2_CS_FUNCTIONS: [&str; 34] = [
 
 /// Libraries the FMU's .so may need: the C library and its companions, and the loader.
 const ALLOWED_LIBS: [&str; 6] = ["libc.so", "libm.so", "libpthread.so", "libdl.so", "ld-linux", "linux-vdso"];
-
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(tag: &str) -> Self {
-        let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap().as_nanos();
-        let dir = std::env::temp_dir().join(format!("waterjoint-{tag}-{}-{nanos}", std::process::id()));
-        std::fs::create_dir_all(&dir).expect("create temp dir");
-        TempDir(dir)
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-/// The cdylib of the profile under test. `cargo test` builds it next to the test
-/// executable (target/<profile>/deps/) and does not copy it up to target/<profile>/
-/// (only `cargo build` does, so that copy may be stale); prefer the fresh one.
-fn cdylib() -> PathBuf {
-    let test_dir = std::env::current_exe().expect("test executable path").parent().expect("deps dir").to_path_buf();
-    let profile_dir = PathBuf::from(env!("CARGO_BIN_EXE_waterjoint")).parent().expect("target/<profile>").to_path_buf();
-    let candidates = [test_dir.join("libwaterjoint.so"), profile_dir.join("libwaterjoint.so")];
-    candidates.iter().find(|p| p.exists()).cloned().unwrap_or_else(|| {
-        panic!("libwaterjoint.so not found in {candidates:?}: the crate's cdylib was not built")
-    })
-}
-
-fn package_fmu(dir: &Path) -> PathBuf {
-    let exe = PathBuf::from(env!("CARGO_BIN_EXE_waterjoint"));
-    let library = cdylib();
-    let out = dir.join("WaterJoint.fmu");
-    let status = Command::new(&exe)
-        .arg("package")
-        .arg("--library")
-        .arg(&library)
-        .arg("--out")
-        .arg(&out)
-        .status()
-        .expect("run waterjoint package");
-    assert!(status.success(), "waterjoint package failed: {status}");
-    out
-}
 
 /// Entry names of the archive.
 fn entries(fmu: &Path) -> Vec<String> {

@@ -1,7 +1,8 @@
 //! Shared helpers of the integration tests: the spec's conformance vectors.
 #![allow(dead_code)] // each test binary uses its own subset
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::process::Command;
 use waterjoint::joint::Joint;
 use waterjoint::physics::{InitialState, Params};
 use waterjoint::table::Table;
@@ -75,3 +76,53 @@ pub fn replay(name: &str, rtol: f64) -> MaxErrors {
     }
     err
 }
+
+/// A directory under the system temp dir, removed when dropped.
+pub struct TempDir(pub PathBuf);
+
+impl TempDir {
+    pub fn new(tag: &str) -> Self {
+        let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap().as_nanos();
+        let dir = std::env::temp_dir().join(format!("waterjoint-{tag}-{}-{nanos}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("create temp dir");
+        TempDir(dir)
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// The cdylib of the profile under test. `cargo test` builds it next to the test
+/// executable (target/<profile>/deps/) and does not copy it up to target/<profile>/
+/// (only `cargo build` does, so that copy may be stale); prefer the fresh one.
+pub fn cdylib() -> PathBuf {
+    let test_dir = std::env::current_exe().expect("test executable path").parent().expect("deps dir").to_path_buf();
+    let profile_dir = PathBuf::from(env!("CARGO_BIN_EXE_waterjoint")).parent().expect("target/<profile>").to_path_buf();
+    let candidates = [test_dir.join("libwaterjoint.so"), profile_dir.join("libwaterjoint.so")];
+    candidates.iter().find(|p| p.exists()).cloned().unwrap_or_else(|| {
+        panic!("libwaterjoint.so not found in {candidates:?}: the crate's cdylib was not built")
+    })
+}
+
+/// Packages the FMU with the `waterjoint package` subcommand of this profile's binary
+/// and the cdylib next to it.
+pub fn package_fmu(dir: &Path) -> PathBuf {
+    let exe = PathBuf::from(env!("CARGO_BIN_EXE_waterjoint"));
+    let library = cdylib();
+    let out = dir.join("WaterJoint.fmu");
+    let status = Command::new(&exe)
+        .arg("package")
+        .arg("--library")
+        .arg(&library)
+        .arg("--out")
+        .arg(&out)
+        .status()
+        .expect("run waterjoint package");
+    assert!(status.success(), "waterjoint package failed: {status}");
+    assert!(out.exists(), "waterjoint package wrote no {}", out.display());
+    out
+}
+
