@@ -69,6 +69,11 @@ enum Command {
         #[arg(long, default_value_t = 12.0)]
         duration: f64,
     },
+    /// The CEA pressure-control servovalve (seed 000 §4): gain curve, Bode plots, eq. 30 fit.
+    PressureValve {
+        #[arg(long, default_value = "out/pressure_valve")]
+        out: PathBuf,
+    },
     /// Package the FMI 2.0 Co-Simulation FMU (after cargo build --release).
     Package {
         #[arg(long, default_value = "fmu/WaterJoint.fmu")]
@@ -206,6 +211,17 @@ fn diagnose(recording: &std::path::Path, preset: &str, settings: &[String], repo
 
 pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
+        Command::PressureValve { out } => match crate::pressure_valve::run_scenarios(&out) {
+            Ok(_) => {
+                println!("{}", std::fs::read_to_string(out.join("README.md")).unwrap_or_default());
+                println!("written to {}", out.display());
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(EXIT_FAILED)
+            }
+        },
         Command::Diagnose { recording, preset, settings, report, json } => {
             diagnose(&recording, &preset, &settings, report.as_deref(), json.as_deref())
         }

@@ -88,7 +88,6 @@ pub struct Details {
     /// Sparse regression of the residual on physical features, when no candidate explains it.
     pub hint: Option<String>,
     pub summary: String,
-    pub supply: Option<Supply>,
     pub traces: Traces,
     /// Equation residuals in units of their noise: mechanics, chamber A, chamber B.
     pub equation_z: Option<[Vec<f64>; 3]>,
@@ -400,7 +399,6 @@ pub fn diagnose(rec: &Recording, base: &Params, preset_supply: Supply, settings:
             split_time: rec.time[split],
             hint,
             summary: String::new(),
-            supply: Some(supply),
             traces,
             equation_z,
         },
