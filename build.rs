@@ -141,6 +141,15 @@ fn write_description(guid: &str) -> String {
                 let start = v.start.map(|s| if s != 0.0 { "true" } else { "false" });
                 put(Event::Empty(element("Boolean", &start.map(|s| vec![("start", s.to_string())]).unwrap_or_default())));
             }
+            Kind::Integer => {
+                let int = |x: f64| (x as i64).to_string();
+                for (key, value) in [("start", v.start), ("min", v.min), ("max", v.max)] {
+                    if let Some(x) = value {
+                        type_attrs.push((key, int(x)));
+                    }
+                }
+                put(Event::Empty(element("Integer", &type_attrs)));
+            }
         }
         put(Event::End(BytesEnd::new("ScalarVariable")));
     }

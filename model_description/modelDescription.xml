@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{03038d86-b5eb-79b6-c6b7-cb4f5e81bc78}" description="Water-hydraulic robot joint: four-way servovalve driving a rotary vane actuator with its load (spec v1)" author="WaterJoint" version="0.1.0" generationTool="WaterJoint build.rs" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{92f5d5f5-271a-25fc-0003-2118247e17e3}" description="Water-hydraulic robot joint: four-way servovalve driving a rotary vane actuator with its load (spec v1)" author="WaterJoint" version="0.1.0" generationTool="WaterJoint build.rs" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WaterJoint" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -69,6 +69,12 @@
     <ScalarVariable name="p_T" valueReference="3" description="Tank pressure (absolute); at least fluid.p_vap" causality="input" variability="continuous">
       <Real unit="Pa" displayUnit="bar" start="100000" min="0" nominal="100000"/>
     </ScalarVariable>
+    <ScalarVariable name="theta_in" valueReference="50" description="Imposed vane angle at the start of each step; used only when coupling = 1 (motion)" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" start="0" nominal="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_in" valueReference="51" description="Imposed angular velocity, held over each step; used only when coupling = 1 (motion)" causality="input" variability="continuous">
+      <Real unit="rad/s" displayUnit="deg/s" start="0" nominal="1"/>
+    </ScalarVariable>
     <ScalarVariable name="theta" valueReference="10" description="Vane angle, 0 at mid stroke" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg" nominal="1"/>
     </ScalarVariable>
@@ -107,6 +113,9 @@
     </ScalarVariable>
     <ScalarVariable name="explicit_start_pressures" valueReference="0" description="false: both chambers start at the null-valve balance (p_S+p_T)/2; true: at p_A_0 and p_B_0" causality="parameter" variability="fixed">
       <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="coupling" valueReference="0" description="0 = torque coupling (the FMU integrates the joint mechanics; the arm supplies tau_ext); 1 = motion coupling (the arm integrates the mechanics and supplies theta_in, omega_in; the FMU returns tau_hyd)" causality="parameter" variability="fixed">
+      <Integer start="0" min="0" max="1"/>
     </ScalarVariable>
     <ScalarVariable name="x_v_0" valueReference="30" description="Initial spool position" causality="parameter" variability="fixed">
       <Real start="0" nominal="1"/>
@@ -207,32 +216,32 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="5" dependencies=""/>
-      <Unknown index="6" dependencies=""/>
       <Unknown index="7" dependencies=""/>
       <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
       <Unknown index="11" dependencies=""/>
-      <Unknown index="12" dependencies="3 4"/>
-      <Unknown index="13" dependencies="3 4"/>
-      <Unknown index="14" dependencies="3"/>
-      <Unknown index="15" dependencies="4"/>
-      <Unknown index="16" dependencies=""/>
+      <Unknown index="12" dependencies=""/>
+      <Unknown index="13" dependencies=""/>
+      <Unknown index="14" dependencies="3 4"/>
+      <Unknown index="15" dependencies="3 4"/>
+      <Unknown index="16" dependencies="3"/>
+      <Unknown index="17" dependencies="4"/>
+      <Unknown index="18" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="5" dependencies="21"/>
-      <Unknown index="6" dependencies="22"/>
-      <Unknown index="7" dependencies="3 4 17 19"/>
-      <Unknown index="8" dependencies="3 4 17 20"/>
-      <Unknown index="9" dependencies="18"/>
-      <Unknown index="10" dependencies="17 19 20 31"/>
-      <Unknown index="11" dependencies="22 43 44 45 46 47"/>
-      <Unknown index="12" dependencies="3 4 17 18 19 23 24 27 28 30"/>
-      <Unknown index="13" dependencies="3 4 17 18 20 23 24 27 28 30"/>
-      <Unknown index="14" dependencies="3 4 17 18 19 20 23 24 27 28 30"/>
-      <Unknown index="15" dependencies="3 4 17 18 19 20 23 24 27 28 30"/>
-      <Unknown index="16" dependencies="17 19 20 35"/>
+      <Unknown index="7" dependencies="24"/>
+      <Unknown index="8" dependencies="25"/>
+      <Unknown index="9" dependencies="3 4 19 22"/>
+      <Unknown index="10" dependencies="3 4 19 23"/>
+      <Unknown index="11" dependencies="21"/>
+      <Unknown index="12" dependencies="19 22 23 34"/>
+      <Unknown index="13" dependencies="25 46 47 48 49 50"/>
+      <Unknown index="14" dependencies="3 4 19 21 22 26 27 30 31 33"/>
+      <Unknown index="15" dependencies="3 4 19 21 23 26 27 30 31 33"/>
+      <Unknown index="16" dependencies="3 4 19 21 22 23 26 27 30 31 33"/>
+      <Unknown index="17" dependencies="3 4 19 21 22 23 26 27 30 31 33"/>
+      <Unknown index="18" dependencies="19 22 23 38"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -99,10 +99,13 @@ class Fmu:
         return s
 
     def set_values(self, slave, values):
-        """Sets name -> value (Real or Boolean) on a slave."""
+        """Sets name -> value (Real, Boolean or Integer) on a slave."""
         reals = {n: v for n, v in values.items() if self.var(n).type == "Real"}
         bools = {n: v for n, v in values.items() if self.var(n).type == "Boolean"}
-        assert len(reals) + len(bools) == len(values), f"unsupported variable types in {list(values)}"
+        ints = {n: v for n, v in values.items() if self.var(n).type == "Integer"}
+        assert len(reals) + len(bools) + len(ints) == len(values), f"unsupported variable types in {list(values)}"
+        if ints:
+            slave.setInteger(self.vrs(ints), [int(v) for v in ints.values()])
         if reals:
             slave.setReal(self.vrs(reals), [float(v) for v in reals.values()])
         if bools:

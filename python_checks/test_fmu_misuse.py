@@ -308,7 +308,8 @@ CASES = [
     ("StepComplete", "fmi2GetReal", "valid then unknown vr", ERROR, ["value reference 4242"], lambda x: x.call("fmi2GetReal", x.c, (c_uint * 2)(10, 4242), 2, (c_double * 2)()), None),
     ("StepComplete", "fmi2GetBoolean", "vr 10 is Real theta", ERROR, ["10", "'theta'", "wrong type"], lambda x: x.get_bool(10), None),
     ("Instantiated", "fmi2SetBoolean", "vr 102 is Real valve.f_n", ERROR, ["'valve.f_n'", "wrong type"], lambda x: x.set_bool(102, 1), None),
-    ("StepComplete", "fmi2GetInteger", "no Integer variables", ERROR, ["not an Integer variable", "no Integer variables"], lambda x: x.call("fmi2GetInteger", x.c, u1(0), 1, (c_int * 1)()), None),
+    ("StepComplete", "fmi2GetInteger", "vr 10 is Real theta", ERROR, ["not an Integer variable", "'theta'", "wrong type"], lambda x: x.call("fmi2GetInteger", x.c, u1(10), 1, (c_int * 1)()), None),
+    ("Instantiated", "fmi2SetInteger", "coupling = 2 out of range", ERROR, ["coupling = 2", "out of range"], lambda x: x.call("fmi2SetInteger", x.c, u1(0), 1, (c_int * 1)(2)), None),
     ("StepComplete", "fmi2SetString", "no String variables", ERROR, ["not a String variable", "'omega'"], lambda x: x.call("fmi2SetString", x.c, u1(11), 1, (c_char_p * 1)(b"x")), None),
     ("StepComplete", "fmi2SetDebugLogging", "unknown category", ERROR, ["logBogus", "logEvents"], lambda x: x.call("fmi2SetDebugLogging", x.c, 1, 1, (c_char_p * 1)(b"logBogus")), None),
     ("StepComplete", "fmi2SetDebugLogging", "known category", OK, [], lambda x: x.call("fmi2SetDebugLogging", x.c, 1, 2, (c_char_p * 2)(b"logEvents", b"logAll")), None),
@@ -322,6 +323,8 @@ CASES = [
     ("Instantiated", "fmi2SetReal", "fixed parameter before init", OK, [], lambda x: x.set("valve.f_n", 60.0), None),
     ("Init", "fmi2SetReal", "start value in init mode", OK, [], lambda x: x.set("theta_0", 0.5), lambda x: x.get("theta") == 0.5 or pytest.fail("outputs do not follow")),
     ("Init", "fmi2SetBoolean", "fixed Boolean in init mode", OK, [], lambda x: x.set_bool(0, 1), None),
+    ("StepComplete", "fmi2SetInteger", "fixed Integer after init", ERROR, ["coupling", "fixed parameter"], lambda x: x.call("fmi2SetInteger", x.c, u1(0), 1, (c_int * 1)(1)), None),
+    ("Init", "fmi2SetInteger", "fixed Integer in init mode", OK, [], lambda x: x.call("fmi2SetInteger", x.c, u1(0), 1, (c_int * 1)(1)), None),
     # ---- NaN / Inf
     ("StepComplete", "fmi2SetReal", "input u = NaN", ERROR, ["u = NaN", "not finite"], lambda x: x.set("u", NAN), check_u),
     ("StepComplete", "fmi2SetReal", "input u = +Inf", ERROR, ["u = inf", "not finite"], lambda x: x.set("u", INF), check_u),

@@ -217,6 +217,8 @@ def _knowns(fmu):
 def _perturbed(v, base):
     if v.type == "Boolean":
         return not base
+    if v.type == "Integer":  # coupling: the other of 0 (torque) and 1 (motion)
+        return 1 - int(base)
     nominal = abs(float(v.nominal)) if v.nominal else 1.0
     return base + 1e-3 * max(abs(base), nominal)
 

@@ -57,6 +57,7 @@ pub fn documentation() -> String {
         };
         let start = match (v.kind, v.start) {
             (Kind::Boolean, Some(s)) => (if s != 0.0 { "true" } else { "false" }).to_string(),
+            (Kind::Integer, Some(s)) => format!("{}", s as i64),
             (_, Some(s)) => format!("{s:e}"),
             (_, None) => String::new(),
         };
@@ -116,6 +117,32 @@ Extensions (off by default): valve.u_0 null bias, valve.x_d spool overlap (openi
 <h2>Start pressures</h2>
 <p>With <code>explicit_start_pressures = false</code> (default) both chambers start at the null-valve balance
 (p_S + p_T)/2 of whatever supply is set; with <code>true</code> they start at <code>p_A_0</code> and <code>p_B_0</code>.</p>
+
+<h2>Couplings: torque or motion</h2>
+<p>The Integer parameter <code>coupling</code> (fixed; set it before <code>fmi2ExitInitializationMode</code>) chooses who
+integrates the joint's mechanics.</p>
+<ul>
+<li><code>coupling = 0</code>, <b>torque</b> (default): the FMU integrates J omega' = tau_hyd - tau_f - tau_g - tau_offset
++ tau_ext + tau_stop together with the hydraulics; a connected arm model supplies <code>tau_ext</code> and reads
+<code>theta</code>, <code>omega</code>. <code>theta_in</code>, <code>omega_in</code> are ignored.</li>
+<li><code>coupling = 1</code>, <b>motion</b>: an arm model integrates the mechanics (inertia, gravity, friction of the
+link); each <code>fmi2DoStep</code> starts from <code>theta_in</code> and holds <code>omega_in</code> over the step
+(theta advances as theta_in + omega_in t), while the valve and chamber pressures evolve. The arm reads
+<code>tau_hyd</code> = D (p_A - p_B). <code>tau_ext</code>, <code>load.*</code>, <code>friction.*</code> and
+<code>stop.*</code> do not act (tau_fric is still reported for omega_in). No output depends directly on
+<code>theta_in</code>/<code>omega_in</code>: they take effect in the next step, so there is no algebraic loop.
+Hand over the step's mean speed (theta_{{k+1}} - theta_k)/h when the arm knows it; the sampled speed lags by half a step.
+Set <code>theta_0</code> to the arm's start angle.</li>
+</ul>
+<p>Which to choose. Torque coupling is stable at any communication step when the arm is light or its
+inertia is lumped into <code>load.J</code>: the stiff hydraulic-mechanical mode (12.9 Hz at mid stroke for the Maestro,
+higher with less inertia) stays inside the FMU's implicit integrator, and only the slow arm torque crosses the interface.
+It needs the arm's reaction torque, which for a multi-link arm is an acceleration-dependent (inertial) coupling: split
+across the interface it is explicit and can go unstable when the arm's inertia reflected on the joint is large against
+<code>load.J</code>. Motion coupling is the choice for multi-link arms whose mass matrix couples the joints (the arm model
+owns D(theta)): the interface carries the stiff hydraulic spring explicitly, so the communication step must resolve the
+hydraulic natural frequency: h well below 1/(2 pi f_h) with f_h = sqrt(beta D^2 (1/V_A + 1/V_B) / J_arm) / (2 pi);
+the project's scenarios use 1 ms (f_h of 4-13 Hz). See docs/coupling.md in the project.</p>
 
 <h2>Presets</h2>
 <ul>

@@ -375,9 +375,12 @@ fn cases() -> Vec<Case> {
             s(fmi2GetBoolean(f.c, &10, 1, &mut b))
         }),
         case(Instantiated, "fmi2SetBoolean", "vr 102 is Real valve.f_n", s(Error), &["'valve.f_n'", "wrong type"], |f| s(set_bool(f, 102, 1))),
-        case(StepComplete, "fmi2GetInteger", "no Integer variables", s(Error), &["value reference 0 is not an Integer variable", "Real 'u'", "no Integer variables"], |f| {
+        case(StepComplete, "fmi2GetInteger", "vr 10 is Real theta", s(Error), &["value reference 10 is not an Integer variable", "Real 'theta'", "wrong type"], |f| {
             let mut i = 0;
-            s(fmi2GetInteger(f.c, &0, 1, &mut i))
+            s(fmi2GetInteger(f.c, &10, 1, &mut i))
+        }),
+        case(Instantiated, "fmi2SetInteger", "coupling = 2 out of range", s(Error), &["coupling = 2", "out of range"], |f| {
+            s(fmi2SetInteger(f.c, &0, 1, &2))
         }),
         case(StepComplete, "fmi2SetString", "no String variables", s(Error), &["value reference 11 is not a String variable", "Real 'omega'"], |f| {
             let v = [c"x".as_ptr()];
@@ -411,6 +414,10 @@ fn cases() -> Vec<Case> {
         case(Init, "fmi2SetReal", "start value in init mode", s(OK), &[], |f| s(set1(f, vr("theta_0"), 0.5)))
             .check(|f| assert_eq!(f.get("theta"), 0.5, "outputs in init mode follow the start values")),
         case(Init, "fmi2SetBoolean", "fixed Boolean in init mode", s(OK), &[], |f| s(set_bool(f, 0, 1))),
+        case(StepComplete, "fmi2SetInteger", "fixed Integer after init", s(Error), &["coupling", "fixed parameter"], |f| {
+            s(fmi2SetInteger(f.c, &0, 1, &1))
+        }),
+        case(Init, "fmi2SetInteger", "fixed Integer in init mode", s(OK), &[], |f| s(fmi2SetInteger(f.c, &0, 1, &1))),
         // ---- NaN / Inf: fmi2Error, nothing changed -----------------------------------
         case(StepComplete, "fmi2SetReal", "input u = NaN", s(Error), &["u = NaN", "not finite"], |f| s(set1(f, vr("u"), f64::NAN)))
             .check(check_u_untouched),

@@ -307,14 +307,12 @@ pub extern "C" fn fmi2SetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, values: *mut Fmi2Integer) -> Status {
-    values_call(c, "fmi2GetInteger", mask::GET, vr, n, values, |inst, vrs, _| inst.no_such_variables("fmi2GetInteger", "Integer", vrs))
+    values_call(c, "fmi2GetInteger", mask::GET, vr, n, values, |inst, vrs, vals| inst.get_integer(vrs, vals))
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, values: *const Fmi2Integer) -> Status {
-    values_call(c, "fmi2SetInteger", mask::SET, vr, n, values as *mut Fmi2Integer, |inst, vrs, _| {
-        inst.no_such_variables("fmi2SetInteger", "Integer", vrs)
-    })
+    values_call(c, "fmi2SetInteger", mask::SET, vr, n, values as *mut Fmi2Integer, |inst, vrs, vals| inst.set_integer(vrs, vals))
 }
 
 #[unsafe(no_mangle)]

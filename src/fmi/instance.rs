@@ -3,8 +3,8 @@
 //! points in `exports.rs` only check pointers and convert arguments.
 
 use super::types::*;
-use super::var_table::{self, Causality, Kind, Role, Var, Variability, LOG_CATEGORIES};
-use crate::joint::{Joint, DEFAULT_TOLERANCE};
+use super::var_table::{self, Causality, Kind, Role, Var, Variability, COUPLING_MOTION, COUPLING_TORQUE, LOG_CATEGORIES};
+use crate::joint::{Joint, Motion, DEFAULT_TOLERANCE};
 use crate::physics::{InitialState, Inputs, Params, Supply, OUTPUT_NAMES, PARAMS};
 use serde::{Deserialize, Serialize};
 use std::ffi::CString;
@@ -71,6 +71,7 @@ pub fn unknown_vr(type_name: &str, vr: u32) -> String {
             let kind = match v.kind {
                 Kind::Real => "Real",
                 Kind::Boolean => "Boolean",
+                Kind::Integer => "Integer",
             };
             format!("{kind} '{}'", v.name)
         })
@@ -145,6 +146,12 @@ pub struct ModelData {
     /// x_v_0, p_A_0, p_B_0, theta_0, omega_0
     pub initial: [f64; 5],
     pub explicit_start_pressures: bool,
+    /// 0 = torque coupling, 1 = motion coupling (`var_table::COUPLING_*`).
+    #[serde(default)]
+    pub coupling: i32,
+    /// theta_in, omega_in: the imposed motion, used in motion coupling.
+    #[serde(default)]
+    pub motion_in: [f64; 2],
     pub tolerance: f64,
     pub start_time: f64,
     /// The running joint, from fmi2ExitInitializationMode on.
@@ -159,6 +166,8 @@ impl ModelData {
         let mut inputs = [0.0; 4];
         let mut initial = [0.0; 5];
         let mut explicit = false;
+        let mut coupling = COUPLING_TORQUE;
+        let mut motion_in = [0.0; 2];
         let mut params = Params::maestro_water();
         for v in VARIABLES.iter() {
             let start = v.start.unwrap_or(0.0);
@@ -167,6 +176,8 @@ impl ModelData {
                 Role::Initial(i) => initial[i] = start,
                 Role::Param(i) => *params.slot_index(i).expect("table index") = start,
                 Role::ExplicitStartPressures => explicit = start != 0.0,
+                Role::Coupling => coupling = start as i32,
+                Role::MotionInput(i) => motion_in[i] = start,
                 Role::Output(_) => {}
             }
         }
@@ -175,6 +186,8 @@ impl ModelData {
             inputs: Inputs { u: inputs[0], tau_ext: inputs[1], p_s: inputs[2], p_t: inputs[3] },
             initial,
             explicit_start_pressures: explicit,
+            coupling,
+            motion_in,
             tolerance: DEFAULT_TOLERANCE,
             start_time: 0.0,
             joint: None,
@@ -195,6 +208,11 @@ impl ModelData {
         let [x_v, p_a, p_b, theta, omega] = self.initial;
         let (p_a, p_b) = if self.explicit_start_pressures { (Some(p_a), Some(p_b)) } else { (None, None) };
         InitialState { x_v, p_a, p_b, theta, omega }
+    }
+
+    /// The imposed motion the next step starts from: `Some` in motion coupling.
+    fn motion(&self) -> Option<Motion> {
+        (self.coupling == COUPLING_MOTION).then(|| Motion { theta: self.motion_in[0], omega: self.motion_in[1] })
     }
 
     fn time(&self) -> f64 {
@@ -231,7 +249,8 @@ impl ModelData {
             }
             Role::Param(i) => self.params().get_index(i).expect("table index"),
             Role::Initial(i) => self.initial[i],
-            Role::ExplicitStartPressures => unreachable!("Boolean variable in the Real table"),
+            Role::MotionInput(i) => self.motion_in[i],
+            Role::ExplicitStartPressures | Role::Coupling => unreachable!("Boolean or Integer variable in the Real table"),
         })
     }
 
@@ -248,7 +267,8 @@ impl ModelData {
                 }
             }
             Role::Initial(i) => self.initial[i] = value,
-            Role::Output(_) | Role::ExplicitStartPressures => unreachable!("checked by the caller"),
+            Role::MotionInput(i) => self.motion_in[i] = value,
+            Role::Output(_) | Role::ExplicitStartPressures | Role::Coupling => unreachable!("checked by the caller"),
         }
     }
 }
@@ -262,6 +282,8 @@ pub struct Snapshot {
 
 /// Bytes of a serialized FMU state: magic, format version, payload length, payload (JSON), checksum.
 const STATE_MAGIC: &[u8; 8] = b"WJFMUST\0";
+/// Still version 1: the coupling parameter and the motion inputs were added with serde
+/// defaults, so a state saved before them reads as torque coupling.
 pub const STATE_FORMAT_VERSION: u32 = 1;
 
 fn fnv64(bytes: &[u8]) -> u64 {
@@ -316,7 +338,10 @@ impl Snapshot {
         } else if let Some(i) = (0..PARAMS.len()).find(|&i| !m.params.get_index(i).is_some_and(f64::is_finite)) {
             return Err(format!("serialized state has a non-finite parameter {}", PARAMS[i].name));
         }
-        let finite = m.initial.iter().chain([&m.tolerance, &m.start_time, &m.last_successful_time]).all(|v| v.is_finite());
+        if !(COUPLING_TORQUE..=COUPLING_MOTION).contains(&m.coupling) {
+            return Err(format!("serialized state has coupling {}; must be 0 (torque) or 1 (motion)", m.coupling));
+        }
+        let finite = m.initial.iter().chain(&m.motion_in).chain([&m.tolerance, &m.start_time, &m.last_successful_time]).all(|v| v.is_finite());
         let inputs = [m.inputs.u, m.inputs.tau_ext, m.inputs.p_s, m.inputs.p_t];
         if !finite || !inputs.iter().all(|v| v.is_finite()) || !m.no_restore_before.is_none_or(f64::is_finite) {
             return Err("serialized state holds non-finite values".into());
@@ -335,6 +360,9 @@ impl Snapshot {
                 return Err(format!("serialized integrator tolerance {} is outside (0, 1)", joint.rtol));
             }
             joint.params.validate().map_err(|e| e.to_string())?;
+            if joint.motion != m.motion() {
+                return Err("serialized state is inconsistent (coupling and imposed motion disagree)".into());
+            }
             if !joint.outputs().values().iter().all(|v| v.is_finite()) {
                 return Err("serialized integrator state gives non-finite outputs".into());
             }
@@ -537,6 +565,7 @@ impl Instance {
         match Joint::new(m.params.clone(), m.supply(), &m.initial_state(), m.tolerance, m.start_time) {
             Ok(mut joint) => {
                 joint.inputs = self.model.inputs;
+                joint.motion = self.model.motion();
                 if let Some(i) = joint.outputs().values().iter().position(|v| !v.is_finite()) {
                     return self.fail(
                         "fmi2ExitInitializationMode",
@@ -627,8 +656,10 @@ impl Instance {
         for (v, value) in targets {
             self.model.set_real(v, value);
         }
+        let motion = self.model.motion();
         if let Some(joint) = &mut self.model.joint {
             joint.inputs = self.model.inputs;
+            joint.motion = motion;
         }
         Status::Ok
     }
@@ -661,7 +692,38 @@ impl Instance {
         Status::Ok
     }
 
-    /// The model has no Integer or String variables: every reference is unknown.
+    pub fn get_integer(&mut self, vrs: &[u32], values: &mut [Fmi2Integer]) -> Status {
+        for (k, &vr) in vrs.iter().enumerate() {
+            match find_var(Kind::Integer, vr).map(|v| v.role) {
+                Some(Role::Coupling) => values[k] = self.model.coupling,
+                _ => return self.fail("fmi2GetInteger", unknown_vr("Integer", vr)),
+            }
+        }
+        Status::Ok
+    }
+
+    /// Sets all values or none. The only Integer, `coupling`, is a fixed parameter: settable
+    /// before fmi2ExitInitializationMode, and only to 0 (torque) or 1 (motion).
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[Fmi2Integer]) -> Status {
+        const CALL: &str = "fmi2SetInteger";
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let Some(v) = find_var(Kind::Integer, vr) else {
+                return self.fail(CALL, unknown_vr("Integer", vr));
+            };
+            if self.phase == Phase::StepComplete {
+                return self.fail(CALL, format!("{} is a fixed parameter and cannot be set after initialisation", v.name));
+            }
+            if !(COUPLING_TORQUE..=COUPLING_MOTION).contains(&value) {
+                return self.fail(CALL, format!("parameter {} = {value} is out of range: must be 0 (torque) or 1 (motion)", v.name));
+            }
+        }
+        if let Some(&value) = values.last() {
+            self.model.coupling = value;
+        }
+        Status::Ok
+    }
+
+    /// The model has no String variables: every reference is unknown.
     pub fn no_such_variables(&mut self, call: &str, type_name: &str, vrs: &[u32]) -> Status {
         match vrs.first() {
             Some(&vr) => self.fail(call, format!("{} (the model has no {type_name} variables)", unknown_vr(type_name, vr))),
@@ -680,6 +742,21 @@ impl Instance {
         }
         if let Err(e) = self.model.supply().validate(self.model.params().p_vap) {
             return self.fail(CALL, e.to_string());
+        }
+        if let Some(motion) = self.model.motion() {
+            // The imposed angle must keep both chambers' volumes positive over the step.
+            let p = self.model.params();
+            let end = motion.theta + h * motion.omega;
+            let (lo, hi) = (p.theta_min - p.v_0 / p.d, p.theta_max + p.v_0 / p.d);
+            if !(motion.theta > lo && motion.theta < hi && end > lo && end < hi) {
+                return self.fail(
+                    CALL,
+                    format!(
+                        "motion coupling: theta_in = {} rad with omega_in = {} rad/s leaves ({lo}, {hi}) rad within the step, where a chamber volume would vanish",
+                        motion.theta, motion.omega
+                    ),
+                );
+            }
         }
         if no_set_prior {
             self.model.no_restore_before = Some(current);

@@ -8,6 +8,7 @@ use crate::param_info::{Bound, ParamInfo};
 pub enum Kind {
     Real,
     Boolean,
+    Integer,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -37,7 +38,15 @@ pub enum Role {
     Initial(usize),
     /// Boolean: start from p_A_0/p_B_0 instead of the null-valve balance.
     ExplicitStartPressures,
+    /// Integer: 0 = torque coupling (the FMU integrates the mechanics), 1 = motion coupling.
+    Coupling,
+    /// Index into [theta_in, omega_in]: the imposed motion of motion coupling.
+    MotionInput(usize),
 }
+
+/// Values of the `coupling` parameter.
+pub const COUPLING_TORQUE: i32 = 0;
+pub const COUPLING_MOTION: i32 = 1;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Var {
@@ -47,7 +56,7 @@ pub struct Var {
     pub causality: Causality,
     pub variability: Variability,
     pub role: Role,
-    /// Start value; Booleans use 0/1.
+    /// Start value; Booleans use 0/1, Integers their value.
     pub start: Option<f64>,
     pub unit: &'static str,
     pub min: Option<f64>,
@@ -65,6 +74,15 @@ pub const OUTPUT_VR_BASE: u32 = 10;
 pub const INITIAL_VR_BASE: u32 = 30;
 pub const PARAM_VR_BASE: u32 = 100;
 pub const EXPLICIT_START_PRESSURES_VR: u32 = 0;
+/// The Integer `coupling` (Integers have their own value-reference space, as Booleans).
+pub const COUPLING_VR: u32 = 0;
+pub const MOTION_INPUT_VR_BASE: u32 = 50;
+
+/// (name, unit, nominal, description) of the motion-coupling inputs.
+const MOTION_INPUTS: [(&str, &str, f64, &str); 2] = [
+    ("theta_in", "rad", 1.0, "Imposed vane angle at the start of each step; used only when coupling = 1 (motion)"),
+    ("omega_in", "rad/s", 1.0, "Imposed angular velocity, held over each step; used only when coupling = 1 (motion)"),
+];
 
 /// (name, unit, start, min, nominal, description)
 const INPUTS: [(&str, &str, f64, Option<f64>, f64, &str); 4] = [
@@ -156,6 +174,24 @@ pub fn variables(params: &[ParamInfo]) -> Vec<Var> {
             init_deps: vec![],
         });
     }
+    for (i, &(name, unit, nominal, description)) in MOTION_INPUTS.iter().enumerate() {
+        vars.push(Var {
+            name,
+            vr: MOTION_INPUT_VR_BASE + i as u32,
+            kind: Kind::Real,
+            causality: Causality::Input,
+            variability: Variability::Continuous,
+            role: Role::MotionInput(i),
+            start: Some(0.0),
+            unit,
+            min: None,
+            max: None,
+            nominal: Some(nominal),
+            description,
+            step_deps: vec![],
+            init_deps: vec![],
+        });
+    }
     for (i, &(name, unit, nominal, description)) in OUTPUTS.iter().enumerate() {
         vars.push(Var {
             name,
@@ -187,6 +223,23 @@ pub fn variables(params: &[ParamInfo]) -> Vec<Var> {
         max: None,
         nominal: None,
         description: "false: both chambers start at the null-valve balance (p_S+p_T)/2; true: at p_A_0 and p_B_0",
+        step_deps: vec![],
+        init_deps: vec![],
+    });
+    vars.push(Var {
+        name: "coupling",
+        vr: COUPLING_VR,
+        kind: Kind::Integer,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        role: Role::Coupling,
+        start: Some(COUPLING_TORQUE as f64),
+        unit: "",
+        min: Some(COUPLING_TORQUE as f64),
+        max: Some(COUPLING_MOTION as f64),
+        nominal: None,
+        description: "0 = torque coupling (the FMU integrates the joint mechanics; the arm supplies tau_ext); \
+                      1 = motion coupling (the arm integrates the mechanics and supplies theta_in, omega_in; the FMU returns tau_hyd)",
         step_deps: vec![],
         init_deps: vec![],
     });
