@@ -12,6 +12,10 @@ use std::fmt;
 pub trait OdeSystem<const N: usize> {
     fn rhs(&self, y: &[f64; N]) -> [f64; N];
     fn jacobian(&self, y: &[f64; N]) -> [[f64; N]; N];
+    /// Both at once; systems that can share work between the two override this.
+    fn rhs_and_jacobian(&self, y: &[f64; N]) -> ([f64; N], [[f64; N]; N]) {
+        (self.rhs(y), self.jacobian(y))
+    }
     /// Maps an accepted state back onto the admissible set (e.g. a pressure floor).
     fn project(&self, _y: &mut [f64; N]) {}
 }
@@ -164,7 +168,7 @@ fn rodas4_step<const N: usize, S: OdeSystem<N>>(
     tol: &Tolerances<N>,
     stats: &mut Stats,
 ) -> ([f64; N], f64) {
-    let jac = system.jacobian(y);
+    let (f0, jac) = system.rhs_and_jacobian(y);
     stats.jac_evals += 1;
     let mut g = jac.map(|row| row.map(|v| -v));
     let inv_hg = 1.0 / (h * GAMMA);
@@ -183,7 +187,8 @@ fn rodas4_step<const N: usize, S: OdeSystem<N>>(
                 y_stage[i] += A[stage][j] * kj[i];
             }
         }
-        let f = system.rhs(&y_stage);
+        // Stage 1 is at y itself (A[0] = 0), evaluated with the Jacobian.
+        let f = if stage == 0 { f0 } else { system.rhs(&y_stage) };
         stats.rhs_evals += 1;
         let mut b = f;
         for (j, kj) in k.iter().enumerate().take(stage) {

@@ -21,6 +21,9 @@ impl OdeSystem<N_STATES> for HeldInputs<'_> {
     fn jacobian(&self, y: &StateVec) -> physics::Jacobian {
         physics::jacobian(self.params, &self.inputs, y)
     }
+    fn rhs_and_jacobian(&self, y: &StateVec) -> (StateVec, physics::Jacobian) {
+        physics::rhs_and_jacobian(self.params, &self.inputs, y)
+    }
     fn project(&self, y: &mut StateVec) {
         physics::project(self.params, y)
     }
@@ -42,10 +45,15 @@ impl OdeSystem<N_STATES> for ImposedMotion<'_> {
         f
     }
     fn jacobian(&self, y: &StateVec) -> physics::Jacobian {
-        let mut jac = self.held.jacobian(y);
+        self.rhs_and_jacobian(y).1
+    }
+    fn rhs_and_jacobian(&self, y: &StateVec) -> (StateVec, physics::Jacobian) {
+        let (mut f, mut jac) = self.held.rhs_and_jacobian(y);
+        f[THETA] = self.omega;
+        f[OMEGA] = 0.0;
         jac[THETA] = [0.0; N_STATES];
         jac[OMEGA] = [0.0; N_STATES];
-        jac
+        (f, jac)
     }
     fn project(&self, y: &mut StateVec) {
         self.held.project(y)

@@ -133,6 +133,7 @@ struct Eval {
     dtau_stop: [f64; 2], // [d/dtheta, d/domega]
 }
 
+#[inline(always)]
 fn evaluate(p: &Params, inp: &Inputs, y: &StateVec) -> Eval {
     let x_v = y[X_V];
     let (p_a, p_b, theta, omega) = (y[P_A], y[P_B], y[THETA], y[OMEGA]);
@@ -216,10 +217,25 @@ fn spool_command(p: &Params, inp: &Inputs) -> f64 {
 
 /// Right-hand side dy/dt of the joint ODE.
 pub fn rhs(p: &Params, inp: &Inputs, y: &StateVec) -> StateVec {
+    rhs_of(p, inp, y, &evaluate(p, inp, y))
+}
+
+/// Analytic Jacobian d(rhs)/dy, row i = d(y_i')/dy.
+pub fn jacobian(p: &Params, inp: &Inputs, y: &StateVec) -> Jacobian {
+    jacobian_of(p, y, &evaluate(p, inp, y))
+}
+
+/// Both at once, sharing one evaluation of the model (the integrator needs both at each step start).
+pub fn rhs_and_jacobian(p: &Params, inp: &Inputs, y: &StateVec) -> (StateVec, Jacobian) {
     let ev = evaluate(p, inp, y);
+    (rhs_of(p, inp, y, &ev), jacobian_of(p, y, &ev))
+}
+
+#[inline(always)]
+fn rhs_of(p: &Params, inp: &Inputs, y: &StateVec, ev: &Eval) -> StateVec {
     let wn = 2.0 * std::f64::consts::PI * p.f_n;
     let (v_a, v_b) = chamber_volumes(p, y[THETA]);
-    let (net_a, net_b) = net_flows(p, &ev, y[OMEGA]);
+    let (net_a, net_b) = net_flows(p, ev, y[OMEGA]);
     let mut dp_a = bulk_modulus(p, y[P_A]).0 / v_a * net_a;
     let mut dp_b = bulk_modulus(p, y[P_B]).0 / v_b * net_b;
     if floored(y[P_A], dp_a, p.p_vap) {
@@ -239,12 +255,11 @@ pub fn rhs(p: &Params, inp: &Inputs, y: &StateVec) -> StateVec {
     ]
 }
 
-/// Analytic Jacobian d(rhs)/dy, row i = d(y_i')/dy.
-pub fn jacobian(p: &Params, inp: &Inputs, y: &StateVec) -> Jacobian {
-    let ev = evaluate(p, inp, y);
+#[inline(always)]
+fn jacobian_of(p: &Params, y: &StateVec, ev: &Eval) -> Jacobian {
     let wn = 2.0 * std::f64::consts::PI * p.f_n;
     let (v_a, v_b) = chamber_volumes(p, y[THETA]);
-    let (net_a, net_b) = net_flows(p, &ev, y[OMEGA]);
+    let (net_a, net_b) = net_flows(p, ev, y[OMEGA]);
     let (beta_a, dbeta_a) = bulk_modulus(p, y[P_A]);
     let (beta_b, dbeta_b) = bulk_modulus(p, y[P_B]);
     let mut jac = [[0.0; N_STATES]; N_STATES];
