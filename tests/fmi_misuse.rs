@@ -600,7 +600,7 @@ fn cases() -> Vec<Case> {
             deserialize_expect(f, &snap.to_bytes())
         }),
         case(StepComplete, "fmi2DeSerializeFMUstate", "checksummed garbage payload", s(Error), &["unreadable"], |f| {
-            deserialize_expect(f, &frame(STATE_FORMAT_VERSION, b"{\"phase\": 17, \"model\": [}"))
+            deserialize_expect(f, &waterjoint::fmi::instance::frame_state(STATE_FORMAT_VERSION, b"{\"phase\": 17, \"model\": [}"))
         }),
         case(StepComplete, "fmi2DeSerializeFMUstate", "valid bytes", s(OK), &[], |f| deserialize_expect(f, &valid_state_bytes())),
         case(Instantiated, "fmi2GetFMUstate", "of an instantiated FMU", s(OK), &[], |f| {
@@ -680,20 +680,6 @@ fn cases() -> Vec<Case> {
         }),
         case(NoInstance, "fmi2Instantiate", "resources NULL", Instance, &[], |f| instantiate(f, Some("x"), FMI2_CO_SIMULATION, Some(GUID), None, true)),
     ]
-}
-
-fn fnv64(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf29ce484222325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x100000001b3))
-}
-
-/// A serialized-state frame around `payload`, with a correct length and checksum.
-fn frame(version: u32, payload: &[u8]) -> Vec<u8> {
-    let mut out = b"WJFMUST\0".to_vec();
-    out.extend_from_slice(&version.to_le_bytes());
-    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-    out.extend_from_slice(payload);
-    out.extend_from_slice(&fnv64(payload).to_le_bytes());
-    out
 }
 
 fn status_name(o: Outcome) -> String {

@@ -438,20 +438,6 @@ pub fn valid_state() -> &'static [u8] {
     })
 }
 
-fn fnv64(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf29ce484222325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x100000001b3))
-}
-
-/// Frames `payload` as a serialized state with a correct length and checksum.
-pub fn frame(version: u32, payload: &[u8]) -> Vec<u8> {
-    let mut out = b"WJFMUST\0".to_vec();
-    out.extend_from_slice(&version.to_le_bytes());
-    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-    out.extend_from_slice(payload);
-    out.extend_from_slice(&fnv64(payload).to_le_bytes());
-    out
-}
-
 /// Byte ranges of the numbers in a JSON text.
 fn number_spans(text: &str) -> Vec<(usize, usize)> {
     let b = text.as_bytes();
@@ -478,7 +464,7 @@ pub fn state_bytes(data: &[u8]) -> bool {
     let mut input = Input::new(data);
     let bytes: Vec<u8> = match input.u8() % 5 {
         0 => input.rest().to_vec(),
-        1 => frame(STATE_FORMAT_VERSION, input.rest()),
+        1 => waterjoint::fmi::instance::frame_state(STATE_FORMAT_VERSION, input.rest()),
         2 => {
             // Replace numbers of a valid payload by other numbers: well-formed JSON with
             // values anywhere, which reaches the consistency checks and the integrator.
@@ -496,7 +482,7 @@ pub fn state_bytes(data: &[u8]) -> bool {
                 };
                 text.replace_range(a..b, &replacement);
             }
-            frame(STATE_FORMAT_VERSION, text.as_bytes())
+            waterjoint::fmi::instance::frame_state(STATE_FORMAT_VERSION, text.as_bytes())
         }
         _ => {
             // Splice the input into the payload of a valid state and fix the frame.
@@ -507,7 +493,7 @@ pub fn state_bytes(data: &[u8]) -> bool {
             let mut p = payload[..at].to_vec();
             p.extend_from_slice(input.rest());
             p.extend_from_slice(payload.get(at + cut..).unwrap_or(&[]));
-            frame(STATE_FORMAT_VERSION, &p)
+            waterjoint::fmi::instance::frame_state(STATE_FORMAT_VERSION, &p)
         }
     };
     let messages = AtomicUsize::new(0);

@@ -290,16 +290,21 @@ fn fnv64(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf29ce484222325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x100000001b3))
 }
 
+/// Frames a payload as serialized-state bytes of format `version`, with its length and
+/// checksum (public so that tests and fuzzers can craft well-framed, bad payloads).
+pub fn frame_state(version: u32, payload: &[u8]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(payload.len() + 28);
+    out.extend_from_slice(STATE_MAGIC);
+    out.extend_from_slice(&version.to_le_bytes());
+    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    out.extend_from_slice(payload);
+    out.extend_from_slice(&fnv64(payload).to_le_bytes());
+    out
+}
+
 impl Snapshot {
     pub fn to_bytes(&self) -> Vec<u8> {
-        let payload = serde_json::to_vec(self).expect("a snapshot always serializes");
-        let mut out = Vec::with_capacity(payload.len() + 28);
-        out.extend_from_slice(STATE_MAGIC);
-        out.extend_from_slice(&STATE_FORMAT_VERSION.to_le_bytes());
-        out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-        out.extend_from_slice(&payload);
-        out.extend_from_slice(&fnv64(&payload).to_le_bytes());
-        out
+        frame_state(STATE_FORMAT_VERSION, &serde_json::to_vec(self).expect("a snapshot always serializes"))
     }
 
     pub fn from_bytes(bytes: &[u8]) -> Result<Snapshot, String> {
