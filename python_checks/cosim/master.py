@@ -1,14 +1,14 @@
 """A small fmpy co-simulation master: builds the pythonfmu FMUs, instantiates
 FMU2Slave components and steps them at a fixed communication step."""
 import pathlib
-import shutil
 import subprocess
 import sys
-import tempfile
-import zipfile
 
-from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave
+
+# The FMU unzipped once with its model description: the helper the FMU checks use.
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
+from fmu_helpers import Fmu as Unzipped  # noqa: E402
 
 HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
@@ -27,21 +27,6 @@ def build_fmus(outdir):
         paths[name] = outdir / f"{name}.fmu"
         assert paths[name].is_file(), f"pythonfmu did not write {paths[name]}"
     return paths
-
-
-class Unzipped:
-    """An FMU unzipped once; instances share the directory."""
-
-    def __init__(self, path):
-        self.path = pathlib.Path(path)
-        self.dir = pathlib.Path(tempfile.mkdtemp(prefix=f"cosim-{self.path.stem}-"))
-        with zipfile.ZipFile(self.path) as zf:
-            zf.extractall(self.dir)
-        self.md = read_model_description(str(self.path))
-        self.vars = {v.name: v for v in self.md.modelVariables}
-
-    def close(self):
-        shutil.rmtree(self.dir, ignore_errors=True)
 
 
 class Component:
