@@ -52,42 +52,40 @@ fn empty() -> Trace {
     Trace { theta: vec![], omega: vec![], p_a: vec![], p_b: vec![], tau_hyd: vec![] }
 }
 
-/// The reference: torque coupling, Maestro defaults with gravity, tolerance 1e-9.
-fn torque_run() -> Trace {
-    let mut f = Fmu::new("torque");
+/// Runs STEPS steps of 1 ms from theta_0 = 0.2 at tolerance 1e-9, setting the
+/// inputs of step k with `inputs(k)` before it, and records every communication point.
+fn run(name: &str, motion: bool, inputs: impl Fn(usize) -> Vec<(u32, f64)>) -> Trace {
+    let mut f = Fmu::new(name);
     assert_eq!(f.setup(Some(1e-9), 0.0), Status::Ok);
+    if motion {
+        assert_eq!(set_int(&mut f, COUPLING_VR, COUPLING_MOTION), Status::Ok);
+    }
     assert_eq!(f.set("theta_0", 0.2), Status::Ok);
     assert_eq!(f.enter(), Status::Ok);
     assert_eq!(f.exit(), Status::Ok, "{:?}", f.logs());
     let mut tr = empty();
     for k in 0..STEPS {
         record(&mut f, &mut tr);
-        assert_eq!(f.set("u", command(k)), Status::Ok);
+        assert_eq!(f.set_real(&inputs(k)), Status::Ok);
         assert_eq!(f.step(k as f64 * H, H), Status::Ok, "{:?}", f.logs());
     }
     record(&mut f, &mut tr);
     tr
 }
 
+/// The reference: torque coupling, Maestro defaults with gravity.
+fn torque_run() -> Trace {
+    run("torque", false, |k| vec![(vr("u"), command(k))])
+}
+
 /// The same command in motion coupling, the reference's motion imposed. `mean_speed`:
 /// omega_in = (theta_{k+1} - theta_k)/h (the step's displacement, as an arm model that
 /// integrates its mechanics would hand over); otherwise the sampled omega_k.
 fn motion_run(reference: &Trace, mean_speed: bool) -> Trace {
-    let mut f = Fmu::new("motion");
-    assert_eq!(f.setup(Some(1e-9), 0.0), Status::Ok);
-    assert_eq!(set_int(&mut f, COUPLING_VR, COUPLING_MOTION), Status::Ok);
-    assert_eq!(f.set("theta_0", 0.2), Status::Ok);
-    assert_eq!(f.enter(), Status::Ok);
-    assert_eq!(f.exit(), Status::Ok, "{:?}", f.logs());
-    let mut tr = empty();
-    for k in 0..STEPS {
-        record(&mut f, &mut tr);
+    run("motion", true, |k| {
         let omega = if mean_speed { (reference.theta[k + 1] - reference.theta[k]) / H } else { reference.omega[k] };
-        assert_eq!(f.set_real(&[(vr("theta_in"), reference.theta[k]), (vr("omega_in"), omega), (vr("u"), command(k))]), Status::Ok);
-        assert_eq!(f.step(k as f64 * H, H), Status::Ok, "{:?}", f.logs());
-    }
-    record(&mut f, &mut tr);
-    tr
+        vec![(vr("theta_in"), reference.theta[k]), (vr("omega_in"), omega), (vr("u"), command(k))]
+    })
 }
 
 fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
