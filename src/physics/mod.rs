@@ -98,7 +98,7 @@ fn opening(x: f64, x_d: f64) -> (f64, f64) {
 /// Effective bulk modulus with entrained air (isothermal gas of volume fraction
 /// alpha_air at 1 bar), with d(beta_eff)/dp. Equal to beta when alpha_air = 0.
 #[inline]
-fn bulk_modulus(p: &Params, pressure: f64) -> (f64, f64) {
+pub(crate) fn bulk_modulus(p: &Params, pressure: f64) -> (f64, f64) {
     if p.alpha_air == 0.0 {
         return (p.beta, 0.0);
     }
@@ -120,17 +120,12 @@ struct Eval {
     q_bt: f64,
     q_l: f64,
     tau_hyd: f64,
-    tau_f: f64,
-    tau_g: f64,
-    tau_stop: f64,
+    lt: LoadTorques,
     // derivatives of the flows
     dq_pa: [f64; 2], // [d/dx, d/dp_A]
     dq_at: [f64; 2],
     dq_pb: [f64; 2], // [d/dx, d/dp_B]
     dq_bt: [f64; 2],
-    dtau_f_domega: f64,
-    dtau_g_dtheta: f64,
-    dtau_stop: [f64; 2], // [d/dtheta, d/domega]
 }
 
 #[inline(always)]
@@ -154,6 +149,45 @@ fn evaluate(p: &Params, inp: &Inputs, y: &StateVec) -> Eval {
     let (g_pb, dg_pb) = orifice(inp.p_s - p_b, p.p_tr);
     let (g_bt, dg_bt) = orifice(p_b - inp.p_t, p.p_tr);
 
+    let lt = load_torques(p, theta, omega);
+
+    Eval {
+        x,
+        dx_dxv,
+        q_pa: k_v * a_pa * g_pa,
+        q_at: k_v * a_at * g_at,
+        q_pb: k_v * a_pb * g_pb,
+        q_bt: k_v * a_bt * g_bt,
+        q_l: p.c_l * (p_a - p_b),
+        tau_hyd: p.d * (p_a - p_b),
+        dq_pa: [k_v * da_pa * g_pa, -k_v * a_pa * dg_pa],
+        dq_at: [k_v * da_at * g_at, k_v * a_at * dg_at],
+        dq_pb: [k_v * da_pb * g_pb, -k_v * a_pb * dg_pb],
+        dq_bt: [k_v * da_bt * g_bt, k_v * a_bt * dg_bt],
+        lt,
+    }
+}
+
+/// The torques on the vane besides the hydraulic one (friction, gravity, end stops),
+/// with their derivatives: shared by both valve types' joints.
+pub(crate) struct LoadTorques {
+    pub tau_f: f64,
+    pub tau_g: f64,
+    pub tau_stop: f64,
+    pub dtau_f_domega: f64,
+    pub dtau_g_dtheta: f64,
+    pub dtau_stop: [f64; 2], // [d/dtheta, d/domega]
+}
+
+impl LoadTorques {
+    /// Net torque accelerating the vane, for a hydraulic torque `tau_hyd`.
+    pub fn net(&self, p: &Params, tau_hyd: f64, tau_ext: f64) -> f64 {
+        tau_hyd - self.tau_f - self.tau_g - p.tau_offset + tau_ext + self.tau_stop
+    }
+}
+
+#[inline(always)]
+pub(crate) fn load_torques(p: &Params, theta: f64, omega: f64) -> LoadTorques {
     let s = (omega / p.omega_reg).tanh();
     let ds = (1.0 - s * s) / p.omega_reg;
     let e = (-omega.abs() / p.omega_s).exp();
@@ -173,30 +207,10 @@ fn evaluate(p: &Params, inp: &Inputs, y: &StateVec) -> Eval {
     } else {
         (0.0, [0.0, 0.0])
     };
-
-    Eval {
-        x,
-        dx_dxv,
-        q_pa: k_v * a_pa * g_pa,
-        q_at: k_v * a_at * g_at,
-        q_pb: k_v * a_pb * g_pb,
-        q_bt: k_v * a_bt * g_bt,
-        q_l: p.c_l * (p_a - p_b),
-        tau_hyd: p.d * (p_a - p_b),
-        tau_f,
-        tau_g,
-        tau_stop,
-        dq_pa: [k_v * da_pa * g_pa, -k_v * a_pa * dg_pa],
-        dq_at: [k_v * da_at * g_at, k_v * a_at * dg_at],
-        dq_pb: [k_v * da_pb * g_pb, -k_v * a_pb * dg_pb],
-        dq_bt: [k_v * da_bt * g_bt, k_v * a_bt * dg_bt],
-        dtau_f_domega,
-        dtau_g_dtheta,
-        dtau_stop,
-    }
+    LoadTorques { tau_f, tau_g, tau_stop, dtau_f_domega, dtau_g_dtheta, dtau_stop }
 }
 
-fn chamber_volumes(p: &Params, theta: f64) -> (f64, f64) {
+pub(crate) fn chamber_volumes(p: &Params, theta: f64) -> (f64, f64) {
     (p.v_0 + p.d * (theta - p.theta_min), p.v_0 + p.d * (p.theta_max - theta))
 }
 
@@ -207,7 +221,7 @@ fn net_flows(p: &Params, ev: &Eval, omega: f64) -> (f64, f64) {
 
 /// Cavitation floor: a chamber at or below the vapour pressure cannot fall further.
 #[inline]
-fn floored(pressure: f64, rate: f64, p_vap: f64) -> bool {
+pub(crate) fn floored(pressure: f64, rate: f64, p_vap: f64) -> bool {
     pressure <= p_vap && rate < 0.0
 }
 
@@ -244,7 +258,7 @@ fn rhs_of(p: &Params, inp: &Inputs, y: &StateVec, ev: &Eval) -> StateVec {
     if floored(y[P_B], dp_b, p.p_vap) {
         dp_b = 0.0;
     }
-    let torque = ev.tau_hyd - ev.tau_f - ev.tau_g - p.tau_offset + inp.tau_ext + ev.tau_stop;
+    let torque = ev.lt.net(p, ev.tau_hyd, inp.tau_ext);
     [
         y[V_V],
         wn * wn * (spool_command(p, inp) - y[X_V]) - 2.0 * p.zeta * wn * y[V_V],
@@ -291,8 +305,8 @@ fn jacobian_of(p: &Params, y: &StateVec, ev: &Eval) -> Jacobian {
     let row = &mut jac[OMEGA];
     row[P_A] = p.d / p.j;
     row[P_B] = -p.d / p.j;
-    row[THETA] = (-ev.dtau_g_dtheta + ev.dtau_stop[0]) / p.j;
-    row[OMEGA] = (-ev.dtau_f_domega + ev.dtau_stop[1]) / p.j;
+    row[THETA] = (-ev.lt.dtau_g_dtheta + ev.lt.dtau_stop[0]) / p.j;
+    row[OMEGA] = (-ev.lt.dtau_f_domega + ev.lt.dtau_stop[1]) / p.j;
     jac
 }
 
@@ -306,7 +320,7 @@ pub fn outputs(p: &Params, inp: &Inputs, y: &StateVec) -> Outputs {
         p_b: y[P_B],
         x_v: ev.x,
         tau_hyd: ev.tau_hyd,
-        tau_fric: ev.tau_f,
+        tau_fric: ev.lt.tau_f,
         q_a: ev.q_pa - ev.q_at,
         q_b: ev.q_pb - ev.q_bt,
         q_s: ev.q_pa + ev.q_pb,

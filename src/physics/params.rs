@@ -40,6 +40,8 @@ include!("../param_list.rs");
 pub enum ParamError {
     Unknown(String),
     OutOfRange { name: String, value: f64, allowed: String },
+    /// A set of parameters that is inconsistent as a whole.
+    Invalid(String),
 }
 
 impl fmt::Display for ParamError {
@@ -49,6 +51,7 @@ impl fmt::Display for ParamError {
             ParamError::OutOfRange { name, value, allowed } => {
                 write!(f, "parameter {name} = {value} is out of range: must be {allowed}")
             }
+            ParamError::Invalid(why) => f.write_str(why),
         }
     }
 }

@@ -10,11 +10,13 @@
 //! Method and every choice the seed leaves open: docs/pressure-valve.md.
 
 pub mod analysis;
+pub mod joint;
 pub mod model;
 pub mod params;
 pub mod scenarios;
 
 pub use analysis::{Eq30, Eq30Fit, GainPoint};
+pub use joint::PressureJoint;
 pub use model::{PvInputs, PvSystem};
 pub use params::{maestro_chamber_volume, PvParams, DEAD_VOLUME_FRACTIONS, LEAKY_C_FB};
 pub use scenarios::{run_scenarios, summarize, Summary};

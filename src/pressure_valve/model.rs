@@ -144,15 +144,18 @@ pub fn flows(p: &PvParams, y: &State) -> PvFlows {
     PvFlows { q_or, q_noz, q_sl, q_op, q_1s, q_1r, q_2s, q_2r, q_f, q_out, f_ss, f_tr, f_v }
 }
 
-/// Right-hand side dy/dt.
-pub fn rhs(p: &PvParams, inp: &PvInputs, y: &State) -> State {
+/// Derivatives of the valve's own states (flapper, pilot chambers, spool) and the net
+/// flows it delivers into ports 1 and 2 (metering edges, outlet-to-pilot leakage and the
+/// feedback pistons' displacement), for the port pressures in `y`. The load (dead volumes
+/// or an actuator) adds its own flows and compressibility.
+pub fn valve_rhs(p: &PvParams, inp: &PvInputs, y: &State) -> ([f64; 6], [f64; 2], PvFlows) {
     let fl = flows(p, y);
     let (a1, a2) = (p.a1(), p.a2());
     let (x_f, v_f, x_s, v_s) = (y[X_F], y[V_F], y[X_S], y[V_S]);
     let (pr, pl, p1, p2) = (y[P_R], y[P_L], y[P_1], y[P_2]);
 
-    // armature-flapper (eq. 4): M_f x'' + B_f x' + (K_f - K_m) x = A_n (P'' - P') + K_g i
-    let a_f = (p.a_n() * (pl - pr) + p.k_g * inp.current - p.k_f_net() * x_f - p.b_f * v_f) / p.m_f;
+    // armature-flapper (eq. 4): M_f x'' + B_f x' + (K_f - K_m) x = A_n (P'' - P') + K_g (i + i_0)
+    let a_f = (p.a_n() * (pl - pr) + p.k_g * (inp.current + p.i_0) - p.k_f_net() * x_f - p.b_f * v_f) / p.m_f;
 
     // pilot chambers (eq. 6): V' = V0 + A1 x_s grows as the spool moves +x
     let v_r = (p.v_p0 + a1 * x_s).max(0.05 * p.v_p0);
@@ -163,14 +166,20 @@ pub fn rhs(p: &PvParams, inp: &PvInputs, y: &State) -> State {
     // spool (eq. 10), feedback with the stabilising sign
     let a_s = (a1 * (pr - pl) - a2 * (p1 - p2) - 2.0 * p.k_s * x_s - fl.f_v - fl.f_ss - fl.f_tr + inp.f_ext) / p.m_s;
 
-    // ports + chambers (eqs. 14-17 and 22-23 combined, one pressure per side);
-    // the feedback piston of port 1 displaces A2 x_s' into port 1
-    let v1 = p.v_port + p.v_dead;
-    let v2 = p.v_port + p.v_dead;
-    let dp1 = p.beta / v1 * (fl.q_1s - fl.q_1r - fl.q_f - fl.q_op[1] - fl.q_out[0] + a2 * v_s);
-    let dp2 = p.beta / v2 * (fl.q_2s - fl.q_2r + fl.q_f - fl.q_op[0] - fl.q_out[1] - a2 * v_s);
+    // ports (eqs. 14-17): the feedback piston of port 1 displaces A2 x_s' into port 1
+    let q_ports = [fl.q_1s - fl.q_1r - fl.q_op[1] + a2 * v_s, fl.q_2s - fl.q_2r - fl.q_op[0] - a2 * v_s];
+    ([v_f, a_f, dpr, dpl, v_s, a_s], q_ports, fl)
+}
 
-    [v_f, a_f, dpr, dpl, v_s, a_s, dp1, dp2]
+/// Right-hand side dy/dt of the valve on its blocked-port test load (dead volumes).
+pub fn rhs(p: &PvParams, inp: &PvInputs, y: &State) -> State {
+    let (valve, q_ports, fl) = valve_rhs(p, inp, y);
+    // ports + dead volumes (eqs. 14-17 and 22-23 combined, one pressure per side)
+    let volume = p.v_port + p.v_dead;
+    let dp1 = p.beta / volume * (q_ports[0] - fl.q_f - fl.q_out[0]);
+    let dp2 = p.beta / volume * (q_ports[1] + fl.q_f - fl.q_out[1]);
+    let [d0, d1, d2, d3, d4, d5] = valve;
+    [d0, d1, d2, d3, d4, d5, dp1, dp2]
 }
 
 /// Typical magnitudes of the states, for finite-difference steps and tolerances.
@@ -179,23 +188,27 @@ pub fn state_scales(p: &PvParams) -> State {
     [p.x_fo, p.x_fo * 1e3, press, press, p.x_o * 10.0, p.x_o * 1e4, press, press]
 }
 
-/// Finite-difference Jacobian d(rhs)/dy (central differences, row i = d(y_i')/dy).
-pub fn jacobian(p: &PvParams, inp: &PvInputs, y: &State) -> [[f64; N]; N] {
-    let scales = state_scales(p);
-    let mut jac = [[0.0; N]; N];
-    for j in 0..N {
+/// Central finite-difference Jacobian of `f` (row i = d f_i / dy), steps scaled by `scales`.
+pub fn fd_jacobian<const M: usize>(f: impl Fn(&[f64; M]) -> [f64; M], y: &[f64; M], scales: &[f64; M]) -> [[f64; M]; M] {
+    let mut jac = [[0.0; M]; M];
+    for j in 0..M {
         let h = 1e-6 * scales[j].max(y[j].abs() * 1e-2);
         let mut yp = *y;
         let mut ym = *y;
         yp[j] += h;
         ym[j] -= h;
-        let fp = rhs(p, inp, &yp);
-        let fm = rhs(p, inp, &ym);
-        for i in 0..N {
+        let fp = f(&yp);
+        let fm = f(&ym);
+        for i in 0..M {
             jac[i][j] = (fp[i] - fm[i]) / (2.0 * h);
         }
     }
     jac
+}
+
+/// Finite-difference Jacobian d(rhs)/dy of the blocked-port valve.
+pub fn jacobian(p: &PvParams, inp: &PvInputs, y: &State) -> [[f64; N]; N] {
+    fd_jacobian(|y| rhs(p, inp, y), y, &state_scales(p))
 }
 
 /// d(rhs)/d(current), the input column of the linearisation.

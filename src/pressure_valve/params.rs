@@ -33,6 +33,9 @@ pub struct PvParams {
     pub k_m: f64,
     /// Magnetic force per current K_gi L_g / L_n [N/A].
     pub k_g: f64,
+    /// Null bias of the torque motor, as a current added to the command [A] (0 by design).
+    #[serde(default)]
+    pub i_0: f64,
 
     // --- flapper-nozzle amplifier, eqs. 6-7 ---
     /// Nozzle diameter D_m [m] (curtain area pi D_m (x_fo -+ x_f), force area pi D_m^2/4).
@@ -119,6 +122,7 @@ impl PvParams {
             k_f: 8.0e4,
             k_m: 3.0e4,
             k_g: 130.0,
+            i_0: 0.0,
 
             d_n: 0.3e-3,
             x_fo: 30e-6,
@@ -219,6 +223,9 @@ impl PvParams {
             if !(v.is_finite() && v > 0.0) {
                 return Err(format!("pressure valve parameter {name} = {v} must be finite and > 0"));
             }
+        }
+        if !self.i_0.is_finite() {
+            return Err(format!("pressure valve parameter i_0 = {} must be finite", self.i_0));
         }
         let non_negative = [
             ("b_f", self.b_f),

@@ -1,0 +1,92 @@
+//! The joint driven by the pressure servovalve (valve_type 1): it holds the blocked-port
+//! pressure gain on a held vane, and it turns a current into a torque on a free one.
+
+use std::time::Instant;
+use waterjoint::joint::Motion;
+use waterjoint::physics::{InitialState, Params, Supply};
+use waterjoint::pressure_valve::{analysis, PressureJoint, PvParams};
+
+fn joint(valve: PvParams) -> PressureJoint {
+    let params = Params::maestro_water();
+    let supply = Supply { p_s: valve.p_s, p_t: valve.p_t };
+    PressureJoint::new(params, valve, supply, &InitialState::default(), 1e-6, 0.0).unwrap()
+}
+
+fn run(j: &mut PressureJoint, seconds: f64) {
+    let steps = (seconds / 1e-3).round() as usize;
+    for k in 1..=steps {
+        j.advance_to(k as f64 * 1e-3).unwrap();
+    }
+}
+
+#[test]
+fn held_vane_reaches_the_blocked_port_pressure_gain() {
+    for valve in [PvParams::design(), PvParams::leaky_prototype()] {
+        let mut j = joint(valve.clone());
+        // no cross-vane leakage: the chambers are then the blocked ports' dead volumes
+        j.params.c_l = 0.0;
+        j.motion = Some(Motion { theta: 0.0, omega: 0.0 });
+        j.current_ma = 10.0;
+        let t0 = Instant::now();
+        run(&mut j, 1.0);
+        let (out, [x_s, dp_pilot]) = j.outputs();
+        let dp = out.p_a - out.p_b;
+        let expected = analysis::delta_p_at(&valve, 10e-3).unwrap();
+        eprintln!("c_fb {:.1e}: dp {:.2} bar (blocked ports {:.2} bar), x_s {x_s:.2e} m, pilot {:.1} bar, 1 s in {:?}, {} steps",
+            valve.c_fb, dp * 1e-5, expected * 1e-5, dp_pilot * 1e-5, t0.elapsed(), j.stats.accepted);
+        assert!((dp - expected).abs() < 0.005 * expected, "held vane: {dp} Pa vs blocked-port {expected} Pa");
+    }
+}
+
+#[test]
+fn zero_current_keeps_a_balanced_joint_at_rest() {
+    let mut j = joint(PvParams::design());
+    let mut free = j.params.clone();
+    free.m_x = 0.0;
+    free.m_y = 0.0;
+    j.params = free;
+    run(&mut j, 0.5);
+    let (out, _) = j.outputs();
+    assert!(out.theta.abs() < 1e-6 && out.omega.abs() < 1e-5, "drifted: theta {} omega {}", out.theta, out.omega);
+}
+
+#[test]
+fn current_sets_the_torque_the_load_must_overcome() {
+    // A pressure valve is a torque source: the vane moves the way the external torque
+    // loses or wins against D * dp(i). The flow the moving vane takes from the valve
+    // lowers dp (and the flow it pushes back raises it) until the speed settles where the
+    // hydraulic torque balances the load: between the load and D * dp(i).
+    let valve = PvParams::design();
+    let expected = Params::maestro_water().d * analysis::delta_p_at(&valve, 5e-3).unwrap();
+    for (load, direction) in [(-0.8, 1.0), (-1.2, -1.0)] {
+        let mut j = joint(valve.clone());
+        j.params.m_x = 0.0;
+        j.params.m_y = 0.0;
+        j.current_ma = 5.0;
+        j.inputs.tau_ext = load * expected;
+        run(&mut j, 1.0);
+        let (out, _) = j.outputs();
+        assert!(out.omega * direction > 0.05, "load {load}: omega {}", out.omega);
+        let (lo, hi) = if direction > 0.0 { (-j.inputs.tau_ext, expected) } else { (expected, -j.inputs.tau_ext) };
+        assert!(out.tau_hyd > lo && out.tau_hyd < hi, "load {load}: tau_hyd {} not in ({lo}, {hi})", out.tau_hyd);
+    }
+}
+
+#[test]
+fn held_vane_pressure_does_not_depend_on_the_angle() {
+    let valve = PvParams::design();
+    let dp_at = |theta: f64| {
+        let mut j = joint(valve.clone());
+        j.params.c_l = 0.0;
+        j.motion = Some(Motion { theta, omega: 0.0 });
+        j.current_ma = -7.0;
+        run(&mut j, 0.6);
+        let (out, _) = j.outputs();
+        out.p_a - out.p_b
+    };
+    let (low, mid, high) = (dp_at(-1.5), dp_at(0.0), dp_at(1.5));
+    let expected = analysis::delta_p_at(&valve, -7e-3).unwrap();
+    for dp in [low, mid, high] {
+        assert!((dp - expected).abs() < 0.005 * expected.abs(), "{dp} vs {expected}");
+    }
+}
