@@ -75,11 +75,14 @@ fn write_description(guid: &str) -> String {
     put(Event::Start(element("UnitDefinitions", &[])));
     for unit in UNITS.iter().filter(|u| vars.iter().any(|v| v.unit == u.name)) {
         put(Event::Start(element("Unit", &[("name", unit.name.into())])));
-        let exps: Vec<(&str, String)> = [("kg", unit.kg), ("m", unit.m), ("s", unit.s), ("rad", unit.rad)]
+        let mut exps: Vec<(&str, String)> = [("kg", unit.kg), ("m", unit.m), ("s", unit.s), ("A", unit.a), ("rad", unit.rad)]
             .into_iter()
             .filter(|(_, e)| *e != 0)
             .map(|(k, e)| (k, e.to_string()))
             .collect();
+        if unit.factor != 1.0 {
+            exps.push(("factor", number(unit.factor)));
+        }
         put(Event::Empty(element("BaseUnit", &exps)));
         for (name, factor) in unit.display {
             put(Event::Empty(element("DisplayUnit", &[("name", (*name).into()), ("factor", number(*factor))])));

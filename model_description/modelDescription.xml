@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{92f5d5f5-271a-25fc-0003-2118247e17e3}" description="Water-hydraulic robot joint: four-way servovalve driving a rotary vane actuator with its load (spec v1)" author="WaterJoint" version="0.1.0" generationTool="WaterJoint build.rs" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{38abcad1-d048-23ac-b026-3a695b841613}" description="Water-hydraulic robot joint: four-way servovalve driving a rotary vane actuator with its load (spec v1)" author="WaterJoint" version="0.1.0" generationTool="WaterJoint build.rs" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WaterJoint" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -43,6 +43,16 @@
     <Unit name="N.m.s/rad">
       <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
     </Unit>
+    <Unit name="mA">
+      <BaseUnit A="1" factor="0.001"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+      <DisplayUnit name="um" factor="1000000"/>
+    </Unit>
+    <Unit name="N/A">
+      <BaseUnit kg="1" m="1" s="-2" A="-1"/>
+    </Unit>
     <Unit name="N.m/rad">
       <BaseUnit kg="1" m="2" s="-2" rad="-1"/>
     </Unit>
@@ -57,7 +67,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" tolerance="1e-6" stepSize="0.001"/>
   <ModelVariables>
-    <ScalarVariable name="u" valueReference="0" description="Servovalve command, normalised; saturates at +-1" causality="input" variability="continuous">
+    <ScalarVariable name="u" valueReference="0" description="Flow servovalve command, normalised; saturates at +-1; used only when valve_type = 0" causality="input" variability="continuous">
       <Real start="0" nominal="1"/>
     </ScalarVariable>
     <ScalarVariable name="tau_ext" valueReference="1" description="External torque on the joint" causality="input" variability="continuous">
@@ -68,6 +78,9 @@
     </ScalarVariable>
     <ScalarVariable name="p_T" valueReference="3" description="Tank pressure (absolute); at least fluid.p_vap" causality="input" variability="continuous">
       <Real unit="Pa" displayUnit="bar" start="100000" min="0" nominal="100000"/>
+    </ScalarVariable>
+    <ScalarVariable name="i" valueReference="4" description="Torque-motor current of the pressure servovalve (210 bar at 10 mA); used only when valve_type = 1" causality="input" variability="continuous">
+      <Real unit="mA" start="0" nominal="10"/>
     </ScalarVariable>
     <ScalarVariable name="theta_in" valueReference="50" description="Imposed vane angle at the start of each step; used only when coupling = 1 (motion)" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" start="0" nominal="1"/>
@@ -87,7 +100,7 @@
     <ScalarVariable name="p_B" valueReference="13" description="Pressure in chamber B (absolute)" causality="output" variability="continuous">
       <Real unit="Pa" displayUnit="bar" nominal="1e7"/>
     </ScalarVariable>
-    <ScalarVariable name="x_v" valueReference="14" description="Spool position seen by the metering edges, clamped to +-1" causality="output" variability="continuous">
+    <ScalarVariable name="x_v" valueReference="14" description="Flow servovalve: spool position seen by the metering edges, clamped to +-1 (0 when valve_type = 1)" causality="output" variability="continuous">
       <Real nominal="1"/>
     </ScalarVariable>
     <ScalarVariable name="tau_hyd" valueReference="15" description="Hydraulic torque D*(p_A - p_B)" causality="output" variability="continuous">
@@ -111,8 +124,17 @@
     <ScalarVariable name="Q_L" valueReference="21" description="Cross-vane leakage flow from A to B" causality="output" variability="continuous">
       <Real unit="m3/s" displayUnit="L/min" nominal="1e-5"/>
     </ScalarVariable>
+    <ScalarVariable name="x_s" valueReference="22" description="Pressure servovalve: spool displacement (0 when valve_type = 0)" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="um" nominal="1e-5"/>
+    </ScalarVariable>
+    <ScalarVariable name="dp_pilot" valueReference="23" description="Pressure servovalve: pilot pressure difference P&apos; - P&apos;&apos; (0 when valve_type = 0)" causality="output" variability="continuous">
+      <Real unit="Pa" displayUnit="bar" nominal="1e7"/>
+    </ScalarVariable>
     <ScalarVariable name="explicit_start_pressures" valueReference="0" description="false: both chambers start at the null-valve balance (p_S+p_T)/2; true: at p_A_0 and p_B_0" causality="parameter" variability="fixed">
       <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="valve_type" valueReference="1" description="0 = four-way flow servovalve (spec v1; command u); 1 = CEA pressure-control servovalve (seed 000 4; command i in mA, parameters pvalve.*)" causality="parameter" variability="fixed">
+      <Integer start="0" min="0" max="1"/>
     </ScalarVariable>
     <ScalarVariable name="coupling" valueReference="0" description="0 = torque coupling (the FMU integrates the joint mechanics; the arm supplies tau_ext); 1 = motion coupling (the arm integrates the mechanics and supplies theta_in, omega_in; the FMU returns tau_hyd)" causality="parameter" variability="fixed">
       <Integer start="0" min="0" max="1"/>
@@ -213,35 +235,54 @@
     <ScalarVariable name="stop.d" valueReference="126" description="End-stop damping" causality="parameter" variability="fixed">
       <Real unit="N.m.s/rad" start="10000" min="0" nominal="10000"/>
     </ScalarVariable>
+    <ScalarVariable name="pvalve.k_g" valueReference="300" description="Torque-motor force per current, referred to the nozzle; used only when valve_type = 1" causality="parameter" variability="fixed">
+      <Real unit="N/A" start="130" min="0" nominal="130"/>
+    </ScalarVariable>
+    <ScalarVariable name="pvalve.i_0" valueReference="301" description="Null bias of the torque motor, as a current added to i; used only when valve_type = 1" causality="parameter" variability="fixed">
+      <Real unit="mA" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="pvalve.c_fb" valueReference="302" description="Radial clearance of the load-pressure feedback pistons: the outlet-to-pilot leakage grows with its cube (the prototype&apos;s 6.5e-6 m limits it to about 150 bar at 10 mA); used only when valve_type = 1" causality="parameter" variability="fixed">
+      <Real unit="m" displayUnit="um" start="2e-6" min="0" nominal="2e-6"/>
+    </ScalarVariable>
+    <ScalarVariable name="pvalve.x_o" valueReference="303" description="Leakage opening of the metering edges at null (sets the internal leak); used only when valve_type = 1" causality="parameter" variability="fixed">
+      <Real unit="m" displayUnit="um" start="1.1e-5" min="0" nominal="1.1e-5"/>
+    </ScalarVariable>
+    <ScalarVariable name="pvalve.V_port" valueReference="304" description="Volume of each port cavity (valve and drilled block), in series with its chamber; used only when valve_type = 1" causality="parameter" variability="fixed">
+      <Real unit="m3" displayUnit="L" start="1e-5" min="0" nominal="1e-5"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="7" dependencies=""/>
       <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
       <Unknown index="11" dependencies=""/>
       <Unknown index="12" dependencies=""/>
       <Unknown index="13" dependencies=""/>
-      <Unknown index="14" dependencies="3 4"/>
+      <Unknown index="14" dependencies=""/>
       <Unknown index="15" dependencies="3 4"/>
-      <Unknown index="16" dependencies="3"/>
-      <Unknown index="17" dependencies="4"/>
-      <Unknown index="18" dependencies=""/>
+      <Unknown index="16" dependencies="3 4"/>
+      <Unknown index="17" dependencies="3"/>
+      <Unknown index="18" dependencies="4"/>
+      <Unknown index="19" dependencies=""/>
+      <Unknown index="20" dependencies=""/>
+      <Unknown index="21" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="7" dependencies="24"/>
-      <Unknown index="8" dependencies="25"/>
-      <Unknown index="9" dependencies="3 4 19 22"/>
-      <Unknown index="10" dependencies="3 4 19 23"/>
-      <Unknown index="11" dependencies="21"/>
-      <Unknown index="12" dependencies="19 22 23 34"/>
-      <Unknown index="13" dependencies="25 46 47 48 49 50"/>
-      <Unknown index="14" dependencies="3 4 19 21 22 26 27 30 31 33"/>
-      <Unknown index="15" dependencies="3 4 19 21 23 26 27 30 31 33"/>
-      <Unknown index="16" dependencies="3 4 19 21 22 23 26 27 30 31 33"/>
-      <Unknown index="17" dependencies="3 4 19 21 22 23 26 27 30 31 33"/>
-      <Unknown index="18" dependencies="19 22 23 38"/>
+      <Unknown index="8" dependencies="28"/>
+      <Unknown index="9" dependencies="29"/>
+      <Unknown index="10" dependencies="3 4 22 26"/>
+      <Unknown index="11" dependencies="3 4 22 27"/>
+      <Unknown index="12" dependencies="23 25"/>
+      <Unknown index="13" dependencies="22 26 27 38"/>
+      <Unknown index="14" dependencies="29 50 51 52 53 54"/>
+      <Unknown index="15" dependencies="3 4 22 23 25 26 30 31 34 35 37 59 60"/>
+      <Unknown index="16" dependencies="3 4 22 23 25 27 30 31 34 35 37 59 60"/>
+      <Unknown index="17" dependencies="3 4 22 23 25 26 27 30 31 34 35 37 59 60"/>
+      <Unknown index="18" dependencies="3 4 22 23 25 26 27 30 31 34 35 37 59 60"/>
+      <Unknown index="19" dependencies="22 26 27 42"/>
+      <Unknown index="20" dependencies=""/>
+      <Unknown index="21" dependencies="3 4 22 23 26 27 59"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -16,8 +16,9 @@ from fmpy.logging import addLoggerProxy
 
 from conftest import FMU, SHARED
 
-OUTPUTS = ["theta", "omega", "p_A", "p_B", "x_v", "tau_hyd", "tau_fric", "Q_A", "Q_B", "Q_S", "Q_T", "Q_L"]
-INPUTS = ["u", "tau_ext", "p_S", "p_T"]
+OUTPUTS = ["theta", "omega", "p_A", "p_B", "x_v", "tau_hyd", "tau_fric", "Q_A", "Q_B", "Q_S", "Q_T", "Q_L",
+           "x_s", "dp_pilot"]
+INPUTS = ["u", "tau_ext", "p_S", "p_T", "i"]
 INITIALS = ["x_v_0", "p_A_0", "p_B_0", "theta_0", "omega_0"]
 COMPARED = ["theta", "omega", "p_A", "p_B"]
 

@@ -230,6 +230,9 @@ BASE_POINTS = {
     "defaults": {},
     "generic": {"explicit_start_pressures": True, "p_A_0": 211e5 - 0.5e5, "p_B_0": 1e5 + 0.5e5,
                 "x_v_0": 0.3, "omega_0": 2e-3, "theta_0": 0.4, "friction.b_s": 30.0},
+    # the pressure servovalve, with unequal start pressures so its pilot stage shows
+    "pressure": {"valve_type": 1, "explicit_start_pressures": True, "p_A_0": 150e5, "p_B_0": 60e5,
+                 "x_v_0": 0.3, "omega_0": 2e-3, "theta_0": 0.4, "friction.b_s": 30.0},
 }
 
 

@@ -4,6 +4,7 @@
 pub mod integrator;
 pub mod joint;
 pub mod physics;
+pub mod plant;
 pub mod pressure_valve;
 pub mod simulate;
 pub mod table;

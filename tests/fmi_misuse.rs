@@ -382,6 +382,17 @@ fn cases() -> Vec<Case> {
         case(Instantiated, "fmi2SetInteger", "coupling = 2 out of range", s(Error), &["coupling = 2", "out of range"], |f| {
             s(fmi2SetInteger(f.c, &0, 1, &2))
         }),
+        case(Instantiated, "fmi2SetInteger", "valve_type = -1 out of range", s(Error), &["valve_type = -1", "0 (flow) or 1 (pressure)"], |f| {
+            s(fmi2SetInteger(f.c, &1, 1, &-1))
+        }),
+        case(Instantiated, "fmi2SetInteger", "both Integers, one bad: none set", s(Error), &["valve_type = 7"], |f| {
+            s(fmi2SetInteger(f.c, [0, 1].as_ptr(), 2, [1, 7].as_ptr()))
+        })
+        .check(|f| {
+            let mut values = [9, 9];
+            assert_eq!(fmi2GetInteger(f.c, [0, 1].as_ptr(), 2, values.as_mut_ptr()), OK);
+            assert_eq!(values, [0, 0], "a refused fmi2SetInteger changed a value");
+        }),
         case(StepComplete, "fmi2SetString", "no String variables", s(Error), &["value reference 11 is not a String variable", "Real 'omega'"], |f| {
             let v = [c"x".as_ptr()];
             s(fmi2SetString(f.c, &11, 1, v.as_ptr()))
@@ -460,6 +471,13 @@ fn cases() -> Vec<Case> {
         case(Init, "fmi2ExitInitializationMode", "p_A_0 below fluid.p_vap (explicit)", s(Error), &["p_A_0 = 100", "fluid.p_vap"], |f| {
             assert_eq!(set_bool(f, 0, 1), OK);
             s(exit_with(f, &[("p_A_0", 100.0)]))
+        }),
+        case(Init, "fmi2ExitInitializationMode", "pvalve.c_fb = -1e-6 (pressure valve)", s(Error), &["c_fb = -0.000001", ">= 0"], |f| {
+            assert_eq!(fmi2SetInteger(f.c, &1, 1, &1), OK);
+            s(exit_with(f, &[("pvalve.c_fb", -1e-6)]))
+        }),
+        case(Init, "fmi2ExitInitializationMode", "pvalve.k_g = 0 (flow valve: checked too)", s(Error), &["k_g = 0", "> 0"], |f| {
+            s(exit_with(f, &[("pvalve.k_g", 0.0)]))
         }),
         case(Init, "fmi2ExitInitializationMode", "p_B_0 below its min 0", s(Error), &["p_B_0 = -1", ">= 0"], |f| s(exit_with(f, &[("p_B_0", -1.0)]))),
         case(Init, "fmi2ExitInitializationMode", "admissible values", s(OK), &[], |f| {
@@ -584,7 +602,7 @@ fn cases() -> Vec<Case> {
             bytes[40] ^= 0x20;
             deserialize_expect(f, &bytes)
         }),
-        case(StepComplete, "fmi2DeSerializeFMUstate", "other format version", s(Error), &["format version 2", "version 1"], |f| {
+        case(StepComplete, "fmi2DeSerializeFMUstate", "other format version", s(Error), &["format version 3", "version 2"], |f| {
             let mut bytes = valid_state_bytes();
             bytes[8..12].copy_from_slice(&(STATE_FORMAT_VERSION + 1).to_le_bytes());
             deserialize_expect(f, &bytes)
@@ -596,7 +614,7 @@ fn cases() -> Vec<Case> {
         }),
         case(StepComplete, "fmi2DeSerializeFMUstate", "well-formed but invalid content", s(Error), &["valve.f_n", "out of range"], |f| {
             let mut snap = Snapshot::from_bytes(&valid_state_bytes()).unwrap();
-            snap.model.joint.as_mut().unwrap().params.f_n = -1.0;
+            snap.model.joint.as_mut().unwrap().params_mut().f_n = -1.0;
             deserialize_expect(f, &snap.to_bytes())
         }),
         case(StepComplete, "fmi2DeSerializeFMUstate", "checksummed garbage payload", s(Error), &["unreadable"], |f| {

@@ -9,6 +9,7 @@ use fmi_support::*;
 use std::path::PathBuf;
 use waterjoint::fmi::exports::*;
 use waterjoint::fmi::instance::{Phase, Snapshot};
+use waterjoint::plant::Plant;
 use waterjoint::fmi::types::*;
 
 const H: f64 = 1e-3;
@@ -209,7 +210,7 @@ fn integrator_failure_discards_at_the_last_good_point() {
     let now = f.get_state();
     let snap = Snapshot::from_bytes(&f.serialize(now)).unwrap();
     f.free_state(now);
-    let joint = snap.model.joint.as_ref().unwrap();
+    let Some(Plant::Flow(joint)) = snap.model.joint.as_ref() else { panic!("a flow-valve joint") };
     assert_eq!(joint.state.t, lst);
     assert_eq!(f.get("theta"), joint.state.y[4]);
     // fmi2DoStep is not allowed in StepFailed; restoring the saved state recovers.

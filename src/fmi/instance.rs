@@ -3,9 +3,14 @@
 //! points in `exports.rs` only check pointers and convert arguments.
 
 use super::types::*;
-use super::var_table::{self, Causality, Kind, Role, Var, Variability, COUPLING_MOTION, COUPLING_TORQUE, LOG_CATEGORIES};
+use super::var_table::{
+    self, Causality, Kind, Role, Var, Variability, COUPLING_MOTION, COUPLING_TORQUE, LOG_CATEGORIES, OUTPUT_NAMES,
+    VALVE_FLOW, VALVE_PRESSURE,
+};
 use crate::joint::{Joint, Motion, DEFAULT_TOLERANCE};
-use crate::physics::{InitialState, Inputs, Params, Supply, OUTPUT_NAMES, PARAMS};
+use crate::physics::{InitialState, Inputs, Params, Supply, PARAMS};
+use crate::plant::{Plant, N_OUTPUTS};
+use crate::pressure_valve::{PressureJoint, PvParams};
 use serde::{Deserialize, Serialize};
 use std::ffi::CString;
 use std::path::PathBuf;
@@ -152,10 +157,15 @@ pub struct ModelData {
     /// theta_in, omega_in: the imposed motion, used in motion coupling.
     #[serde(default)]
     pub motion_in: [f64; 2],
+    /// 0 = flow servovalve, 1 = pressure servovalve (`var_table::VALVE_*`).
+    pub valve_type: i32,
+    /// The pressure servovalve's parameters and its current input i [mA].
+    pub valve: PvParams,
+    pub current_ma: f64,
     pub tolerance: f64,
     pub start_time: f64,
     /// The running joint, from fmi2ExitInitializationMode on.
-    pub joint: Option<Joint>,
+    pub joint: Option<Plant>,
     pub last_successful_time: f64,
     /// Set by doStep's noSetFMUStatePriorToCurrentPoint: the master promised not to go back before it.
     pub no_restore_before: Option<f64>,
@@ -163,12 +173,14 @@ pub struct ModelData {
 
 impl ModelData {
     fn start_values() -> Self {
-        let mut inputs = [0.0; 4];
+        let mut inputs = [0.0; 5];
         let mut initial = [0.0; 5];
         let mut explicit = false;
         let mut coupling = COUPLING_TORQUE;
         let mut motion_in = [0.0; 2];
         let mut params = Params::maestro_water();
+        let mut valve_type = VALVE_FLOW;
+        let mut valve = PvParams::design();
         for v in VARIABLES.iter() {
             let start = v.start.unwrap_or(0.0);
             match v.role {
@@ -178,6 +190,8 @@ impl ModelData {
                 Role::ExplicitStartPressures => explicit = start != 0.0,
                 Role::Coupling => coupling = start as i32,
                 Role::MotionInput(i) => motion_in[i] = start,
+                Role::ValveType => valve_type = start as i32,
+                Role::ValveParam(i) => assert!(valve.fmu_set(i, start), "table index"),
                 Role::Output(_) => {}
             }
         }
@@ -188,6 +202,9 @@ impl ModelData {
             explicit_start_pressures: explicit,
             coupling,
             motion_in,
+            valve_type,
+            valve,
+            current_ma: inputs[4],
             tolerance: DEFAULT_TOLERANCE,
             start_time: 0.0,
             joint: None,
@@ -197,7 +214,7 @@ impl ModelData {
     }
 
     fn params(&self) -> &Params {
-        self.joint.as_ref().map_or(&self.params, |j| &j.params)
+        self.joint.as_ref().map_or(&self.params, Plant::params)
     }
 
     fn supply(&self) -> Supply {
@@ -216,21 +233,31 @@ impl ModelData {
     }
 
     fn time(&self) -> f64 {
-        self.joint.as_ref().map_or(self.start_time, Joint::time)
+        self.joint.as_ref().map_or(self.start_time, Plant::time)
+    }
+
+    /// A joint of the chosen valve type in its initial state, holding the current inputs.
+    fn new_plant(&self) -> Result<Plant, String> {
+        let (params, supply, init) = (self.params.clone(), self.supply(), self.initial_state());
+        let mut plant = match self.valve_type {
+            VALVE_PRESSURE => Plant::Pressure(
+                PressureJoint::new(params, self.valve.clone(), supply, &init, self.tolerance, self.start_time).map_err(|e| e.to_string())?,
+            ),
+            _ => Plant::Flow(Joint::new(params, supply, &init, self.tolerance, self.start_time).map_err(|e| e.to_string())?),
+        };
+        // the pressure valve's parameters are checked whichever valve runs, as the others are
+        PvParams { p_s: supply.p_s, p_t: supply.p_t, ..self.valve.clone() }.validate()?;
+        plant.set_inputs(self.inputs, self.current_ma, self.motion());
+        Ok(plant)
     }
 
     /// Outputs now: of the running joint, or, during initialisation, of the initial state.
     /// Never non-finite: an output that overflows (absurd but finite start values or
     /// parameters) is an error naming it, not a value handed to the importer.
-    fn outputs(&self) -> Result<[f64; 12], String> {
+    fn outputs(&self) -> Result<[f64; N_OUTPUTS], String> {
         let values = match &self.joint {
-            Some(joint) => joint.outputs().values(),
-            None => {
-                let mut joint = Joint::new(self.params.clone(), self.supply(), &self.initial_state(), self.tolerance, self.start_time)
-                    .map_err(|e| e.to_string())?;
-                joint.inputs = self.inputs;
-                joint.outputs().values()
-            }
+            Some(joint) => joint.outputs(),
+            None => self.new_plant()?.outputs(),
         };
         match values.iter().position(|v| !v.is_finite()) {
             Some(i) => Err(format!("output {} = {} is not finite", OUTPUT_NAMES[i], values[i])),
@@ -238,9 +265,9 @@ impl ModelData {
         }
     }
 
-    fn real(&self, v: &Var, outputs: &mut Option<[f64; 12]>) -> Result<f64, String> {
+    fn real(&self, v: &Var, outputs: &mut Option<[f64; N_OUTPUTS]>) -> Result<f64, String> {
         Ok(match v.role {
-            Role::Input(i) => [self.inputs.u, self.inputs.tau_ext, self.inputs.p_s, self.inputs.p_t][i],
+            Role::Input(i) => [self.inputs.u, self.inputs.tau_ext, self.inputs.p_s, self.inputs.p_t, self.current_ma][i],
             Role::Output(i) => {
                 if outputs.is_none() {
                     *outputs = Some(self.outputs().map_err(|e| format!("cannot evaluate the outputs: {e}"))?);
@@ -250,7 +277,8 @@ impl ModelData {
             Role::Param(i) => self.params().get_index(i).expect("table index"),
             Role::Initial(i) => self.initial[i],
             Role::MotionInput(i) => self.motion_in[i],
-            Role::ExplicitStartPressures | Role::Coupling => unreachable!("Boolean or Integer variable in the Real table"),
+            Role::ValveParam(i) => self.valve.fmu_get(i).expect("table index"),
+            Role::ExplicitStartPressures | Role::Coupling | Role::ValveType => unreachable!("Boolean or Integer variable in the Real table"),
         })
     }
 
@@ -259,16 +287,18 @@ impl ModelData {
             Role::Input(0) => self.inputs.u = value,
             Role::Input(1) => self.inputs.tau_ext = value,
             Role::Input(2) => self.inputs.p_s = value,
-            Role::Input(_) => self.inputs.p_t = value,
+            Role::Input(3) => self.inputs.p_t = value,
+            Role::Input(_) => self.current_ma = value,
             Role::Param(i) => {
                 *self.params.slot_index(i).expect("table index") = value;
                 if let Some(joint) = &mut self.joint {
-                    *joint.params.slot_index(i).expect("table index") = value;
+                    *joint.params_mut().slot_index(i).expect("table index") = value;
                 }
             }
+            Role::ValveParam(i) => assert!(self.valve.fmu_set(i, value), "table index"),
             Role::Initial(i) => self.initial[i] = value,
             Role::MotionInput(i) => self.motion_in[i] = value,
-            Role::Output(_) | Role::ExplicitStartPressures | Role::Coupling => unreachable!("checked by the caller"),
+            Role::Output(_) | Role::ExplicitStartPressures | Role::Coupling | Role::ValveType => unreachable!("checked by the caller"),
         }
     }
 }
@@ -282,9 +312,8 @@ pub struct Snapshot {
 
 /// Bytes of a serialized FMU state: magic, format version, payload length, payload (JSON), checksum.
 const STATE_MAGIC: &[u8; 8] = b"WJFMUST\0";
-/// Still version 1: the coupling parameter and the motion inputs were added with serde
-/// defaults, so a state saved before them reads as torque coupling.
-pub const STATE_FORMAT_VERSION: u32 = 1;
+/// Version 2: the running joint is of either valve type.
+pub const STATE_FORMAT_VERSION: u32 = 2;
 
 fn fnv64(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf29ce484222325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x100000001b3))
@@ -346,8 +375,14 @@ impl Snapshot {
         if !(COUPLING_TORQUE..=COUPLING_MOTION).contains(&m.coupling) {
             return Err(format!("serialized state has coupling {}; must be 0 (torque) or 1 (motion)", m.coupling));
         }
+        if !(VALVE_FLOW..=VALVE_PRESSURE).contains(&m.valve_type) {
+            return Err(format!("serialized state has valve_type {}; must be 0 (flow) or 1 (pressure)", m.valve_type));
+        }
+        if let Some(i) = (0..var_table::PRESSURE_VALVE_PARAMS.len()).find(|&i| !m.valve.fmu_get(i).is_some_and(f64::is_finite)) {
+            return Err(format!("serialized state has a non-finite parameter {}", var_table::PRESSURE_VALVE_PARAMS[i].0));
+        }
         let finite = m.initial.iter().chain(&m.motion_in).chain([&m.tolerance, &m.start_time, &m.last_successful_time]).all(|v| v.is_finite());
-        let inputs = [m.inputs.u, m.inputs.tau_ext, m.inputs.p_s, m.inputs.p_t];
+        let inputs = [m.inputs.u, m.inputs.tau_ext, m.inputs.p_s, m.inputs.p_t, m.current_ma];
         if !finite || !inputs.iter().all(|v| v.is_finite()) || !m.no_restore_before.is_none_or(f64::is_finite) {
             return Err("serialized state holds non-finite values".into());
         }
@@ -356,19 +391,23 @@ impl Snapshot {
             return Err(format!("serialized state has tolerance {} outside (0, 1)", m.tolerance));
         }
         if let Some(joint) = &m.joint {
-            let s = &joint.state;
-            let inputs = [joint.inputs.u, joint.inputs.tau_ext, joint.inputs.p_s, joint.inputs.p_t];
-            if !(s.t.is_finite() && s.h.is_finite() && s.h > 0.0 && s.y.iter().chain(&inputs).all(|v| v.is_finite())) {
+            let (inputs, current) = joint.inputs();
+            let values = joint.integrator_values();
+            let inputs = [inputs.u, inputs.tau_ext, inputs.p_s, inputs.p_t, current.unwrap_or(0.0)];
+            if !(values[1] > 0.0 && values.iter().chain(&inputs).all(|v| v.is_finite())) {
                 return Err("serialized integrator state is not finite".into());
             }
-            if !tolerance_ok(joint.rtol) {
-                return Err(format!("serialized integrator tolerance {} is outside (0, 1)", joint.rtol));
+            if !tolerance_ok(joint.rtol()) {
+                return Err(format!("serialized integrator tolerance {} is outside (0, 1)", joint.rtol()));
             }
-            joint.params.validate().map_err(|e| e.to_string())?;
-            if joint.motion != m.motion() {
+            joint.validate()?;
+            if matches!(joint, Plant::Pressure(_)) != (m.valve_type == VALVE_PRESSURE) {
+                return Err("serialized state is inconsistent (valve_type and running joint disagree)".into());
+            }
+            if joint.motion() != m.motion() {
                 return Err("serialized state is inconsistent (coupling and imposed motion disagree)".into());
             }
-            if !joint.outputs().values().iter().all(|v| v.is_finite()) {
+            if !joint.outputs().iter().all(|v| v.is_finite()) {
                 return Err("serialized integrator state gives non-finite outputs".into());
             }
         }
@@ -566,12 +605,9 @@ impl Instance {
         if let Err(e) = self.check_initial_values() {
             return self.fail("fmi2ExitInitializationMode", e);
         }
-        let m = &self.model;
-        match Joint::new(m.params.clone(), m.supply(), &m.initial_state(), m.tolerance, m.start_time) {
-            Ok(mut joint) => {
-                joint.inputs = self.model.inputs;
-                joint.motion = self.model.motion();
-                if let Some(i) = joint.outputs().values().iter().position(|v| !v.is_finite()) {
+        match self.model.new_plant() {
+            Ok(joint) => {
+                if let Some(i) = joint.outputs().iter().position(|v| !v.is_finite()) {
                     return self.fail(
                         "fmi2ExitInitializationMode",
                         format!("the start values and parameters give a non-finite output {} at t = {} s", OUTPUT_NAMES[i], self.model.start_time),
@@ -583,7 +619,7 @@ impl Instance {
                 self.log(Status::Ok, CAT_EVENTS, &format!("initialised at t = {} s, tolerance {}", self.model.start_time, self.model.tolerance));
                 Status::Ok
             }
-            Err(e) => self.fail("fmi2ExitInitializationMode", e.to_string()),
+            Err(e) => self.fail("fmi2ExitInitializationMode", e),
         }
     }
 
@@ -663,8 +699,7 @@ impl Instance {
         }
         let motion = self.model.motion();
         if let Some(joint) = &mut self.model.joint {
-            joint.inputs = self.model.inputs;
-            joint.motion = motion;
+            joint.set_inputs(self.model.inputs, self.model.current_ma, motion);
         }
         Status::Ok
     }
@@ -701,16 +736,18 @@ impl Instance {
         for (k, &vr) in vrs.iter().enumerate() {
             match find_var(Kind::Integer, vr).map(|v| v.role) {
                 Some(Role::Coupling) => values[k] = self.model.coupling,
+                Some(Role::ValveType) => values[k] = self.model.valve_type,
                 _ => return self.fail("fmi2GetInteger", unknown_vr("Integer", vr)),
             }
         }
         Status::Ok
     }
 
-    /// Sets all values or none. The only Integer, `coupling`, is a fixed parameter: settable
-    /// before fmi2ExitInitializationMode, and only to 0 (torque) or 1 (motion).
+    /// Sets all values or none. The Integers, `coupling` and `valve_type`, are fixed
+    /// parameters: settable before fmi2ExitInitializationMode, and only to 0 or 1.
     pub fn set_integer(&mut self, vrs: &[u32], values: &[Fmi2Integer]) -> Status {
         const CALL: &str = "fmi2SetInteger";
+        let mut targets = Vec::with_capacity(vrs.len());
         for (&vr, &value) in vrs.iter().zip(values) {
             let Some(v) = find_var(Kind::Integer, vr) else {
                 return self.fail(CALL, unknown_vr("Integer", vr));
@@ -718,12 +755,17 @@ impl Instance {
             if self.phase == Phase::StepComplete {
                 return self.fail(CALL, format!("{} is a fixed parameter and cannot be set after initialisation", v.name));
             }
-            if !(COUPLING_TORQUE..=COUPLING_MOTION).contains(&value) {
-                return self.fail(CALL, format!("parameter {} = {value} is out of range: must be 0 (torque) or 1 (motion)", v.name));
+            let allowed = if v.role == Role::Coupling { "0 (torque) or 1 (motion)" } else { "0 (flow) or 1 (pressure)" };
+            if !(0..=1).contains(&value) {
+                return self.fail(CALL, format!("parameter {} = {value} is out of range: must be {allowed}", v.name));
             }
+            targets.push((v.role, value));
         }
-        if let Some(&value) = values.last() {
-            self.model.coupling = value;
+        for (role, value) in targets {
+            match role {
+                Role::Coupling => self.model.coupling = value,
+                _ => self.model.valve_type = value,
+            }
         }
         Status::Ok
     }
@@ -769,8 +811,8 @@ impl Instance {
         let Some(joint) = self.model.joint.as_mut() else {
             return self.fatal(CALL, "internal error: no integrator state in StepComplete; the instance must be freed");
         };
-        let before = (joint.state, joint.stats);
-        let finite = |joint: &Joint| joint.state.y.iter().chain(&joint.outputs().values()).all(|v| v.is_finite());
+        let before = joint.clone();
+        let finite = |joint: &Plant| joint.integrator_values().iter().chain(&joint.outputs()).all(|v| v.is_finite());
         let failure = match joint.advance_to(current + h) {
             Ok(()) if finite(joint) => None,
             Ok(()) => Some("the state or outputs became non-finite".to_string()),
@@ -782,7 +824,7 @@ impl Instance {
         };
         if !finite(joint) {
             // Never leave a non-finite state behind: go back to the start of this step.
-            (joint.state, joint.stats) = before;
+            *joint = before;
         }
         let reached = joint.time();
         self.model.last_successful_time = reached;

@@ -192,6 +192,32 @@ impl PvParams {
         PI * self.d_fb * self.c_fb.powi(3) / (12.0 * self.mu * self.l_fb)
     }
 
+    /// A parameter the FMU exposes, by its index in `fmi::var_table::PRESSURE_VALVE_PARAMS`
+    /// (in that table's units: i_0 in mA).
+    pub fn fmu_get(&self, index: usize) -> Option<f64> {
+        Some(match index {
+            0 => self.k_g,
+            1 => self.i_0 * 1e3,
+            2 => self.c_fb,
+            3 => self.x_o,
+            4 => self.v_port,
+            _ => return None,
+        })
+    }
+
+    /// Sets a parameter the FMU exposes (see `fmu_get`); false for an unknown index.
+    pub fn fmu_set(&mut self, index: usize, value: f64) -> bool {
+        match index {
+            0 => self.k_g = value,
+            1 => self.i_0 = value * 1e-3,
+            2 => self.c_fb = value,
+            3 => self.x_o = value,
+            4 => self.v_port = value,
+            _ => return false,
+        }
+        true
+    }
+
     /// Net flapper stiffness K_f' [N/m].
     pub fn k_f_net(&self) -> f64 {
         self.k_f - self.k_m
@@ -205,6 +231,7 @@ impl PvParams {
             ("mu", self.mu),
             ("p_tr", self.p_tr),
             ("m_f", self.m_f),
+            ("k_g", self.k_g),
             ("k_f - k_m", self.k_f_net()),
             ("d_n", self.d_n),
             ("x_fo", self.x_fo),

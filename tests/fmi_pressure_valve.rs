@@ -1,0 +1,107 @@
+//! The pressure servovalve in the FMU (valve_type = 1): the current input i drives the
+//! same joint model as `pressure_valve::PressureJoint`, states save and restore exactly,
+//! and the variables table's defaults are the valve's design.
+
+mod fmi_support;
+
+use fmi_support::*;
+use waterjoint::fmi::exports::*;
+use waterjoint::fmi::types::*;
+use waterjoint::fmi::var_table::{COUPLING_MOTION, COUPLING_VR, PRESSURE_VALVE_PARAMS, VALVE_PRESSURE, VALVE_TYPE_VR};
+use waterjoint::pressure_valve::{analysis, PvParams};
+
+const H: f64 = 1e-3;
+
+fn set_int(f: &mut Fmu, vr: u32, value: i32) {
+    assert_eq!(fmi2SetInteger(f.c, &vr, 1, &value), Status::Ok);
+}
+
+/// An initialised pressure-valve FMU, the vane held at theta = 0 when `held`, and no
+/// cross-vane leakage (so that the chambers are the blocked ports of the valve's test).
+fn pressure_fmu(name: &str, held: bool, settings: &[(&str, f64)]) -> Fmu {
+    let mut f = Fmu::new(name);
+    assert_eq!(f.setup(Some(1e-6), 0.0), Status::Ok);
+    set_int(&mut f, VALVE_TYPE_VR, VALVE_PRESSURE);
+    if held {
+        set_int(&mut f, COUPLING_VR, COUPLING_MOTION);
+    }
+    assert_eq!(f.set("actuator.C_L", 0.0), Status::Ok);
+    for &(name, value) in settings {
+        assert_eq!(f.set(name, value), Status::Ok, "{name}");
+    }
+    assert_eq!(f.enter(), Status::Ok);
+    assert_eq!(f.exit(), Status::Ok);
+    f
+}
+
+fn run(f: &mut Fmu, from: usize, steps: usize) {
+    for k in from..from + steps {
+        assert_eq!(f.step(k as f64 * H, H), Status::Ok, "step {k}");
+    }
+}
+
+#[test]
+fn current_input_gives_the_blocked_port_pressure_gain() {
+    for (c_fb, expected) in [(None, PvParams::design()), (Some(6.5e-6), PvParams::leaky_prototype())] {
+        let settings: Vec<(&str, f64)> = c_fb.map(|c| ("pvalve.c_fb", c)).into_iter().collect();
+        let mut f = pressure_fmu("pv_gain", true, &settings);
+        assert_eq!(f.set("i", 10.0), Status::Ok);
+        run(&mut f, 0, 1000);
+        let dp = f.get("p_A") - f.get("p_B");
+        let want = analysis::delta_p_at(&expected, 10e-3).unwrap();
+        assert!((dp - want).abs() < 0.005 * want, "c_fb {c_fb:?}: FMU {dp} Pa, valve model {want} Pa");
+        assert!(f.get("x_s") > 0.0 && f.get("dp_pilot") > 0.0, "the spool and pilot must be deflected for +10 mA");
+        assert_eq!(f.get("x_v"), 0.0, "x_v belongs to the flow servovalve");
+    }
+}
+
+#[test]
+fn u_does_nothing_to_a_pressure_valve_and_i_nothing_to_a_flow_valve() {
+    let mut p = pressure_fmu("pv_u", true, &[]);
+    assert_eq!(p.set("u", 0.8), Status::Ok);
+    run(&mut p, 0, 200);
+    assert!((p.get("p_A") - p.get("p_B")).abs() < 1.0, "u moved the pressure valve");
+
+    let mut flow = Fmu::new("flow_i");
+    flow.initialize();
+    assert_eq!(flow.set("i", 10.0), Status::Ok);
+    run(&mut flow, 0, 200);
+    assert!(flow.get("theta").abs() < 1e-9 && flow.get("x_s") == 0.0, "i moved the flow valve");
+}
+
+#[test]
+fn free_vane_turns_towards_the_commanded_torque_and_restores_bit_identically() {
+    let mut f = pressure_fmu("pv_free", false, &[("load.M_x", 0.0)]);
+    assert_eq!(f.set("i", 3.0), Status::Ok);
+    run(&mut f, 0, 100);
+    let saved = f.get_state();
+    run(&mut f, 100, 200);
+    let after = f.outputs();
+    assert!(f.get("omega") > 0.0 && f.get("tau_hyd") > 0.0, "+3 mA must drive the vane to +theta");
+    let bytes = f.serialize(saved);
+    let (status, restored) = f.deserialize(&bytes);
+    assert_eq!(status, Status::Ok);
+    assert_eq!(fmi2SetFMUstate(f.c, restored), Status::Ok);
+    run(&mut f, 100, 200);
+    assert_eq!(bits(&f.outputs()), bits(&after), "restore-then-step differs");
+    f.free_state(saved);
+    f.free_state(restored);
+}
+
+#[test]
+fn table_defaults_are_the_valve_design() {
+    let mut design = PvParams::design();
+    for (i, &(name, _, default, _, _)) in PRESSURE_VALVE_PARAMS.iter().enumerate() {
+        assert_eq!(design.fmu_get(i), Some(default), "{name}");
+        assert!(design.fmu_set(i, default));
+    }
+    assert_eq!(design.fmu_get(PRESSURE_VALVE_PARAMS.len()), None);
+    let mut f = Fmu::new("pv_defaults");
+    assert_eq!(f.setup(None, 0.0), Status::Ok);
+    assert_eq!(f.enter(), Status::Ok);
+    for &(name, _, default, _, _) in &PRESSURE_VALVE_PARAMS {
+        assert_eq!(f.get(name), default, "{name} in initialisation mode");
+    }
+    assert_eq!(f.set("pvalve.i_0", 0.5), Status::Ok);
+    assert_eq!(f.get("pvalve.i_0"), 0.5, "i_0 reads back in mA");
+}
