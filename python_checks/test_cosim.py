@@ -32,10 +32,11 @@ def test_1_maestro_position_step(models):
     f = S.maestro_position_step(models)
     # Seed 000 §3.2: "time response for a 2 rad step close to 1 s", set by the 2.4 rad/s speed limit.
     assert 0.8 <= f["t95_s"] <= 1.2, f
-    # "overshoot close to 3 %": ours stays below it (see docs/scenarios.md); never above 5 %.
-    assert f["overshoot_pct"] <= 5.0, f
-    # Steady state within a few times the seed's 0.65 mrad position resolution.
-    assert abs(f["ss_error"]) < 2e-3, f
+    # "A good tuning gives an overshoot close to 3 %": 3 % +- 1.5 % (half of it; a second-order
+    # loop's 1.5 % and 4.5 % are zeta 0.80 and 0.70, the span of a "good tuning").
+    assert f["overshoot_pct"] == pytest.approx(3.0, abs=1.5), f
+    # The integral leaves no load droop: within the seed's 0.65 mrad position resolution.
+    assert abs(f["ss_error"]) < 0.65e-3, f
 
 
 def test_2_iha_valve_step_matches_the_spec_vector(models):

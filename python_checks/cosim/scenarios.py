@@ -87,10 +87,28 @@ def step_metrics(t, y, t_step, target, start=0.0):
 
 # ------------------------------------------------------------------ 1. Maestro position loop
 
-def maestro_position_step(models, out=None, Kp=20.0, Kv=0.1, T=3.0):
-    """Seed 000 §3.2: 2 rad step of the position loop, Maestro water preset (gravity 260 N.m)."""
+def position_loop_Ki(Kp, Kv, zeta):
+    """Integral gain for a damping ratio zeta of the linearised position loop.
+
+    With the valve as a flow source (omega = OMEGA_SAT*u, the hydraulics much faster
+    than the loop) u = Kp*e - Kv*omega + Ki*int(e) closes to
+    (1 + OMEGA_SAT*Kv)*theta'' + OMEGA_SAT*Kp*theta' + OMEGA_SAT*Ki*theta = ..., so
+    zeta = OMEGA_SAT*Kp / (2*sqrt((1 + OMEGA_SAT*Kv)*OMEGA_SAT*Ki)).
+    """
+    return OMEGA_SAT * Kp ** 2 / (4 * zeta ** 2 * (1 + OMEGA_SAT * Kv))
+
+
+def maestro_position_step(models, out=None, Kp=5.0, Kv=0.1, zeta=1 / math.sqrt(2), T=3.0):
+    """Seed 000 §3.2: 2 rad step of the position loop, Maestro water preset (gravity 260 N.m).
+
+    "A good tuning gives an overshoot close to 3 %": the loop is tuned to the textbook
+    optimum zeta = 1/sqrt(2) (docs/scenarios.md), with Kp low enough that its bandwidth
+    stays far below the 12.9 Hz hydraulic resonance and the integral taking up the
+    gravity load that a lower Kp would leave as droop.
+    """
+    Ki = position_loop_Ki(Kp, Kv, zeta)
     j = models.instance("WaterJoint", "maestro", tolerance=1e-6)
-    c = models.instance("PositionController", "pos", {"Kp": Kp, "Kv": Kv})
+    c = models.instance("PositionController", "pos", {"Kp": Kp, "Kv": Kv, "Ki": Ki})
     gj, sj = j.getter(["theta", "omega", "p_A", "p_B", "tau_hyd"]), j.setter(["u"])
     sc, gc = c.setter(["theta_ref", "theta", "omega"]), c.getter(["u"])
     n = int(round(T / H))
@@ -102,7 +120,7 @@ def maestro_position_step(models, out=None, Kp=20.0, Kv=0.1, T=3.0):
         sc([ref, y[0], y[1]])
         c.step(t, H)
         u = gc()[0]
-        rec[k] = [t, ref, *y, ][:7] if False else [t, ref, y[0], y[1], y[2], y[3], u]
+        rec[k] = [t, ref, y[0], y[1], y[2], y[3], u]
         if k == n:
             break
         sj([u])
@@ -110,7 +128,7 @@ def maestro_position_step(models, out=None, Kp=20.0, Kv=0.1, T=3.0):
     j.free(); c.free()
     t, theta = rec[:, 0], rec[:, 2]
     fig = step_metrics(t, theta, 0.2, 2.0)
-    fig.update(Kp=Kp, Kv=Kv, peak_speed_rad_s=float(np.max(np.abs(rec[:, 3]))))
+    fig.update(Kp=Kp, Kv=Kv, Ki=Ki, zeta=zeta, peak_speed_rad_s=float(np.max(np.abs(rec[:, 3]))))
     if out:
         write_csv(out / "1_maestro_position_step.csv", dict(time=t, ref=rec[:, 1], theta=theta, omega=rec[:, 3],
                                                              p_A=rec[:, 4], p_B=rec[:, 5], u=rec[:, 6]))
