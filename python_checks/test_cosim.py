@@ -10,6 +10,8 @@ from conftest import ROOT
 from fmu_helpers import load_vector, require_fmu
 
 sys.path.insert(0, str(ROOT / "python_checks" / "cosim"))
+import container  # noqa: E402
+import coupling_sweep as W  # noqa: E402
 import scenarios as S  # noqa: E402
 
 
@@ -76,6 +78,39 @@ def test_5_maestro_endurance(models):
     rms = [f["payloads"][k]["u_rms_pct"] for k in ("260", "545", "833")]
     assert rms[0] < rms[1] < rms[2], rms
     assert all(f["payloads"][k]["u_max_pct"] <= 100.0 for k in f["payloads"])
+
+
+def test_coupling_step_sweep(models):
+    """docs/coupling.md, measured: a joint lifting a link, each coupling against torque coupling at 0.1 ms."""
+    ref = W.run(models, "torque", 1e-4)
+    f = {(c, h): W.compare(W.run(models, c, h * 1e-3), ref, h * 1e-3)
+         for c, h in [("torque", 1), ("torque", 10), ("motion", 2), ("motion", 5), ("reaction 9", 1), ("reaction 4", 1)]}
+    # Torque coupling keeps the hydraulics inside the FMU: at 1 ms within the seed's 0.65 mrad
+    # position resolution, and still stable at 10 ms.
+    assert f["torque", 1]["verdict"] == "stable" and f["torque", 1]["theta_err_mrad"] < 0.65, f
+    assert f["torque", 10]["verdict"] == "stable", f
+    # Motion coupling holds the hydraulic torque over the step: stable at 2 ms, rings at 5 ms once
+    # the valve has closed (omega_h*h = 0.16 and 0.41, omega_h = 81 rad/s).
+    assert f["motion", 2]["verdict"] == "stable", f
+    assert f["motion", 5]["verdict"] == "limit cycle", f
+    # Added mass: a reaction-torque link with more inertia than the joint keeps diverges even at
+    # 1 ms; with less it is stable.
+    assert f["reaction 9", 1]["verdict"] == "diverges", f
+    assert f["reaction 4", 1]["verdict"] == "stable", f
+
+
+def test_container_fmu_matches_the_master_loop(models, tmp_path):
+    """Scenario 1 as one fmpy container FMU (WaterJoint + pythonfmu controller), run by simulate_fmu."""
+    Kp, Kv = 5.0, 0.1
+    gains = {"Kp": Kp, "Kv": Kv, "Ki": S.position_loop_Ki(Kp, Kv, 2 ** -0.5)}
+    fmu = container.build(S.master.WATERJOINT, models.paths["PositionController"], tmp_path / "PositionLoop.fmu", S.H, gains)
+    t, theta, _ = container.position_step(fmu, S.H)
+    got, want = S.step_metrics(t, theta, 0.2, 2.0), S.maestro_position_step(models)
+    # Same models and step; the container may order the exchange differently: one step (1 ms).
+    for k in ("t95_s", "rise_10_90_s", "settling_2pct_s"):
+        assert got[k] == pytest.approx(want[k], abs=S.H + 1e-9), (k, got, want)
+    assert got["overshoot_pct"] == pytest.approx(want["overshoot_pct"], abs=0.05), (got, want)
+    assert got["ss_error"] == pytest.approx(want["ss_error"], abs=1e-4), (got, want)
 
 
 def _run(components, steps=300):

@@ -13,7 +13,7 @@ from fmu_helpers import Fmu as Unzipped  # noqa: E402
 HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
 WATERJOINT = ROOT / "fmu" / "WaterJoint.fmu"
-SOURCES = ["PositionController", "CeaHybridController", "Arm3"]
+SOURCES = ["PositionController", "CeaHybridController", "Arm3", "Link"]
 
 
 def build_fmus(outdir):
@@ -85,4 +85,11 @@ class Component:
         try:
             self.slave.terminate()
         finally:
-            self.slave.freeInstance()
+            if "PythonFMU" in (self.fmu.md.generationTool or ""):
+                # fmpy's freeInstance also dlcloses the library. A pythonfmu library runs
+                # inside this interpreter, and Python objects it created can outlive the
+                # instance (freed by the GC later, at the latest at interpreter shutdown):
+                # unmapping their code first corrupts the heap. Keep it loaded.
+                self.slave.fmi2FreeInstance(self.slave.component)
+            else:
+                self.slave.freeInstance()

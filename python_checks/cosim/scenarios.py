@@ -9,7 +9,6 @@ scenario function returns its figures (a dict) and can be called from the tests.
 import argparse
 import json
 import math
-import os
 import pathlib
 import sys
 import tempfile
@@ -457,9 +456,3 @@ def main(argv=None):
 
 if __name__ == "__main__":
     main()
-    # The pythonfmu runtime (libpythonfmu-export.so, unloaded by fmpy after each instance)
-    # can corrupt the heap during interpreter shutdown ("corrupted double-linked list",
-    # SIGABRT) after all work is done; leave without running the finalisers.
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(0)
