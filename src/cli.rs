@@ -36,10 +36,12 @@ enum Command {
     },
     /// Diagnose a test-rig recording: where it differs from the model, which physics is missing, fitted.
     Diagnose {
-        /// Recording CSV: time,u,theta[,omega][,p_A][,p_B][,p_S][,p_T][,tau_ext], SI units.
+        /// Recording CSV: time,u,theta[,omega][,p_A][,p_B][,p_S][,p_T][,tau_ext], SI units; or a
+        /// pressure servovalve's blocked-port recording: time,i,p_1,p_2[,p_S][,p_T] (i in mA).
         recording: PathBuf,
-        #[arg(long, default_value = "maestro_water")]
-        preset: String,
+        /// Joint preset (default maestro_water); blocked-port recordings use cea_pressure_valve.
+        #[arg(long)]
+        preset: Option<String>,
         #[arg(long = "set", value_name = "NAME=VALUE")]
         settings: Vec<String>,
         /// Directory for the report (index.html, report.md, SVG plots).
@@ -51,9 +53,11 @@ enum Command {
     },
     /// Write a test-rig-like recording with one concealed effect (or none).
     Record {
+        /// Joint preset, or cea_pressure_valve for a blocked-port recording of the pressure servovalve.
         #[arg(long, default_value = "maestro_water")]
         preset: String,
-        /// Effect id (coulomb_friction, internal_leakage, valve_offset, valve_overlap, entrained_air, gravity_load) or none.
+        /// Effect id (coulomb_friction, internal_leakage, valve_offset, valve_overlap, entrained_air, gravity_load;
+        /// for cea_pressure_valve: pilot_leakage, current_offset, torque_motor_gain) or none.
         #[arg(long, default_value = "none")]
         effect: String,
         /// Effect parameter, NAME=VALUE (defaults: typical magnitudes).
@@ -122,14 +126,72 @@ fn write_file(path: &std::path::Path, content: &str) -> Result<(), ExitCode> {
     })
 }
 
+/// Writes a generated recording and, if asked, what it conceals.
+fn write_recording(table: &Table, concealed: &crate::diagnose::record::Truth, out: &std::path::Path, truth: Option<&std::path::Path>) -> ExitCode {
+    if let Err(e) = table.write(out) {
+        eprintln!("error: cannot write {}: {e}", out.display());
+        return ExitCode::from(EXIT_FAILED);
+    }
+    if let Some(path) = truth {
+        if let Err(code) = write_file(path, &serde_json::to_string_pretty(concealed).expect("serializable")) {
+            return code;
+        }
+    }
+    eprintln!("wrote {} ({} samples)", out.display(), table.rows.len());
+    ExitCode::SUCCESS
+}
+
+/// `NAME=VALUE` of an effect parameter.
+fn effect_setting(setting: &str) -> Result<(&str, f64), String> {
+    let (name, value) = setting.split_once('=').ok_or_else(|| format!("--param '{setting}': expected NAME=VALUE"))?;
+    match value.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok((name.trim(), v)),
+        Ok(_) => Err(format!("--param '{setting}': not finite")),
+        Err(_) => Err(format!("--param '{setting}': '{value}' is not a number")),
+    }
+}
+
+fn record_valve(effect: &str, params: &[String], seed: u64, out: &std::path::Path, truth: Option<&std::path::Path>, duration: f64) -> ExitCode {
+    use crate::diagnose::valve::{record_valve, ValveEffect};
+    let effect = match effect {
+        "none" => None,
+        id => match ValveEffect::from_id(id) {
+            Some(e) => Some(e),
+            None => {
+                let ids: Vec<&str> = ValveEffect::ALL.iter().map(|e| e.id()).collect();
+                return bad_input(format!("unknown effect '{id}' for cea_pressure_valve; known: none, {}", ids.join(", ")));
+            }
+        },
+    };
+    let mut value = effect.map(|e| e.param().typical);
+    for setting in params {
+        let (name, v) = match effect_setting(setting) {
+            Ok(p) => p,
+            Err(e) => return bad_input(e),
+        };
+        match effect.map(|e| (e, e.param())) {
+            Some((_, p)) if p.name == name => value = Some(v),
+            Some((e, p)) => return bad_input(format!("--param '{setting}': {} takes {}", e.id(), p.name)),
+            None => return bad_input(format!("--param '{setting}': effect none takes no parameters")),
+        }
+    }
+    match record_valve(effect.zip(value), seed, duration) {
+        Ok((table, concealed)) => write_recording(&table, &concealed, out, truth),
+        Err(e) => bad_input(e),
+    }
+}
+
 fn record(preset: &str, effect: &str, params: &[String], seed: u64, out: &std::path::Path, truth: Option<&std::path::Path>, duration: f64) -> ExitCode {
     use crate::diagnose::effects::Effect;
-    let Some((base, _)) = Params::preset(preset) else {
-        return bad_input(format!("unknown preset '{preset}'; known presets: {}", PRESETS.join(", ")));
-    };
     if !(duration.is_finite() && duration >= 1.0 && duration <= 3600.0) {
         return bad_input(format!("--duration {duration}: must be between 1 and 3600 s"));
     }
+    if preset == crate::diagnose::valve::VALVE_PRESET {
+        return record_valve(effect, params, seed, out, truth, duration);
+    }
+    let Some((base, _)) = Params::preset(preset) else {
+        return bad_input(format!("unknown preset '{preset}'; known presets: {}, {}", PRESETS.join(", "), crate::diagnose::valve::VALVE_PRESET));
+    };
     let effect = match effect {
         "none" => None,
         id => match Effect::from_id(id) {
@@ -142,18 +204,15 @@ fn record(preset: &str, effect: &str, params: &[String], seed: u64, out: &std::p
     };
     let mut values = effect.map(|e| e.typical()).unwrap_or_default();
     for setting in params {
-        let Some((name, value)) = setting.split_once('=') else {
-            return bad_input(format!("--param '{setting}': expected NAME=VALUE"));
-        };
-        let Ok(value) = value.trim().parse::<f64>() else {
-            return bad_input(format!("--param '{setting}': '{value}' is not a number"));
+        let (name, value) = match effect_setting(setting) {
+            Ok(p) => p,
+            Err(e) => return bad_input(e),
         };
         let Some(e) = effect else {
             return bad_input(format!("--param '{setting}': effect none takes no parameters"));
         };
-        match e.params().iter().position(|p| p.name == name.trim()) {
-            Some(i) if value.is_finite() => values[i] = value,
-            Some(_) => return bad_input(format!("--param '{setting}': not finite")),
+        match e.params().iter().position(|p| p.name == name) {
+            Some(i) => values[i] = value,
             None => {
                 let names: Vec<&str> = e.params().iter().map(|p| p.name).collect();
                 return bad_input(format!("--param '{setting}': {} takes {}", e.id(), names.join(", ")));
@@ -161,26 +220,88 @@ fn record(preset: &str, effect: &str, params: &[String], seed: u64, out: &std::p
         }
     }
     match crate::diagnose::record::record(&base, effect.map(|e| (e, values.as_slice())), seed, duration) {
-        Ok((table, concealed)) => {
-            if let Err(e) = table.write(out) {
-                eprintln!("error: cannot write {}: {e}", out.display());
-                return ExitCode::from(EXIT_FAILED);
-            }
-            if let Some(path) = truth {
-                if let Err(code) = write_file(path, &serde_json::to_string_pretty(&concealed).expect("serializable")) {
-                    return code;
-                }
-            }
-            eprintln!("wrote {} ({} samples)", out.display(), table.rows.len());
-            ExitCode::SUCCESS
-        }
+        Ok((table, concealed)) => write_recording(&table, &concealed, out, truth),
         Err(e) => bad_input(e),
     }
 }
 
-fn diagnose(recording: &std::path::Path, preset: &str, settings: &[String], report: Option<&std::path::Path>, json: Option<&std::path::Path>) -> ExitCode {
+/// Writes the JSON result and the report of a diagnosis, if asked.
+fn write_outputs(
+    recording: &std::path::Path,
+    result: &impl serde::Serialize,
+    json: Option<&std::path::Path>,
+    report: Option<&std::path::Path>,
+    write_report: impl Fn(&std::path::Path, &str) -> Result<(), String>,
+) -> ExitCode {
+    if let Some(path) = json {
+        if let Err(code) = write_file(path, &serde_json::to_string_pretty(result).expect("serializable")) {
+            return code;
+        }
+    }
+    if let Some(dir) = report {
+        let name = recording.file_name().map_or_else(|| recording.display().to_string(), |n| n.to_string_lossy().into_owned());
+        if let Err(e) = write_report(dir, &name) {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_FAILED);
+        }
+        println!("report: {}", dir.join("index.html").display());
+    }
+    ExitCode::SUCCESS
+}
+
+/// The bench valve with `--set pvalve.NAME=VALUE` (the FMU's names) or `bench.V_dead=VALUE` [m3].
+fn configure_valve(settings: &[String]) -> Result<crate::pressure_valve::PvParams, String> {
+    use crate::fmi::var_table::PRESSURE_VALVE_PARAMS;
+    let mut valve = crate::diagnose::valve::bench_valve();
+    for setting in settings {
+        let (name, value) = setting.split_once('=').ok_or_else(|| format!("--set '{setting}': expected NAME=VALUE"))?;
+        let value: f64 = value.trim().parse().map_err(|_| format!("--set '{setting}': '{value}' is not a number"))?;
+        match name.trim() {
+            "bench.V_dead" => valve.v_dead = value,
+            name => {
+                let index = PRESSURE_VALVE_PARAMS.iter().position(|p| p.0 == name).ok_or_else(|| {
+                    let names: Vec<&str> = PRESSURE_VALVE_PARAMS.iter().map(|p| p.0).collect();
+                    format!("--set '{setting}': unknown for a pressure valve; known: bench.V_dead, {}", names.join(", "))
+                })?;
+                valve.fmu_set(index, value);
+            }
+        }
+    }
+    valve.validate()?;
+    Ok(valve)
+}
+
+fn diagnose_valve(recording: &std::path::Path, preset: Option<&str>, settings: &[String], report: Option<&std::path::Path>, json: Option<&std::path::Path>) -> ExitCode {
+    use crate::diagnose::report::write_valve_report;
+    use crate::diagnose::valve::{diagnose_valve, GainRecording, VALVE_PRESET};
+    if let Some(other) = preset.filter(|p| *p != VALVE_PRESET) {
+        return bad_input(format!("{}: a blocked-port recording (columns i, p_1, p_2) is diagnosed against --preset {VALVE_PRESET}, not {other}", recording.display()));
+    }
+    let valve = match configure_valve(settings) {
+        Ok(v) => v,
+        Err(e) => return bad_input(e),
+    };
+    let rec = match GainRecording::read(recording) {
+        Ok(r) => r,
+        Err(e) => return bad_input(e),
+    };
+    let result = match diagnose_valve(&rec, &valve) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_FAILED);
+        }
+    };
+    println!("verdict: {}\n{}", result.verdict, result.summary);
+    write_outputs(recording, &result, json, report, |dir, name| write_valve_report(dir, &result, name))
+}
+
+fn diagnose(recording: &std::path::Path, preset: Option<&str>, settings: &[String], report: Option<&std::path::Path>, json: Option<&std::path::Path>) -> ExitCode {
     use crate::diagnose::{diagnose, recording::Recording, report::write_report, Settings};
-    let (params, supply, _) = match configure(preset, settings) {
+    if crate::diagnose::valve::GainRecording::is_gain_recording(recording) {
+        return diagnose_valve(recording, preset, settings, report, json);
+    }
+    let (params, supply, _) = match configure(preset.unwrap_or("maestro_water"), settings) {
         Ok(c) => c,
         Err(e) => return bad_input(e),
     };
@@ -193,20 +314,7 @@ fn diagnose(recording: &std::path::Path, preset: &str, settings: &[String], repo
     };
     let result = diagnose(&rec, &params, supply, &Settings::default());
     println!("verdict: {}\n{}", result.verdict, result.details.summary);
-    if let Some(path) = json {
-        if let Err(code) = write_file(path, &serde_json::to_string_pretty(&result).expect("serializable")) {
-            return code;
-        }
-    }
-    if let Some(dir) = report {
-        let name = recording.file_name().map_or_else(|| recording.display().to_string(), |n| n.to_string_lossy().into_owned());
-        if let Err(e) = write_report(dir, &result, &name) {
-            eprintln!("error: {e}");
-            return ExitCode::from(EXIT_FAILED);
-        }
-        println!("report: {}", dir.join("index.html").display());
-    }
-    ExitCode::SUCCESS
+    write_outputs(recording, &result, json, report, |dir, name| write_report(dir, &result, name))
 }
 
 pub fn run(cli: Cli) -> ExitCode {
@@ -223,7 +331,7 @@ pub fn run(cli: Cli) -> ExitCode {
             }
         },
         Command::Diagnose { recording, preset, settings, report, json } => {
-            diagnose(&recording, &preset, &settings, report.as_deref(), json.as_deref())
+            diagnose(&recording, preset.as_deref(), &settings, report.as_deref(), json.as_deref())
         }
         Command::Record { preset, effect, params, seed, out, truth, duration } => {
             record(&preset, &effect, &params, seed, &out, truth.as_deref(), duration)

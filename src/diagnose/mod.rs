@@ -8,6 +8,7 @@ pub mod recording;
 pub mod shooting;
 pub mod locate;
 pub mod report;
+pub mod valve;
 
 use effects::Effect;
 use recording::Recording;

@@ -16,9 +16,9 @@ use std::collections::BTreeMap;
 pub const SAMPLE_TIME: f64 = 1e-3;
 const RESOLVER_QUANTUM: f64 = 2.0 * std::f64::consts::PI / 65536.0;
 const RESOLVER_NOISE: f64 = 2e-5;
-const PRESSURE_FULL_SCALE: f64 = 350e5;
-const PRESSURE_QUANTUM: f64 = PRESSURE_FULL_SCALE / 16384.0;
-const PRESSURE_NOISE: f64 = 0.15e5;
+pub(super) const PRESSURE_FULL_SCALE: f64 = 350e5;
+pub(super) const PRESSURE_QUANTUM: f64 = PRESSURE_FULL_SCALE / 16384.0;
+pub(super) const PRESSURE_NOISE: f64 = 0.15e5;
 /// Integration tolerance of the "rig": tighter than the diagnosis uses.
 const RIG_TOLERANCE: f64 = 1e-8;
 
@@ -53,7 +53,7 @@ fn reference(rng: &mut ChaCha8Rng, duration: f64, start: f64) -> Vec<f64> {
     out
 }
 
-fn quantise(value: f64, quantum: f64) -> f64 {
+pub(super) fn quantise(value: f64, quantum: f64) -> f64 {
     (value / quantum).round() * quantum
 }
 

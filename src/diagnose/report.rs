@@ -102,6 +102,11 @@ struct Panel<'a> {
 }
 
 fn draw(path: &Path, panels: &[Panel], marker: Option<f64>) -> Result<(), String> {
+    draw_over(path, panels, marker, "time [s]")
+}
+
+/// `draw` with another quantity than time on the x axis.
+fn draw_over(path: &Path, panels: &[Panel], marker: Option<f64>, x_desc: &str) -> Result<(), String> {
     let height = 260 * panels.len() as u32;
     let root = SVGBackend::new(path, (1100, height)).into_drawing_area();
     root.fill(&WHITE).map_err(plot_error)?;
@@ -130,7 +135,7 @@ fn draw(path: &Path, panels: &[Panel], marker: Option<f64>) -> Result<(), String
             .y_label_area_size(80)
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(plot_error)?;
-        chart.configure_mesh().x_desc("time [s]").draw().map_err(plot_error)?;
+        chart.configure_mesh().x_desc(x_desc).draw().map_err(plot_error)?;
         chart
             .draw_series(panel.spans.iter().map(|&(a, b)| Rectangle::new([(a, y0), (b, y1)], RED.mix(0.15).filled())))
             .map_err(plot_error)?;
@@ -262,12 +267,16 @@ pub fn write_report(dir: &Path, d: &Diagnosis, recording_name: &str) -> Result<(
         d.details.split_time, d.details.split_time
     );
     md += "## Plots\n\n![signals](signals.svg)\n\n![residuals](residuals.svg)\n\n![before and after](before_after.svg)\n";
-    std::fs::write(dir.join("report.md"), &md).map_err(|e| format!("cannot write report.md: {e}"))?;
+    write_md_and_html(dir, &md)
+}
 
+/// Writes report.md and the same as index.html.
+fn write_md_and_html(dir: &Path, md: &str) -> Result<(), String> {
+    std::fs::write(dir.join("report.md"), md).map_err(|e| format!("cannot write report.md: {e}"))?;
     let html = format!(
         "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>WaterJoint diagnosis</title>\
          <style>body{{font-family:sans-serif;max-width:75em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:3px 6px}}</style></head><body>\n{}\n</body></html>\n",
-        markdown_to_html(&md)
+        markdown_to_html(md)
     );
     std::fs::write(dir.join("index.html"), html).map_err(|e| format!("cannot write index.html: {e}"))
 }
@@ -277,4 +286,63 @@ fn markdown_to_html(md: &str) -> String {
     let mut html = String::new();
     pulldown_cmark::html::push_html(&mut html, parser);
     html
+}
+
+/// The report of a pressure-servovalve (blocked-port) diagnosis.
+pub fn write_valve_report(dir: &Path, d: &super::valve::ValveDiagnosis, recording_name: &str) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let tr = &d.traces;
+    let bar = |v: &[f64]| v.iter().map(|x| x * 1e-5).collect::<Vec<f64>>();
+    let spans: Vec<(f64, f64)> = d.mismatch_windows.iter().map(|w| (w[0], w[1])).collect();
+    let named = d.verdict != "none";
+    let mut dp_series = vec![("measured", MEASURED, thin(&tr.time, &bar(&tr.measured_dp))), ("baseline model", BASELINE, thin(&tr.time, &bar(&tr.baseline_dp)))];
+    if named {
+        dp_series.push((d.verdict.as_str(), AUGMENTED, thin(&tr.time, &bar(&tr.fitted_dp))));
+    }
+    let error = |pred: &[f64]| pred.iter().zip(&tr.measured_dp).map(|(p, m)| (p - m) * 1e-5).collect::<Vec<f64>>();
+    let mut err_series = vec![("baseline error", BASELINE, thin(&tr.time, &error(&tr.baseline_dp)))];
+    if named {
+        err_series.push(("error with fitted effect", AUGMENTED, thin(&tr.time, &error(&tr.fitted_dp))));
+    }
+    let panels = [
+        Panel { title: "current i [mA]".into(), series: vec![("i", MEASURED, thin(&tr.time, &tr.current_ma))], spans: vec![], hlines: vec![] },
+        Panel { title: "p_1 - p_2 [bar], mismatch windows shaded (held out after the black line)".into(), series: dp_series, spans: spans.clone(), hlines: vec![] },
+        Panel { title: "prediction error of p_1 - p_2 [bar]".into(), series: err_series, spans, hlines: vec![0.0] },
+    ];
+    draw(&dir.join("signals.svg"), &panels, Some(d.split_time))?;
+    // a line along the sweep, broken at every current step
+    let over_current = |v: &[f64]| {
+        let i = &tr.current_ma;
+        (0..i.len()).map(|k| (i[k], if k > 0 && (i[k] - i[k - 1]).abs() > 0.5 { f64::NAN } else { v[k] * 1e-5 })).collect::<Vec<(f64, f64)>>()
+    };
+    let mut gain = vec![("measured", MEASURED, over_current(&tr.measured_dp)), ("baseline model", BASELINE, over_current(&tr.baseline_dp))];
+    if named {
+        gain.push((d.verdict.as_str(), AUGMENTED, over_current(&tr.fitted_dp)));
+    }
+    let gain_panel = [Panel { title: "pressure gain: p_1 - p_2 [bar] against the current".into(), series: gain, spans: vec![], hlines: vec![] }];
+    draw_over(&dir.join("gain.svg"), &gain_panel, None, "i [mA]")?;
+
+    let mut md = format!("# WaterJoint diagnosis of `{recording_name}` (pressure servovalve, blocked ports)\n\n**Verdict: {}**\n\n", d.verdict);
+    for line in d.summary.lines() {
+        md += &format!("{line}\n\n");
+    }
+    md += "## Candidates, best first\n\n| effect | parameter (95 % interval) | bench compliance | delta BIC | held-out chi2 ratio | held-out NRMSE of p_1 - p_2 |\n|---|---|---|---|---|---|\n";
+    for f in &d.findings {
+        md += &format!(
+            "| {} | {} = {:.4e} [{:.4e}, {:.4e}] {} | x{:.3} | {:.1} | {:.4} | {:.4} -> {:.4} |\n",
+            f.effect, f.param, f.value, f.ci95[0], f.ci95[1], f.unit, f.compliance_scale, f.delta_bic, f.heldout_chi2_ratio, f.heldout_nrmse_before, f.heldout_nrmse_after
+        );
+    }
+    md += "\n## Where the mismatch is\n\n| regime | samples | baseline RMS error / noise |\n|---|---|---|\n";
+    for r in &d.regimes {
+        md += &format!("| {} | {} | {:.1} |\n", r.regime, r.samples, r.rms_over_noise);
+    }
+    md += &format!(
+        "\nSensor noise (from the data): p_1 {:.3} bar, p_2 {:.3} bar. Fitted on t < {:.2} s, held out after.\n\n",
+        d.noise_pa[0] * 1e-5,
+        d.noise_pa[1] * 1e-5,
+        d.split_time
+    );
+    md += "## Plots\n\n![signals](signals.svg)\n\n![pressure gain](gain.svg)\n";
+    write_md_and_html(dir, &md)
 }
