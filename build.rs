@@ -48,7 +48,7 @@ fn write_description(guid: &str) -> String {
             ("fmiVersion", "2.0".into()),
             ("modelName", "WaterJoint".into()),
             ("guid", guid.into()),
-            ("description", "Water-hydraulic robot joint: four-way servovalve driving a rotary vane actuator with its load (spec v1)".into()),
+            ("description", "Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load".into()),
             ("author", "WaterJoint".into()),
             ("version", env!("CARGO_PKG_VERSION").into()),
             ("generationTool", "WaterJoint build.rs".into()),

@@ -33,6 +33,26 @@ fn run(name: &str, table: &waterjoint::table::Table, rtol: f64) -> (f64, f64, u6
     (wall, joint.time(), joint.stats.rhs_evals)
 }
 
+/// The pressure servovalve driving the Maestro joint (valve_type 1 in the FMU): 10 s of a
+/// current sine with steps at 1 ms communication steps; returns simulated seconds per wall second.
+fn pressure_joint_speed() -> f64 {
+    use waterjoint::physics::{InitialState, Params, Supply};
+    use waterjoint::pressure_valve::{PressureJoint, PvParams};
+    let valve = PvParams::design();
+    let supply = Supply { p_s: valve.p_s, p_t: valve.p_t };
+    let runs = (0..5).map(|_| {
+        let mut j = PressureJoint::new(Params::maestro_water(), valve.clone(), supply, &InitialState::default(), waterjoint::joint::DEFAULT_TOLERANCE, 0.0).unwrap();
+        let start = Instant::now();
+        for k in 1..=10_000 {
+            let t = k as f64 * 1e-3;
+            j.current_ma = 4.0 * (2.0 * std::f64::consts::PI * 0.5 * t).sin() + if (k / 1500) % 2 == 1 { 2.0 } else { 0.0 };
+            j.advance_to(t).unwrap();
+        }
+        start.elapsed().as_secs_f64()
+    });
+    10.0 / median(runs.collect())
+}
+
 fn main() {
     println!("{:<24} {:>8} {:>16} {:>18} {:>12}", "scenario", "rtol", "x real time", "RHS evals/sim s", "median ms");
     let mut worst = [f64::INFINITY; 2];
@@ -51,4 +71,5 @@ fn main() {
         "slowest: {:.0}x real time at default tolerance (target 1000x), {:.0}x at 1e-8 (target 100x)",
         worst[0], worst[1]
     );
+    println!("pressure servovalve joint (10 s, default tolerance): {:.0}x real time", pressure_joint_speed());
 }

@@ -7,7 +7,7 @@ use crate::pressure_valve::PressureJoint;
 use serde::{Deserialize, Serialize};
 
 /// Number of outputs: `physics::OUTPUT_NAMES`, then the pressure servovalve's x_s and dp_pilot.
-pub const N_OUTPUTS: usize = 14;
+pub const N_OUTPUTS: usize = crate::physics::OUTPUT_NAMES.len() + 2;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Plant {
@@ -98,8 +98,9 @@ impl Plant {
             Plant::Pressure(j) => j.outputs(),
         };
         let mut all = [0.0; N_OUTPUTS];
-        all[..12].copy_from_slice(&outputs.values());
-        all[12..].copy_from_slice(&extra);
+        let n = crate::physics::OUTPUT_NAMES.len();
+        all[..n].copy_from_slice(&outputs.values());
+        all[n..].copy_from_slice(&extra);
         all
     }
 

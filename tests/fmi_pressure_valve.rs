@@ -79,9 +79,12 @@ fn free_vane_turns_towards_the_commanded_torque_and_restores_bit_identically() {
     let after = f.outputs();
     assert!(f.get("omega") > 0.0 && f.get("tau_hyd") > 0.0, "+3 mA must drive the vane to +theta");
     let bytes = f.serialize(saved);
+    // the restored state must bring its own current back
+    assert_eq!(f.set("i", -3.0), Status::Ok);
     let (status, restored) = f.deserialize(&bytes);
     assert_eq!(status, Status::Ok);
     assert_eq!(fmi2SetFMUstate(f.c, restored), Status::Ok);
+    assert_eq!(f.get("i"), 3.0);
     run(&mut f, 100, 200);
     assert_eq!(bits(&f.outputs()), bits(&after), "restore-then-step differs");
     f.free_state(saved);
@@ -104,4 +107,42 @@ fn table_defaults_are_the_valve_design() {
     }
     assert_eq!(f.set("pvalve.i_0", 0.5), Status::Ok);
     assert_eq!(f.get("pvalve.i_0"), 0.5, "i_0 reads back in mA");
+}
+
+#[test]
+fn unequal_start_pressures_start_the_pilot_stage_at_its_balance() {
+    // Each pilot chamber is fed by the leakage from the outlet next to it: P'' from port 1
+    // (chamber A), P' from port 2. With p_A > p_B, dp_pilot = P' - P'' starts negative, and
+    // it is a balance: it hardly moves in the first microsecond.
+    let mut f = Fmu::new("pv_start");
+    assert_eq!(f.setup(Some(1e-8), 0.0), Status::Ok);
+    set_int(&mut f, VALVE_TYPE_VR, VALVE_PRESSURE);
+    set_int(&mut f, COUPLING_VR, COUPLING_MOTION);
+    assert_eq!(fmi2SetBoolean(f.c, &0, 1, &FMI2_TRUE), Status::Ok);
+    assert_eq!(f.set("p_A_0", 150e5), Status::Ok);
+    assert_eq!(f.set("p_B_0", 60e5), Status::Ok);
+    assert_eq!(f.enter(), Status::Ok);
+    let during = f.get("dp_pilot");
+    assert_eq!(f.exit(), Status::Ok);
+    assert_eq!(f.get("dp_pilot"), during);
+    assert!(during < -1e3, "dp_pilot {during} Pa: chamber '' (fed from the higher p_A) must start higher");
+    assert_eq!(f.step(0.0, 1e-6), Status::Ok);
+    let moved = f.get("dp_pilot") - during;
+    assert!(moved.abs() < 0.1 * during.abs(), "dp_pilot moved {moved} Pa of {during} in 1 us: not a balance");
+}
+
+#[test]
+fn a_state_whose_joint_contradicts_valve_type_is_refused() {
+    use waterjoint::fmi::instance::{frame_state, STATE_FORMAT_VERSION};
+    let mut f = Fmu::new("pv_mismatch");
+    f.initialize();
+    let state = f.get_state();
+    let bytes = f.serialize(state);
+    f.free_state(state);
+    let payload = std::str::from_utf8(&bytes[20..bytes.len() - 8]).unwrap();
+    assert!(payload.contains("\"valve_type\":0"));
+    let forged = frame_state(STATE_FORMAT_VERSION, payload.replace("\"valve_type\":0", "\"valve_type\":1").as_bytes());
+    let (status, _) = f.deserialize(&forged);
+    assert_eq!(status, Status::Error);
+    assert!(f.find_log(&["valve_type and running joint disagree"]).is_some(), "{:?}", f.logs());
 }

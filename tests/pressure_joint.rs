@@ -73,20 +73,25 @@ fn current_sets_the_torque_the_load_must_overcome() {
 }
 
 #[test]
-fn held_vane_pressure_does_not_depend_on_the_angle() {
+fn chamber_pressure_rises_with_the_inverse_of_its_volume() {
+    // Right after a current step, the valve's flow into a held chamber is the same at any
+    // angle, so the pressure rises at a rate inversely proportional to port cavity + chamber.
     let valve = PvParams::design();
-    let dp_at = |theta: f64| {
+    let rise_at = |theta: f64| {
         let mut j = joint(valve.clone());
         j.params.c_l = 0.0;
         j.motion = Some(Motion { theta, omega: 0.0 });
-        j.current_ma = -7.0;
-        run(&mut j, 0.6);
+        j.current_ma = 8.0;
+        let p0 = j.state.y[waterjoint::pressure_valve::joint::P_A];
+        j.advance_to(2e-3).unwrap();
         let (out, _) = j.outputs();
-        out.p_a - out.p_b
+        let v_a = j.params.v_0 + j.params.d * (theta - j.params.theta_min);
+        (out.p_a - p0, valve.v_port + v_a)
     };
-    let (low, mid, high) = (dp_at(-1.5), dp_at(0.0), dp_at(1.5));
-    let expected = analysis::delta_p_at(&valve, -7e-3).unwrap();
-    for dp in [low, mid, high] {
-        assert!((dp - expected).abs() < 0.005 * expected.abs(), "{dp} vs {expected}");
-    }
+    let (rise_low, volume_low) = rise_at(-2.0);
+    let (rise_high, volume_high) = rise_at(2.0);
+    let expected = volume_high / volume_low;
+    let ratio = rise_low / rise_high;
+    assert!(volume_high > 2.0 * volume_low, "the two angles must differ in volume: {volume_low} vs {volume_high}");
+    assert!((ratio / expected - 1.0).abs() < 0.05, "rise ratio {ratio} vs inverse volume ratio {expected}");
 }

@@ -296,8 +296,9 @@ pub fn write_valve_report(dir: &Path, d: &super::valve::ValveDiagnosis, recordin
     let spans: Vec<(f64, f64)> = d.mismatch_windows.iter().map(|w| (w[0], w[1])).collect();
     let named = d.verdict != "none";
     let mut dp_series = vec![("measured", MEASURED, thin(&tr.time, &bar(&tr.measured_dp))), ("baseline model", BASELINE, thin(&tr.time, &bar(&tr.baseline_dp)))];
+    let fitted_label = d.findings.first().map_or("", |f| f.effect);
     if named {
-        dp_series.push((d.verdict.as_str(), AUGMENTED, thin(&tr.time, &bar(&tr.fitted_dp))));
+        dp_series.push((fitted_label, AUGMENTED, thin(&tr.time, &bar(&tr.fitted_dp))));
     }
     let error = |pred: &[f64]| pred.iter().zip(&tr.measured_dp).map(|(p, m)| (p - m) * 1e-5).collect::<Vec<f64>>();
     let mut err_series = vec![("baseline error", BASELINE, thin(&tr.time, &error(&tr.baseline_dp)))];
@@ -317,7 +318,7 @@ pub fn write_valve_report(dir: &Path, d: &super::valve::ValveDiagnosis, recordin
     };
     let mut gain = vec![("measured", MEASURED, over_current(&tr.measured_dp)), ("baseline model", BASELINE, over_current(&tr.baseline_dp))];
     if named {
-        gain.push((d.verdict.as_str(), AUGMENTED, over_current(&tr.fitted_dp)));
+        gain.push((fitted_label, AUGMENTED, over_current(&tr.fitted_dp)));
     }
     let gain_panel = [Panel { title: "pressure gain: p_1 - p_2 [bar] against the current".into(), series: gain, spans: vec![], hlines: vec![] }];
     draw_over(&dir.join("gain.svg"), &gain_panel, None, "i [mA]")?;

@@ -218,7 +218,7 @@ impl OdeSystem<{ model::N + 1 }> for Bench<'_> {
         out
     }
     fn jacobian(&self, y: &[f64; model::N + 1]) -> [[f64; model::N + 1]; model::N + 1] {
-        model::fd_jacobian(|y| self.rhs(y), y, &self.scales())
+        model::fd_jacobian(|y| self.rhs(y), y, &self.scales(), None)
     }
     fn project(&self, y: &mut [f64; model::N + 1]) {
         for i in [model::P_R, model::P_L, P_1, P_2] {
@@ -411,8 +411,9 @@ pub struct RegimeError {
 
 #[derive(Debug, Clone, Serialize)]
 pub struct ValveDiagnosis {
+    /// The missing physics, "none", or "A or B" when the evidence hardly separates two.
     pub verdict: String,
-    /// The runner-up, when the evidence hardly separates it from the verdict.
+    /// The runner-up of an "A or B" verdict.
     pub ambiguous_with: Option<String>,
     pub findings: Vec<ValveFinding>,
     /// [start, end] of the time windows where the baseline misses by more than 3 noise sigmas.
@@ -561,14 +562,15 @@ pub fn diagnose_valve(rec: &GainRecording, base: &PvParams) -> Result<ValveDiagn
         .collect();
     findings.sort_by(|a, b| a.delta_bic.total_cmp(&b.delta_bic));
     let significant = |f: &ValveFinding| f.delta_bic < DELTA_BIC_THRESHOLD && f.heldout_chi2_ratio < 1.0 - HELDOUT_GAIN;
-    let (verdict, ambiguous_with) = match findings.first().filter(|f| significant(f)) {
-        Some(best) => {
-            let runner = findings.get(1).filter(|r| significant(r) && r.delta_bic - best.delta_bic < -DELTA_BIC_THRESHOLD);
-            (best.effect.to_string(), runner.map(|r| r.effect.to_string()))
-        }
-        None => ("none".to_string(), None),
+    // When the runner-up explains the data almost as well, the verdict names both.
+    let (verdict, ambiguous_with, best) = match findings.first().filter(|f| significant(f)) {
+        Some(best) => match findings.get(1).filter(|r| significant(r) && r.delta_bic - best.delta_bic < -DELTA_BIC_THRESHOLD) {
+            Some(runner) => (format!("{} or {}", best.effect, runner.effect), Some(runner.effect.to_string()), Some(best.effect)),
+            None => (best.effect.to_string(), None, Some(best.effect)),
+        },
+        None => ("none".to_string(), None, None),
     };
-    let fitted = ValveEffect::from_id(&verdict).map(|e| {
+    let fitted = best.and_then(ValveEffect::from_id).map(|e| {
         let i = 1 + ValveEffect::ALL.iter().position(|&x| x == e).expect("listed");
         dp(&fits[i].prediction)
     });
@@ -608,7 +610,7 @@ pub fn summary(d: &ValveDiagnosis) -> String {
         s += &format!(" {} {:.1} ({} samples);", r.regime, r.rms_over_noise, r.samples);
     }
     s += "\n";
-    match d.findings.iter().find(|f| f.effect == d.verdict) {
+    match d.findings.first().filter(|_| d.verdict != "none") {
         Some(f) => {
             let e = ValveEffect::from_id(f.effect).expect("known effect");
             s += &format!("Missing physics: {} ({}).\n", f.effect, e.describe());
@@ -621,7 +623,9 @@ pub fn summary(d: &ValveDiagnosis) -> String {
                 f.delta_bic, f.heldout_chi2_ratio, f.heldout_nrmse_before, f.heldout_nrmse_after
             );
             if let Some(other) = &d.ambiguous_with {
-                s += &format!("Ambiguous: {other} explains the data almost as well.\n");
+                s += &format!(
+                    "Ambiguous: {other} explains the data almost as well; this recording cannot tell them apart (their effects on a blocked-port gain curve are alike when small).\n"
+                );
             }
         }
         None => s += "Nothing is missing: no candidate improves the fitted part and the held-out part beyond the noise.\n",

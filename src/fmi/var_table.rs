@@ -28,7 +28,7 @@ pub enum Variability {
 /// What a variable maps to inside the model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Role {
-    /// Index into [u, tau_ext, p_S, p_T].
+    /// Index into [u, tau_ext, p_S, p_T, i].
     Input(usize),
     /// Index into `physics::OUTPUT_NAMES`.
     Output(usize),
@@ -199,6 +199,14 @@ fn output_step_deps(name: &str) -> Vec<&'static str> {
     }
 }
 
+/// The `min` a parameter's bound declares (a positive bound excludes 0 itself; it is checked at initialisation).
+fn declared_min(bound: Bound) -> Option<f64> {
+    match bound {
+        Bound::Positive | Bound::NonNegative => Some(0.0),
+        Bound::Finite => None,
+    }
+}
+
 /// Every variable of the FMU, in modelDescription order.
 pub fn variables(params: &[ParamInfo]) -> Vec<Var> {
     let mut vars = Vec::new();
@@ -335,10 +343,7 @@ pub fn variables(params: &[ParamInfo]) -> Vec<Var> {
             role: Role::Param(i),
             start: Some(p.default),
             unit: p.unit,
-            min: match p.bound {
-                Bound::Positive | Bound::NonNegative => Some(0.0),
-                Bound::Finite => None,
-            },
+            min: declared_min(p.bound),
             max: None,
             nominal: (p.default != 0.0).then(|| p.default.abs()),
             description: p.description,
@@ -356,10 +361,7 @@ pub fn variables(params: &[ParamInfo]) -> Vec<Var> {
             role: Role::ValveParam(i),
             start: Some(default),
             unit,
-            min: match bound {
-                Bound::Positive | Bound::NonNegative => Some(0.0),
-                Bound::Finite => None,
-            },
+            min: declared_min(bound),
             max: None,
             nominal: (default != 0.0).then(|| default.abs()),
             description,

@@ -1,6 +1,7 @@
 //! The joint driven by the pressure servovalve: the valve's flapper, pilot and spool
 //! (seed 000 eqs. 2-21) feeding the vane actuator's chambers and mechanics (spec v1, eqs.
-//! 22-24 and 28). Ten states; the FMU runs it when `valve_type` = 1.
+//! 22-24 and 28). Ten states; the FMU runs it when `valve_type` = 1. The fluid (bulk
+//! modulus, vapour pressure) is the joint's throughout, the valve's pilot stage included.
 
 use super::model::{self, PvInputs, P_1, P_2, P_L, P_R, X_S};
 use super::params::PvParams;
@@ -73,11 +74,15 @@ impl OdeSystem<N> for System<'_> {
         self.evaluate(y).dy
     }
     fn jacobian(&self, y: &[f64; N]) -> [[f64; N]; N] {
-        model::fd_jacobian(|y| self.evaluate(y).dy, y, &scales(self.valve))
+        self.rhs_and_jacobian(y).1
+    }
+    fn rhs_and_jacobian(&self, y: &[f64; N]) -> ([f64; N], [[f64; N]; N]) {
+        let f0 = self.evaluate(y).dy;
+        (f0, model::fd_jacobian(|y| self.evaluate(y).dy, y, &scales(self.valve), Some(&f0)))
     }
     fn project(&self, y: &mut [f64; N]) {
-        y[P_R] = y[P_R].max(1e3);
-        y[P_L] = y[P_L].max(1e3);
+        y[P_R] = y[P_R].max(self.actuator.p_vap);
+        y[P_L] = y[P_L].max(self.actuator.p_vap);
         y[P_A] = y[P_A].max(self.actuator.p_vap);
         y[P_B] = y[P_B].max(self.actuator.p_vap);
     }
@@ -120,7 +125,8 @@ impl PressureJoint {
     pub fn new(params: Params, valve: PvParams, supply: Supply, init: &InitialState, rtol: f64, t0: f64) -> Result<Self, ParamError> {
         params.validate()?;
         supply.validate(params.p_vap)?;
-        let valve = PvParams { p_s: supply.p_s, p_t: supply.p_t, ..valve };
+        // The actuator replaces the bench's dead volumes, cross-vane area and vents.
+        let valve = PvParams { p_s: supply.p_s, p_t: supply.p_t, beta: params.beta, v_dead: 0.0, a_f: 0.0, a_out: 0.0, ..valve };
         valve.validate().map_err(ParamError::Invalid)?;
         if !(rtol.is_finite() && rtol > 0.0 && rtol < 1.0) {
             return Err(ParamError::OutOfRange { name: "tolerance".into(), value: rtol, allowed: "in (0, 1)".into() });
@@ -148,10 +154,15 @@ impl PressureJoint {
         self.state.t
     }
 
-    fn system(&self) -> System<'_> {
+    /// The valve with the supply now at the inputs.
+    fn supplied_valve(&self) -> PvParams {
+        PvParams { p_s: self.inputs.p_s, p_t: self.inputs.p_t, ..self.valve.clone() }
+    }
+
+    fn system<'a>(&'a self, valve: &'a PvParams) -> System<'a> {
         System {
             actuator: &self.params,
-            valve: &self.valve,
+            valve,
             current: self.current_ma * 1e-3,
             tau_ext: self.inputs.tau_ext,
             imposed_omega: self.motion.map(|m| m.omega),
@@ -160,17 +171,16 @@ impl PressureJoint {
 
     /// Integrates with the current inputs held, to exactly `t_end`.
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), IntegrationError> {
-        self.valve.p_s = self.inputs.p_s;
-        self.valve.p_t = self.inputs.p_t;
+        self.valve = self.supplied_valve();
         if let Some(m) = self.motion {
             self.state.y[THETA] = m.theta;
             self.state.y[OMEGA] = m.omega;
         }
         let s = scales(&self.valve);
-        let tol = Tolerances { rtol: self.rtol, atol: s.map(|v| v * self.rtol * 0.1) };
+        let tol = Tolerances { rtol: self.rtol, atol: s.map(|v| v * self.rtol) };
         let mut state = self.state;
         let mut stats = self.stats;
-        let result = integrator::integrate_to(&self.system(), &mut state, t_end, &tol, &mut stats);
+        let result = integrator::integrate_to(&self.system(&self.valve), &mut state, t_end, &tol, &mut stats);
         (self.state, self.stats) = (state, stats);
         result
     }
@@ -178,8 +188,8 @@ impl PressureJoint {
     /// The joint's outputs (x_v, a flow-servovalve output, is 0), and the spool
     /// displacement [m] and pilot pressure difference P' - P'' [Pa].
     pub fn outputs(&self) -> (Outputs, [f64; 2]) {
-        let valve = PvParams { p_s: self.inputs.p_s, p_t: self.inputs.p_t, ..self.valve.clone() };
-        let sys = System { valve: &valve, ..self.system() };
+        let valve = self.supplied_valve();
+        let sys = self.system(&valve);
         let y = &self.state.y;
         let ev = sys.evaluate(y);
         let f = &ev.flows;

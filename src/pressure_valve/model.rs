@@ -188,19 +188,25 @@ pub fn state_scales(p: &PvParams) -> State {
     [p.x_fo, p.x_fo * 1e3, press, press, p.x_o * 10.0, p.x_o * 1e4, press, press]
 }
 
-/// Central finite-difference Jacobian of `f` (row i = d f_i / dy), steps scaled by `scales`.
-pub fn fd_jacobian<const M: usize>(f: impl Fn(&[f64; M]) -> [f64; M], y: &[f64; M], scales: &[f64; M]) -> [[f64; M]; M] {
+/// Finite-difference Jacobian of `f` (row i = d f_i / dy), steps scaled by `scales`:
+/// central differences, or forward ones from `f(y)` = `f0` (half the evaluations).
+pub fn fd_jacobian<const M: usize>(f: impl Fn(&[f64; M]) -> [f64; M], y: &[f64; M], scales: &[f64; M], f0: Option<&[f64; M]>) -> [[f64; M]; M] {
     let mut jac = [[0.0; M]; M];
     for j in 0..M {
         let h = 1e-6 * scales[j].max(y[j].abs() * 1e-2);
         let mut yp = *y;
-        let mut ym = *y;
         yp[j] += h;
-        ym[j] -= h;
         let fp = f(&yp);
-        let fm = f(&ym);
+        let (fm, span) = match f0 {
+            Some(f0) => (*f0, h),
+            None => {
+                let mut ym = *y;
+                ym[j] -= h;
+                (f(&ym), 2.0 * h)
+            }
+        };
         for i in 0..M {
-            jac[i][j] = (fp[i] - fm[i]) / (2.0 * h);
+            jac[i][j] = (fp[i] - fm[i]) / span;
         }
     }
     jac
@@ -208,7 +214,7 @@ pub fn fd_jacobian<const M: usize>(f: impl Fn(&[f64; M]) -> [f64; M], y: &[f64; 
 
 /// Finite-difference Jacobian d(rhs)/dy of the blocked-port valve.
 pub fn jacobian(p: &PvParams, inp: &PvInputs, y: &State) -> [[f64; N]; N] {
-    fd_jacobian(|y| rhs(p, inp, y), y, &state_scales(p))
+    fd_jacobian(|y| rhs(p, inp, y), y, &state_scales(p), None)
 }
 
 /// d(rhs)/d(current), the input column of the linearisation.
