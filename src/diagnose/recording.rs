@@ -35,45 +35,14 @@ impl Recording {
     }
 
     pub fn read(path: &Path) -> Result<Recording, InputError> {
-        let table = Table::read(path, REQUIRED, OPTIONAL)?;
-        let err = |line: usize, column: &str, message: String| InputError {
-            file: path.to_path_buf(),
-            line: line as u64 + 2, // data row i is file line i + 2 (header is line 1)
-            column: table.column_index(column).map_or(0, |c| c + 1),
-            message,
-        };
-        if table.rows.len() < 1000 {
-            return Err(InputError { file: path.to_path_buf(), line: 1, column: 0, message: format!("{} samples: a diagnosis needs at least 1000 (1 s at 1 kHz)", table.rows.len()) });
-        }
-        let time = table.column("time").expect("required");
-        let dt = (time[time.len() - 1] - time[0]) / (time.len() - 1) as f64;
-        for (i, pair) in time.windows(2).enumerate() {
-            let step = pair[1] - pair[0];
-            if (step - dt).abs() > 0.01 * dt {
-                return Err(err(i + 1, "time", format!("sampling is not uniform: step {step} s where the mean step is {dt} s")));
-            }
-        }
-        for name in ["p_A", "p_B", "p_S", "p_T"] {
-            if let Some(values) = table.column(name) {
-                let (imax, max) = values.iter().copied().enumerate().fold((0, f64::MIN), |a, b| if b.1 > a.1 { b } else { a });
-                if max < 2000.0 {
-                    return Err(err(imax, name, format!("{name} peaks at {max}: pressures must be absolute, in Pa (this looks like bar)")));
-                }
-                // Readings a little below zero are sensor noise near the vapour pressure; far below is not absolute.
-                if let Some((i, v)) = values.iter().copied().enumerate().find(|(_, v)| *v < -1e5) {
-                    return Err(err(i, name, format!("{name} = {v} Pa is below -1 bar: pressures must be absolute, in Pa")));
-                }
-                if let Some((i, v)) = values.iter().copied().enumerate().find(|(_, v)| *v > 1e9) {
-                    return Err(err(i, name, format!("{name} = {v} Pa is implausible (above 10 kbar)")));
-                }
-            }
-        }
+        let table = read_checked(path, REQUIRED, OPTIONAL, &["p_A", "p_B", "p_S", "p_T"])?;
+        let err = |row: usize, column: &str, message: String| located(path, &table, row, column, message);
         let theta = table.column("theta").expect("required");
         if let Some((i, v)) = theta.iter().copied().enumerate().find(|(_, v)| v.abs() > 2.0 * std::f64::consts::PI) {
             return Err(err(i, "theta", format!("theta = {v} exceeds a full turn: angles must be in rad (degrees?)")));
         }
         Ok(Recording {
-            time,
+            time: table.column("time").expect("required"),
             u: table.column("u").expect("required"),
             theta,
             omega: table.column("omega"),
@@ -84,4 +53,48 @@ impl Recording {
             tau_ext: table.column("tau_ext"),
         })
     }
+}
+
+/// An error at data row `row` (0-based) and `column` of a recording table.
+pub(super) fn located(path: &Path, table: &Table, row: usize, column: &str, message: String) -> InputError {
+    InputError {
+        file: path.to_path_buf(),
+        line: row as u64 + 2, // data row i is file line i + 2 (header is line 1)
+        column: table.column_index(column).map_or(0, |c| c + 1),
+        message,
+    }
+}
+
+/// Reads a recording table and makes the checks every recording kind shares: enough
+/// samples, uniform sampling, and the `pressures` columns present absolute and in Pa.
+pub(super) fn read_checked(path: &Path, required: &[&str], optional: &[&str], pressures: &[&str]) -> Result<Table, InputError> {
+    let table = Table::read(path, required, optional)?;
+    let err = |row: usize, column: &str, message: String| located(path, &table, row, column, message);
+    if table.rows.len() < 1000 {
+        return Err(InputError { file: path.to_path_buf(), line: 1, column: 0, message: format!("{} samples: a diagnosis needs at least 1000 (1 s at 1 kHz)", table.rows.len()) });
+    }
+    let time = table.column("time").expect("required");
+    let dt = (time[time.len() - 1] - time[0]) / (time.len() - 1) as f64;
+    for (i, pair) in time.windows(2).enumerate() {
+        let step = pair[1] - pair[0];
+        if (step - dt).abs() > 0.01 * dt {
+            return Err(err(i + 1, "time", format!("sampling is not uniform: step {step} s where the mean step is {dt} s")));
+        }
+    }
+    for &name in pressures {
+        if let Some(values) = table.column(name) {
+            let (imax, max) = values.iter().copied().enumerate().fold((0, f64::MIN), |a, b| if b.1 > a.1 { b } else { a });
+            if max < 2000.0 {
+                return Err(err(imax, name, format!("{name} peaks at {max}: pressures must be absolute, in Pa (this looks like bar)")));
+            }
+            // Readings a little below zero are sensor noise near the vapour pressure; far below is not absolute.
+            if let Some((i, v)) = values.iter().copied().enumerate().find(|(_, v)| *v < -1e5) {
+                return Err(err(i, name, format!("{name} = {v} Pa is below -1 bar: pressures must be absolute, in Pa")));
+            }
+            if let Some((i, v)) = values.iter().copied().enumerate().find(|(_, v)| *v > 1e9) {
+                return Err(err(i, name, format!("{name} = {v} Pa is implausible (above 10 kbar)")));
+            }
+        }
+    }
+    Ok(table)
 }

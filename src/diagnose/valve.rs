@@ -12,6 +12,7 @@ use crate::integrator::{integrate_to, IntegratorState, OdeSystem, Stats, Toleran
 use crate::pressure_valve::analysis::{null_state, steady_state};
 use crate::pressure_valve::model::{self, PvInputs, P_1, P_2};
 use crate::pressure_valve::{maestro_chamber_volume, PvParams};
+use super::recording::{located, read_checked};
 use crate::table::{InputError, Table};
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
@@ -58,35 +59,12 @@ impl GainRecording {
     }
 
     pub fn read(path: &Path) -> Result<GainRecording, InputError> {
-        let table = Table::read(path, REQUIRED, OPTIONAL)?;
-        let err = |row: usize, column: &str, message: String| InputError {
-            file: path.to_path_buf(),
-            line: row as u64 + 2,
-            column: table.column_index(column).map_or(0, |c| c + 1),
-            message,
-        };
-        if table.rows.len() < 1000 {
-            return Err(InputError { file: path.to_path_buf(), line: 1, column: 0, message: format!("{} samples: a diagnosis needs at least 1000 (1 s at 1 kHz)", table.rows.len()) });
-        }
-        let time = table.column("time").expect("required");
-        let dt = (time[time.len() - 1] - time[0]) / (time.len() - 1) as f64;
-        if let Some(k) = time.windows(2).position(|w| ((w[1] - w[0]) - dt).abs() > 0.01 * dt) {
-            return Err(err(k + 1, "time", format!("sampling is not uniform: step {} s where the mean step is {dt} s", time[k + 1] - time[k])));
-        }
+        let table = read_checked(path, REQUIRED, OPTIONAL, &["p_1", "p_2", "p_S", "p_T"])?;
         let current = table.column("i").expect("required");
         if let Some((k, v)) = current.iter().copied().enumerate().find(|(_, v)| v.abs() > 100.0) {
-            return Err(err(k, "i", format!("i = {v}: the current must be in mA (|i| <= 100)")));
+            return Err(located(path, &table, k, "i", format!("i = {v}: the current must be in mA (|i| <= 100)")));
         }
-        for name in ["p_1", "p_2", "p_S", "p_T"] {
-            let Some(values) = table.column(name) else { continue };
-            let (k, max) = values.iter().copied().enumerate().fold((0, f64::MIN), |a, b| if b.1 > a.1 { b } else { a });
-            if max < 2000.0 {
-                return Err(err(k, name, format!("{name} peaks at {max}: pressures must be absolute, in Pa (this looks like bar)")));
-            }
-            if let Some((k, v)) = values.iter().copied().enumerate().find(|(_, v)| *v < -1e5 || *v > 1e9) {
-                return Err(err(k, name, format!("{name} = {v} Pa is implausible for an absolute pressure in Pa")));
-            }
-        }
+        let time = table.column("time").expect("required");
         Ok(GainRecording {
             time,
             current_ma: current,
