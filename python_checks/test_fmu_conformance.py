@@ -80,3 +80,17 @@ def test_simulate_fmu_wall_time_10_s_at_1_ms(fmu):
     assert len(result) == 10001
     assert np.all(np.isfinite(result["theta"]))
     print(f"\nsimulate_fmu, 10 s at 1 ms steps: {wall:.3f} s wall time ({10.0 / wall:.1f} simulated s per wall s)")
+
+
+def test_pressure_servovalve_through_simulate_fmu(fmu):
+    """valve_type = 1 through fmpy: a held vane (motion coupling, no cross-vane leakage)
+    reaches the blocked-port pressure gain, 205 bar at 10 mA (seed: 210 bar +-5 %), and the
+    leaky prototype's c_fb = 6.5 um stays near 150 bar."""
+    held = {"valve_type": 1, "coupling": 1, "actuator.C_L": 0.0, "i": 10.0}
+    design = simulate_fmu(str(fmu.path), stop_time=1.0, output_interval=1e-3, step_size=1e-3, start_values=held)
+    leaky = simulate_fmu(str(fmu.path), stop_time=1.0, output_interval=1e-3, step_size=1e-3,
+                         start_values={**held, "pvalve.c_fb": 6.5e-6})
+    dp = lambda r: (r["p_A"][-1] - r["p_B"][-1]) * 1e-5
+    assert abs(dp(design) - 210.0) <= 0.05 * 210.0, f"design: {dp(design):.1f} bar"
+    assert abs(dp(leaky) - 150.0) <= 0.10 * 150.0, f"leaky prototype: {dp(leaky):.1f} bar"
+    assert design["x_v"][-1] == 0.0 and design["x_s"][-1] > 0.0
