@@ -73,6 +73,25 @@ fn concealed_effects_are_found_fitted_and_validated() {
 }
 
 #[test]
+fn a_mismatch_outside_the_candidates_is_called_unexplained() {
+    // The bench valve's metering leakage opening differs from the model's by 45 %: no
+    // candidate leaves only noise, so none may be named (a weaker torque motor fits best).
+    let dir = TempDir::new("valve_unexplained");
+    let (table, _) = record_valve(None, 21, 12.0).unwrap();
+    let path = dir.0.join("rec.csv");
+    table.write(&path).unwrap();
+    let rec = GainRecording::read(&path).unwrap();
+    for x_o in [16e-6, 8e-6] {
+        let wrong = waterjoint::pressure_valve::PvParams { x_o, ..bench_valve() };
+        let d = diagnose_valve(&rec, &wrong).unwrap();
+        assert_eq!(d.verdict, UNEXPLAINED, "x_o {x_o}: {}", d.summary);
+        assert!(d.summary.contains("no candidate explains"), "{}", d.summary);
+    }
+    let right = diagnose_valve(&rec, &bench_valve()).unwrap();
+    assert_eq!(right.verdict, "none", "{}", right.summary);
+}
+
+#[test]
 fn bad_recordings_get_clear_errors() {
     let dir = TempDir::new("valve_bad_recordings");
     let (table, _) = record_valve(None, 1, 3.0).unwrap();

@@ -296,7 +296,9 @@ pub fn write_valve_report(dir: &Path, d: &super::valve::ValveDiagnosis, recordin
     let spans: Vec<(f64, f64)> = d.mismatch_windows.iter().map(|w| (w[0], w[1])).collect();
     let named = d.verdict != "none";
     let mut dp_series = vec![("measured", MEASURED, thin(&tr.time, &bar(&tr.measured_dp))), ("baseline model", BASELINE, thin(&tr.time, &bar(&tr.baseline_dp)))];
-    let fitted_label = d.findings.first().map_or("", |f| f.effect);
+    let partial = d.verdict == super::valve::UNEXPLAINED;
+    let fitted_label = d.findings.first().map_or(String::new(), |f| if partial { format!("{} (best, partial)", f.effect) } else { f.effect.to_string() });
+    let fitted_label = fitted_label.as_str();
     if named {
         dp_series.push((fitted_label, AUGMENTED, thin(&tr.time, &bar(&tr.fitted_dp))));
     }

@@ -25,6 +25,8 @@ use std::path::Path;
 /// The preset name that selects this diagnosis and its recordings on the command line.
 pub const VALVE_PRESET: &str = "cea_pressure_valve";
 pub const REQUIRED: &[&str] = &["time", "i", "p_1", "p_2"];
+/// The verdict when the baseline misses and no candidate leaves only noise.
+pub const UNEXPLAINED: &str = "unexplained";
 pub const OPTIONAL: &[&str] = &["p_S", "p_T"];
 /// Dead volume on each outlet of the bench: 75 % of a Maestro chamber (seed Fig. 12's largest).
 pub const BENCH_DEAD_VOLUME_FRACTION: f64 = 0.75;
@@ -33,6 +35,14 @@ const TRAIN_FRACTION: f64 = 2.0 / 3.0;
 const DELTA_BIC_THRESHOLD: f64 = -10.0;
 /// Held-out chi-square must fall by at least this fraction.
 const HELDOUT_GAIN: f64 = 0.2;
+/// A model explains a recording when what it leaves is the sensor noise: chi-square per value
+/// below these on the fitted and on the held-out part. With the right model the generated
+/// recordings leave 0.97-1.02 and 1.0-1.2 (the noise estimate and the step transients).
+const EXPLAINED_CHI2: [f64; 2] = [1.1, 1.5];
+
+fn explains(chi2_per_value: [f64; 2]) -> bool {
+    chi2_per_value[0] < EXPLAINED_CHI2[0] && chi2_per_value[1] < EXPLAINED_CHI2[1]
+}
 
 /// The design valve on the bench's dead volumes.
 pub fn bench_valve() -> PvParams {
@@ -374,6 +384,8 @@ pub struct ValveFinding {
     pub compliance_scale: f64,
     pub delta_bic: f64,
     pub heldout_chi2_ratio: f64,
+    /// Chi-square per value after the fit, on the fitted and on the held-out part (noise: 1).
+    pub chi2_per_value: [f64; 2],
     pub heldout_nrmse_before: f64,
     pub heldout_nrmse_after: f64,
 }
@@ -389,7 +401,8 @@ pub struct RegimeError {
 
 #[derive(Debug, Clone, Serialize)]
 pub struct ValveDiagnosis {
-    /// The missing physics, "none", or "A or B" when the evidence hardly separates two.
+    /// The missing physics, "none", "A or B" when the evidence hardly separates two, or
+    /// "unexplained" when a mismatch remains that no candidate removes.
     pub verdict: String,
     /// The runner-up of an "A or B" verdict.
     pub ambiguous_with: Option<String>,
@@ -398,7 +411,8 @@ pub struct ValveDiagnosis {
     pub mismatch_windows: Vec<[f64; 2]>,
     pub regimes: Vec<RegimeError>,
     pub noise_pa: [f64; 2],
-    pub baseline_chi2_per_sample: f64,
+    /// Chi-square per value of the baseline on the fitted and the held-out part (noise: 1).
+    pub baseline_chi2_per_value: [f64; 2],
     pub split_time: f64,
     #[serde(skip)]
     pub summary: String,
@@ -516,6 +530,7 @@ pub fn diagnose_valve(rec: &GainRecording, base: &PvParams) -> Result<ValveDiagn
     let best_chi2 = fits.iter().map(|f| f.chi2_train).fold(f64::INFINITY, f64::min);
     let inflation = (best_chi2 / n_fit).max(1.0);
     let held = split..n;
+    let n_heldout = (2 * (n - split)) as f64;
     let mut findings: Vec<ValveFinding> = ValveEffect::ALL
         .iter()
         .zip(&fits[1..])
@@ -533,6 +548,7 @@ pub fn diagnose_valve(rec: &GainRecording, base: &PvParams) -> Result<ValveDiagn
                 compliance_scale: fit.theta[0],
                 delta_bic: (fit.chi2_train - baseline.chi2_train) / inflation + n_fit.ln(),
                 heldout_chi2_ratio: fit.chi2_heldout / baseline.chi2_heldout,
+                chi2_per_value: [fit.chi2_train / n_fit, fit.chi2_heldout / n_heldout],
                 heldout_nrmse_before: nrmse(&baseline_dp[held.clone()], &measured_dp[held.clone()]),
                 heldout_nrmse_after: nrmse(&fitted_dp[held.clone()], &measured_dp[held.clone()]),
             }
@@ -540,13 +556,17 @@ pub fn diagnose_valve(rec: &GainRecording, base: &PvParams) -> Result<ValveDiagn
         .collect();
     findings.sort_by(|a, b| a.delta_bic.total_cmp(&b.delta_bic));
     let significant = |f: &ValveFinding| f.delta_bic < DELTA_BIC_THRESHOLD && f.heldout_chi2_ratio < 1.0 - HELDOUT_GAIN;
-    // When the runner-up explains the data almost as well, the verdict names both.
+    let baseline_chi2 = [baseline.chi2_train / n_fit, baseline.chi2_heldout / n_heldout];
+    // An effect is named only if it leaves the noise; when the runner-up explains the data
+    // almost as well, the verdict names both. What no candidate explains is "unexplained".
     let (verdict, ambiguous_with, best) = match findings.first().filter(|f| significant(f)) {
-        Some(best) => match findings.get(1).filter(|r| significant(r) && r.delta_bic - best.delta_bic < -DELTA_BIC_THRESHOLD) {
+        Some(best) if !explains(best.chi2_per_value) => (UNEXPLAINED.to_string(), None, Some(best.effect)),
+        Some(best) => match findings.get(1).filter(|r| significant(r) && explains(r.chi2_per_value) && r.delta_bic - best.delta_bic < -DELTA_BIC_THRESHOLD) {
             Some(runner) => (format!("{} or {}", best.effect, runner.effect), Some(runner.effect.to_string()), Some(best.effect)),
             None => (best.effect.to_string(), None, Some(best.effect)),
         },
-        None => ("none".to_string(), None, None),
+        None if explains(baseline_chi2) => ("none".to_string(), None, None),
+        None => (UNEXPLAINED.to_string(), None, None),
     };
     let fitted = best.and_then(ValveEffect::from_id).map(|e| {
         let i = 1 + ValveEffect::ALL.iter().position(|&x| x == e).expect("listed");
@@ -559,7 +579,7 @@ pub fn diagnose_valve(rec: &GainRecording, base: &PvParams) -> Result<ValveDiagn
         mismatch_windows: mismatch_windows(&time, &error, sigma_dp),
         regimes: regimes(&current, &error, sigma_dp),
         noise_pa: sigma,
-        baseline_chi2_per_sample: baseline.chi2_train / n_fit,
+        baseline_chi2_per_value: baseline_chi2,
         split_time: time[split],
         summary: String::new(),
         traces: Traces {
@@ -579,16 +599,31 @@ pub fn summary(d: &ValveDiagnosis) -> String {
     let mut s = String::new();
     let windows: f64 = d.mismatch_windows.iter().map(|w| w[1] - w[0]).sum();
     s += &format!(
-        "Where: {} window(s), {windows:.1} s in all, where the baseline's p_1 - p_2 misses by more than 3 noise sigmas; baseline chi2 per sample {:.2}.\n",
+        "Where: {} window(s), {windows:.1} s in all, where the baseline's p_1 - p_2 misses by more than 3 noise sigmas; baseline chi2 per value {:.2} fitted, {:.2} held out (noise alone: 1).\n",
         d.mismatch_windows.len(),
-        d.baseline_chi2_per_sample
+        d.baseline_chi2_per_value[0],
+        d.baseline_chi2_per_value[1]
     );
     s += "Baseline error of p_1 - p_2 by regime (RMS / noise):";
     for r in &d.regimes {
         s += &format!(" {} {:.1} ({} samples);", r.regime, r.rms_over_noise, r.samples);
     }
     s += "\n";
-    match d.findings.first().filter(|_| d.verdict != "none") {
+    let best = d.findings.first();
+    if d.verdict == UNEXPLAINED {
+        s += "Something is missing that no candidate explains";
+        match best.filter(|f| f.delta_bic < DELTA_BIC_THRESHOLD) {
+            Some(f) => {
+                s += &format!(
+                    ": the best, {} ({} = {:.4e} {}), still leaves chi2 per value {:.2} fitted and {:.2} held out (noise alone: about 1). Do not read it as the cause.\n",
+                    f.effect, f.param, f.value, f.unit, f.chi2_per_value[0], f.chi2_per_value[1]
+                )
+            }
+            None => s += ": no candidate improves on the baseline.\n",
+        }
+        return s;
+    }
+    match best.filter(|_| d.verdict != "none") {
         Some(f) => {
             let e = ValveEffect::from_id(f.effect).expect("known effect");
             s += &format!("Missing physics: {} ({}).\n", f.effect, e.describe());
@@ -597,8 +632,8 @@ pub fn summary(d: &ValveDiagnosis) -> String {
                 f.param, f.value, f.ci95[0], f.ci95[1], f.unit, f.compliance_scale
             );
             s += &format!(
-                "Evidence: delta BIC {:.1} on the fitted part; held-out chi2 x{:.3}, NRMSE of p_1 - p_2 {:.4} -> {:.4}.\n",
-                f.delta_bic, f.heldout_chi2_ratio, f.heldout_nrmse_before, f.heldout_nrmse_after
+                "Evidence: delta BIC {:.1} on the fitted part; held-out chi2 x{:.3}, NRMSE of p_1 - p_2 {:.4} -> {:.4}; what is left is noise (chi2 per value {:.2} fitted, {:.2} held out).\n",
+                f.delta_bic, f.heldout_chi2_ratio, f.heldout_nrmse_before, f.heldout_nrmse_after, f.chi2_per_value[0], f.chi2_per_value[1]
             );
             if let Some(other) = &d.ambiguous_with {
                 s += &format!(
