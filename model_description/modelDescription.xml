@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{da5459a6-14ae-a50a-2881-a0f7ce10dfe5}" description="Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load" author="WaterJoint" version="0.1.0" generationTool="WaterJoint build.rs" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{e3baa31c-ce00-514f-5580-527250e4321e}" description="Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load" author="WaterJoint" version="0.1.0" generationTool="WaterJoint build.rs" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WaterJoint" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -249,6 +249,9 @@
     </ScalarVariable>
     <ScalarVariable name="pvalve.V_port" valueReference="304" description="Volume of each port cavity (valve and drilled block), in series with its chamber; used only when valve_type = 1" causality="parameter" variability="fixed">
       <Real unit="m3" displayUnit="L" start="1e-5" min="0" nominal="1e-5"/>
+    </ScalarVariable>
+    <ScalarVariable name="pvalve.i_rated" valueReference="305" description="Rated current: the servo-amplifier limits i to +-i_rated, as u saturates at +-1; used only when valve_type = 1" causality="parameter" variability="fixed">
+      <Real unit="mA" start="10" min="0" nominal="10"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -56,6 +56,27 @@ fn current_input_gives_the_blocked_port_pressure_gain() {
 }
 
 #[test]
+fn rated_current_caps_the_leaky_prototype_near_150_bar() {
+    // The amplifier limits i to +-i_rated (10 mA): past it the design stays at its 205 bar and
+    // the prototype at its 152 bar, the seed's "limited at 150 bar". A larger rating lifts the cap.
+    let dp_at = |settings: &[(&str, f64)]| {
+        let mut f = pressure_fmu("pv_cap", true, settings);
+        assert_eq!(f.set("i", 15.0), Status::Ok);
+        run(&mut f, 0, 1000);
+        f.get("p_A") - f.get("p_B")
+    };
+    let design = dp_at(&[]);
+    let leaky = dp_at(&[("pvalve.c_fb", 6.5e-6)]);
+    let leaky_unlimited = dp_at(&[("pvalve.c_fb", 6.5e-6), ("pvalve.i_rated", 20.0)]);
+    let at_rated = |valve: &PvParams| analysis::delta_p_at(valve, 10e-3).unwrap();
+    assert!((design - at_rated(&PvParams::design())).abs() < 0.005 * design, "design at 15 mA: {design}");
+    assert!((leaky - at_rated(&PvParams::leaky_prototype())).abs() < 0.005 * leaky, "prototype at 15 mA: {leaky}");
+    assert!((leaky - 150e5).abs() < 0.1 * 150e5, "prototype capped at {} bar", leaky * 1e-5);
+    let beyond = analysis::delta_p_at(&PvParams::leaky_prototype(), 15e-3).unwrap();
+    assert!((leaky_unlimited - beyond).abs() < 0.005 * beyond && leaky_unlimited > 1.3 * leaky, "unlimited: {leaky_unlimited}");
+}
+
+#[test]
 fn u_does_nothing_to_a_pressure_valve_and_i_nothing_to_a_flow_valve() {
     let mut p = pressure_fmu("pv_u", true, &[]);
     assert_eq!(p.set("u", 0.8), Status::Ok);

@@ -105,7 +105,7 @@ const INPUTS: [(&str, &str, f64, Option<f64>, f64, &str); 5] = [
 /// (name, unit, default, bound, description) of the pressure servovalve's parameters in
 /// the FMU, in the order `PvParams::fmu_get`/`fmu_set` use; the defaults are
 /// `PvParams::design()` (a test checks). The valve's other values are its design's.
-pub const PRESSURE_VALVE_PARAMS: [(&str, &str, f64, Bound, &str); 5] = [
+pub const PRESSURE_VALVE_PARAMS: [(&str, &str, f64, Bound, &str); 6] = [
     ("pvalve.k_g", "N/A", 130.0, Bound::Positive, "Torque-motor force per current, referred to the nozzle; used only when valve_type = 1"),
     ("pvalve.i_0", "mA", 0.0, Bound::Finite, "Null bias of the torque motor, as a current added to i; used only when valve_type = 1"),
     (
@@ -118,6 +118,7 @@ pub const PRESSURE_VALVE_PARAMS: [(&str, &str, f64, Bound, &str); 5] = [
     ),
     ("pvalve.x_o", "m", 11e-6, Bound::Positive, "Leakage opening of the metering edges at null (sets the internal leak); used only when valve_type = 1"),
     ("pvalve.V_port", "m3", 1e-5, Bound::Positive, "Volume of each port cavity (valve and drilled block), in series with its chamber; used only when valve_type = 1"),
+    ("pvalve.i_rated", "mA", 10.0, Bound::Positive, "Rated current: the servo-amplifier limits i to +-i_rated, as u saturates at +-1; used only when valve_type = 1"),
 ];
 
 /// (name, unit, nominal, description): `physics::OUTPUT_NAMES`, then the pressure servovalve's.

@@ -163,7 +163,7 @@ impl PressureJoint {
         System {
             actuator: &self.params,
             valve,
-            current: self.current_ma * 1e-3,
+            current: (self.current_ma * 1e-3).clamp(-self.valve.i_rated, self.valve.i_rated),
             tau_ext: self.inputs.tau_ext,
             imposed_omega: self.motion.map(|m| m.omega),
         }

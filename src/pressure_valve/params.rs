@@ -36,6 +36,10 @@ pub struct PvParams {
     /// Null bias of the torque motor, as a current added to the command [A] (0 by design).
     #[serde(default)]
     pub i_0: f64,
+    /// Rated current [A]: the servo-amplifier limits the command to +-i_rated in the joint
+    /// (the valve analyses of this module drive the bare valve).
+    #[serde(default = "rated_current")]
+    pub i_rated: f64,
 
     // --- flapper-nozzle amplifier, eqs. 6-7 ---
     /// Nozzle diameter D_m [m] (curtain area pi D_m (x_fo -+ x_f), force area pi D_m^2/4).
@@ -123,6 +127,7 @@ impl PvParams {
             k_m: 3.0e4,
             k_g: 130.0,
             i_0: 0.0,
+            i_rated: rated_current(),
 
             d_n: 0.3e-3,
             x_fo: 30e-6,
@@ -201,6 +206,7 @@ impl PvParams {
             2 => self.c_fb,
             3 => self.x_o,
             4 => self.v_port,
+            5 => self.i_rated * 1e3,
             _ => return None,
         })
     }
@@ -213,6 +219,7 @@ impl PvParams {
             2 => self.c_fb = value,
             3 => self.x_o = value,
             4 => self.v_port = value,
+            5 => self.i_rated = value * 1e-3,
             _ => return false,
         }
         true
@@ -232,6 +239,7 @@ impl PvParams {
             ("p_tr", self.p_tr),
             ("m_f", self.m_f),
             ("k_g", self.k_g),
+            ("i_rated", self.i_rated),
             ("k_f - k_m", self.k_f_net()),
             ("d_n", self.d_n),
             ("x_fo", self.x_fo),
@@ -282,6 +290,11 @@ impl PvParams {
         }
         Ok(())
     }
+}
+
+/// The valve's rated current, 10 mA (seed 000 §4.1: 210 bar for 10 mA) [A].
+fn rated_current() -> f64 {
+    10e-3
 }
 
 /// Feedback-piston clearance of the leaky prototype [m].
