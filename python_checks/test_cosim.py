@@ -80,6 +80,24 @@ def test_5_maestro_endurance(models):
     assert all(f["payloads"][k]["u_max_pct"] <= 100.0 for k in f["payloads"])
 
 
+def test_6_pressure_valve_force_step(models):
+    f = S.pressure_force_step(models)
+    a, b, flow = f["open_loop"], f["closed_loop"], f["flow_valve"]
+    # The gain is read off the FMU: seed 000 §4.1's 210 bar at 10 mA is 21 bar/mA; the vane's
+    # cross-vane leakage may take a few % off it.
+    assert f["K_bar_per_mA"] == pytest.approx(21.0, rel=0.05), f
+    # Seed 000 §4: the current sets a pressure difference. So the calibrated current alone lands
+    # on the torque (2 %: the gain curve barely bends between 1 and 1.24 mA), and the valve's
+    # internal pressure feedback damps the step, where the flow valve's loop overshoots ~47 %.
+    assert abs(a["ss_error_Nm"]) < 0.02 * 160.0, f
+    assert a["overshoot_pct"] < min(5.0, flow["overshoot_pct"] / 5), f
+    # Closed loop, tuned to the flow loop's speed (1 ms sampling: +1 ms): less than half its overshoot.
+    assert b["response_time_ms"] <= flow["response_time_ms"] + 1.0 + 1e-9, f
+    assert b["overshoot_pct"] < flow["overshoot_pct"] / 2, f
+    # A static loop gain g divides the feed-forward's residual error by 1 + g.
+    assert b["ss_error_Nm"] == pytest.approx(a["ss_error_Nm"] / (1 + f["g"]), rel=0.1), f
+
+
 def test_coupling_step_sweep(models):
     """docs/coupling.md, measured: a joint lifting a link, each coupling against torque coupling at 0.1 ms."""
     ref = W.run(models, "torque", 1e-4)

@@ -10,9 +10,12 @@ model of the joint (seed 000, eq. 1) is compensated on top of it,
 the measured torque (the chamber pressure difference times D) gives the valve command,
 with the rated-flow compensation (the flow the motion needs) as feed-forward:
 
-    u = clamp(Kf*(tau_cmd - tau_meas) + Kq*omega_ff, -1, 1)
+    u = clamp(Kt*tau_cmd + Kf*(tau_cmd - tau_meas) + Kq*omega_ff, -1, 1)
 
-omega_ff is omega_ref in position mode and the measured omega in force mode. A sampled
+omega_ff is omega_ref in position mode and the measured omega in force mode. Kt is the
+torque feed-forward of a pressure servovalve (seed 000 §4: its current sets the pressure
+difference, so the demand maps straight onto a command, 1/(D*K*i_rated)); a flow
+servovalve (Kt = 0) has to integrate the error into pressure through the force loop. A sampled
 controller: inputs are read at the start of each doStep and the command is held over it.
 """
 import math
@@ -29,7 +32,8 @@ class CeaHybridController(Fmi2Slave):
               ("theta", "Measured angle (rad)"), ("omega", "Measured speed (rad/s)"),
               ("tau_meas", "Measured joint torque D*(p_A - p_B) (N.m)")]
     PARAMS = [("Kp_pos", 2.0e4, "Position loop stiffness (N.m/rad)"), ("Kd_pos", 2.0e3, "Position loop damping (N.m.s/rad)"),
-              ("Kf", 2.0e-3, "Force loop gain (1/N.m)"), ("Kq", 0.42, "Rated-flow compensation (s/rad)"),
+              ("Kf", 2.0e-3, "Force loop gain (1/N.m)"),
+              ("Kt", 0.0, "Torque feed-forward (1/N.m); 1/(D*K*i_rated) for a pressure servovalve, 0 for a flow servovalve"), ("Kq", 0.42, "Rated-flow compensation (s/rad)"),
               ("Cv", 60.1, "Viscous friction compensation (N.m.s/rad)"), ("Cs", 17.3, "Dry friction compensation (N.m)"),
               ("omega_reg", 2e-3, "Regularisation of sign(omega) (rad/s)"), ("Mx", 260.0, "Gravity compensation, sin term (N.m)"),
               ("My", 0.0, "Gravity compensation, cos term (N.m)"), ("offset", 0.0, "Torque offset compensation (N.m)"),
@@ -61,6 +65,6 @@ class CeaHybridController(Fmi2Slave):
         comp = (self.Cv * self.omega + self.Cs * math.tanh(self.omega / self.omega_reg)
                 + self.Mx * math.sin(self.theta) + self.My * math.cos(self.theta) + self.offset + self.J_ff * self.alpha_ref)
         self.tau_cmd = demand + comp
-        u = self.Kf * (self.tau_cmd - self.tau_meas) + self.Kq * omega_ff
+        u = self.Kt * self.tau_cmd + self.Kf * (self.tau_cmd - self.tau_meas) + self.Kq * omega_ff
         self.u = max(-1.0, min(1.0, u))
         return True

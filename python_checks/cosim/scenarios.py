@@ -175,15 +175,24 @@ def iha_valve_step(models, out=None, T=2.0):
 
 # ------------------------------------------------------------------ 3. Maestro force loop
 
-def maestro_force_step(models, out=None, Kf=2.25e-3, T=0.3, step=160.0):
-    """Seed 000 Table 3: 160 N.m torque step of the CEA force loop, vane blocked (motion coupling, theta_in = omega_in = 0)."""
+def force_step_figures(t, tau, t0, step):
+    """A torque step's figures in the units of seed 000 Table 3."""
+    m = step_metrics(t, tau, t0, step)
+    return {"overshoot_pct": m["overshoot_pct"], "response_time_ms": m["t95_s"] * 1e3, "rise_10_90_ms": m["rise_10_90_s"] * 1e3,
+            "settling_2pct_ms": m["settling_2pct_s"] * 1e3, "ss_error_Nm": m["ss_error"]}
+
+
+def flow_force_loop(models, Kf=2.25e-3, T=0.3, step=160.0, t0=0.05):
+    """The CEA force loop on the blocked vane (motion coupling, theta_in = omega_in = 0), flow servovalve.
+
+    Returns t and the columns tau_ref, tau_hyd, p_A, p_B, u.
+    """
     j = models.instance("WaterJoint", "blocked", {"coupling": 1}, tolerance=1e-6)
     c = models.instance("CeaHybridController", "force", {"mode": 0, "Kf": Kf})
     gj, sj = j.getter(["tau_hyd", "p_A", "p_B"]), j.setter(["u", "theta_in", "omega_in"])
     sc, gc = c.setter(["tau_ref", "theta", "omega", "tau_meas"]), c.getter(["u"])
     n = int(round(T / H))
     rec = np.zeros((n + 1, 6))
-    t0 = 0.05
     for k in range(n + 1):
         t = k * H
         y = gj()
@@ -196,16 +205,19 @@ def maestro_force_step(models, out=None, Kf=2.25e-3, T=0.3, step=160.0):
             sj([u, 0.0, 0.0])
             j.step(t, H)
     j.free(); c.free()
-    t, tau = rec[:, 0], rec[:, 2]
-    m = step_metrics(t, tau, t0, step)
-    fig = {"Kf": Kf, "overshoot_pct": m["overshoot_pct"], "response_time_ms": m["t95_s"] * 1e3,
-           "rise_10_90_ms": m["rise_10_90_s"] * 1e3, "settling_2pct_ms": m["settling_2pct_s"] * 1e3,
-           "ss_error_Nm": m["ss_error"]}
+    return rec[:, 0], rec[:, 1:]
+
+
+def maestro_force_step(models, out=None, Kf=2.25e-3, T=0.3, step=160.0):
+    """Seed 000 Table 3: 160 N.m torque step of the CEA force loop, vane blocked (motion coupling, theta_in = omega_in = 0)."""
+    t0 = 0.05
+    t, rec = flow_force_loop(models, Kf, T, step, t0)
+    fig = {"Kf": Kf, **force_step_figures(t, rec[:, 1], t0, step)}
     if out:
-        write_csv(out / "3_maestro_force_step.csv", dict(time=t, tau_ref=rec[:, 1], tau_hyd=tau, p_A=rec[:, 3], p_B=rec[:, 4], u=rec[:, 5]))
+        write_csv(out / "3_maestro_force_step.csv", dict(time=t, tau_ref=rec[:, 0], tau_hyd=rec[:, 1], p_A=rec[:, 2], p_B=rec[:, 3], u=rec[:, 4]))
         plot(out / "3_maestro_force_step.png", [
-            ("torque (N.m)", [(t, rec[:, 1], "tau_ref", "k--"), (t, tau, "tau_hyd", "b-")], ""),
-            ("valve command u", [(t, rec[:, 5], "", "r-")], "time (s)")],
+            ("torque (N.m)", [(t, rec[:, 0], "tau_ref", "k--"), (t, rec[:, 1], "tau_hyd", "b-")], ""),
+            ("valve command u", [(t, rec[:, 4], "", "r-")], "time (s)")],
             f"Maestro force loop, 160 N.m step, blocked vane: overshoot {fig['overshoot_pct']:.0f} %, "
             f"response (95 %) {fig['response_time_ms']:.1f} ms")
     return fig
@@ -400,7 +412,89 @@ def maestro_endurance(models, out=None, Kp=20.0, Kv=0.1, Kff=1.0 / OMEGA_SAT):
     return fig
 
 
-SCENARIOS = {1: maestro_position_step, 2: iha_valve_step, 3: maestro_force_step, 4: manipulator_path, 5: maestro_endurance}
+# ------------------------------------------------------------------ 6. Maestro force loop, pressure servovalve
+
+I_RATED = 10.0  # mA, the pressure servovalve's rated current (210 bar at 10 mA, seed 000 §4.1): u = +-1 is +-I_RATED
+PRESSURE_BLOCKED = {"coupling": 1, "valve_type": 1}  # the Maestro vane blocked (theta_in = omega_in = 0), pressure servovalve
+
+
+def pressure_valve_run(models, name, t, law):
+    """The blocked vane driven by current i = law(k, tau_hyd) over the steps t; columns tau_hyd, p_A, p_B, x_s, i."""
+    j = models.instance("WaterJoint", name, PRESSURE_BLOCKED, tolerance=1e-6)
+    gj, sj = j.getter(["tau_hyd", "p_A", "p_B", "x_s"]), j.setter(["i", "theta_in", "omega_in"])
+    rec = np.zeros((len(t), 5))
+    for k in range(len(t)):
+        y = gj()
+        i = law(k, y[0])
+        rec[k] = [*y, i]
+        if k < len(t) - 1:
+            sj([i, 0.0, 0.0])
+            j.step(t[k], H)
+    j.free()
+    return rec
+
+
+def pressure_valve_gain(models, i_cal=1.0, T=0.1):
+    """The static gain K (Pa/mA) of the pressure servovalve on the blocked Maestro vane, i_cal held until steady; and D.
+
+    Measured on the joint rather than taken from docs/pressure-valve.md, because the
+    cross-vane leakage loads the valve; i_cal is near the 160 N.m step's current (~1.2 mA),
+    where the gain curve is still linear.
+    """
+    D = float(models.fmus["WaterJoint"].var("actuator.D").start)  # PRESSURE_BLOCKED keeps the default
+    tau = pressure_valve_run(models, "calibration", np.arange(int(round(T / H)) + 1) * H, lambda k, tau: i_cal)[:, 0]
+    assert abs(tau[-1] - tau[-11]) < 1e-3 * abs(tau[-1]), "calibration not settled: lengthen T"
+    return float(tau[-1]) / (D * i_cal), D
+
+
+def pressure_force_step(models, out=None, g=2.0, T=0.3, step=160.0):
+    """Seed 000 §4's case for the pressure servovalve: scenario 3's 160 N.m step on the blocked vane with valve_type = 1.
+
+    (a) Open loop, i = tau_ref/(D*K) with K calibrated on the FMU. (b) CeaHybridController in
+    force mode: the same inverse gain as torque feed-forward (Kt) plus a proportional
+    correction of static loop gain g (Kf = g*Kt), u scaled to mA by I_RATED; a P loop alone
+    would leave 1/(1+g) of the step as error, the valve having no integrator. g = 2 is
+    the lowest half-step gain reaching the flow loop's 6 ms (docs/scenarios.md). Scenario 3's
+    flow-valve loop runs alongside for comparison.
+    """
+    K, D = pressure_valve_gain(models)
+    Kt = 1.0 / (D * K * I_RATED)
+    t0 = 0.05
+    t = np.arange(int(round(T / H)) + 1) * H
+    ref = np.where(t >= t0 - 1e-9, step, 0.0)
+    c = models.instance("CeaHybridController", "pv_force", {"mode": 0, "Kt": Kt, "Kf": g * Kt})
+    sc, gc = c.setter(["tau_ref", "theta", "omega", "tau_meas"]), c.getter(["u"])
+
+    def closed(k, tau):
+        sc([ref[k], 0.0, 0.0, tau])
+        c.step(t[k], H)
+        return I_RATED * gc()[0]
+
+    runs = {"open_loop": pressure_valve_run(models, "pv_open", t, lambda k, tau: ref[k] / (D * K)),
+            "closed_loop": pressure_valve_run(models, "pv_closed", t, closed)}
+    c.free()
+    t_flow, flow = flow_force_loop(models, T=T, step=step, t0=t0)
+    fig = {"K_bar_per_mA": K / 1e5, "D_m3_rad": D, "g": g, "Kt_per_Nm": Kt,
+           **{n: dict(force_step_figures(t, r[:, 0], t0, step), i_max_mA=float(np.max(np.abs(r[:, 4])))) for n, r in runs.items()},
+           "flow_valve": force_step_figures(t_flow, flow[:, 1], t0, step)}
+    if out:
+        o, cl = runs["open_loop"], runs["closed_loop"]
+        write_csv(out / "6_pressure_force_step.csv", dict(
+            time=t, tau_ref=ref, tau_open=o[:, 0], i_open=o[:, 4], p_A_open=o[:, 1], p_B_open=o[:, 2],
+            tau_closed=cl[:, 0], i_closed=cl[:, 4], p_A_closed=cl[:, 1], p_B_closed=cl[:, 2], x_s_closed=cl[:, 3], tau_flow_valve=flow[:, 1]))
+        a, b, f = fig["open_loop"], fig["closed_loop"], fig["flow_valve"]
+        plot(out / "6_pressure_force_step.png", [
+            ("torque (N.m)", [(t, ref, "tau_ref", "k--"),
+                              (t, flow[:, 1], f"flow valve, force loop (scenario 3): overshoot {f['overshoot_pct']:.0f} %", "c-"),
+                              (t, o[:, 0], f"pressure valve, open loop: overshoot {a['overshoot_pct']:.1f} %", "b-"),
+                              (t, cl[:, 0], f"pressure valve, feed-forward + P (g = {g:g}): overshoot {b['overshoot_pct']:.1f} %", "r-")], ""),
+            ("current i (mA)", [(t, o[:, 4], "open loop", "b-"), (t, cl[:, 4], "feed-forward + P", "r-")], "time (s)")],
+            f"Maestro 160 N.m step, blocked vane, pressure servovalve (K = {K / 1e5:.2f} bar/mA)\nresponse (95 %): "
+            f"open loop {a['response_time_ms']:.0f} ms, feed-forward + P {b['response_time_ms']:.0f} ms; flow valve {f['response_time_ms']:.0f} ms")
+    return fig
+
+
+SCENARIOS = {1: maestro_position_step, 2: iha_valve_step, 3: maestro_force_step, 4: manipulator_path, 5: maestro_endurance, 6: pressure_force_step}
 
 
 def figures_markdown(figs):
@@ -429,6 +523,14 @@ def figures_markdown(figs):
         cells = ", ".join(f"{k} N.m: RMS {v['u_rms_pct']:.1f} %, max {v['u_max_pct']:.0f} %" for k, v in p.items())
         rows.append(f"| 5 | Maestro endurance trajectory, 3 payloads | 000 §3.3 Fig. 10 | current differs between payloads (no inertia compensation); values only plotted | "
                     f"valve command (current/rated) {cells} | [png](5_maestro_endurance.png) |")
+    if 6 in f:
+        a = f[6]
+        cell = lambda r: (f"overshoot {r['overshoot_pct']:.1f} %, response (95 %) {r['response_time_ms']:.0f} ms, "
+                          f"steady error {r['ss_error_Nm']:.2f} N.m")
+        rows.append(f"| 6 | Maestro force step, 160 N.m, blocked vane, pressure servovalve (valve_type = 1) | 000 §4 | none measured: §4 motivates "
+                    f"the pressure valve for force loops (\"better stability\") | K = {a['K_bar_per_mA']:.2f} bar/mA (calibrated); "
+                    f"open loop: {cell(a['open_loop'])}; feed-forward + P (g = {a['g']:g}): {cell(a['closed_loop'])}; "
+                    f"flow valve (scenario 3): {cell(a['flow_valve'])} | [png](6_pressure_force_step.png) |")
     return "\n".join(rows) + "\n"
 
 
