@@ -31,7 +31,7 @@ impl Recording {
 
     /// Sampling interval; the recording must be uniformly sampled.
     pub fn dt(&self) -> f64 {
-        (self.time[self.len() - 1] - self.time[0]) / (self.len() - 1) as f64
+        sample_interval(&self.time)
     }
 
     pub fn read(path: &Path) -> Result<Recording, InputError> {
@@ -55,6 +55,11 @@ impl Recording {
     }
 }
 
+/// Mean sampling interval of a uniformly sampled time column (at least two samples).
+pub(super) fn sample_interval(time: &[f64]) -> f64 {
+    (time[time.len() - 1] - time[0]) / (time.len() - 1) as f64
+}
+
 /// An error at data row `row` (0-based) and `column` of a recording table.
 pub(super) fn located(path: &Path, table: &Table, row: usize, column: &str, message: String) -> InputError {
     InputError {
@@ -74,7 +79,7 @@ pub(super) fn read_checked(path: &Path, required: &[&str], optional: &[&str], pr
         return Err(InputError { file: path.to_path_buf(), line: 1, column: 0, message: format!("{} samples: a diagnosis needs at least 1000 (1 s at 1 kHz)", table.rows.len()) });
     }
     let time = table.column("time").expect("required");
-    let dt = (time[time.len() - 1] - time[0]) / (time.len() - 1) as f64;
+    let dt = sample_interval(&time);
     for (i, pair) in time.windows(2).enumerate() {
         let step = pair[1] - pair[0];
         if (step - dt).abs() > 0.01 * dt {

@@ -12,7 +12,7 @@ use crate::integrator::{integrate_to, IntegratorState, OdeSystem, Stats, Toleran
 use crate::pressure_valve::analysis::{null_state, steady_state};
 use crate::pressure_valve::model::{self, PvInputs, P_1, P_2};
 use crate::pressure_valve::{maestro_chamber_volume, PvParams};
-use super::recording::{located, read_checked};
+use super::recording::{located, read_checked, sample_interval};
 use crate::table::{InputError, Table};
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
@@ -63,8 +63,13 @@ pub struct GainRecording {
 impl GainRecording {
     /// True when the CSV's header names a blocked-port recording (`i`, `p_1`, `p_2`).
     pub fn is_gain_recording(path: &Path) -> bool {
-        let Ok(text) = std::fs::read_to_string(path) else { return false };
-        let header: Vec<&str> = text.lines().next().unwrap_or("").split(',').map(str::trim).collect();
+        use std::io::BufRead;
+        let Ok(file) = std::fs::File::open(path) else { return false };
+        let mut first = String::new();
+        if std::io::BufReader::new(file).read_line(&mut first).is_err() {
+            return false;
+        }
+        let header: Vec<&str> = first.split(',').map(str::trim).collect();
         ["i", "p_1", "p_2"].iter().all(|c| header.contains(c))
     }
 
@@ -86,7 +91,7 @@ impl GainRecording {
     }
 
     fn dt(&self) -> f64 {
-        (self.time[self.time.len() - 1] - self.time[0]) / (self.time.len() - 1) as f64
+        sample_interval(&self.time)
     }
 }
 

@@ -38,7 +38,18 @@ struct Eval {
     tau_f: f64,
 }
 
-impl System<'_> {
+impl<'a> System<'a> {
+    /// The equations with the inputs held: the amplifier limits the current to +-i_rated.
+    fn new(actuator: &'a Params, valve: &'a PvParams, current_ma: f64, tau_ext: f64, motion: Option<Motion>) -> Self {
+        System {
+            actuator,
+            valve,
+            current: (current_ma * 1e-3).clamp(-valve.i_rated, valve.i_rated),
+            tau_ext,
+            imposed_omega: motion.map(|m| m.omega),
+        }
+    }
+
     fn evaluate(&self, y: &[f64; N]) -> Eval {
         let (act, valve) = (self.actuator, self.valve);
         let y_valve: model::State = y[..model::N].try_into().expect("8 valve states");
@@ -159,16 +170,6 @@ impl PressureJoint {
         PvParams { p_s: self.inputs.p_s, p_t: self.inputs.p_t, ..self.valve.clone() }
     }
 
-    fn system<'a>(&'a self, valve: &'a PvParams) -> System<'a> {
-        System {
-            actuator: &self.params,
-            valve,
-            current: (self.current_ma * 1e-3).clamp(-self.valve.i_rated, self.valve.i_rated),
-            tau_ext: self.inputs.tau_ext,
-            imposed_omega: self.motion.map(|m| m.omega),
-        }
-    }
-
     /// Integrates with the current inputs held, to exactly `t_end`.
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), IntegrationError> {
         self.valve = self.supplied_valve();
@@ -178,18 +179,15 @@ impl PressureJoint {
         }
         let s = scales(&self.valve);
         let tol = Tolerances { rtol: self.rtol, atol: s.map(|v| v * self.rtol) };
-        let mut state = self.state;
-        let mut stats = self.stats;
-        let result = integrator::integrate_to(&self.system(&self.valve), &mut state, t_end, &tol, &mut stats);
-        (self.state, self.stats) = (state, stats);
-        result
+        let system = System::new(&self.params, &self.valve, self.current_ma, self.inputs.tau_ext, self.motion);
+        integrator::integrate_to(&system, &mut self.state, t_end, &tol, &mut self.stats)
     }
 
     /// The joint's outputs (x_v, a flow-servovalve output, is 0), and the spool
     /// displacement [m] and pilot pressure difference P' - P'' [Pa].
     pub fn outputs(&self) -> (Outputs, [f64; 2]) {
         let valve = self.supplied_valve();
-        let sys = self.system(&valve);
+        let sys = System::new(&self.params, &valve, self.current_ma, self.inputs.tau_ext, self.motion);
         let y = &self.state.y;
         let ev = sys.evaluate(y);
         let f = &ev.flows;
