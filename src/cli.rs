@@ -151,17 +151,22 @@ fn effect_setting(setting: &str) -> Result<(&str, f64), String> {
     }
 }
 
+/// The effect named `id` among `all`, or None for "none"; Err lists the known ids.
+fn effect_by_id<E: Copy>(id: &str, all: &[E], id_of: impl Fn(E) -> &'static str) -> Result<Option<E>, String> {
+    if id == "none" {
+        return Ok(None);
+    }
+    all.iter().copied().find(|&e| id_of(e) == id).map(Some).ok_or_else(|| {
+        let ids: Vec<&str> = all.iter().map(|&e| id_of(e)).collect();
+        format!("none, {}", ids.join(", "))
+    })
+}
+
 fn record_valve(effect: &str, params: &[String], seed: u64, out: &std::path::Path, truth: Option<&std::path::Path>, duration: f64) -> ExitCode {
     use crate::diagnose::valve::{record_valve, ValveEffect};
-    let effect = match effect {
-        "none" => None,
-        id => match ValveEffect::from_id(id) {
-            Some(e) => Some(e),
-            None => {
-                let ids: Vec<&str> = ValveEffect::ALL.iter().map(|e| e.id()).collect();
-                return bad_input(format!("unknown effect '{id}' for cea_pressure_valve; known: none, {}", ids.join(", ")));
-            }
-        },
+    let effect = match effect_by_id(effect, &ValveEffect::ALL, |e| e.id()) {
+        Ok(e) => e,
+        Err(known) => return bad_input(format!("unknown effect '{effect}' for cea_pressure_valve; known: {known}")),
     };
     let mut value = effect.map(|e| e.param().typical);
     for setting in params {
@@ -192,15 +197,9 @@ fn record(preset: &str, effect: &str, params: &[String], seed: u64, out: &std::p
     let Some((base, _)) = Params::preset(preset) else {
         return bad_input(format!("unknown preset '{preset}'; known presets: {}, {}", PRESETS.join(", "), crate::diagnose::valve::VALVE_PRESET));
     };
-    let effect = match effect {
-        "none" => None,
-        id => match Effect::from_id(id) {
-            Some(e) => Some(e),
-            None => {
-                let ids: Vec<&str> = Effect::ALL.iter().map(|e| e.id()).collect();
-                return bad_input(format!("unknown effect '{id}'; known: none, {}", ids.join(", ")));
-            }
-        },
+    let effect = match effect_by_id(effect, &Effect::ALL, |e| e.id()) {
+        Ok(e) => e,
+        Err(known) => return bad_input(format!("unknown effect '{effect}'; known: {known}")),
     };
     let mut values = effect.map(|e| e.typical()).unwrap_or_default();
     for setting in params {
