@@ -41,7 +41,7 @@ fn pressure_joint_speed() -> f64 {
     let valve = PvParams::design();
     let supply = Supply { p_s: valve.p_s, p_t: valve.p_t };
     let runs = (0..5).map(|_| {
-        let mut j = PressureJoint::new(Params::maestro_water(), valve.clone(), supply, &InitialState::default(), waterjoint::joint::DEFAULT_TOLERANCE, 0.0).unwrap();
+        let mut j = PressureJoint::new(Params::maestro_water(), valve.clone(), supply, &InitialState::default(), waterjoint::joints::DEFAULT_TOLERANCE, 0.0).unwrap();
         let start = Instant::now();
         for k in 1..=10_000 {
             let t = k as f64 * 1e-3;
@@ -58,7 +58,7 @@ fn main() {
     let mut worst = [f64::INFINITY; 2];
     for name in VECTORS {
         let table = common::load_vector(name);
-        for (slot, rtol) in [(0, waterjoint::joint::DEFAULT_TOLERANCE), (1, 1e-8)] {
+        for (slot, rtol) in [(0, waterjoint::joints::DEFAULT_TOLERANCE), (1, 1e-8)] {
             let runs: Vec<(f64, f64, u64)> = (0..REPEATS).map(|_| run(name, &table, rtol)).collect();
             let wall = median(runs.iter().map(|r| r.0).collect());
             let (_, sim, rhs) = runs[0];

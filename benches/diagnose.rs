@@ -3,10 +3,10 @@
 
 use std::time::Instant;
 use waterjoint::diagnose::{diagnose, effects::Effect, record::record, recording::Recording, Settings};
-use waterjoint::physics::Params;
+use waterjoint::joints::flow_rotary::FlowRotary;
 
 fn main() {
-    let (base, supply) = Params::preset("maestro_water").unwrap();
+    let (base, supply) = FlowRotary::preset("maestro_water").unwrap();
     let dir = std::env::temp_dir().join(format!("waterjoint-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let cases: [(&str, Option<(Effect, Vec<f64>)>); 2] =

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{e3baa31c-ce00-514f-5580-527250e4321e}" description="Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load" author="WaterJoint" version="0.1.0" generationTool="WaterJoint build.rs" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{0ace56b3-00e3-76cc-0ffc-7093e6240764}" description="Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load" author="WaterJoint" version="0.1.0" generationTool="WaterJoint" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WaterJoint" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -68,25 +68,25 @@
   <DefaultExperiment startTime="0" stopTime="10" tolerance="1e-6" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="u" valueReference="0" description="Flow servovalve command, normalised; saturates at +-1; used only when valve_type = 0" causality="input" variability="continuous">
-      <Real start="0" nominal="1"/>
+      <Real start="0" min="-100" max="100" nominal="1"/>
     </ScalarVariable>
     <ScalarVariable name="tau_ext" valueReference="1" description="External torque on the joint" causality="input" variability="continuous">
-      <Real unit="N.m" start="0" nominal="100"/>
+      <Real unit="N.m" start="0" min="-1e9" max="1e9" nominal="100"/>
     </ScalarVariable>
     <ScalarVariable name="p_S" valueReference="2" description="Supply pressure (absolute); must exceed p_T" causality="input" variability="continuous">
-      <Real unit="Pa" displayUnit="bar" start="2.11e7" min="0" nominal="1e7"/>
+      <Real unit="Pa" displayUnit="bar" start="2.11e7" min="0" max="1e9" nominal="1e7"/>
     </ScalarVariable>
     <ScalarVariable name="p_T" valueReference="3" description="Tank pressure (absolute); at least fluid.p_vap" causality="input" variability="continuous">
-      <Real unit="Pa" displayUnit="bar" start="100000" min="0" nominal="100000"/>
+      <Real unit="Pa" displayUnit="bar" start="100000" min="0" max="1e9" nominal="100000"/>
     </ScalarVariable>
     <ScalarVariable name="i" valueReference="4" description="Torque-motor current of the pressure servovalve (210 bar at 10 mA); used only when valve_type = 1" causality="input" variability="continuous">
-      <Real unit="mA" start="0" nominal="10"/>
+      <Real unit="mA" start="0" min="-1000" max="1000" nominal="10"/>
     </ScalarVariable>
     <ScalarVariable name="theta_in" valueReference="50" description="Imposed vane angle at the start of each step; used only when coupling = 1 (motion)" causality="input" variability="continuous">
-      <Real unit="rad" displayUnit="deg" start="0" nominal="1"/>
+      <Real unit="rad" displayUnit="deg" start="0" min="-100" max="100" nominal="1"/>
     </ScalarVariable>
     <ScalarVariable name="omega_in" valueReference="51" description="Imposed angular velocity, held over each step; used only when coupling = 1 (motion)" causality="input" variability="continuous">
-      <Real unit="rad/s" displayUnit="deg/s" start="0" nominal="1"/>
+      <Real unit="rad/s" displayUnit="deg/s" start="0" min="-10000" max="10000" nominal="1"/>
     </ScalarVariable>
     <ScalarVariable name="theta" valueReference="10" description="Vane angle, 0 at mid stroke" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg" nominal="1"/>
@@ -140,118 +140,118 @@
       <Integer start="0" min="0" max="1"/>
     </ScalarVariable>
     <ScalarVariable name="x_v_0" valueReference="30" description="Initial spool position" causality="parameter" variability="fixed">
-      <Real start="0" nominal="1"/>
+      <Real start="0" min="-1" max="1" nominal="1"/>
     </ScalarVariable>
     <ScalarVariable name="p_A_0" valueReference="31" description="Initial pressure in chamber A, used when explicit_start_pressures is true" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="bar" start="1.06e7" min="0" nominal="1e7"/>
+      <Real unit="Pa" displayUnit="bar" start="1.06e7" min="0" max="1e9" nominal="1e7"/>
     </ScalarVariable>
     <ScalarVariable name="p_B_0" valueReference="32" description="Initial pressure in chamber B, used when explicit_start_pressures is true" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="bar" start="1.06e7" min="0" nominal="1e7"/>
+      <Real unit="Pa" displayUnit="bar" start="1.06e7" min="0" max="1e9" nominal="1e7"/>
     </ScalarVariable>
-    <ScalarVariable name="theta_0" valueReference="33" description="Initial vane angle" causality="parameter" variability="fixed">
-      <Real unit="rad" displayUnit="deg" start="0" nominal="1"/>
+    <ScalarVariable name="theta_0" valueReference="33" description="Initial vane angle; must lie inside the end stops" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="deg" start="0" min="-100" max="100" nominal="1"/>
     </ScalarVariable>
     <ScalarVariable name="omega_0" valueReference="34" description="Initial angular velocity" causality="parameter" variability="fixed">
-      <Real unit="rad/s" displayUnit="deg/s" start="0" nominal="1"/>
+      <Real unit="rad/s" displayUnit="deg/s" start="0" min="-10000" max="10000" nominal="1"/>
     </ScalarVariable>
     <ScalarVariable name="valve.Q_rated" valueReference="100" description="Rated flow of the servovalve at dp_rated (5.5 L/min)" causality="parameter" variability="fixed">
-      <Real unit="m3/s" displayUnit="L/min" start="9.166666666666667e-5" min="0" nominal="9.166666666666667e-5"/>
+      <Real unit="m3/s" displayUnit="L/min" start="9.166666666666667e-5" min="1e-9" max="1" nominal="9.166666666666667e-5"/>
     </ScalarVariable>
     <ScalarVariable name="valve.dp_rated" valueReference="101" description="Rated pressure drop over both lands" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="bar" start="7000000" min="0" nominal="7000000"/>
+      <Real unit="Pa" displayUnit="bar" start="7000000" min="1000" max="1e9" nominal="7000000"/>
     </ScalarVariable>
     <ScalarVariable name="valve.f_n" valueReference="102" description="Spool natural frequency" causality="parameter" variability="fixed">
-      <Real unit="Hz" start="80" min="0" nominal="80"/>
+      <Real unit="Hz" start="80" min="0.01" max="100000" nominal="80"/>
     </ScalarVariable>
     <ScalarVariable name="valve.zeta" valueReference="103" description="Spool damping ratio" causality="parameter" variability="fixed">
-      <Real start="0.7" min="0" nominal="0.7"/>
+      <Real start="0.7" min="0.001" max="100" nominal="0.7"/>
     </ScalarVariable>
     <ScalarVariable name="valve.x_leak" valueReference="104" description="Leakage opening of every land, normalised" causality="parameter" variability="fixed">
-      <Real start="0.025" min="0" nominal="0.025"/>
+      <Real start="0.025" min="0" max="1" nominal="0.025"/>
     </ScalarVariable>
     <ScalarVariable name="valve.p_tr" valueReference="105" description="Laminar/turbulent transition pressure of the orifice law" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="bar" start="100000" min="0" nominal="100000"/>
+      <Real unit="Pa" displayUnit="bar" start="100000" min="1" max="1e8" nominal="100000"/>
     </ScalarVariable>
     <ScalarVariable name="valve.u_0" valueReference="106" description="Extension: valve null bias added to the command (0 = baseline)" causality="parameter" variability="tunable">
-      <Real start="0"/>
+      <Real start="0" min="-1" max="1"/>
     </ScalarVariable>
     <ScalarVariable name="valve.x_d" valueReference="107" description="Extension: spool overlap dead band, normalised (0 = baseline)" causality="parameter" variability="fixed">
-      <Real start="0" min="0"/>
+      <Real start="0" min="0" max="0.9"/>
     </ScalarVariable>
     <ScalarVariable name="actuator.D" valueReference="108" description="Vane displacement" causality="parameter" variability="fixed">
-      <Real unit="m3/rad" displayUnit="cm3/rad" start="6.2e-5" min="0" nominal="6.2e-5"/>
+      <Real unit="m3/rad" displayUnit="cm3/rad" start="6.2e-5" min="1e-9" max="1" nominal="6.2e-5"/>
     </ScalarVariable>
     <ScalarVariable name="actuator.theta_min" valueReference="109" description="Lower end of stroke" causality="parameter" variability="fixed">
-      <Real unit="rad" displayUnit="deg" start="-2.35619449" nominal="2.35619449"/>
+      <Real unit="rad" displayUnit="deg" start="-2.35619449" min="-100" max="100" nominal="2.35619449"/>
     </ScalarVariable>
     <ScalarVariable name="actuator.theta_max" valueReference="110" description="Upper end of stroke" causality="parameter" variability="fixed">
-      <Real unit="rad" displayUnit="deg" start="2.35619449" nominal="2.35619449"/>
+      <Real unit="rad" displayUnit="deg" start="2.35619449" min="-100" max="100" nominal="2.35619449"/>
     </ScalarVariable>
     <ScalarVariable name="actuator.V_0" valueReference="111" description="Dead volume per chamber" causality="parameter" variability="fixed">
-      <Real unit="m3" displayUnit="L" start="3e-5" min="0" nominal="3e-5"/>
+      <Real unit="m3" displayUnit="L" start="3e-5" min="1e-12" max="10" nominal="3e-5"/>
     </ScalarVariable>
     <ScalarVariable name="actuator.C_L" valueReference="112" description="Cross-vane laminar leakage coefficient" causality="parameter" variability="fixed">
-      <Real unit="m3/(s.Pa)" displayUnit="(L/min)/bar" start="5e-13" min="0" nominal="5e-13"/>
+      <Real unit="m3/(s.Pa)" displayUnit="(L/min)/bar" start="5e-13" min="0" max="1e-6" nominal="5e-13"/>
     </ScalarVariable>
     <ScalarVariable name="fluid.beta" valueReference="113" description="Effective bulk modulus of the fluid" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="bar" start="1.5e9" min="0" nominal="1.5e9"/>
+      <Real unit="Pa" displayUnit="bar" start="1.5e9" min="100000" max="1e12" nominal="1.5e9"/>
     </ScalarVariable>
     <ScalarVariable name="fluid.p_vap" valueReference="114" description="Vapour pressure (cavitation floor)" causality="parameter" variability="fixed">
-      <Real unit="Pa" displayUnit="bar" start="2300" min="0" nominal="2300"/>
+      <Real unit="Pa" displayUnit="bar" start="2300" min="1" max="1000000" nominal="2300"/>
     </ScalarVariable>
     <ScalarVariable name="fluid.alpha_air" valueReference="115" description="Extension: entrained air volume fraction at 1 bar (0 = baseline)" causality="parameter" variability="fixed">
-      <Real start="0" min="0"/>
+      <Real start="0" min="0" max="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="load.J" valueReference="116" description="Inertia of joint and link" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" start="10" min="0" nominal="10"/>
+      <Real unit="kg.m2" start="10" min="1e-9" max="1e9" nominal="10"/>
     </ScalarVariable>
     <ScalarVariable name="load.M_x" valueReference="117" description="Gravity torque amplitude, sin(theta) term" causality="parameter" variability="tunable">
-      <Real unit="N.m" start="260" nominal="260"/>
+      <Real unit="N.m" start="260" min="-1e9" max="1e9" nominal="260"/>
     </ScalarVariable>
     <ScalarVariable name="load.M_y" valueReference="118" description="Gravity torque amplitude, cos(theta) term" causality="parameter" variability="tunable">
-      <Real unit="N.m" start="0"/>
+      <Real unit="N.m" start="0" min="-1e9" max="1e9"/>
     </ScalarVariable>
     <ScalarVariable name="load.tau_offset" valueReference="119" description="Constant load torque offset" causality="parameter" variability="tunable">
-      <Real unit="N.m" start="0"/>
+      <Real unit="N.m" start="0" min="-1e9" max="1e9"/>
     </ScalarVariable>
     <ScalarVariable name="friction.b_v" valueReference="120" description="Viscous friction coefficient" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" start="60.1" min="0" nominal="60.1"/>
+      <Real unit="N.m.s/rad" start="60.1" min="0" max="1e9" nominal="60.1"/>
     </ScalarVariable>
     <ScalarVariable name="friction.b_c" valueReference="121" description="Coulomb friction torque" causality="parameter" variability="fixed">
-      <Real unit="N.m" start="17.3" min="0" nominal="17.3"/>
+      <Real unit="N.m" start="17.3" min="0" max="1e9" nominal="17.3"/>
     </ScalarVariable>
     <ScalarVariable name="friction.b_s" valueReference="122" description="Static (Stribeck peak) friction torque" causality="parameter" variability="fixed">
-      <Real unit="N.m" start="17.3" min="0" nominal="17.3"/>
+      <Real unit="N.m" start="17.3" min="0" max="1e9" nominal="17.3"/>
     </ScalarVariable>
     <ScalarVariable name="friction.omega_s" valueReference="123" description="Stribeck velocity" causality="parameter" variability="fixed">
-      <Real unit="rad/s" displayUnit="deg/s" start="0.05" min="0" nominal="0.05"/>
+      <Real unit="rad/s" displayUnit="deg/s" start="0.05" min="1e-9" max="1000000" nominal="0.05"/>
     </ScalarVariable>
     <ScalarVariable name="friction.omega_reg" valueReference="124" description="Regularisation velocity of sign(omega)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" displayUnit="deg/s" start="0.002" min="0" nominal="0.002"/>
+      <Real unit="rad/s" displayUnit="deg/s" start="0.002" min="1e-9" max="1000000" nominal="0.002"/>
     </ScalarVariable>
     <ScalarVariable name="stop.k" valueReference="125" description="End-stop stiffness" causality="parameter" variability="fixed">
-      <Real unit="N.m/rad" start="1000000" min="0" nominal="1000000"/>
+      <Real unit="N.m/rad" start="1000000" min="0" max="1e12" nominal="1000000"/>
     </ScalarVariable>
     <ScalarVariable name="stop.d" valueReference="126" description="End-stop damping" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" start="10000" min="0" nominal="10000"/>
+      <Real unit="N.m.s/rad" start="10000" min="0" max="1e9" nominal="10000"/>
     </ScalarVariable>
     <ScalarVariable name="pvalve.k_g" valueReference="300" description="Torque-motor force per current, referred to the nozzle; used only when valve_type = 1" causality="parameter" variability="fixed">
-      <Real unit="N/A" start="130" min="0" nominal="130"/>
+      <Real unit="N/A" start="130" min="0.001" max="1000000" nominal="130"/>
     </ScalarVariable>
     <ScalarVariable name="pvalve.i_0" valueReference="301" description="Null bias of the torque motor, as a current added to i; used only when valve_type = 1" causality="parameter" variability="fixed">
-      <Real unit="mA" start="0"/>
+      <Real unit="mA" start="0" min="-100" max="100"/>
     </ScalarVariable>
     <ScalarVariable name="pvalve.c_fb" valueReference="302" description="Radial clearance of the load-pressure feedback pistons: the outlet-to-pilot leakage grows with its cube (the prototype&apos;s 6.5e-6 m limits it to about 150 bar at 10 mA); used only when valve_type = 1" causality="parameter" variability="fixed">
-      <Real unit="m" displayUnit="um" start="2e-6" min="0" nominal="2e-6"/>
+      <Real unit="m" displayUnit="um" start="2e-6" min="0" max="0.001" nominal="2e-6"/>
     </ScalarVariable>
     <ScalarVariable name="pvalve.x_o" valueReference="303" description="Leakage opening of the metering edges at null (sets the internal leak); used only when valve_type = 1" causality="parameter" variability="fixed">
-      <Real unit="m" displayUnit="um" start="1.1e-5" min="0" nominal="1.1e-5"/>
+      <Real unit="m" displayUnit="um" start="1.1e-5" min="1e-9" max="0.001" nominal="1.1e-5"/>
     </ScalarVariable>
     <ScalarVariable name="pvalve.V_port" valueReference="304" description="Volume of each port cavity (valve and drilled block), in series with its chamber; used only when valve_type = 1" causality="parameter" variability="fixed">
-      <Real unit="m3" displayUnit="L" start="1e-5" min="0" nominal="1e-5"/>
+      <Real unit="m3" displayUnit="L" start="1e-5" min="1e-9" max="1" nominal="1e-5"/>
     </ScalarVariable>
     <ScalarVariable name="pvalve.i_rated" valueReference="305" description="Rated current: the servo-amplifier limits i to +-i_rated, as u saturates at +-1; used only when valve_type = 1" causality="parameter" variability="fixed">
-      <Real unit="mA" start="10" min="0" nominal="10"/>
+      <Real unit="mA" start="10" min="0.001" max="1000" nominal="10"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

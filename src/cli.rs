@@ -1,7 +1,11 @@
 //! The `waterjoint` command line, kept thin: parse, call the library, report.
 
-use crate::joint::{Joint, DEFAULT_TOLERANCE};
-use crate::physics::{InitialState, ParamError, Params, PRESETS};
+use crate::joints::flow_rotary::FlowRotary;
+use crate::joints::rotary::PRESETS;
+use crate::joints::rotary_model::RotaryModel;
+use crate::joints::DEFAULT_TOLERANCE;
+use crate::physics::pressure_valve::PvParams;
+use crate::physics::{BoundRow, ParamError};
 use crate::simulate::{simulate_table, INPUT_OPTIONAL, INPUT_REQUIRED};
 use crate::table::Table;
 use clap::{Parser, Subcommand};
@@ -97,26 +101,26 @@ fn bad_input(message: impl std::fmt::Display) -> ExitCode {
     ExitCode::from(EXIT_BAD_INPUT)
 }
 
-/// Preset parameters with `--set NAME=VALUE` applied.
-pub fn configure(preset: &str, settings: &[String]) -> Result<(Params, crate::physics::Supply, InitialState), String> {
-    let (mut params, mut supply) = Params::preset(preset)
-        .ok_or_else(|| format!("unknown preset '{preset}'; known presets: {}", PRESETS.join(", ")))?;
-    let mut init = InitialState::default();
-    for setting in settings {
-        let (name, value) =
-            setting.split_once('=').ok_or_else(|| format!("--set '{setting}': expected NAME=VALUE"))?;
-        let value: f64 =
-            value.trim().parse().map_err(|_| format!("--set '{setting}': '{value}' is not a number"))?;
-        let name = name.trim();
-        let result = match name {
-            "p_S" => Ok(supply.p_s = value),
-            "p_T" => Ok(supply.p_t = value),
-            _ if name.ends_with("_0") => init.set(name, value),
-            _ => params.set(name, value),
-        };
-        result.map_err(|e: ParamError| format!("--set '{setting}': {e}"))?;
+/// Splits `--set NAME=VALUE`.
+fn setting(setting: &str) -> Result<(&str, f64), String> {
+    let (name, value) = setting.split_once('=').ok_or_else(|| format!("--set '{setting}': expected NAME=VALUE"))?;
+    let value: f64 = value.trim().parse().map_err(|_| format!("--set '{setting}': '{value}' is not a number"))?;
+    Ok((name.trim(), value))
+}
+
+/// A preset with `--set NAME=VALUE` applied: any variable of the FMU but an output, by
+/// its FMU name, through the same rows and ranges.
+pub fn configure(preset: &str, settings: &[String]) -> Result<RotaryModel, String> {
+    let mut model = RotaryModel::preset(preset)?;
+    for text in settings {
+        let (name, value) = setting(text)?;
+        model.set(name, value).map_err(|e: ParamError| format!("--set '{text}': {e}"))?;
     }
-    Ok((params, supply, init))
+    if settings.iter().any(|s| s.trim_start().starts_with("p_A_0") || s.trim_start().starts_with("p_B_0")) {
+        model.explicit_start_pressures = true;
+    }
+    model.validate().map_err(|e| e.to_string())?;
+    Ok(model)
 }
 
 fn write_file(path: &std::path::Path, content: &str) -> Result<(), ExitCode> {
@@ -194,7 +198,7 @@ fn record(preset: &str, effect: &str, params: &[String], seed: u64, out: &std::p
     if preset == crate::diagnose::valve::VALVE_PRESET {
         return record_valve(effect, params, seed, out, truth, duration);
     }
-    let Some((base, _)) = Params::preset(preset) else {
+    let Some((base, _)) = FlowRotary::preset(preset) else {
         return bad_input(format!("unknown preset '{preset}'; known presets: {}, {}", PRESETS.join(", "), crate::diagnose::valve::VALVE_PRESET));
     };
     let effect = match effect_by_id(effect, &Effect::ALL, |e| e.id()) {
@@ -249,20 +253,19 @@ fn write_outputs(
 }
 
 /// The bench valve with `--set pvalve.NAME=VALUE` (the FMU's names) or `bench.V_dead=VALUE` [m3].
-fn configure_valve(settings: &[String]) -> Result<crate::pressure_valve::PvParams, String> {
-    use crate::fmi::var_table::PRESSURE_VALVE_PARAMS;
+fn configure_valve(settings: &[String]) -> Result<PvParams, String> {
     let mut valve = crate::diagnose::valve::bench_valve();
-    for setting in settings {
-        let (name, value) = setting.split_once('=').ok_or_else(|| format!("--set '{setting}': expected NAME=VALUE"))?;
-        let value: f64 = value.trim().parse().map_err(|_| format!("--set '{setting}': '{value}' is not a number"))?;
-        match name.trim() {
+    let rows: Vec<BoundRow<PvParams>> = BoundRow::of_group(|p: &PvParams| p, |p| p).collect();
+    for text in settings {
+        let (name, value) = setting(text)?;
+        match name {
             "bench.V_dead" => valve.v_dead = value,
             name => {
-                let index = PRESSURE_VALVE_PARAMS.iter().position(|p| p.0 == name).ok_or_else(|| {
-                    let names: Vec<&str> = PRESSURE_VALVE_PARAMS.iter().map(|p| p.0).collect();
-                    format!("--set '{setting}': unknown for a pressure valve; known: bench.V_dead, {}", names.join(", "))
+                let row = rows.iter().find(|r| r.name == name).ok_or_else(|| {
+                    let names: Vec<&str> = rows.iter().map(|r| r.name.as_str()).collect();
+                    format!("--set '{text}': unknown for a pressure valve; known: bench.V_dead, {}", names.join(", "))
                 })?;
-                valve.fmu_set(index, value);
+                row.set(&mut valve, value).map_err(|e| format!("--set '{text}': {e}"))?;
             }
         }
     }
@@ -300,13 +303,11 @@ fn diagnose(recording: &std::path::Path, preset: Option<&str>, settings: &[Strin
     if crate::diagnose::valve::GainRecording::is_gain_recording(recording) {
         return diagnose_valve(recording, preset, settings, report, json);
     }
-    let (params, supply, _) = match configure(preset.unwrap_or("maestro_water"), settings) {
+    let model = match configure(preset.unwrap_or("maestro_water"), settings) {
         Ok(c) => c,
         Err(e) => return bad_input(e),
     };
-    if let Err(e) = params.validate() {
-        return bad_input(e);
-    }
+    let (params, supply) = (model.params.clone(), model.supply());
     let rec = match Recording::read(recording) {
         Ok(r) => r,
         Err(e) => return bad_input(e),
@@ -354,7 +355,7 @@ pub fn run(cli: Cli) -> ExitCode {
             if !(step.is_finite() && step > 0.0) {
                 return bad_input(format!("--step {step}: must be finite and > 0"));
             }
-            let (params, supply, init) = match configure(&preset, &settings) {
+            let mut model = match configure(&preset, &settings) {
                 Ok(c) => c,
                 Err(e) => return bad_input(e),
             };
@@ -362,11 +363,16 @@ pub fn run(cli: Cli) -> ExitCode {
                 Ok(t) => t,
                 Err(e) => return bad_input(e),
             };
-            let mut joint = match Joint::new(params, supply, &init, tolerance, table.rows[0][0]) {
+            let command = if model.valve_type == crate::joints::rotary_model::VALVE_PRESSURE { "i" } else { "u" };
+            if table.column_index(command).is_none() {
+                return bad_input(format!("{}:1: missing required column '{command}' (the valve command of valve_type = {})", input.display(), model.valve_type));
+            }
+            let mut running = match model.build(tolerance, table.rows[0][0]) {
                 Ok(j) => j,
                 Err(e) => return bad_input(e),
             };
-            match simulate_table(&mut joint, &table, step) {
+            let joint = running.get_mut();
+            match simulate_table(&mut model, joint, &table, step) {
                 Ok(result) => {
                     if let Err(e) = result.write(&out) {
                         eprintln!("error: cannot write {}: {e}", out.display());
@@ -377,9 +383,9 @@ pub fn run(cli: Cli) -> ExitCode {
                         joint.time() - table.rows[0][0],
                         result.rows.len(),
                         out.display(),
-                        joint.stats.accepted,
-                        joint.stats.rejected,
-                        joint.stats.rhs_evals
+                        joint.stats().accepted,
+                        joint.stats().rejected,
+                        joint.stats().rhs_evals
                     );
                     ExitCode::SUCCESS
                 }

@@ -1,15 +1,16 @@
-//! WaterJoint: a water-hydraulic robot joint (four-way servovalve driving a
-//! rotary vane actuator) as a simulation component.
+//! WaterJoint: a water-hydraulic robot joint (a servovalve driving a rotary vane
+//! actuator with its load) as a simulation component. Layers, from the bottom
+//! (docs/architecture.md): `physics` (elements) -> `joints` (assemblies, the one joint
+//! type) -> `integrator` -> `fmi` and `diagnose` -> `cli`.
 
-pub mod integrator;
-pub mod joint;
-pub mod physics;
-pub mod plant;
-pub mod pressure_valve;
-pub mod simulate;
-pub mod table;
 pub mod cli;
 pub mod diagnose;
 pub mod fmi;
+pub mod integrator;
+pub mod joints;
 pub mod package;
-pub mod param_info;
+pub mod physics;
+pub mod pressure_valve;
+pub mod simulate;
+pub mod variables;
+pub mod table;

@@ -1,15 +1,13 @@
 //! Packaging: writes the FMU archive (modelDescription.xml, the shared library,
 //! documentation and preset parameter files).
 
-use crate::fmi::instance::VARIABLES;
-use crate::fmi::var_table::{Causality, Kind, Variability};
-use crate::physics::{Params, PARAMS, PRESETS};
+use crate::fmi::model_description;
+use crate::fmi::variables::VARIABLES;
+use crate::joints::rotary::PRESETS;
+use crate::joints::rotary_model::RotaryModel;
+use crate::variables::{Causality, Kind, Variability};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-
-/// The generated model description (build.rs), embedded so that the packager
-/// always ships the one that matches the library's GUID.
-pub const MODEL_DESCRIPTION: &str = include_str!(concat!(env!("OUT_DIR"), "/modelDescription.xml"));
 
 /// The cdylib next to the running executable (cargo puts both in target/<profile>/).
 pub fn default_library() -> Option<PathBuf> {
@@ -23,7 +21,7 @@ fn escape(text: &str) -> String {
 
 /// A preset as an SSP parameter set (.ssv), which OMSimulator and other SSP tools read.
 pub fn preset_ssv(name: &str) -> Option<String> {
-    let (params, supply) = Params::preset(name)?;
+    let model = RotaryModel::preset(name).ok()?;
     let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     s += &format!(
         "<ssv:ParameterSet xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" version=\"1.0\" name=\"{name}\">\n  <ssv:Parameters>\n"
@@ -32,10 +30,9 @@ pub fn preset_ssv(name: &str) -> Option<String> {
         let unit = if unit.is_empty() || unit == "1" { String::new() } else { format!(" unit=\"{}\"", escape(unit)) };
         s += &format!("    <ssv:Parameter name=\"{pname}\"><ssv:Real value=\"{value:e}\"{unit}/></ssv:Parameter>\n");
     };
-    entry("p_S", supply.p_s, "Pa");
-    entry("p_T", supply.p_t, "Pa");
-    for (i, info) in PARAMS.iter().enumerate() {
-        entry(info.name, params.get_index(i).expect("table index"), info.unit);
+    // the supply and every element parameter of the flow joint
+    for v in VARIABLES.iter().filter(|v| v.name == "p_S" || v.name == "p_T" || v.name.contains('.') && !v.name.starts_with("pvalve.")) {
+        entry(&v.name, v.number(&model).expect("a Real parameter or input"), v.unit);
     }
     s += "  </ssv:Parameters>\n</ssv:ParameterSet>\n";
     Some(s)
@@ -55,7 +52,7 @@ pub fn documentation() -> String {
             Variability::Tunable => "tunable",
             Variability::Continuous => "continuous",
         };
-        let start = match (v.kind, v.start) {
+        let start = match (v.kind(), v.start) {
             (Kind::Boolean, Some(s)) => (if s != 0.0 { "true" } else { "false" }).to_string(),
             (Kind::Integer, Some(s)) => format!("{}", s as i64),
             (_, Some(s)) => format!("{s:e}"),
@@ -63,24 +60,22 @@ pub fn documentation() -> String {
         };
         rows += &format!(
             "<tr><td><code>{}</code></td><td>{}</td><td>{causality}</td><td>{variability}</td><td>{}</td><td>{start}</td><td>{}</td></tr>\n",
-            escape(v.name),
+            escape(&v.name),
             v.vr,
             escape(v.unit),
-            escape(v.description)
+            escape(&v.description)
         );
     }
     let mut presets = String::new();
     for name in PRESETS {
-        let (params, supply) = Params::preset(name).expect("listed preset");
-        let (base, base_supply) = Params::preset(PRESETS[0]).expect("default preset");
+        let model = RotaryModel::preset(name).expect("listed preset");
+        let base = RotaryModel::preset(PRESETS[0]).expect("default preset");
         let mut diffs = vec![];
-        if supply.p_s != base_supply.p_s {
-            diffs.push(format!("p_S = {:e}", supply.p_s));
-        }
-        for (i, info) in PARAMS.iter().enumerate() {
-            let (a, b) = (params.get_index(i).unwrap(), base.get_index(i).unwrap());
-            if a != b {
-                diffs.push(format!("{} = {a:e}", info.name));
+        for v in VARIABLES.iter() {
+            if let (Some(a), Some(b)) = (v.number(&model), v.number(&base)) {
+                if a != b {
+                    diffs.push(format!("{} = {a:e}", v.name));
+                }
             }
         }
         let what = if diffs.is_empty() { "the defaults".to_string() } else { diffs.join(", ") };
@@ -92,12 +87,14 @@ pub fn documentation() -> String {
 <style>body{{font-family:sans-serif;max-width:70em;margin:auto}}td,th{{border-bottom:1px solid #ccc;padding:2px 6px;text-align:left}}pre{{background:#f4f4f4;padding:8px}}</style></head>
 <body>
 <h1>WaterJoint</h1>
-<p>A water-hydraulic robot joint as an FMI 2.0 Co-Simulation FMU: a four-way flow servovalve drives a rotary
+<p>A water-hydraulic robot joint as an FMI 2.0 Co-Simulation FMU: a servovalve drives a rotary
 vane actuator carrying a load (the CEA LIST Maestro elbow on demineralised water; Conrad &amp; Roli's tap-water
-vane actuator). The FMU integrates its own stiff ODE (RODAS4, error-controlled, relative tolerance from
+vane actuator). The Integer parameter <code>valve_type</code> chooses the valve: 0 (default) the four-way flow
+servovalve of spec v1, commanded by <code>u</code>; 1 CEA's pressure-control servovalve, commanded by the current
+<code>i</code> [mA]. The FMU integrates its own stiff ODE (RODAS4, error-controlled, relative tolerance from
 <code>fmi2SetupExperiment</code>, default 1e-6) exactly to each communication point, with the inputs held over the step.</p>
 
-<h2>Equations (spec v1)</h2>
+<h2>Equations, valve_type = 0: flow servovalve (spec v1)</h2>
 <pre>
 Spool:      u_c = clamp(u + valve.u_0, -1, 1);  x_v'' = wn^2 (u_c - x_v) - 2 zeta wn x_v';  x = clamp(x_v, -1, 1)
 Metering:   K_v = Q_rated / sqrt(dp_rated/2)
@@ -113,6 +110,26 @@ Mechanics:  tau_f = b_v omega + tanh(omega/omega_reg) (b_c + (b_s - b_c) exp(-|o
 Extensions (off by default): valve.u_0 null bias, valve.x_d spool overlap (opening = sign(x) max(|x| - x_d, 0)),
             fluid.alpha_air entrained air (1/beta_eff = 1/beta + alpha_air 1e5 / p^2)
 </pre>
+
+<h2>Equations, valve_type = 1: pressure servovalve (seed 000 §4)</h2>
+<p>A torque motor moves the armature-flapper between two nozzles; the flapper-nozzle pilot sets the pressures P' and P''
+of two pilot chambers, which push the spool against its centring springs and the load-pressure feedback pistons
+(area A_2, acting on p_A - p_B): the spool settles where the pilot force balances the load pressure, so the current
+sets the chamber pressure difference (a torque source). Ten states: flapper x_f, v_f; pilot P', P''; spool x_s, v_s;
+chambers p_A, p_B; vane theta, omega.</p>
+<pre>
+Amplifier:  i_c = clamp(i, -pvalve.i_rated, pvalve.i_rated)
+Flapper:    M_f x_f'' + B_f x_f' + (K_f - K_m) x_f = A_n (P'' - P') + pvalve.k_g (i_c + pvalve.i_0)
+Pilot:      P' ' = beta/V' (Q_or' - Q_noz' - Q_sl' + Q_op' - A_1 x_s'),  and alike for P''
+Spool:      M_s x_s'' = A_1 (P' - P'') - A_2 (p_A - p_B) - 2 K_s x_s - F_visc - F_flow,steady - F_flow,transient
+Ports:      Q_A = Q_1S - Q_1R - Q_op'' + A_2 x_s',  Q_B = Q_2S - Q_2R - Q_op' - A_2 x_s'
+            metering edges with the leakage opening pvalve.x_o; outlet-to-pilot leakage through the feedback
+            pistons' clearance pvalve.c_fb (grows with its cube)
+Chambers:   each is the port cavity pvalve.V_port plus the actuator chamber: p_A' = beta_eff/(V_port + V_A) (Q_A - D omega - Q_L)
+Mechanics:  as for valve_type = 0
+</pre>
+<p>The valve's other values are its design's (docs/pressure-valve.md in the project): 205 bar blocked-port pressure
+difference at 10 mA, about 152 bar with the prototype's clearance c_fb = 6.5e-6 m.</p>
 
 <h2>Start pressures</h2>
 <p>With <code>explicit_start_pressures = false</code> (default) both chambers start at the null-valve balance
@@ -179,7 +196,7 @@ pub fn write_fmu(library: &Path, out: &Path) -> Result<u64, String> {
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     let mut entries: Vec<(String, Vec<u8>)> = vec![
-        ("modelDescription.xml".into(), MODEL_DESCRIPTION.as_bytes().to_vec()),
+        ("modelDescription.xml".into(), model_description::xml().into_bytes()),
         ("binaries/linux64/WaterJoint.so".into(), binary),
         ("documentation/index.html".into(), documentation().into_bytes()),
     ];

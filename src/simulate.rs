@@ -1,50 +1,51 @@
 //! Zero-order-hold simulation of an input table, as the CLI's `simulate` runs it.
 
 use crate::integrator::IntegrationError;
-use crate::joint::Joint;
-use crate::physics::{Inputs, OUTPUT_NAMES};
+use crate::joints::rotary_model::{RotaryModel, Running, OUTPUTS};
 use crate::table::Table;
 
-pub const INPUT_REQUIRED: &[&str] = &["time", "u"];
-pub const INPUT_OPTIONAL: &[&str] = &["tau_ext", "p_S", "p_T"];
+pub const INPUT_REQUIRED: &[&str] = &["time"];
+/// The input columns and the model's input each sets; `u` or `i` is required too.
+pub const INPUT_OPTIONAL: &[&str] = &["u", "i", "tau_ext", "p_S", "p_T"];
 
-/// Inputs of row `k` of `table`: missing columns keep the joint's current value.
-fn inputs_at(table: &Table, columns: &[Option<usize>; 4], k: usize, current: Inputs) -> Inputs {
+/// Holds the inputs of row `k` of `table` in `model`: missing columns keep their value.
+fn hold_row(model: &mut RotaryModel, table: &Table, columns: &[Option<usize>; 5], k: usize) {
     let row = &table.rows[k];
-    let pick = |c: Option<usize>, fallback: f64| c.map_or(fallback, |i| row[i]);
-    Inputs {
-        u: pick(columns[0], current.u),
-        tau_ext: pick(columns[1], current.tau_ext),
-        p_s: pick(columns[2], current.p_s),
-        p_t: pick(columns[3], current.p_t),
+    let inputs = &mut model.inputs;
+    let slots = [&mut inputs.u, &mut inputs.i_ma, &mut inputs.tau_ext, &mut inputs.p_s, &mut inputs.p_t];
+    for (slot, column) in slots.into_iter().zip(columns) {
+        if let Some(c) = column {
+            *slot = row[*c];
+        }
     }
 }
 
 /// Simulates from the first to the last time of `table`, each row's inputs held
 /// until the next row, reporting the outputs every `step` seconds. The joint
 /// must start at the table's first time.
-pub fn simulate_table(joint: &mut Joint, table: &Table, step: f64) -> Result<Table, IntegrationError> {
-    let columns = ["u", "tau_ext", "p_S", "p_T"].map(|name| table.column_index(name));
+pub fn simulate_table(model: &mut RotaryModel, joint: &mut dyn Running, table: &Table, step: f64) -> Result<Table, IntegrationError> {
+    let columns = ["u", "i", "tau_ext", "p_S", "p_T"].map(|name| table.column_index(name));
     let t0 = table.rows[0][0];
     let t_last = table.rows[table.rows.len() - 1][0];
     // Times closer than this count as equal, so a 1 ms grid meets 1 ms input rows.
     let eps = 1e-9 * step;
     let n_steps = ((t_last - t0) / step + 1e-9).floor() as usize;
 
-    let mut out = Table { columns: std::iter::once("time").chain(OUTPUT_NAMES).map(String::from).collect(), rows: vec![] };
+    let names = std::iter::once("time").chain(OUTPUTS.iter().map(|o| o.0));
+    let mut out = Table { columns: names.map(String::from).collect(), rows: vec![] };
     let mut next_row = 0;
     for k in 0..=n_steps {
         let t_report = t0 + k as f64 * step;
         // Apply every input row up to the report time, integrating between them.
         while next_row < table.rows.len() && table.rows[next_row][0] <= t_report + eps {
             joint.advance_to(table.rows[next_row][0].max(joint.time()))?;
-            joint.inputs = inputs_at(table, &columns, next_row, joint.inputs);
+            hold_row(model, table, &columns, next_row);
+            joint.hold(model);
             next_row += 1;
         }
         joint.advance_to(t_report.max(joint.time()))?;
-        let mut row = vec![t_report];
-        row.extend(joint.outputs().values());
-        out.rows.push(row);
+        let outputs = joint.outputs();
+        out.rows.push(std::iter::once(t_report).chain(OUTPUTS.iter().map(|o| (o.4)(&outputs))).collect());
     }
     Ok(out)
 }

@@ -32,7 +32,8 @@ fn simulate_reproduces_maestro_load_steps() {
         "--set", "load.M_x=0", "--set", "theta_0=0.5",
     ]);
     assert_eq!(code, 0, "{stderr}");
-    let result = Table::read(&output, &["time"], &waterjoint::physics::OUTPUT_NAMES).unwrap();
+    let names: Vec<&str> = waterjoint::joints::rotary_model::OUTPUTS.iter().map(|o| o.0).collect();
+    let result = Table::read(&output, &["time"], &names).unwrap();
     assert_eq!(result.rows.len(), reference.rows.len());
     let (mut d_theta, mut d_p): (f64, f64) = (0.0, 0.0);
     for (a, b) in result.rows.iter().zip(&reference.rows) {

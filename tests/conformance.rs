@@ -25,7 +25,7 @@ fn conformance_at_tight_tolerance() {
 #[test]
 fn conformance_at_default_tolerance() {
     for name in VECTORS {
-        let e = replay(name, waterjoint::joint::DEFAULT_TOLERANCE);
+        let e = replay(name, waterjoint::joints::DEFAULT_TOLERANCE);
         let k = relaxation(name);
         println!("{name} @1e-6: |dtheta| {:.3e} rad, |domega| {:.3e} rad/s, |dp| {:.3e} Pa", e.theta, e.omega, e.p);
         assert!(e.theta <= 1e-4 * k, "{name}: |dtheta| = {:e}", e.theta);

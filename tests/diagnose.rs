@@ -5,16 +5,16 @@ use waterjoint::diagnose::effects::Effect;
 use waterjoint::diagnose::record::record;
 use waterjoint::diagnose::recording::Recording;
 use waterjoint::diagnose::{diagnose, Settings};
-use waterjoint::physics::Params;
+use waterjoint::joints::flow_rotary::FlowRotary;
 
-fn maestro() -> Params {
-    Params::preset("maestro_water").unwrap().0
+fn maestro() -> waterjoint::joints::flow_rotary::FlowJointParams {
+    FlowRotary::preset("maestro_water").unwrap().0
 }
 
 #[test]
 fn every_effect_is_off_at_its_neutral_values() {
     for preset in ["maestro_water", "iha_tapwater"] {
-        let base = Params::preset(preset).unwrap().0;
+        let base = FlowRotary::preset(preset).unwrap().0;
         for effect in Effect::ALL {
             let mut p = base.clone();
             effect.apply(&base, &effect.neutral(&base), &mut p);
@@ -42,8 +42,8 @@ fn recordings_are_reproducible_and_name_nothing() {
     let q = 2.0 * std::f64::consts::PI / 65536.0;
     assert!(a.rows.iter().all(|r| ((r[2] / q) - (r[2] / q).round()).abs() < 1e-6));
     // Nuisance within the rig's bands, supply within 60..210 bar.
-    assert!((truth.nuisance["J"] / base.j - 1.0).abs() <= 0.02);
-    assert!((truth.nuisance["beta"] / base.beta - 1.0).abs() <= 0.03);
+    assert!((truth.nuisance["J"] / base.load.j - 1.0).abs() <= 0.02);
+    assert!((truth.nuisance["beta"] / base.fluid.beta - 1.0).abs() <= 0.03);
     assert!((60e5..=210e5).contains(&truth.nuisance["p_S"]));
 }
 
@@ -55,7 +55,7 @@ fn a_concealed_valve_offset_is_found_and_sized() {
     let path = std::env::temp_dir().join(format!("waterjoint-offset-{}.csv", std::process::id()));
     table.write(&path).unwrap();
     let rec = Recording::read(&path).unwrap();
-    let d = diagnose(&rec, &base, Params::preset("maestro_water").unwrap().1, &Settings::default());
+    let d = diagnose(&rec, &base, FlowRotary::preset("maestro_water").unwrap().1, &Settings::default());
     assert_eq!(d.verdict, "valve_offset");
     let best = &d.findings[0];
     // One draw of a calibrated 95 % interval misses 1 time in 20; the coverage itself is

@@ -9,9 +9,9 @@ mod fmi_support;
 
 use fmi_support::*;
 use waterjoint::fmi::exports::*;
-use waterjoint::fmi::instance::Phase;
+use waterjoint::fmi::state_machine::Phase;
 use waterjoint::fmi::types::*;
-use waterjoint::fmi::var_table::{COUPLING_MOTION, COUPLING_TORQUE, COUPLING_VR};
+use waterjoint::joints::rotary_model::{COUPLING_MOTION, COUPLING_TORQUE, COUPLING_VR};
 
 const H: f64 = 1e-3;
 const STEPS: usize = 2000;

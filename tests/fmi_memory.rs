@@ -10,7 +10,7 @@ use fmi_support::*;
 use std::ffi::{c_char, CString};
 use waterjoint::fmi::exports::*;
 use waterjoint::fmi::types::*;
-use waterjoint::fmi::GUID;
+use waterjoint::fmi::guid;
 
 const CYCLES: usize = 10_000;
 /// Allowed RSS growth over 10,000 cycles: a leak of even 100 bytes per cycle is 1 MB.
@@ -58,7 +58,7 @@ fn full_cycle() {
 fn instantiate_free_cycles_do_not_grow_memory() {
     let sink = Sink::default();
     let name = CString::new("cycle").unwrap();
-    let guid = CString::new(GUID).unwrap();
+    let guid = CString::new(guid()).unwrap();
 
     // Warm up: allocator arenas, the lazily built variables table.
     for _ in 0..1_000 {

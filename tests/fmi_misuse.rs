@@ -11,9 +11,11 @@ use fmi_support::*;
 use std::ffi::{c_char, CString};
 use std::ptr::{null, null_mut};
 use waterjoint::fmi::exports::*;
-use waterjoint::fmi::instance::{mask, Phase, Snapshot, STATE_FORMAT_VERSION};
+use waterjoint::fmi::saved_state::{Snapshot, STATE_FORMAT_VERSION};
+use waterjoint::fmi::state_machine::{Call, Phase};
+use waterjoint::joints::rotary_model::RunningJoint;
 use waterjoint::fmi::types::*;
-use waterjoint::fmi::GUID;
+use waterjoint::fmi::guid;
 
 /// The state a row starts from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -87,16 +89,16 @@ fn fixture(st: St) -> Fmu {
     match st {
         St::StepComplete => {}
         St::StepFailed => {
-            // An absurd but admissible load (load.tau_offset is only required finite):
-            // the integrator's step size underflows at once.
-            assert_eq!(f.set("load.tau_offset", 1e308), Status::Ok);
+            // An absurd but admissible torque (at the end of tau_ext's range) drives the vane
+            // through its stop until a chamber vanishes: the step cannot be completed.
+            assert_eq!(f.set("tau_ext", 1e9), Status::Ok);
             assert_eq!(f.step(T1, 1e-3), Status::Discard, "{:?}", f.logs());
         }
         St::Terminated => assert_eq!(fmi2Terminate(f.c), Status::Ok),
         St::InError => assert_eq!(f.step(T1, -1.0), Status::Error),
         St::InFatal => {
             quiet_injected_panics();
-            assert_eq!(with_instance(f.c, "fmi2DoStep", mask::ANY, |_| panic!("injected panic")), Status::Fatal);
+            assert_eq!(with_instance(f.c, Call::FreeFmuState, |_| panic!("injected panic")), Status::Fatal);
         }
         _ => unreachable!(),
     }
@@ -200,7 +202,7 @@ fn instantiate(f: &mut Fmu, name: Option<&str>, fmu_type: i32, guid: Option<&str
 }
 
 fn instantiate_null_callbacks() -> Outcome {
-    let guid = CString::new(GUID).unwrap();
+    let guid = CString::new(guid()).unwrap();
     let c = fmi2Instantiate(c"x".as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), null(), null(), 0, 0);
     if c.is_null() { Null } else { Instance }
 }
@@ -382,7 +384,7 @@ fn cases() -> Vec<Case> {
         case(Instantiated, "fmi2SetInteger", "coupling = 2 out of range", s(Error), &["coupling = 2", "out of range"], |f| {
             s(fmi2SetInteger(f.c, &0, 1, &2))
         }),
-        case(Instantiated, "fmi2SetInteger", "valve_type = -1 out of range", s(Error), &["valve_type = -1", "0 (flow) or 1 (pressure)"], |f| {
+        case(Instantiated, "fmi2SetInteger", "valve_type = -1 out of range", s(Error), &["valve_type = -1", "in [0, 1]"], |f| {
             s(fmi2SetInteger(f.c, &1, 1, &-1))
         }),
         case(Instantiated, "fmi2SetInteger", "both Integers, one bad: none set", s(Error), &["valve_type = 7"], |f| {
@@ -453,14 +455,14 @@ fn cases() -> Vec<Case> {
             s(fmi2SetReal(f.c, vrs.as_ptr(), 2, [0.5, f64::NAN].as_ptr()))
         })
         .check(check_u_untouched),
-        case(StepComplete, "fmi2SetReal", "input p_S = -1 below its min 0", s(Error), &["p_S", ">= 0"], |f| s(set1(f, vr("p_S"), -1.0)))
+        case(StepComplete, "fmi2SetReal", "input p_S = -1 below its min 0", s(Error), &["p_S = -1", "in [0, 1000000000] Pa"], |f| s(set1(f, vr("p_S"), -1.0)))
             .check(|f| assert_eq!(f.get("p_S"), 211e5)),
         // ---- out-of-range parameters: error at fmi2ExitInitializationMode -----------
-        case(Init, "fmi2ExitInitializationMode", "valve.f_n = -1", s(Error), &["valve.f_n = -1", "out of range", "> 0"], |f| {
+        case(Init, "fmi2ExitInitializationMode", "valve.f_n = -1", s(Error), &["valve.f_n = -1", "out of range", "in [0.01, 100000] Hz"], |f| {
             s(exit_with(f, &[("valve.f_n", -1.0)]))
         }),
-        case(Init, "fmi2ExitInitializationMode", "fluid.beta = 0", s(Error), &["fluid.beta = 0", "> 0"], |f| s(exit_with(f, &[("fluid.beta", 0.0)]))),
-        case(Init, "fmi2ExitInitializationMode", "friction.b_v = -5", s(Error), &["friction.b_v = -5", ">= 0"], |f| {
+        case(Init, "fmi2ExitInitializationMode", "fluid.beta = 0", s(Error), &["fluid.beta = 0", "in [100000, "], |f| s(exit_with(f, &[("fluid.beta", 0.0)]))),
+        case(Init, "fmi2ExitInitializationMode", "friction.b_v = -5", s(Error), &["friction.b_v = -5", "in [0, "], |f| {
             s(exit_with(f, &[("friction.b_v", -5.0)]))
         }),
         case(Init, "fmi2ExitInitializationMode", "theta_min >= theta_max", s(Error), &["actuator.theta_min", "< actuator.theta_max"], |f| {
@@ -472,14 +474,14 @@ fn cases() -> Vec<Case> {
             assert_eq!(set_bool(f, 0, 1), OK);
             s(exit_with(f, &[("p_A_0", 100.0)]))
         }),
-        case(Init, "fmi2ExitInitializationMode", "pvalve.c_fb = -1e-6 (pressure valve)", s(Error), &["c_fb = -0.000001", ">= 0"], |f| {
+        case(Init, "fmi2ExitInitializationMode", "pvalve.c_fb = -1e-6 (pressure valve)", s(Error), &["c_fb = -0.000001", "in [0, 0.001] m"], |f| {
             assert_eq!(fmi2SetInteger(f.c, &1, 1, &1), OK);
             s(exit_with(f, &[("pvalve.c_fb", -1e-6)]))
         }),
-        case(Init, "fmi2ExitInitializationMode", "pvalve.k_g = 0 (flow valve: checked too)", s(Error), &["k_g = 0", "> 0"], |f| {
+        case(Init, "fmi2ExitInitializationMode", "pvalve.k_g = 0 (flow valve: checked too)", s(Error), &["k_g = 0", "in [0.001, "], |f| {
             s(exit_with(f, &[("pvalve.k_g", 0.0)]))
         }),
-        case(Init, "fmi2ExitInitializationMode", "p_B_0 below its min 0", s(Error), &["p_B_0 = -1", ">= 0"], |f| s(exit_with(f, &[("p_B_0", -1.0)]))),
+        case(Init, "fmi2ExitInitializationMode", "p_B_0 below its min 0", s(Error), &["p_B_0 = -1", "in [0, "], |f| s(exit_with(f, &[("p_B_0", -1.0)]))),
         case(Init, "fmi2ExitInitializationMode", "admissible values", s(OK), &[], |f| {
             s(exit_with(f, &[("valve.f_n", 60.0), ("theta_0", -0.3), ("load.J", 2.0)]))
         })
@@ -511,20 +513,21 @@ fn cases() -> Vec<Case> {
         }),
         case(StepComplete, "fmi2DoStep", "a regular step", s(OK), &[], |f| s(f.step(T1, 1e-3)))
             .check(|f| assert_eq!(f.last_successful_time(), (OK, 2e-3))),
-        case(StepComplete, "fmi2DoStep", "integrator underflow: discard", s(Discard), &["step size underflow", "last good point"], |f| {
-            assert_eq!(f.set("load.tau_offset", 1e308), OK);
+        case(StepComplete, "fmi2DoStep", "integrator failure: discard", s(Discard), &["cannot reach t = 0.002", "last good point"], |f| {
+            assert_eq!(f.set("tau_ext", 1e9), OK);
             s(f.step(T1, 1e-3))
         })
         .after(Phase::StepFailed)
         .check(|f| {
-            assert_eq!(f.last_successful_time(), (OK, T1), "nothing could be integrated past T1");
+            let (status, reached) = f.last_successful_time();
+            assert!(status == OK && (T1..T1 + 1e-3).contains(&reached), "the last good point lies inside the failed step: {reached}");
             check_outputs_finite(f);
         }),
         // ---- status inquiries ---------------------------------------------------------
         case(StepComplete, "fmi2GetRealStatus", "fmi2LastSuccessfulTime", s(OK), &[], |f| s(f.last_successful_time().0))
             .check(|f| assert_eq!(f.last_successful_time(), (OK, T1))),
         case(StepFailed, "fmi2GetRealStatus", "fmi2LastSuccessfulTime after discard", s(OK), &[], |f| s(f.last_successful_time().0))
-            .check(|f| assert_eq!(f.last_successful_time(), (OK, T1))),
+            .check(|f| assert!((T1..T1 + 1e-3).contains(&f.last_successful_time().1), "inside the failed step")),
         case(StepComplete, "fmi2GetRealStatus", "value NULL", s(Error), &["NULL"], |f| {
             s(fmi2GetRealStatus(f.c, FMI2_LAST_SUCCESSFUL_TIME, null_mut()))
         }),
@@ -602,7 +605,7 @@ fn cases() -> Vec<Case> {
             bytes[40] ^= 0x20;
             deserialize_expect(f, &bytes)
         }),
-        case(StepComplete, "fmi2DeSerializeFMUstate", "other format version", s(Error), &["format version 3", "version 2"], |f| {
+        case(StepComplete, "fmi2DeSerializeFMUstate", "other format version", s(Error), &["format version 4", "version 3"], |f| {
             let mut bytes = valid_state_bytes();
             bytes[8..12].copy_from_slice(&(STATE_FORMAT_VERSION + 1).to_le_bytes());
             deserialize_expect(f, &bytes)
@@ -614,11 +617,12 @@ fn cases() -> Vec<Case> {
         }),
         case(StepComplete, "fmi2DeSerializeFMUstate", "well-formed but invalid content", s(Error), &["valve.f_n", "out of range"], |f| {
             let mut snap = Snapshot::from_bytes(&valid_state_bytes()).unwrap();
-            snap.model.joint.as_mut().unwrap().params_mut().f_n = -1.0;
+            let Some(RunningJoint::Flow(joint)) = snap.model.joint.as_mut() else { panic!("a flow joint") };
+            joint.params.valve.f_n = -1.0;
             deserialize_expect(f, &snap.to_bytes())
         }),
         case(StepComplete, "fmi2DeSerializeFMUstate", "checksummed garbage payload", s(Error), &["unreadable"], |f| {
-            deserialize_expect(f, &waterjoint::fmi::instance::frame_state(STATE_FORMAT_VERSION, b"{\"phase\": 17, \"model\": [}"))
+            deserialize_expect(f, &waterjoint::fmi::saved_state::frame_state(STATE_FORMAT_VERSION, b"{\"phase\": 17, \"model\": [}"))
         }),
         case(StepComplete, "fmi2DeSerializeFMUstate", "valid bytes", s(OK), &[], |f| deserialize_expect(f, &valid_state_bytes())),
         case(Instantiated, "fmi2GetFMUstate", "of an instantiated FMU", s(OK), &[], |f| {
@@ -675,28 +679,28 @@ fn cases() -> Vec<Case> {
         }),
         case(NoInstance, "fmi2Instantiate", "GUID NULL", Null, &["GUID is NULL"], |f| instantiate(f, Some("x"), FMI2_CO_SIMULATION, None, None, true)),
         case(NoInstance, "fmi2Instantiate", "ModelExchange", Null, &["ModelExchange is not supported"], |f| {
-            instantiate(f, Some("x"), FMI2_MODEL_EXCHANGE, Some(GUID), None, true)
+            instantiate(f, Some("x"), FMI2_MODEL_EXCHANGE, Some(guid()), None, true)
         }),
-        case(NoInstance, "fmi2Instantiate", "fmuType 7", Null, &["type 7"], |f| instantiate(f, Some("x"), 7, Some(GUID), None, true)),
+        case(NoInstance, "fmi2Instantiate", "fmuType 7", Null, &["type 7"], |f| instantiate(f, Some("x"), 7, Some(guid()), None, true)),
         case(NoInstance, "fmi2Instantiate", "empty instance name", Null, &["instanceName"], |f| {
-            instantiate(f, Some(""), FMI2_CO_SIMULATION, Some(GUID), None, true)
+            instantiate(f, Some(""), FMI2_CO_SIMULATION, Some(guid()), None, true)
         }),
-        case(NoInstance, "fmi2Instantiate", "instance name NULL", Null, &["instanceName"], |f| instantiate(f, None, FMI2_CO_SIMULATION, Some(GUID), None, true)),
+        case(NoInstance, "fmi2Instantiate", "instance name NULL", Null, &["instanceName"], |f| instantiate(f, None, FMI2_CO_SIMULATION, Some(guid()), None, true)),
         case(NoInstance, "fmi2Instantiate", "callbacks NULL", Null, &[], |_| instantiate_null_callbacks()),
-        case(NoInstance, "fmi2Instantiate", "logger NULL", Null, &[], |f| instantiate(f, Some("x"), FMI2_CO_SIMULATION, Some(GUID), None, false)),
+        case(NoInstance, "fmi2Instantiate", "logger NULL", Null, &[], |f| instantiate(f, Some("x"), FMI2_CO_SIMULATION, Some(guid()), None, false)),
         case(NoInstance, "fmi2Instantiate", "resources file:///", Instance, &[], |f| {
-            instantiate(f, Some("x"), FMI2_CO_SIMULATION, Some(GUID), Some("file:///tmp/wj/resources"), true)
+            instantiate(f, Some("x"), FMI2_CO_SIMULATION, Some(guid()), Some("file:///tmp/wj/resources"), true)
         }),
         case(NoInstance, "fmi2Instantiate", "resources file:/", Instance, &[], |f| {
-            instantiate(f, Some("x"), FMI2_CO_SIMULATION, Some(GUID), Some("file:/tmp/wj/resources"), true)
+            instantiate(f, Some("x"), FMI2_CO_SIMULATION, Some(guid()), Some("file:/tmp/wj/resources"), true)
         }),
         case(NoInstance, "fmi2Instantiate", "resources percent-encoded", Instance, &[], |f| {
-            instantiate(f, Some("x"), FMI2_CO_SIMULATION, Some(GUID), Some("file:///tmp/my%20fmus/Water%4AJoint/resources"), true)
+            instantiate(f, Some("x"), FMI2_CO_SIMULATION, Some(guid()), Some("file:///tmp/my%20fmus/Water%4AJoint/resources"), true)
         }),
-        case(NoInstance, "fmi2Instantiate", "resources not a file URI: warning", Instance, &["not a local file URI"], |f| {
-            instantiate(f, Some("x"), FMI2_CO_SIMULATION, Some(GUID), Some("http://example.com/resources"), true)
+        case(NoInstance, "fmi2Instantiate", "resources not a file URI: not needed, accepted", Instance, &[], |f| {
+            instantiate(f, Some("x"), FMI2_CO_SIMULATION, Some(guid()), Some("http://example.com/resources"), true)
         }),
-        case(NoInstance, "fmi2Instantiate", "resources NULL", Instance, &[], |f| instantiate(f, Some("x"), FMI2_CO_SIMULATION, Some(GUID), None, true)),
+        case(NoInstance, "fmi2Instantiate", "resources NULL", Instance, &[], |f| instantiate(f, Some("x"), FMI2_CO_SIMULATION, Some(guid()), None, true)),
     ]
 }
 
@@ -865,7 +869,7 @@ fn harmless_calls() -> Vec<(&'static str, fn(&mut Fmu) -> Status)> {
 fn injected_panic_becomes_fatal_with_a_message() {
     quiet_injected_panics();
     let f = fixture(St::StepComplete);
-    let status = with_instance(f.c, "fmi2DoStep", mask::DO_STEP, |_| panic!("injected: index out of bounds"));
+    let status = with_instance(f.c, Call::DoStep, |_| panic!("injected: index out of bounds"));
     assert_eq!(status, Fatal);
     assert_eq!(f.phase(), Some(Phase::Fatal));
     let msg = f.find_log(&["fmi2DoStep", "panic", "injected: index out of bounds"]).expect("a log message about the panic");
@@ -873,10 +877,10 @@ fn injected_panic_becomes_fatal_with_a_message() {
     assert_eq!(msg.category, "logStatusFatal");
     // A panic with a String payload, and one with another payload type.
     let g = fixture(St::Init);
-    assert_eq!(with_instance(g.c, "fmi2GetReal", mask::ANY, |_| std::panic::panic_any(format!("injected {}", 42))), Fatal);
+    assert_eq!(with_instance(g.c, Call::GetReal, |_| std::panic::panic_any(format!("injected {}", 42))), Fatal);
     assert!(g.find_log(&["injected 42"]).is_some());
     let h = fixture(St::Instantiated);
-    assert_eq!(with_instance(h.c, "fmi2SetReal", mask::ANY, |_| std::panic::panic_any(7u8)), Fatal);
+    assert_eq!(with_instance(h.c, Call::SetReal, |_| std::panic::panic_any(7u8)), Fatal);
     assert!(h.find_log(&["unknown panic"]).is_some());
 }
 

@@ -7,8 +7,10 @@ mod fmi_support;
 use fmi_support::*;
 use waterjoint::fmi::exports::*;
 use waterjoint::fmi::types::*;
-use waterjoint::fmi::var_table::{COUPLING_MOTION, COUPLING_VR, PRESSURE_VALVE_PARAMS, VALVE_PRESSURE, VALVE_TYPE_VR};
-use waterjoint::pressure_valve::{analysis, PvParams};
+use waterjoint::joints::rotary_model::{COUPLING_MOTION, COUPLING_VR, VALVE_PRESSURE, VALVE_TYPE_VR};
+use waterjoint::physics::ParamGroup;
+use waterjoint::physics::pressure_valve::PvParams;
+use waterjoint::pressure_valve::analysis;
 
 const H: f64 = 1e-3;
 
@@ -114,17 +116,15 @@ fn free_vane_turns_towards_the_commanded_torque_and_restores_bit_identically() {
 
 #[test]
 fn table_defaults_are_the_valve_design() {
-    let mut design = PvParams::design();
-    for (i, &(name, _, default, _, _)) in PRESSURE_VALVE_PARAMS.iter().enumerate() {
-        assert_eq!(design.fmu_get(i), Some(default), "{name}");
-        assert!(design.fmu_set(i, default));
+    let design = PvParams::design();
+    for row in PvParams::ROWS {
+        assert_eq!((row.get)(&design), row.default, "{}", row.name);
     }
-    assert_eq!(design.fmu_get(PRESSURE_VALVE_PARAMS.len()), None);
     let mut f = Fmu::new("pv_defaults");
     assert_eq!(f.setup(None, 0.0), Status::Ok);
     assert_eq!(f.enter(), Status::Ok);
-    for &(name, _, default, _, _) in &PRESSURE_VALVE_PARAMS {
-        assert_eq!(f.get(name), default, "{name} in initialisation mode");
+    for row in PvParams::ROWS {
+        assert_eq!(f.get(&format!("pvalve.{}", row.name)), row.default, "{} in initialisation mode", row.name);
     }
     assert_eq!(f.set("pvalve.i_0", 0.5), Status::Ok);
     assert_eq!(f.get("pvalve.i_0"), 0.5, "i_0 reads back in mA");
@@ -154,7 +154,7 @@ fn unequal_start_pressures_start_the_pilot_stage_at_its_balance() {
 
 #[test]
 fn a_state_whose_joint_contradicts_valve_type_is_refused() {
-    use waterjoint::fmi::instance::{frame_state, STATE_FORMAT_VERSION};
+    use waterjoint::fmi::saved_state::{frame_state, STATE_FORMAT_VERSION};
     let mut f = Fmu::new("pv_mismatch");
     f.initialize();
     let state = f.get_state();

@@ -8,8 +8,9 @@ mod fmi_support;
 use fmi_support::*;
 use std::path::PathBuf;
 use waterjoint::fmi::exports::*;
-use waterjoint::fmi::instance::{Phase, Snapshot};
-use waterjoint::plant::Plant;
+use waterjoint::fmi::saved_state::Snapshot;
+use waterjoint::fmi::state_machine::Phase;
+use waterjoint::joints::rotary_model::RunningJoint;
 use waterjoint::fmi::types::*;
 
 const H: f64 = 1e-3;
@@ -194,13 +195,13 @@ fn integrator_failure_discards_at_the_last_good_point() {
     }
     let saved = f.get_state();
     let before = f.outputs();
-    assert_eq!(f.set("load.tau_offset", 1e30), Status::Ok);
+    assert_eq!(f.set("tau_ext", 1e9), Status::Ok);
     assert_eq!(f.step(t, H), Status::Discard, "{:?}", f.logs());
     assert_eq!(f.phase(), Some(Phase::StepFailed));
     let (status, lst) = f.last_successful_time();
     assert_eq!(status, Status::Ok);
     assert!(lst > t && lst < t + H, "the integrator got part of the way: {t} < {lst} < {}", t + H);
-    let msg = f.find_log(&["fmi2DoStep", "step size underflow", "last good point"]).expect("a discard message");
+    let msg = f.find_log(&["fmi2DoStep", "cannot reach", "last good point"]).expect("a discard message");
     assert_eq!(msg.status, Status::Discard as i32);
     assert_eq!(msg.category, "logStatusDiscard");
     let outputs = f.outputs();
@@ -210,7 +211,7 @@ fn integrator_failure_discards_at_the_last_good_point() {
     let now = f.get_state();
     let snap = Snapshot::from_bytes(&f.serialize(now)).unwrap();
     f.free_state(now);
-    let Some(Plant::Flow(joint)) = snap.model.joint.as_ref() else { panic!("a flow-valve joint") };
+    let Some(RunningJoint::Flow(joint)) = snap.model.joint.as_ref() else { panic!("a flow-valve joint") };
     assert_eq!(joint.state.t, lst);
     assert_eq!(f.get("theta"), joint.state.y[4]);
     // fmi2DoStep is not allowed in StepFailed; restoring the saved state recovers.
@@ -218,7 +219,7 @@ fn integrator_failure_discards_at_the_last_good_point() {
     assert_eq!(fmi2SetFMUstate(f.c, saved), Status::Ok);
     f.free_state(saved);
     assert_eq!(f.phase(), Some(Phase::StepComplete));
-    assert_eq!(f.get("load.tau_offset"), 0.0);
+    assert_eq!(f.get("tau_ext"), 0.0);
     assert_eq!(f.step(t, H), Status::Ok);
 }
 

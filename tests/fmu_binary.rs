@@ -109,9 +109,9 @@ fn archive_holds_description_binary_documentation_and_presets() {
     archive.by_name("modelDescription.xml").unwrap().read_to_string(&mut xml).unwrap();
     assert!(xml.contains("modelIdentifier=\"WaterJoint\""), "modelIdentifier is not WaterJoint");
     assert!(
-        xml.contains(&format!("guid=\"{}\"", waterjoint::fmi::GUID)),
+        xml.contains(&format!("guid=\"{}\"", waterjoint::fmi::guid())),
         "the packaged modelDescription.xml does not carry the library's GUID {}",
-        waterjoint::fmi::GUID
+        waterjoint::fmi::guid()
     );
     let size = std::fs::metadata(&fmu).unwrap().len();
     println!("FMU size: {size} bytes, entries: {names:?}");

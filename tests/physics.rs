@@ -2,8 +2,14 @@
 //! validation, restart, failure reporting.
 
 use waterjoint::integrator::{integrate_to, IntegrationError, IntegratorState, OdeSystem, Stats, Tolerances};
-use waterjoint::joint::Joint;
-use waterjoint::physics::{self, InitialState, Inputs, ParamError, Params, Supply, N_STATES, P_A, P_B, THETA};
+use waterjoint::joints::flow_rotary::{FlowJoint as Joint, FlowJointParams as Params, FlowRotary};
+use waterjoint::joints::rotary::{RotaryInitial as InitialState, RotaryInputs as Inputs, Supply};
+use waterjoint::joints::Assembly;
+use waterjoint::physics::{ParamError, Parameters};
+const N_STATES: usize = FlowRotary::N;
+const P_A: usize = FlowRotary::P_A;
+const P_B: usize = FlowRotary::P_B;
+const THETA: usize = FlowRotary::THETA;
 
 /// Small deterministic generator, so failures reproduce.
 struct Lcg(u64);
@@ -15,7 +21,7 @@ impl Lcg {
 }
 
 fn maestro() -> (Params, Supply) {
-    Params::preset("maestro_water").unwrap()
+    FlowRotary::preset("maestro_water").unwrap()
 }
 
 /// Central finite-difference Jacobian.
@@ -26,7 +32,7 @@ fn fd_jacobian(p: &Params, inp: &Inputs, y: &[f64; N_STATES]) -> [[f64; N_STATES
         let (mut yp, mut ym) = (*y, *y);
         yp[j] += h;
         ym[j] -= h;
-        let (fp, fm) = (physics::rhs(p, inp, &yp), physics::rhs(p, inp, &ym));
+        let (fp, fm) = (FlowRotary::rhs(p, inp, &yp), FlowRotary::rhs(p, inp, &ym));
         for i in 0..N_STATES {
             jac[i][j] = (fp[i] - fm[i]) / (2.0 * h);
         }
@@ -42,11 +48,11 @@ fn analytic_jacobian_matches_finite_differences() {
         let (mut p, supply) = maestro();
         // Exercise the extensions too, half of the time.
         if case % 2 == 1 {
-            p.alpha_air = 0.05;
-            p.x_d = 0.03;
-            p.u_0 = 0.02;
-            p.b_s = 40.0;
-            p.m_y = 50.0;
+            p.fluid.alpha_air = 0.05;
+            p.valve.x_d = 0.03;
+            p.valve.u_0 = 0.02;
+            p.friction.b_s = 40.0;
+            p.load.m_y = 50.0;
         }
         let inp = Inputs { u: rng.uniform(-1.3, 1.3), tau_ext: rng.uniform(-500.0, 500.0), ..Inputs::new(0.0, 0.0, supply) };
         // Pressures span the laminar region near p_T / p_S; angles cover the stops.
@@ -63,7 +69,7 @@ fn analytic_jacobian_matches_finite_differences() {
             rng.uniform(-2.5, 2.5),
             rng.uniform(-0.02, 0.02) * if case % 3 == 0 { 100.0 } else { 1.0 },
         ];
-        let analytic = physics::jacobian(&p, &inp, &y);
+        let analytic = FlowRotary::rhs_and_jacobian(&p, &inp, &y).1;
         let numeric = fd_jacobian(&p, &inp, &y);
         for i in 0..N_STATES {
             // Scale of row i: the largest entry magnitude of the analytic row times the state scale.
@@ -73,8 +79,8 @@ fn analytic_jacobian_matches_finite_differences() {
                 // Kinks (clamps, orifice law at p_tr, stops, x = 0) make FD unreliable within h of them.
                 let near_kink = (y[0].abs() - 1.0).abs() < 1e-3
                     || y[0].abs() < 1e-3
-                    || (y[0].abs() - p.x_d).abs() < 1e-3
-                    || (y[THETA].abs() - p.theta_max).abs() < 1e-3;
+                    || (y[0].abs() - p.valve.x_d).abs() < 1e-3
+                    || (y[THETA].abs() - p.actuator.theta_max).abs() < 1e-3;
                 if near_kink {
                     continue;
                 }
@@ -89,13 +95,13 @@ fn analytic_jacobian_matches_finite_differences() {
 #[test]
 fn closed_valve_without_leakage_holds_pressures() {
     let (mut p, supply) = maestro();
-    p.x_leak = 0.0;
-    p.c_l = 0.0;
-    p.m_x = 0.0;
+    p.valve.x_leak = 0.0;
+    p.actuator.c_l = 0.0;
+    p.load.m_x = 0.0;
     let init = InitialState { p_a: Some(150e5), p_b: Some(50e5), ..Default::default() };
-    let mut joint = Joint::new(p.clone(), supply, &init, 1e-8, 0.0).unwrap();
+    let mut joint = Joint::new(p.clone(), Inputs::new(0.0, 0.0, supply), &init, 1e-8, 0.0).unwrap();
     // Hold the vane: the external torque balances the hydraulic torque.
-    joint.inputs.tau_ext = -p.d * (150e5 - 50e5);
+    joint.inputs.tau_ext = -p.actuator.d * (150e5 - 50e5);
     joint.advance_to(5.0).unwrap();
     let y = joint.state.y;
     assert_eq!(y[P_A], 150e5);
@@ -106,9 +112,9 @@ fn closed_valve_without_leakage_holds_pressures() {
 #[test]
 fn opposite_commands_give_mirrored_trajectories() {
     let (mut p, supply) = maestro();
-    p.m_x = 0.0;
+    p.load.m_x = 0.0;
     let run = |u: f64| {
-        let mut joint = Joint::new(p.clone(), supply, &InitialState::default(), 1e-8, 0.0).unwrap();
+        let mut joint = Joint::new(p.clone(), Inputs::new(0.0, 0.0, supply), &InitialState::default(), 1e-8, 0.0).unwrap();
         let mut trace = vec![];
         for k in 1..=1500 {
             // A command with reversals, to cross friction's zero-velocity region.
@@ -139,19 +145,26 @@ fn validation_names_parameter_and_range() {
         let text = err.to_string();
         assert!(text.contains(name) && text.contains("must be"), "{text}");
         // Bypassing set(), validate() must catch the same value.
-        let idx = physics::param_index(name).unwrap();
-        *q.slot_index(idx).unwrap() = bad;
+        let row = Params::rows().into_iter().find(|r| r.name == name).unwrap();
+        match name {
+            "actuator.D" => q.actuator.d = bad,
+            "fluid.beta" => q.fluid.beta = bad,
+            "load.J" => q.load.j = bad,
+            "valve.x_leak" => q.valve.x_leak = bad,
+            _ => q.friction.omega_reg = bad,
+        }
+        assert!(!row.admits(row.get(&q)), "the field bound to {name} holds the bad value");
         assert!(matches!(q.validate(), Err(ParamError::OutOfRange { name: n, .. }) if n == name));
     }
     let mut q = p.clone();
-    q.theta_min = 3.0;
+    q.actuator.theta_min = 3.0;
     assert!(q.validate().unwrap_err().to_string().contains("actuator.theta_min"));
     assert!(matches!(p.clone().set("valve.nope", 1.0), Err(ParamError::Unknown(_))));
     let bad_supply = Supply { p_s: 1e5, p_t: 2e5 };
-    assert!(bad_supply.validate(p.p_vap).unwrap_err().to_string().contains("p_S"));
+    assert!(bad_supply.validate(p.fluid.p_vap).unwrap_err().to_string().contains("p_S"));
     let bad_tank = Supply { p_s: 1e7, p_t: 1e3 };
-    assert!(bad_tank.validate(p.p_vap).unwrap_err().to_string().contains("p_T"));
-    assert!(Joint::new(p.clone(), supply, &InitialState::default(), 0.0, 0.0).is_err());
+    assert!(bad_tank.validate(p.fluid.p_vap).unwrap_err().to_string().contains("p_T"));
+    assert!(Joint::new(p.clone(), Inputs::new(0.0, 0.0, supply), &InitialState::default(), 0.0, 0.0).is_err());
 }
 
 #[test]
@@ -163,7 +176,7 @@ fn restart_from_saved_state_is_bit_identical() {
             joint.advance_to((k + 1) as f64 * 1e-3).unwrap();
         }
     };
-    let mut straight = Joint::new(p, supply, &InitialState::default(), 1e-6, 0.0).unwrap();
+    let mut straight = Joint::new(p, Inputs::new(0.0, 0.0, supply), &InitialState::default(), 1e-6, 0.0).unwrap();
     let mut resumed = straight.clone();
     drive(&mut straight, 0, 2000);
     drive(&mut resumed, 0, 1000);
@@ -198,14 +211,14 @@ fn failure_is_an_error_at_a_finite_state() {
 fn end_stop_and_cavitation_are_crossed_without_stalling() {
     // Full valve opening drives the vane into its stop; then reversal.
     let (p, supply) = maestro();
-    let mut joint = Joint::new(p.clone(), supply, &InitialState::default(), 1e-6, 0.0).unwrap();
+    let mut joint = Joint::new(p.clone(), Inputs::new(0.0, 0.0, supply), &InitialState::default(), 1e-6, 0.0).unwrap();
     joint.inputs.u = 1.0;
     joint.advance_to(3.0).unwrap();
-    assert!(joint.state.y[THETA] > p.theta_max, "vane should press into the stop");
-    assert!(joint.state.y[THETA] < p.theta_max + 0.01);
+    assert!(joint.state.y[THETA] > p.actuator.theta_max, "vane should press into the stop");
+    assert!(joint.state.y[THETA] < p.actuator.theta_max + 0.01);
     joint.inputs.u = -1.0;
     joint.advance_to(4.0).unwrap();
-    assert!(joint.state.y[THETA] < p.theta_max);
+    assert!(joint.state.y[THETA] < p.actuator.theta_max);
     assert!(joint.stats.accepted < 100_000, "stalled: {} steps", joint.stats.accepted);
-    assert!(joint.state.y[P_A] >= p.p_vap && joint.state.y[P_B] >= p.p_vap);
+    assert!(joint.state.y[P_A] >= p.fluid.p_vap && joint.state.y[P_B] >= p.fluid.p_vap);
 }

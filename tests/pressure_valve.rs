@@ -2,8 +2,9 @@
 //! leakage shortfall of §4.2-4.3, Fig. 12's bandwidths and the eq. 30 reduction.
 
 use waterjoint::pressure_valve::analysis::{self, PA_PER_A_TO_BAR_PER_MA, M3S_TO_LPM};
-use waterjoint::pressure_valve::model::{self, PvInputs};
+use waterjoint::physics::pressure_valve::{self as model, PvInputs};
 use waterjoint::pressure_valve::scenarios::{self, OPEN_PORT_AREA};
+use waterjoint::physics::pressure_valve::*;
 use waterjoint::pressure_valve::*;
 
 fn bar(pa: f64) -> f64 {

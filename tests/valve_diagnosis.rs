@@ -82,7 +82,7 @@ fn a_mismatch_outside_the_candidates_is_called_unexplained() {
     table.write(&path).unwrap();
     let rec = GainRecording::read(&path).unwrap();
     for x_o in [16e-6, 8e-6] {
-        let wrong = waterjoint::pressure_valve::PvParams { x_o, ..bench_valve() };
+        let wrong = waterjoint::physics::pressure_valve::PvParams { x_o, ..bench_valve() };
         let d = diagnose_valve(&rec, &wrong).unwrap();
         assert_eq!(d.verdict, UNEXPLAINED, "x_o {x_o}: {}", d.summary);
         assert!(d.summary.contains("no candidate explains"), "{}", d.summary);

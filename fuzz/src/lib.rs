@@ -19,7 +19,9 @@ use std::ffi::{c_char, c_int, c_void, CStr};
 use std::ptr::{null, null_mut};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use waterjoint::fmi::exports::*;
-use waterjoint::fmi::instance::{Phase, Snapshot, STATE_FORMAT_VERSION, VARIABLES};
+use waterjoint::fmi::saved_state::{Snapshot, STATE_FORMAT_VERSION};
+use waterjoint::fmi::state_machine::Phase;
+use waterjoint::fmi::variables::VARIABLES;
 use waterjoint::fmi::types::*;
 
 /// Reads values from the fuzz input; past its end everything is zero.
@@ -84,7 +86,7 @@ impl<'a> Input<'a> {
     /// A (vr, value) that is usually legal while stepping: an input or a tunable
     /// parameter, near its start value.
     pub fn plausible(&mut self) -> (u32, f64) {
-        use waterjoint::fmi::var_table::{Causality, Variability};
+        use waterjoint::variables::{Causality, Variability};
         let candidates: Vec<_> = VARIABLES
             .iter()
             .filter(|v| v.causality == Causality::Input || v.variability == Variability::Tunable)
@@ -143,7 +145,7 @@ fn instantiate(messages: &AtomicUsize, logging_on: bool) -> Fmi2Component {
         step_finished: None,
         component_environment: messages as *const AtomicUsize as *mut c_void,
     };
-    let guid = std::ffi::CString::new(waterjoint::fmi::GUID).unwrap();
+    let guid = std::ffi::CString::new(waterjoint::fmi::guid()).unwrap();
     let c = fmi2Instantiate(c"fuzz".as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), c"file:///tmp/fuzz".as_ptr(), &functions, 0, logging_on as i32);
     assert!(!c.is_null(), "instantiate with valid arguments");
     c
@@ -164,7 +166,7 @@ fn after_call(c: Fmi2Component, call: &str, status: Status) {
 }
 
 fn output_vrs() -> Vec<u32> {
-    use waterjoint::fmi::var_table::Causality;
+    use waterjoint::variables::Causality;
     VARIABLES.iter().filter(|v| v.causality == Causality::Output).map(|v| v.vr).collect()
 }
 
@@ -464,7 +466,7 @@ pub fn state_bytes(data: &[u8]) -> bool {
     let mut input = Input::new(data);
     let bytes: Vec<u8> = match input.u8() % 5 {
         0 => input.rest().to_vec(),
-        1 => waterjoint::fmi::instance::frame_state(STATE_FORMAT_VERSION, input.rest()),
+        1 => waterjoint::fmi::saved_state::frame_state(STATE_FORMAT_VERSION, input.rest()),
         2 => {
             // Replace numbers of a valid payload by other numbers: well-formed JSON with
             // values anywhere, which reaches the consistency checks and the integrator.
@@ -482,7 +484,7 @@ pub fn state_bytes(data: &[u8]) -> bool {
                 };
                 text.replace_range(a..b, &replacement);
             }
-            waterjoint::fmi::instance::frame_state(STATE_FORMAT_VERSION, text.as_bytes())
+            waterjoint::fmi::saved_state::frame_state(STATE_FORMAT_VERSION, text.as_bytes())
         }
         _ => {
             // Splice the input into the payload of a valid state and fix the frame.
@@ -493,7 +495,7 @@ pub fn state_bytes(data: &[u8]) -> bool {
             let mut p = payload[..at].to_vec();
             p.extend_from_slice(input.rest());
             p.extend_from_slice(payload.get(at + cut..).unwrap_or(&[]));
-            waterjoint::fmi::instance::frame_state(STATE_FORMAT_VERSION, &p)
+            waterjoint::fmi::saved_state::frame_state(STATE_FORMAT_VERSION, &p)
         }
     };
     let messages = AtomicUsize::new(0);

@@ -1,7 +1,7 @@
 //! The library of candidate physics: each a parametrised extension of the
 //! baseline model, off by default, fitted on top of the nuisance parameters.
 
-use crate::physics::Params;
+use crate::joints::flow_rotary::FlowJointParams as Params;
 use serde::Serialize;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -98,11 +98,11 @@ impl Effect {
     /// Values of the effect's parameters that leave the model as it is.
     pub fn neutral(self, base: &Params) -> Vec<f64> {
         match self {
-            Effect::CoulombFriction => vec![base.b_c, base.b_s, base.omega_s],
+            Effect::CoulombFriction => vec![base.friction.b_c, base.friction.b_s, base.friction.omega_s],
             Effect::InternalLeakage => vec![0.0],
-            Effect::ValveOffset => vec![base.u_0],
-            Effect::ValveOverlap => vec![base.x_d],
-            Effect::EntrainedAir => vec![base.alpha_air],
+            Effect::ValveOffset => vec![base.valve.u_0],
+            Effect::ValveOverlap => vec![base.valve.x_d],
+            Effect::EntrainedAir => vec![base.fluid.alpha_air],
             Effect::GravityLoad => vec![0.0],
         }
     }
@@ -113,7 +113,7 @@ impl Effect {
         let n = self.neutral(base);
         match self {
             Effect::CoulombFriction => vec![vec![n[0].max(10.0), n[1].max(20.0), 0.05], vec![n[0].max(30.0), n[1].max(60.0), 0.03]],
-            Effect::InternalLeakage => vec![vec![n[0] + base.c_l]],
+            Effect::InternalLeakage => vec![vec![n[0] + base.actuator.c_l]],
             Effect::ValveOffset => vec![vec![0.0]],
             Effect::ValveOverlap => vec![vec![0.01], vec![0.05]],
             Effect::EntrainedAir => vec![vec![0.01], vec![0.05]],
@@ -125,15 +125,15 @@ impl Effect {
     pub fn apply(self, base: &Params, values: &[f64], out: &mut Params) {
         match self {
             Effect::CoulombFriction => {
-                out.b_c = values[0];
-                out.b_s = values[1];
-                out.omega_s = values[2];
+                out.friction.b_c = values[0];
+                out.friction.b_s = values[1];
+                out.friction.omega_s = values[2];
             }
-            Effect::InternalLeakage => out.c_l = base.c_l + values[0],
-            Effect::ValveOffset => out.u_0 = values[0],
-            Effect::ValveOverlap => out.x_d = values[0],
-            Effect::EntrainedAir => out.alpha_air = values[0],
-            Effect::GravityLoad => out.m_x = base.m_x + values[0],
+            Effect::InternalLeakage => out.actuator.c_l = base.actuator.c_l + values[0],
+            Effect::ValveOffset => out.valve.u_0 = values[0],
+            Effect::ValveOverlap => out.valve.x_d = values[0],
+            Effect::EntrainedAir => out.fluid.alpha_air = values[0],
+            Effect::GravityLoad => out.load.m_x = base.load.m_x + values[0],
         }
     }
 }

@@ -6,7 +6,10 @@
 use super::recording::Recording;
 use super::shooting::Problem;
 use super::MismatchWindow;
-use crate::physics::{self, Inputs, Params, OMEGA, P_A, P_B};
+use crate::joints::flow_rotary::{FlowJointParams as Params, FlowRotary};
+use crate::joints::rotary::RotaryInputs;
+use crate::joints::Assembly;
+use crate::physics::chamber;
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
 
@@ -85,12 +88,12 @@ fn residuals(rec: &Recording, params: &Params, problem: &Problem, theta: &[f64],
         if omega_raw[k].is_nan() {
             continue;
         }
-        let inputs = Inputs { u: rec.u[k], tau_ext: rec.tau_ext.as_ref().map_or(0.0, |t| t[k]), p_s: problem.supply.p_s, p_t: problem.supply.p_t };
+        let inputs = RotaryInputs::new(rec.u[k], rec.tau_ext.as_ref().map_or(0.0, |t| t[k]), problem.supply);
         let y = [spool[k][0], spool[k][1], p_a[k], p_b[k], theta[k], omega_raw[k]];
-        let f = physics::rhs(params, &inputs, &y);
-        f_omega[k] = f[OMEGA];
-        f_pa[k] = f[P_A];
-        f_pb[k] = f[P_B];
+        let f = FlowRotary::rhs(params, &inputs, &y);
+        f_omega[k] = f[FlowRotary::OMEGA];
+        f_pa[k] = f[FlowRotary::P_A];
+        f_pb[k] = f[FlowRotary::P_B];
     }
     // NaNs at the ends propagate through the kernel, which is what we want there.
     let smooth = |v: &[f64]| kernel.apply(&kernel.k0, v);
@@ -98,18 +101,15 @@ fn residuals(rec: &Recording, params: &Params, problem: &Problem, theta: &[f64],
     let (dpa, dpb) = (kernel.apply(&kernel.k1, p_a), kernel.apply(&kernel.k1, p_b));
     let (s_omega, s_pa, s_pb) = (smooth(&f_omega), smooth(&f_pa), smooth(&f_pb));
     let theta_s = smooth(theta);
-    let volume = |k: usize, chamber_a: bool| {
-        let th = theta_s[k];
-        if chamber_a { params.v_0 + params.d * (th - params.theta_min) } else { params.v_0 + params.d * (params.theta_max - th) }
-    };
+    let volumes: Vec<(f64, f64)> = theta_s.iter().map(|&th| params.actuator.volumes(th)).collect();
     let (p_a_s, p_b_s) = (smooth(p_a), smooth(p_b));
     // At the cavitation floor continuity is an inequality, and noise around the floor biases
     // the residual: a chamber within `floor_margin` of the vapour pressure is not judged.
-    let judged = |p: f64, r: f64| if p > params.p_vap + floor_margin { r } else { f64::NAN };
+    let judged = |p: f64, r: f64| if p > params.fluid.p_vap + floor_margin { r } else { f64::NAN };
     EquationResiduals {
-        mechanics: (0..n).map(|k| params.j * (alpha[k] - s_omega[k])).collect(),
-        chamber_a: (0..n).map(|k| judged(p_a_s[k], volume(k, true) / params.beta * (dpa[k] - s_pa[k]))).collect(),
-        chamber_b: (0..n).map(|k| judged(p_b_s[k], volume(k, false) / params.beta * (dpb[k] - s_pb[k]))).collect(),
+        mechanics: (0..n).map(|k| params.load.j * (alpha[k] - s_omega[k])).collect(),
+        chamber_a: (0..n).map(|k| judged(p_a_s[k], chamber::flow_residual(&params.fluid, p_a_s[k], volumes[k].0, dpa[k], s_pa[k]))).collect(),
+        chamber_b: (0..n).map(|k| judged(p_b_s[k], chamber::flow_residual(&params.fluid, p_b_s[k], volumes[k].1, dpb[k], s_pb[k]))).collect(),
         omega: kernel.apply(&kernel.k1, theta),
         p_a: p_a_s,
         p_b: p_b_s,
@@ -313,7 +313,7 @@ pub fn sparse_hint(eq: &EquationResiduals, sigmas: &[f64; 3], params: &Params) -
     let mechanics_features = vec![
         ("1", col(&|_| 1.0)),
         ("omega", eq.omega.clone()),
-        ("tanh(omega/omega_reg)", col(&|k| (eq.omega[k] / params.omega_reg).tanh())),
+        ("tanh(omega/omega_reg)", col(&|k| (eq.omega[k] / params.friction.omega_reg).tanh())),
         ("sin(theta)", col(&|k| eq.theta[k].sin())),
         ("cos(theta)", col(&|k| eq.theta[k].cos())),
         ("p_A - p_B", col(&|k| eq.p_a[k] - eq.p_b[k])),

@@ -16,7 +16,8 @@ use serde::Serialize;
 use shooting::{Fit, Problem, Signal};
 use std::collections::BTreeMap;
 
-use crate::physics::{Params, Supply};
+use crate::joints::flow_rotary::FlowJointParams as Params;
+use crate::joints::rotary::Supply;
 
 /// Settings of a diagnosis.
 #[derive(Debug, Clone)]
@@ -274,7 +275,7 @@ pub fn diagnose(rec: &Recording, base: &Params, preset_supply: Supply, settings:
                 .map(|start| {
                     // Nuisance from the nominal values, not from the baseline's: the baseline may have
                     // pushed J and beta to their bounds to stand in for the missing physics.
-                    let mut g = vec![base.j, base.beta];
+                    let mut g = vec![base.load.j, base.fluid.beta];
                     g.extend(start);
                     problem.fit(g, baseline.locals.clone(), true, SCREENING_ITERATIONS)
                 })

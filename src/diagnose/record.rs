@@ -4,8 +4,8 @@
 //! deviations of J and beta. Nothing in the CSV names the effect.
 
 use super::effects::Effect;
-use crate::joint::Joint;
-use crate::physics::{InitialState, Params, Supply};
+use crate::joints::flow_rotary::{FlowJoint, FlowJointParams as Params, FlowRotary};
+use crate::joints::rotary::{RotaryInitial, RotaryInputs, Supply};
 use crate::table::Table;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -61,8 +61,8 @@ pub(super) fn quantise(value: f64, quantum: f64) -> f64 {
 pub fn record(base: &Params, effect: Option<(Effect, &[f64])>, seed: u64, duration: f64) -> Result<(Table, Truth), String> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut params = base.clone();
-    params.j *= rng.random_range(0.98..1.02);
-    params.beta *= rng.random_range(0.97..1.03);
+    params.load.j *= rng.random_range(0.98..1.02);
+    params.fluid.beta *= rng.random_range(0.97..1.03);
     let supply = Supply { p_s: rng.random_range(60e5..210e5), p_t: 1e5 };
     let mut truth = Truth { effect: "none".into(), effect_params: BTreeMap::new(), nuisance: BTreeMap::new(), seed };
     if let Some((e, values)) = effect {
@@ -77,14 +77,14 @@ pub fn record(base: &Params, effect: Option<(Effect, &[f64])>, seed: u64, durati
         }
     }
     params.validate().map_err(|e| e.to_string())?;
-    truth.nuisance.insert("J".into(), params.j);
-    truth.nuisance.insert("beta".into(), params.beta);
+    truth.nuisance.insert("J".into(), params.load.j);
+    truth.nuisance.insert("beta".into(), params.fluid.beta);
     truth.nuisance.insert("p_S".into(), supply.p_s);
 
     let theta_0 = rng.random_range(-0.5..0.5);
     let reference = reference(&mut rng, duration, theta_0);
-    let init = InitialState { theta: theta_0, ..Default::default() };
-    let mut joint = Joint::new(params, supply, &init, RIG_TOLERANCE, 0.0).map_err(|e| e.to_string())?;
+    let init = RotaryInitial { theta: theta_0, ..Default::default() };
+    let mut joint = FlowJoint::new(params, RotaryInputs::new(0.0, 0.0, supply), &init, RIG_TOLERANCE, 0.0).map_err(|e| e.to_string())?;
     let resolver = Normal::new(0.0, RESOLVER_NOISE).expect("valid sigma");
     let transducer = Normal::new(0.0, PRESSURE_NOISE).expect("valid sigma");
     let columns = ["time", "u", "theta", "p_A", "p_B", "p_S", "p_T"];
@@ -94,9 +94,9 @@ pub fn record(base: &Params, effect: Option<(Effect, &[f64])>, seed: u64, durati
         let t = k as f64 * SAMPLE_TIME;
         joint.advance_to(t).map_err(|e| format!("rig simulation failed: {e}"))?;
         let y = joint.state.y;
-        let theta_m = quantise(y[crate::physics::THETA] + resolver.sample(&mut rng), RESOLVER_QUANTUM);
+        let theta_m = quantise(y[FlowRotary::THETA] + resolver.sample(&mut rng), RESOLVER_QUANTUM);
         let mut pressure = |p: f64| quantise((p + transducer.sample(&mut rng)).min(PRESSURE_FULL_SCALE), PRESSURE_QUANTUM);
-        let (p_a, p_b, p_s, p_t) = (pressure(y[crate::physics::P_A]), pressure(y[crate::physics::P_B]), pressure(supply.p_s), pressure(supply.p_t));
+        let (p_a, p_b, p_s, p_t) = (pressure(y[FlowRotary::P_A]), pressure(y[FlowRotary::P_B]), pressure(supply.p_s), pressure(supply.p_t));
         let rate = previous_theta.map_or(0.0, |prev| (theta_m - prev) / SAMPLE_TIME);
         let u = (3.0 * (r - theta_m) - 0.08 * rate).clamp(-1.0, 1.0);
         previous_theta = Some(theta_m);

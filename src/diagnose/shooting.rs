@@ -7,8 +7,13 @@
 use super::effects::Effect;
 use super::recording::Recording;
 use crate::integrator::{integrate_to, IntegratorState, OdeSystem, Stats, Tolerances};
-use crate::joint::Joint;
-use crate::physics::{InitialState, Params, Supply, OMEGA, P_A, P_B, THETA};
+use crate::joints::flow_rotary::{FlowJoint, FlowJointParams as Params, FlowRotary};
+use crate::joints::rotary::{RotaryInitial, RotaryInputs, Supply};
+
+const THETA: usize = FlowRotary::THETA;
+const OMEGA: usize = FlowRotary::OMEGA;
+const P_A: usize = FlowRotary::P_A;
+const P_B: usize = FlowRotary::P_B;
 use nalgebra::{DMatrix, DVector};
 
 /// A measured signal the windows are compared with.
@@ -77,7 +82,7 @@ impl OdeSystem<2> for Spool {
 /// Spool position and velocity at every sample, from rest, driven by the recorded command.
 /// The spool does not depend on the rest of the model, so it is simulated once per parameter set.
 pub fn spool_states(rec: &Recording, params: &Params, rtol: f64) -> Vec<[f64; 2]> {
-    let omega_n = 2.0 * std::f64::consts::PI * params.f_n;
+    let omega_n = 2.0 * std::f64::consts::PI * params.valve.f_n;
     let tol = Tolerances { rtol, atol: [rtol, rtol * omega_n] };
     let mut state = IntegratorState { t: rec.time[0], y: [0.0, 0.0], h: 1e-4 };
     let mut stats = Stats::default();
@@ -85,7 +90,7 @@ pub fn spool_states(rec: &Recording, params: &Params, rtol: f64) -> Vec<[f64; 2]
     for k in 0..rec.len() {
         out.push(state.y);
         if k + 1 < rec.len() {
-            let spool = Spool { omega_n, zeta: params.zeta, command: (rec.u[k] + params.u_0).clamp(-1.0, 1.0) };
+            let spool = Spool { omega_n, zeta: params.valve.zeta, command: (rec.u[k] + params.valve.u_0).clamp(-1.0, 1.0) };
             // A linear ODE with a bounded input cannot fail to integrate.
             integrate_to(&spool, &mut state, rec.time[k + 1], &tol, &mut stats).expect("spool integration");
         }
@@ -100,7 +105,7 @@ impl Problem<'_> {
 
     /// Global parameter vector [J, beta, effect...] of the unmodified base.
     pub fn neutral_globals(&self) -> Vec<f64> {
-        let mut g = vec![self.base.j, self.base.beta];
+        let mut g = vec![self.base.load.j, self.base.fluid.beta];
         if let Some(e) = self.effect {
             g.extend(e.neutral(&self.base));
         }
@@ -126,8 +131,8 @@ impl Problem<'_> {
     fn clamp_globals(&self, g: &mut [f64]) {
         // Nuisance recalibration stays within a plausible band around the preset:
         // it must not be able to stand in for missing physics.
-        g[0] = g[0].clamp((1.0 - NUISANCE_J) * self.base.j, (1.0 + NUISANCE_J) * self.base.j);
-        g[1] = g[1].clamp((1.0 - NUISANCE_BETA) * self.base.beta, (1.0 + NUISANCE_BETA) * self.base.beta);
+        g[0] = g[0].clamp((1.0 - NUISANCE_J) * self.base.load.j, (1.0 + NUISANCE_J) * self.base.load.j);
+        g[1] = g[1].clamp((1.0 - NUISANCE_BETA) * self.base.fluid.beta, (1.0 + NUISANCE_BETA) * self.base.fluid.beta);
         if let Some(e) = self.effect {
             for (v, p) in g[2..].iter_mut().zip(e.params()) {
                 *v = v.clamp(p.lower, p.upper);
@@ -137,7 +142,7 @@ impl Problem<'_> {
 
     /// Spool trajectory for `params`, from the cache when the valve dynamics are the base's.
     pub fn spool(&self, params: &Params) -> std::sync::Arc<Vec<[f64; 2]>> {
-        let same = |a: &Params, b: &Params| a.u_0 == b.u_0 && a.f_n == b.f_n && a.zeta == b.zeta;
+        let same = |a: &Params, b: &Params| a.valve.u_0 == b.valve.u_0 && a.valve.f_n == b.valve.f_n && a.valve.zeta == b.valve.zeta;
         if same(params, &self.base) {
             self.base_spool.get_or_init(|| std::sync::Arc::new(spool_states(self.rec, &self.base, self.rtol))).clone()
         } else {
@@ -147,8 +152,8 @@ impl Problem<'_> {
 
     pub fn params_of(&self, g: &[f64]) -> Params {
         let mut p = self.base.clone();
-        p.j = g[0];
-        p.beta = g[1];
+        p.load.j = g[0];
+        p.fluid.beta = g[1];
         if let Some(e) = self.effect {
             e.apply(&self.base, &g[2..], &mut p);
         }
@@ -192,8 +197,8 @@ impl Problem<'_> {
     pub fn window_residuals(&self, params: &Params, spool: &[[f64; 2]], w: usize, local: &Local, out: &mut [f64]) -> bool {
         let (a, b) = self.windows[w];
         let rec = self.rec;
-        let init = InitialState { x_v: spool[a][0], p_a: Some(local[2]), p_b: Some(local[3]), theta: local[0], omega: local[1] };
-        let Ok(mut joint) = Joint::new(params.clone(), self.supply, &init, self.rtol, rec.time[a]) else {
+        let init = RotaryInitial { x_v: spool[a][0], p_a: Some(local[2]), p_b: Some(local[3]), theta: local[0], omega: local[1] };
+        let Ok(mut joint) = FlowJoint::new(params.clone(), RotaryInputs::new(0.0, 0.0, self.supply), &init, self.rtol, rec.time[a]) else {
             return false;
         };
         joint.state.y[1] = spool[a][1];
@@ -216,9 +221,9 @@ impl Problem<'_> {
     pub fn window_prediction(&self, params: &Params, spool: &[[f64; 2]], w: usize, local: &Local) -> Vec<[f64; 6]> {
         let (a, b) = self.windows[w];
         let rec = self.rec;
-        let init = InitialState { x_v: spool[a][0], p_a: Some(local[2]), p_b: Some(local[3]), theta: local[0], omega: local[1] };
+        let init = RotaryInitial { x_v: spool[a][0], p_a: Some(local[2]), p_b: Some(local[3]), theta: local[0], omega: local[1] };
         let mut out = Vec::with_capacity(b - a);
-        let Ok(mut joint) = Joint::new(params.clone(), self.supply, &init, self.rtol, rec.time[a]) else { return out };
+        let Ok(mut joint) = FlowJoint::new(params.clone(), RotaryInputs::new(0.0, 0.0, self.supply), &init, self.rtol, rec.time[a]) else { return out };
         joint.state.y[1] = spool[a][1];
         for k in a..b {
             if k > a && joint.advance_to(rec.time[k]).is_err() {

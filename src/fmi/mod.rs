@@ -1,8 +1,17 @@
-//! FMI 2.0 Co-Simulation layer: the variables table, instances and the C ABI.
+//! FMI 2.0 Co-Simulation layer, split by concern; it knows no physics, only the model's
+//! variables table and its running joint:
+//! - [`state_machine`]: the states and each call's allowed-state mask;
+//! - [`variables`]: the table, looked up by value reference; [`model_description`]: its XML and GUID;
+//! - [`instance`]: the calls' semantics; [`saved_state`]: FMU states and their serialized form;
+//! - [`logging`]: the importer's logger; [`exports`]: the C ABI, pointer checks and panic barrier.
 
 pub mod exports;
 pub mod instance;
+pub mod logging;
+pub mod model_description;
+pub mod saved_state;
+pub mod state_machine;
 pub mod types;
-pub mod var_table;
+pub mod variables;
 
-include!(concat!(env!("OUT_DIR"), "/guid.rs"));
+pub use variables::guid;

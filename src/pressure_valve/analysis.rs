@@ -1,8 +1,7 @@
 //! Steady states, pressure-gain curve, small-signal frequency response, bandwidth and
 //! the eq. 30 reduction of the pressure servovalve model.
 
-use super::model::{self, PvInputs, PvSystem, State, N, P_1, P_2, X_S};
-use super::params::PvParams;
+use crate::physics::pressure_valve::{self as model, PvInputs, PvParams, PvSystem, State, N, P_1, P_2, X_S};
 use crate::integrator::{integrate_to, IntegratorState, Stats, Tolerances};
 use nalgebra::{Complex, DMatrix, DVector};
 use serde::{Deserialize, Serialize};

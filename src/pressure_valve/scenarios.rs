@@ -3,7 +3,7 @@
 //! a Markdown table.
 
 use super::analysis::{self, Eq30Fit, GainPoint, M3S_TO_LPM, PA_PER_A_TO_BAR_PER_MA};
-use super::params::{maestro_chamber_volume, PvParams, DEAD_VOLUME_FRACTIONS};
+use crate::physics::pressure_valve::{maestro_chamber_volume, PvParams, DEAD_VOLUME_FRACTIONS};
 use nalgebra::Complex;
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};

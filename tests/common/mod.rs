@@ -3,8 +3,8 @@
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use waterjoint::joint::Joint;
-use waterjoint::physics::{InitialState, Params};
+use waterjoint::joints::flow_rotary::FlowJoint as Joint;
+use waterjoint::joints::rotary_model::RotaryModel;
 use waterjoint::table::Table;
 
 pub fn shared_dir() -> PathBuf {
@@ -27,16 +27,11 @@ pub fn vector_joint(name: &str, rtol: f64) -> Joint {
         "maestro_position_loop" => ("maestro_water", &[]),
         _ => panic!("unknown vector {name}"),
     };
-    let (mut params, supply) = Params::preset(preset).unwrap();
-    let mut init = InitialState::default();
+    let mut model = RotaryModel::preset(preset).unwrap();
     for &(key, value) in settings {
-        if key.ends_with("_0") {
-            init.set(key, value).unwrap();
-        } else {
-            params.set(key, value).unwrap();
-        }
+        model.set(key, value).unwrap();
     }
-    Joint::new(params, supply, &init, rtol, 0.0).unwrap()
+    model.build_flow(rtol, 0.0).unwrap()
 }
 
 /// Position controller of `maestro_position_loop`.

@@ -6,9 +6,10 @@
 use std::ffi::{c_char, c_int, c_void, CStr};
 use std::sync::Mutex;
 use waterjoint::fmi::exports::*;
-use waterjoint::fmi::instance::{Phase, VARIABLES};
+use waterjoint::fmi::state_machine::Phase;
+use waterjoint::fmi::variables::VARIABLES;
 use waterjoint::fmi::types::*;
-use waterjoint::fmi::GUID;
+use waterjoint::fmi::guid;
 
 /// One message the FMU sent to the logger.
 #[derive(Debug, Clone)]
@@ -91,7 +92,7 @@ pub fn vr(name: &str) -> u32 {
 
 /// Real value references of all outputs.
 pub fn output_vrs() -> Vec<u32> {
-    use waterjoint::fmi::var_table::Causality;
+    use waterjoint::variables::Causality;
     VARIABLES.iter().filter(|v| v.causality == Causality::Output).map(|v| v.vr).collect()
 }
 
@@ -112,7 +113,7 @@ impl Fmu {
         let sink = Box::new(Sink::default());
         let functions = callbacks(&sink);
         let name = std::ffi::CString::new(name).unwrap();
-        let guid = std::ffi::CString::new(GUID).unwrap();
+        let guid = std::ffi::CString::new(guid()).unwrap();
         let c = fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), RESOURCES.as_ptr(), &functions, 0, 0);
         assert!(!c.is_null(), "fmi2Instantiate failed: {:?}", sink.msgs.lock().unwrap());
         Fmu { sink, c }

@@ -8,9 +8,13 @@
 //! - the load-pressure feedback acts as -A_2 (P_1 - P_2): port 1's feedback piston sits at
 //!   the spool's +x end, next to pilot chamber '', and port 2's next to chamber '.
 
-use super::params::PvParams;
+pub mod params;
+
+pub use params::{maestro_chamber_volume, PvParams, DEAD_VOLUME_FRACTIONS, LEAKY_C_FB};
+
 use crate::integrator::OdeSystem;
-use crate::physics::orifice;
+use crate::physics::chamber::continuity;
+use crate::physics::orifice::orifice;
 
 pub const N: usize = 8;
 pub const X_F: usize = 0;
@@ -160,8 +164,9 @@ pub fn valve_rhs(p: &PvParams, inp: &PvInputs, y: &State) -> ([f64; 6], [f64; 2]
     // pilot chambers (eq. 6): V' = V0 + A1 x_s grows as the spool moves +x
     let v_r = (p.v_p0 + a1 * x_s).max(0.05 * p.v_p0);
     let v_l = (p.v_p0 - a1 * x_s).max(0.05 * p.v_p0);
-    let dpr = p.beta / v_r * (fl.q_or[0] - fl.q_noz[0] - fl.q_sl[0] + fl.q_op[0] - a1 * v_s);
-    let dpl = p.beta / v_l * (fl.q_or[1] - fl.q_noz[1] - fl.q_sl[1] + fl.q_op[1] + a1 * v_s);
+    let fluid = p.pilot_fluid();
+    let dpr = continuity(&fluid, pr, v_r, fl.q_or[0] - fl.q_noz[0] - fl.q_sl[0] + fl.q_op[0] - a1 * v_s).rate;
+    let dpl = continuity(&fluid, pl, v_l, fl.q_or[1] - fl.q_noz[1] - fl.q_sl[1] + fl.q_op[1] + a1 * v_s).rate;
 
     // spool (eq. 10), feedback with the stabilising sign
     let a_s = (a1 * (pr - pl) - a2 * (p1 - p2) - 2.0 * p.k_s * x_s - fl.f_v - fl.f_ss - fl.f_tr + inp.f_ext) / p.m_s;
@@ -175,9 +180,9 @@ pub fn valve_rhs(p: &PvParams, inp: &PvInputs, y: &State) -> ([f64; 6], [f64; 2]
 pub fn rhs(p: &PvParams, inp: &PvInputs, y: &State) -> State {
     let (valve, q_ports, fl) = valve_rhs(p, inp, y);
     // ports + dead volumes (eqs. 14-17 and 22-23 combined, one pressure per side)
-    let volume = p.v_port + p.v_dead;
-    let dp1 = p.beta / volume * (q_ports[0] - fl.q_f - fl.q_out[0]);
-    let dp2 = p.beta / volume * (q_ports[1] + fl.q_f - fl.q_out[1]);
+    let (fluid, volume) = (p.pilot_fluid(), p.v_port + p.v_dead);
+    let dp1 = continuity(&fluid, y[P_1], volume, q_ports[0] - fl.q_f - fl.q_out[0]).rate;
+    let dp2 = continuity(&fluid, y[P_2], volume, q_ports[1] + fl.q_f - fl.q_out[1]).rate;
     let [d0, d1, d2, d3, d4, d5] = valve;
     [d0, d1, d2, d3, d4, d5, dp1, dp2]
 }

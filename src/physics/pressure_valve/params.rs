@@ -2,6 +2,7 @@
 //! blocked-port test load. SI units throughout; the choices are explained in
 //! docs/pressure-valve.md.
 
+use crate::physics::param::{ParamGroup, ParamRow};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -199,33 +200,12 @@ impl PvParams {
 
     /// A parameter the FMU exposes, by its index in `fmi::var_table::PRESSURE_VALVE_PARAMS`
     /// (in that table's units: i_0 in mA).
-    pub fn fmu_get(&self, index: usize) -> Option<f64> {
-        Some(match index {
-            0 => self.k_g,
-            1 => self.i_0 * 1e3,
-            2 => self.c_fb,
-            3 => self.x_o,
-            4 => self.v_port,
-            5 => self.i_rated * 1e3,
-            _ => return None,
-        })
+    /// The fluid of the pilot chambers and ports: the valve's own bulk modulus, no air; the
+    /// floor at 0 Pa is never reached (the states are projected onto 1 kPa or p_vap).
+    pub fn pilot_fluid(&self) -> crate::physics::chamber::FluidParams {
+        crate::physics::chamber::FluidParams { beta: self.beta, p_vap: 0.0, alpha_air: 0.0 }
     }
 
-    /// Sets a parameter the FMU exposes (see `fmu_get`); false for an unknown index.
-    pub fn fmu_set(&mut self, index: usize, value: f64) -> bool {
-        match index {
-            0 => self.k_g = value,
-            1 => self.i_0 = value * 1e-3,
-            2 => self.c_fb = value,
-            3 => self.x_o = value,
-            4 => self.v_port = value,
-            5 => self.i_rated = value * 1e-3,
-            _ => return false,
-        }
-        true
-    }
-
-    /// Net flapper stiffness K_f' [N/m].
     pub fn k_f_net(&self) -> f64 {
         self.k_f - self.k_m
     }
@@ -303,9 +283,89 @@ pub const LEAKY_C_FB: f64 = 6.5e-6;
 /// Volume of one Maestro actuator chamber, V_0 + D (theta_max - theta_min), from the
 /// WaterJoint `maestro_water` preset [m3]. Dead volumes are fractions of it.
 pub fn maestro_chamber_volume() -> f64 {
-    let p = crate::physics::Params::maestro_water();
+    let p = crate::physics::rotary_vane::VaneParams::default();
     p.v_0 + p.d * (p.theta_max - p.theta_min)
 }
 
 /// The dead-volume fractions of the seed's Fig. 12 study.
 pub const DEAD_VOLUME_FRACTIONS: [f64; 4] = [0.0, 0.25, 0.50, 0.75];
+
+/// The valve's parameters that a joint exposes (`pvalve.*`); its other values are its design's.
+impl ParamGroup for PvParams {
+    const PREFIX: &'static str = "pvalve";
+    const ROWS: &'static [ParamRow<Self>] = &[
+        ParamRow {
+            name: "k_g",
+            unit: "N/A",
+            default: 130.0,
+            min: 1e-3,
+            max: 1e6,
+            tunable: false,
+            description: "Torque-motor force per current, referred to the nozzle; used only when valve_type = 1",
+            get: |p| p.k_g,
+            set: |p, v| p.k_g = v,
+        },
+        ParamRow {
+            name: "i_0",
+            unit: "mA",
+            default: 0.0,
+            min: -100.0,
+            max: 100.0,
+            tunable: false,
+            description: "Null bias of the torque motor, as a current added to i; used only when valve_type = 1",
+            get: |p| p.i_0 * 1e3,
+            set: |p, v| p.i_0 = v * 1e-3,
+        },
+        ParamRow {
+            name: "c_fb",
+            unit: "m",
+            default: 2e-6,
+            min: 0.0,
+            max: 1e-3,
+            tunable: false,
+            description: "Radial clearance of the load-pressure feedback pistons: the outlet-to-pilot leakage grows with its cube \
+                          (the prototype's 6.5e-6 m limits it to about 150 bar at 10 mA); used only when valve_type = 1",
+            get: |p| p.c_fb,
+            set: |p, v| p.c_fb = v,
+        },
+        ParamRow {
+            name: "x_o",
+            unit: "m",
+            default: 11e-6,
+            min: 1e-9,
+            max: 1e-3,
+            tunable: false,
+            description: "Leakage opening of the metering edges at null (sets the internal leak); used only when valve_type = 1",
+            get: |p| p.x_o,
+            set: |p, v| p.x_o = v,
+        },
+        ParamRow {
+            name: "V_port",
+            unit: "m3",
+            default: 1e-5,
+            min: 1e-9,
+            max: 1.0,
+            tunable: false,
+            description: "Volume of each port cavity (valve and drilled block), in series with its chamber; used only when valve_type = 1",
+            get: |p| p.v_port,
+            set: |p, v| p.v_port = v,
+        },
+        ParamRow {
+            name: "i_rated",
+            unit: "mA",
+            default: 10.0,
+            min: 1e-3,
+            max: 1e3,
+            tunable: false,
+            description: "Rated current: the servo-amplifier limits i to +-i_rated, as u saturates at +-1; used only when valve_type = 1",
+            get: |p| p.i_rated * 1e3,
+            set: |p, v| p.i_rated = v * 1e-3,
+        },
+    ];
+}
+
+impl Default for PvParams {
+    fn default() -> Self {
+        Self::design()
+    }
+}

@@ -1,0 +1,188 @@
+//! modelDescription.xml, generated from the model's variables table, and the GUID
+//! derived from it (so a change of any variable changes the GUID).
+
+use super::logging::LOG_CATEGORIES;
+use super::variables::VARIABLES;
+use crate::joints::rotary_model::RotaryVariable;
+use crate::variables::{has_unit, Causality, Kind, Variability, UNITS};
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
+use quick_xml::Writer;
+use std::io::Cursor;
+
+const GUID_PLACEHOLDER: &str = "{00000000-0000-0000-0000-000000000000}";
+
+/// The model description with its GUID.
+pub fn xml() -> String {
+    write_description(&VARIABLES, &VARIABLES.guid)
+}
+
+/// The GUID of a variables table: a hash of its description.
+pub fn guid_for(vars: &[RotaryVariable]) -> String {
+    guid_of(&write_description(vars, GUID_PLACEHOLDER))
+}
+
+fn number(v: f64) -> String {
+    if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e7) { format!("{v:e}") } else { format!("{v}") }
+}
+
+fn element(name: &str, attrs: &[(&str, String)]) -> BytesStart<'static> {
+    let mut e = BytesStart::new(name.to_string());
+    for (k, v) in attrs {
+        e.push_attribute((*k, v.as_str()));
+    }
+    e
+}
+
+fn write_description(vars: &[RotaryVariable], guid: &str) -> String {
+    let mut w = Writer::new_with_indent(Cursor::new(Vec::new()), b' ', 2);
+    let mut put = |ev: Event| w.write_event(ev).expect("writing to memory");
+    put(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
+    put(Event::Start(element(
+        "fmiModelDescription",
+        &[
+            ("fmiVersion", "2.0".into()),
+            ("modelName", "WaterJoint".into()),
+            ("guid", guid.into()),
+            ("description", "Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load".into()),
+            ("author", "WaterJoint".into()),
+            ("version", env!("CARGO_PKG_VERSION").into()),
+            ("generationTool", "WaterJoint".into()),
+            ("variableNamingConvention", "structured".into()),
+            ("numberOfEventIndicators", "0".into()),
+        ],
+    )));
+    put(Event::Empty(element(
+        "CoSimulation",
+        &[
+            ("modelIdentifier", "WaterJoint".into()),
+            ("canHandleVariableCommunicationStepSize", "true".into()),
+            ("canInterpolateInputs", "false".into()),
+            ("maxOutputDerivativeOrder", "0".into()),
+            ("canRunAsynchronuously", "false".into()),
+            ("canBeInstantiatedOnlyOncePerProcess", "false".into()),
+            ("canNotUseMemoryManagementFunctions", "true".into()),
+            ("canGetAndSetFMUstate", "true".into()),
+            ("canSerializeFMUstate", "true".into()),
+            ("providesDirectionalDerivative", "false".into()),
+        ],
+    )));
+
+    put(Event::Start(element("UnitDefinitions", &[])));
+    for unit in UNITS.iter().filter(|u| vars.iter().any(|v| v.unit == u.name)) {
+        put(Event::Start(element("Unit", &[("name", unit.name.into())])));
+        let mut exps: Vec<(&str, String)> = [("kg", unit.kg), ("m", unit.m), ("s", unit.s), ("A", unit.a), ("rad", unit.rad)]
+            .into_iter()
+            .filter(|(_, e)| *e != 0)
+            .map(|(k, e)| (k, e.to_string()))
+            .collect();
+        if unit.factor != 1.0 {
+            exps.push(("factor", number(unit.factor)));
+        }
+        put(Event::Empty(element("BaseUnit", &exps)));
+        for (name, factor) in unit.display {
+            put(Event::Empty(element("DisplayUnit", &[("name", (*name).into()), ("factor", number(*factor))])));
+        }
+        put(Event::End(BytesEnd::new("Unit")));
+    }
+    put(Event::End(BytesEnd::new("UnitDefinitions")));
+
+    put(Event::Start(element("LogCategories", &[])));
+    for (name, description) in LOG_CATEGORIES {
+        put(Event::Empty(element("Category", &[("name", (*name).into()), ("description", (*description).into())])));
+    }
+    put(Event::End(BytesEnd::new("LogCategories")));
+
+    put(Event::Empty(element(
+        "DefaultExperiment",
+        &[("startTime", "0".into()), ("stopTime", "10".into()), ("tolerance", "1e-6".into()), ("stepSize", "0.001".into())],
+    )));
+
+    put(Event::Start(element("ModelVariables", &[])));
+    for v in vars {
+        let mut attrs = vec![("name", v.name.clone()), ("valueReference", v.vr.to_string())];
+        attrs.push(("description", v.description.clone()));
+        attrs.push(("causality", match v.causality {
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+        }.into()));
+        attrs.push(("variability", match v.variability {
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Continuous => "continuous",
+        }.into()));
+        put(Event::Start(element("ScalarVariable", &attrs)));
+        let mut type_attrs: Vec<(&str, String)> = vec![];
+        match v.kind() {
+            Kind::Real => {
+                if has_unit(v.unit) {
+                    type_attrs.push(("unit", v.unit.into()));
+                    if let Some(display) = UNITS.iter().find(|u| u.name == v.unit).and_then(|u| u.display.first()) {
+                        type_attrs.push(("displayUnit", display.0.into()));
+                    }
+                }
+                if let Some(start) = v.start {
+                    type_attrs.push(("start", number(start)));
+                }
+                if let Some(min) = v.min {
+                    type_attrs.push(("min", number(min)));
+                }
+                if let Some(max) = v.max {
+                    type_attrs.push(("max", number(max)));
+                }
+                if let Some(nominal) = v.nominal {
+                    type_attrs.push(("nominal", number(nominal)));
+                }
+                put(Event::Empty(element("Real", &type_attrs)));
+            }
+            Kind::Boolean => {
+                let start = v.start.map(|s| if s != 0.0 { "true" } else { "false" });
+                put(Event::Empty(element("Boolean", &start.map(|s| vec![("start", s.to_string())]).unwrap_or_default())));
+            }
+            Kind::Integer => {
+                let int = |x: f64| (x as i64).to_string();
+                for (key, value) in [("start", v.start), ("min", v.min), ("max", v.max)] {
+                    if let Some(x) = value {
+                        type_attrs.push((key, int(x)));
+                    }
+                }
+                put(Event::Empty(element("Integer", &type_attrs)));
+            }
+        }
+        put(Event::End(BytesEnd::new("ScalarVariable")));
+    }
+    put(Event::End(BytesEnd::new("ModelVariables")));
+
+    // ScalarVariable indices are 1-based positions in ModelVariables.
+    let index_of = |name: &str| vars.iter().position(|v| v.name == name).unwrap_or_else(|| panic!("unknown variable {name}")) + 1;
+    let deps = |names: &[&str]| {
+        let mut idx: Vec<usize> = names.iter().map(|n| index_of(n)).collect();
+        idx.sort_unstable();
+        idx.dedup();
+        idx.iter().map(usize::to_string).collect::<Vec<_>>().join(" ")
+    };
+    put(Event::Start(element("ModelStructure", &[])));
+    for (section, init) in [("Outputs", false), ("InitialUnknowns", true)] {
+        put(Event::Start(element(section, &[])));
+        for v in vars.iter().filter(|v| v.causality == Causality::Output) {
+            let list = if init { &v.init_deps } else { &v.step_deps };
+            put(Event::Empty(element("Unknown", &[("index", index_of(&v.name).to_string()), ("dependencies", deps(list))])));
+        }
+        put(Event::End(BytesEnd::new(section)));
+    }
+    put(Event::End(BytesEnd::new("ModelStructure")));
+    put(Event::End(BytesEnd::new("fmiModelDescription")));
+    String::from_utf8(w.into_inner().into_inner()).expect("XML is UTF-8")
+}
+
+/// 128-bit FNV-1a of the description, formatted as a GUID.
+pub fn guid_of(text: &str) -> String {
+    let mut hash: u128 = 0x6c62272e07bb014262b821756295c58d;
+    for byte in text.bytes() {
+        hash ^= byte as u128;
+        hash = hash.wrapping_mul(0x0000000001000000000000000000013B);
+    }
+    let h = format!("{hash:032x}");
+    format!("{{{}-{}-{}-{}-{}}}", &h[0..8], &h[8..12], &h[12..16], &h[16..20], &h[20..32])
+}
+

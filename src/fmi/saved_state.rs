@@ -1,0 +1,128 @@
+//! A saved FMU state and its serialized form: a framed, checksummed, self-describing
+//! document (magic, format version, payload length, JSON payload, checksum), so that
+//! tools can read and check it and a state of another format is refused, never misread.
+
+use super::state_machine::Phase;
+use crate::joints::rotary_model::{RotaryModel, RunningJoint};
+use serde::{Deserialize, Serialize};
+
+/// The part of an instance that an FMU state saves and restores.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModelData {
+    /// Every variable's value: parameters, inputs, start values, switches.
+    pub model: RotaryModel,
+    pub tolerance: f64,
+    pub start_time: f64,
+    /// The running joint, from fmi2ExitInitializationMode on.
+    pub joint: Option<RunningJoint>,
+    pub last_successful_time: f64,
+    /// Set by doStep's noSetFMUStatePriorToCurrentPoint: the master promised not to go back before it.
+    pub no_restore_before: Option<f64>,
+}
+
+impl ModelData {
+    pub fn time(&self) -> f64 {
+        self.joint.as_ref().map_or(self.start_time, |j| j.get().time())
+    }
+}
+
+/// A saved FMU state (fmi2FMUstate points to one of these).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Snapshot {
+    pub phase: Phase,
+    pub model: ModelData,
+}
+
+const STATE_MAGIC: &[u8; 8] = b"WJFMUST\0";
+/// Version 3: the model as element groups (params.valve, params.friction, ...) and the
+/// running joint as one generic joint type.
+pub const STATE_FORMAT_VERSION: u32 = 3;
+
+fn fnv64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf29ce484222325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x100000001b3))
+}
+
+/// Frames a payload as serialized-state bytes of format `version`, with its length and
+/// checksum (public so that tests and fuzzers can craft well-framed, bad payloads).
+pub fn frame_state(version: u32, payload: &[u8]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(payload.len() + 28);
+    out.extend_from_slice(STATE_MAGIC);
+    out.extend_from_slice(&version.to_le_bytes());
+    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    out.extend_from_slice(payload);
+    out.extend_from_slice(&fnv64(payload).to_le_bytes());
+    out
+}
+
+/// The payload of framed bytes, checked: magic, version, length, checksum.
+fn unframe(bytes: &[u8]) -> Result<&[u8], String> {
+    let header = 8 + 4 + 8;
+    if bytes.len() < header + 8 {
+        return Err(format!("serialized state too short ({} bytes)", bytes.len()));
+    }
+    if &bytes[..8] != STATE_MAGIC {
+        return Err("not a WaterJoint FMU state (bad magic)".into());
+    }
+    let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
+    if version != STATE_FORMAT_VERSION {
+        return Err(format!("serialized state has format version {version}; this FMU reads version {STATE_FORMAT_VERSION}"));
+    }
+    let len = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes"));
+    if len != (bytes.len() - header - 8) as u64 {
+        return Err(format!("serialized state is truncated or padded: payload {len} bytes, {} present", bytes.len() - header - 8));
+    }
+    let payload = &bytes[header..bytes.len() - 8];
+    let checksum = u64::from_le_bytes(bytes[bytes.len() - 8..].try_into().expect("8 bytes"));
+    if checksum != fnv64(payload) {
+        return Err("serialized state is corrupted (checksum mismatch)".into());
+    }
+    Ok(payload)
+}
+
+impl Snapshot {
+    pub fn to_bytes(&self) -> Vec<u8> {
+        frame_state(STATE_FORMAT_VERSION, &serde_json::to_vec(self).expect("a snapshot always serializes"))
+    }
+
+    pub fn from_bytes(bytes: &[u8]) -> Result<Snapshot, String> {
+        let snapshot: Snapshot = serde_json::from_slice(unframe(bytes)?).map_err(|e| format!("serialized state unreadable: {e}"))?;
+        snapshot.check()?;
+        Ok(snapshot)
+    }
+
+    /// A restored state must be one this FMU could have produced.
+    fn check(&self) -> Result<(), String> {
+        let m = &self.model;
+        let finite = [m.tolerance, m.start_time, m.last_successful_time].iter().all(|v| v.is_finite());
+        if !finite || !m.no_restore_before.is_none_or(f64::is_finite) {
+            return Err("serialized state holds non-finite values".into());
+        }
+        if !(m.tolerance > 0.0 && m.tolerance < 1.0) {
+            return Err(format!("serialized state has tolerance {} outside (0, 1)", m.tolerance));
+        }
+        // Before initialisation each value need only be finite (SetReal's rule); after it,
+        // the whole model was validated when the joint was built.
+        for v in RotaryModel::variables() {
+            if let Some(value) = v.number(&m.model).filter(|v| !v.is_finite()) {
+                return Err(format!("serialized state has a non-finite {} = {value}", v.name));
+            }
+        }
+        if let Some(joint) = &m.joint {
+            m.model.validate().map_err(|e| format!("serialized state: {e}"))?;
+            if joint.valve_type() != m.model.valve_type {
+                return Err("serialized state is inconsistent (valve_type and running joint disagree)".into());
+            }
+            joint.get().check(&m.model).map_err(|e| format!("serialized state: {e}"))?;
+            if !joint.get().outputs_finite() {
+                return Err("serialized integrator state gives non-finite outputs".into());
+            }
+        }
+        if matches!(self.phase, Phase::Error | Phase::Fatal) {
+            return Err("serialized state is in an error state".into());
+        }
+        if m.joint.is_some() != matches!(self.phase, Phase::StepComplete | Phase::StepFailed | Phase::Terminated) {
+            return Err("serialized state is inconsistent (phase and integrator state disagree)".into());
+        }
+        Ok(())
+    }
+}

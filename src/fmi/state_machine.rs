@@ -1,0 +1,150 @@
+//! The FMI 2.0 Co-Simulation state machine: the states, and each call with the mask of
+//! states it is allowed in. An entry point names its call; the mask comes with it, so no
+//! entry point can be given another's mask.
+
+use serde::{Deserialize, Serialize};
+
+/// FMI 2.0 Co-Simulation states.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Phase {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+    Fatal,
+}
+
+impl Phase {
+    pub const fn bit(self) -> u32 {
+        1 << self as u32
+    }
+}
+
+/// Allowed-state masks, after the FMI 2.0 Co-Simulation state machine.
+pub mod mask {
+    use super::Phase::*;
+    pub const INSTANTIATED: u32 = Instantiated.bit();
+    pub const INIT: u32 = InitializationMode.bit();
+    pub const STEP_COMPLETE: u32 = StepComplete.bit();
+    pub const STEP_FAILED: u32 = StepFailed.bit();
+    pub const TERMINATED: u32 = Terminated.bit();
+    pub const ERROR: u32 = Error.bit();
+    pub const FATAL: u32 = Fatal.bit();
+    pub const ANY: u32 = INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR | FATAL;
+    pub const ANY_BUT_FATAL: u32 = ANY & !FATAL;
+    /// In Error, values may still be inquired (for debugging), as FMI 2.0 allows.
+    pub const GET: u32 = INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
+    pub const SET: u32 = INSTANTIATED | INIT | STEP_COMPLETE;
+    /// Saving a state: only of a healthy instance (a state saved in Error could not be restored).
+    pub const GET_FMU_STATE: u32 = INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED;
+    /// Restoring and (de)serializing: also in Error, since FMI 2.0 names fmi2SetFMUstate as the
+    /// way to continue after an fmi2Error from a state saved before it.
+    pub const FMU_STATE: u32 = GET_FMU_STATE | ERROR;
+    pub const DIRECTIONAL: u32 = INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED;
+    pub const INPUT_DERIVATIVES: u32 = INSTANTIATED | INIT | STEP_COMPLETE;
+    pub const OUTPUT_DERIVATIVES: u32 = STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
+    pub const STATUS: u32 = STEP_COMPLETE | STEP_FAILED | TERMINATED;
+}
+
+/// Every FMI call that acts on an instance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Call {
+    SetDebugLogging,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    GetReal,
+    SetReal,
+    GetInteger,
+    SetInteger,
+    GetBoolean,
+    SetBoolean,
+    GetString,
+    SetString,
+    GetFmuState,
+    SetFmuState,
+    FreeFmuState,
+    SerializedFmuStateSize,
+    SerializeFmuState,
+    DeSerializeFmuState,
+    GetDirectionalDerivative,
+    SetRealInputDerivatives,
+    GetRealOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus,
+    GetRealStatus,
+    GetIntegerStatus,
+    GetBooleanStatus,
+    GetStringStatus,
+}
+
+impl Call {
+    pub const fn name(self) -> &'static str {
+        use Call::*;
+        match self {
+            SetDebugLogging => "fmi2SetDebugLogging",
+            SetupExperiment => "fmi2SetupExperiment",
+            EnterInitializationMode => "fmi2EnterInitializationMode",
+            ExitInitializationMode => "fmi2ExitInitializationMode",
+            Terminate => "fmi2Terminate",
+            Reset => "fmi2Reset",
+            GetReal => "fmi2GetReal",
+            SetReal => "fmi2SetReal",
+            GetInteger => "fmi2GetInteger",
+            SetInteger => "fmi2SetInteger",
+            GetBoolean => "fmi2GetBoolean",
+            SetBoolean => "fmi2SetBoolean",
+            GetString => "fmi2GetString",
+            SetString => "fmi2SetString",
+            GetFmuState => "fmi2GetFMUstate",
+            SetFmuState => "fmi2SetFMUstate",
+            FreeFmuState => "fmi2FreeFMUstate",
+            SerializedFmuStateSize => "fmi2SerializedFMUstateSize",
+            SerializeFmuState => "fmi2SerializeFMUstate",
+            DeSerializeFmuState => "fmi2DeSerializeFMUstate",
+            GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
+            SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
+            GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
+            DoStep => "fmi2DoStep",
+            CancelStep => "fmi2CancelStep",
+            GetStatus => "fmi2GetStatus",
+            GetRealStatus => "fmi2GetRealStatus",
+            GetIntegerStatus => "fmi2GetIntegerStatus",
+            GetBooleanStatus => "fmi2GetBooleanStatus",
+            GetStringStatus => "fmi2GetStringStatus",
+        }
+    }
+
+    /// The states in which the call is allowed.
+    pub const fn mask(self) -> u32 {
+        use Call::*;
+        match self {
+            SetDebugLogging | Reset => mask::ANY_BUT_FATAL,
+            SetupExperiment | EnterInitializationMode => mask::INSTANTIATED,
+            ExitInitializationMode => mask::INIT,
+            Terminate => mask::STEP_COMPLETE | mask::STEP_FAILED,
+            GetReal | GetInteger | GetBoolean | GetString => mask::GET,
+            SetReal | SetInteger | SetBoolean | SetString => mask::SET,
+            GetFmuState => mask::GET_FMU_STATE,
+            SetFmuState | SerializedFmuStateSize | SerializeFmuState | DeSerializeFmuState => mask::FMU_STATE,
+            // Releasing memory is always allowed, also in Fatal (like fmi2FreeInstance).
+            FreeFmuState => mask::ANY,
+            GetDirectionalDerivative => mask::DIRECTIONAL,
+            SetRealInputDerivatives => mask::INPUT_DERIVATIVES,
+            GetRealOutputDerivatives => mask::OUTPUT_DERIVATIVES,
+            DoStep => mask::STEP_COMPLETE,
+            // needs a step in progress, which never exists (no asynchronous stepping)
+            CancelStep => 0,
+            GetStatus | GetRealStatus | GetIntegerStatus | GetBooleanStatus | GetStringStatus => mask::STATUS,
+        }
+    }
+
+    pub const fn allowed_in(self, phase: Phase) -> bool {
+        self.mask() & phase.bit() != 0
+    }
+}

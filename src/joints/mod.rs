@@ -1,0 +1,152 @@
+//! Joints: assemblies of elements over one state vector, and [`Joint`], the one type of
+//! a joint being simulated (parameters, held inputs, integrator state), whatever its
+//! assembly. The FMI layer, the CLI and the diagnosis drive joints through this type.
+
+pub mod flow_rotary;
+pub mod pressure_rotary;
+pub mod rotary;
+pub mod rotary_model;
+
+use crate::integrator::{self, IntegrationError, IntegratorState, OdeSystem, Stats, Tolerances};
+use crate::physics::ParamError;
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+use std::fmt::Debug;
+
+pub use flow_rotary::{FlowJoint, FlowRotary};
+pub use pressure_rotary::{PressureJoint, PressureRotary};
+
+pub const DEFAULT_TOLERANCE: f64 = 1e-6;
+
+/// An assembly: how a joint's elements make one ODE over `N` states. Pure functions of
+/// parameters, held inputs and state; the assembly holds no data of its own.
+pub trait Assembly<const N: usize>: 'static {
+    type Params: Clone + PartialEq + Debug + Serialize + DeserializeOwned;
+    type Inputs: Copy + PartialEq + Debug + Serialize + DeserializeOwned;
+    type Initial;
+    type Outputs;
+    const STATE_NAMES: [&'static str; N];
+    /// The position and velocity states, which motion coupling imposes.
+    const POSITION: usize;
+    const VELOCITY: usize;
+    /// First step tried from a fresh start.
+    const INITIAL_STEP: f64;
+
+    /// Consistency of the parameters as a whole and with the inputs (ranges are the rows').
+    fn validate(params: &Self::Params, inputs: &Self::Inputs) -> Result<(), ParamError>;
+    fn initial_state(params: &Self::Params, inputs: &Self::Inputs, init: &Self::Initial) -> Result<[f64; N], ParamError>;
+    /// Typical magnitudes of the states: absolute tolerance = rtol * scale.
+    fn scales(params: &Self::Params, inputs: &Self::Inputs) -> [f64; N];
+    fn rhs(params: &Self::Params, inputs: &Self::Inputs, y: &[f64; N]) -> [f64; N];
+    fn rhs_and_jacobian(params: &Self::Params, inputs: &Self::Inputs, y: &[f64; N]) -> ([f64; N], [[f64; N]; N]);
+    /// Maps an accepted state back onto the admissible set (cavitation floors).
+    fn project(params: &Self::Params, y: &mut [f64; N]);
+    fn outputs(params: &Self::Params, inputs: &Self::Inputs, y: &[f64; N]) -> Self::Outputs;
+}
+
+/// Motion coupling: the position and speed imposed from outside (an arm model integrates
+/// the mechanics); over a step the speed is held and the position advances with it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Motion {
+    pub position: f64,
+    pub velocity: f64,
+}
+
+/// The assembly with its inputs held: what the integrator sees over one interval.
+struct Held<'a, A: Assembly<N>, const N: usize> {
+    params: &'a A::Params,
+    inputs: A::Inputs,
+    /// Motion coupling: the held speed; the mechanics are not integrated.
+    imposed_velocity: Option<f64>,
+}
+
+impl<A: Assembly<N>, const N: usize> Held<'_, A, N> {
+    fn impose(&self, f: &mut [f64; N]) {
+        if let Some(v) = self.imposed_velocity {
+            f[A::POSITION] = v;
+            f[A::VELOCITY] = 0.0;
+        }
+    }
+}
+
+impl<A: Assembly<N>, const N: usize> OdeSystem<N> for Held<'_, A, N> {
+    fn rhs(&self, y: &[f64; N]) -> [f64; N] {
+        let mut f = A::rhs(self.params, &self.inputs, y);
+        self.impose(&mut f);
+        f
+    }
+    fn jacobian(&self, y: &[f64; N]) -> [[f64; N]; N] {
+        self.rhs_and_jacobian(y).1
+    }
+    fn rhs_and_jacobian(&self, y: &[f64; N]) -> ([f64; N], [[f64; N]; N]) {
+        let (mut f, mut jac) = A::rhs_and_jacobian(self.params, &self.inputs, y);
+        if self.imposed_velocity.is_some() {
+            self.impose(&mut f);
+            jac[A::POSITION] = [0.0; N];
+            jac[A::VELOCITY] = [0.0; N];
+        }
+        (f, jac)
+    }
+    fn project(&self, y: &mut [f64; N]) {
+        A::project(self.params, y)
+    }
+}
+
+/// A joint being simulated: its assembly's parameters, the inputs held now, and the
+/// integrator's state (all a restart needs: bit-identical continuation).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct Joint<A: Assembly<N>, const N: usize> {
+    pub params: A::Params,
+    pub inputs: A::Inputs,
+    pub state: IntegratorState<N>,
+    pub rtol: f64,
+    pub stats: Stats,
+    /// `Some` in motion coupling: the position and speed the next step starts from.
+    pub motion: Option<Motion>,
+}
+
+pub fn check_tolerance(rtol: f64) -> Result<(), ParamError> {
+    if rtol.is_finite() && rtol > 0.0 && rtol < 1.0 {
+        Ok(())
+    } else {
+        Err(ParamError::OutOfRange { name: "tolerance".into(), value: rtol, allowed: "in (0, 1)".into() })
+    }
+}
+
+impl<A: Assembly<N>, const N: usize> Joint<A, N> {
+    /// A joint in its initial state at time `t0`, holding `inputs`. Validates everything.
+    pub fn new(params: A::Params, inputs: A::Inputs, init: &A::Initial, rtol: f64, t0: f64) -> Result<Self, ParamError> {
+        A::validate(&params, &inputs)?;
+        check_tolerance(rtol)?;
+        let y = A::initial_state(&params, &inputs, init)?;
+        if let Some(i) = y.iter().position(|v| !v.is_finite()) {
+            return Err(ParamError::OutOfRange { name: format!("initial {}", A::STATE_NAMES[i]), value: y[i], allowed: "finite".into() });
+        }
+        Ok(Joint { params, inputs, state: IntegratorState { t: t0, y, h: A::INITIAL_STEP }, rtol, stats: Stats::default(), motion: None })
+    }
+
+    pub fn time(&self) -> f64 {
+        self.state.t
+    }
+
+    /// Integrates with the current inputs held, to exactly `t_end`.
+    pub fn advance_to(&mut self, t_end: f64) -> Result<(), IntegrationError> {
+        if let Some(m) = self.motion {
+            self.state.y[A::POSITION] = m.position;
+            self.state.y[A::VELOCITY] = m.velocity;
+        }
+        let held = Held::<A, N> { params: &self.params, inputs: self.inputs, imposed_velocity: self.motion.map(|m| m.velocity) };
+        let tol = Tolerances { rtol: self.rtol, atol: A::scales(&self.params, &self.inputs).map(|s| s * self.rtol) };
+        integrator::integrate_to(&held, &mut self.state, t_end, &tol, &mut self.stats)
+    }
+
+    pub fn outputs(&self) -> A::Outputs {
+        A::outputs(&self.params, &self.inputs, &self.state.y)
+    }
+
+    /// The model's right-hand side at state `y` with the inputs held now.
+    pub fn rhs(&self, y: &[f64; N]) -> [f64; N] {
+        A::rhs(&self.params, &self.inputs, y)
+    }
+}

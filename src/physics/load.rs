@@ -1,0 +1,21 @@
+//! The load on the joint: inertia, gravity of the link (sin and cos terms) and a
+//! constant torque offset.
+
+crate::element_params! {
+    /// The load's parameters (`load.*`).
+    pub struct LoadParams = "load" {
+        j: "J", "kg.m2", 10.0, [1e-9, 1e9], fixed, "Inertia of joint and link";
+        m_x: "M_x", "N.m", 260.0, [-1e9, 1e9], tunable, "Gravity torque amplitude, sin(theta) term";
+        m_y: "M_y", "N.m", 0.0, [-1e9, 1e9], tunable, "Gravity torque amplitude, cos(theta) term";
+        tau_offset: "tau_offset", "N.m", 0.0, [-1e9, 1e9], tunable, "Constant load torque offset";
+    }
+}
+
+impl LoadParams {
+    /// Gravity torque and its derivative d/dtheta.
+    #[inline(always)]
+    pub fn gravity(&self, theta: f64) -> (f64, f64) {
+        let (sin, cos) = theta.sin_cos();
+        (self.m_x * sin + self.m_y * cos, self.m_x * cos - self.m_y * sin)
+    }
+}

@@ -1,0 +1,172 @@
+//! A model's interface as data: one row per variable, bound to the field it reads and
+//! writes. The FMI layer (value references, modelDescription.xml, get/set), the FMU's
+//! documentation and the CLI's `--set` are all generated from a model's rows.
+
+use crate::physics::param::{BoundRow, ParamError};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    Input,
+    Output,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    Fixed,
+    Tunable,
+    Continuous,
+}
+
+/// How a variable reaches its field in model `M`: Reals read and written as f64, Integers
+/// as i32, Booleans as bool. Outputs are read from the model's current outputs `O`.
+pub enum Access<M, O> {
+    Real { get: Box<dyn Fn(&M) -> f64 + Send + Sync>, set: Box<dyn Fn(&mut M, f64) + Send + Sync> },
+    Integer { get: fn(&M) -> i32, set: fn(&mut M, i32) },
+    Boolean { get: fn(&M) -> bool, set: fn(&mut M, bool) },
+    Output { get: fn(&O) -> f64 },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    Real,
+    Integer,
+    Boolean,
+}
+
+pub struct Variable<M, O> {
+    pub name: String,
+    pub vr: u32,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub access: Access<M, O>,
+    /// Start value (Integers and Booleans as numbers).
+    pub start: Option<f64>,
+    pub unit: &'static str,
+    /// Inclusive admissible range: declared in modelDescription.xml and enforced.
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub nominal: Option<f64>,
+    pub description: String,
+    /// Inputs an output depends on directly at communication points.
+    pub step_deps: Vec<&'static str>,
+    /// Knowns an output depends on at initialisation.
+    pub init_deps: Vec<&'static str>,
+}
+
+impl<M: 'static, O> Variable<M, O> {
+    pub fn kind(&self) -> Kind {
+        match self.access {
+            Access::Real { .. } | Access::Output { .. } => Kind::Real,
+            Access::Integer { .. } => Kind::Integer,
+            Access::Boolean { .. } => Kind::Boolean,
+        }
+    }
+
+    /// A parameter from an element's row, bound into model `M`.
+    pub fn parameter(row: BoundRow<M>, vr: u32) -> Self {
+        let nominal = (row.default != 0.0).then(|| row.default.abs());
+        let (min, max) = (row.min.is_finite().then_some(row.min), row.max.is_finite().then_some(row.max));
+        let (name, unit, default, tunable, description) = (row.name.clone(), row.unit, row.default, row.tunable, row.description);
+        let row = std::sync::Arc::new(row);
+        let setter = row.clone();
+        Variable {
+            name,
+            vr,
+            causality: Causality::Parameter,
+            variability: if tunable { Variability::Tunable } else { Variability::Fixed },
+            access: Access::Real {
+                get: Box::new(move |m| row.get(m)),
+                set: Box::new(move |m, v| setter.write(m, v)),
+            },
+            start: Some(default),
+            unit,
+            min,
+            max,
+            nominal,
+            description: description.to_string(),
+            step_deps: vec![],
+            init_deps: vec![],
+        }
+    }
+
+    /// Whether `value` lies in the declared range.
+    pub fn admits(&self, value: f64) -> bool {
+        value.is_finite() && self.min.is_none_or(|m| value >= m) && self.max.is_none_or(|m| value <= m)
+    }
+
+    pub fn out_of_range(&self, value: f64) -> ParamError {
+        let range = match (self.min, self.max) {
+            (Some(lo), Some(hi)) => format!("in [{lo}, {hi}]"),
+            (Some(lo), None) => format!(">= {lo}"),
+            (None, Some(hi)) => format!("<= {hi}"),
+            (None, None) => "finite".to_string(),
+        };
+        let unit = if self.unit.is_empty() || self.unit == "1" { String::new() } else { format!(" {}", self.unit) };
+        ParamError::OutOfRange { name: self.name.clone(), value, allowed: format!("{range}{unit}") }
+    }
+
+    /// Sets a non-output variable from a number, range-checked (`--set NAME=VALUE`).
+    pub fn set_number(&self, model: &mut M, value: f64) -> Result<(), ParamError> {
+        if !self.admits(value) {
+            return Err(self.out_of_range(value));
+        }
+        match &self.access {
+            Access::Real { set, .. } => set(model, value),
+            Access::Integer { set, .. } if value.fract() == 0.0 => set(model, value as i32),
+            Access::Integer { .. } => return Err(ParamError::OutOfRange { name: self.name.clone(), value, allowed: "an integer".into() }),
+            Access::Boolean { set, .. } if value == 0.0 || value == 1.0 => set(model, value == 1.0),
+            Access::Boolean { .. } => return Err(ParamError::OutOfRange { name: self.name.clone(), value, allowed: "0 or 1".into() }),
+            Access::Output { .. } => return Err(ParamError::Invalid(format!("{} is an output and cannot be set", self.name))),
+        }
+        Ok(())
+    }
+
+    /// The value as a number (outputs excepted).
+    pub fn number(&self, model: &M) -> Option<f64> {
+        match &self.access {
+            Access::Real { get, .. } => Some(get(model)),
+            Access::Integer { get, .. } => Some(get(model) as f64),
+            Access::Boolean { get, .. } => Some(if get(model) { 1.0 } else { 0.0 }),
+            Access::Output { .. } => None,
+        }
+    }
+}
+
+/// A unit used by the variables: name, SI base-unit exponents kg, m, s, A, rad, the factor
+/// to the base units, and display units (name, factor).
+pub struct UnitDef {
+    pub name: &'static str,
+    pub kg: i32,
+    pub m: i32,
+    pub s: i32,
+    pub a: i32,
+    pub rad: i32,
+    pub factor: f64,
+    pub display: &'static [(&'static str, f64)],
+}
+
+const DEG_PER_RAD: f64 = 57.295779513082320876798;
+
+pub const UNITS: &[UnitDef] = &[
+    UnitDef { name: "Pa", kg: 1, m: -1, s: -2, a: 0, rad: 0, factor: 1.0, display: &[("bar", 1e-5)] },
+    UnitDef { name: "m3/s", kg: 0, m: 3, s: -1, a: 0, rad: 0, factor: 1.0, display: &[("L/min", 60000.0)] },
+    UnitDef { name: "rad", kg: 0, m: 0, s: 0, a: 0, rad: 1, factor: 1.0, display: &[("deg", DEG_PER_RAD)] },
+    UnitDef { name: "rad/s", kg: 0, m: 0, s: -1, a: 0, rad: 1, factor: 1.0, display: &[("deg/s", DEG_PER_RAD), ("rpm", 30.0 / std::f64::consts::PI)] },
+    UnitDef { name: "N.m", kg: 1, m: 2, s: -2, a: 0, rad: 0, factor: 1.0, display: &[] },
+    UnitDef { name: "Hz", kg: 0, m: 0, s: -1, a: 0, rad: 0, factor: 1.0, display: &[] },
+    UnitDef { name: "m3", kg: 0, m: 3, s: 0, a: 0, rad: 0, factor: 1.0, display: &[("L", 1000.0)] },
+    UnitDef { name: "m3/rad", kg: 0, m: 3, s: 0, a: 0, rad: -1, factor: 1.0, display: &[("cm3/rad", 1e6)] },
+    UnitDef { name: "m3/(s.Pa)", kg: -1, m: 4, s: 1, a: 0, rad: 0, factor: 1.0, display: &[("(L/min)/bar", 6e9)] },
+    UnitDef { name: "kg.m2", kg: 1, m: 2, s: 0, a: 0, rad: 0, factor: 1.0, display: &[] },
+    UnitDef { name: "N.m.s/rad", kg: 1, m: 2, s: -1, a: 0, rad: -1, factor: 1.0, display: &[] },
+    UnitDef { name: "mA", kg: 0, m: 0, s: 0, a: 1, rad: 0, factor: 1e-3, display: &[] },
+    UnitDef { name: "m", kg: 0, m: 1, s: 0, a: 0, rad: 0, factor: 1.0, display: &[("um", 1e6)] },
+    UnitDef { name: "N/A", kg: 1, m: 1, s: -2, a: -1, rad: 0, factor: 1.0, display: &[] },
+    UnitDef { name: "N.m/rad", kg: 1, m: 2, s: -2, a: 0, rad: -1, factor: 1.0, display: &[] },
+];
+
+/// Units that are dimensionless and carry no unit attribute.
+pub fn has_unit(unit: &str) -> bool {
+    !unit.is_empty() && unit != "1"
+}
