@@ -40,7 +40,7 @@ pub fn simulate_table(model: &mut RotaryModel, joint: &mut dyn Running, table: &
         while next_row < table.rows.len() && table.rows[next_row][0] <= t_report + eps {
             joint.advance_to(table.rows[next_row][0].max(joint.time()))?;
             hold_row(model, table, &columns, next_row);
-            joint.hold(model);
+            joint.hold(model, false);
             next_row += 1;
         }
         joint.advance_to(t_report.max(joint.time()))?;

@@ -230,9 +230,8 @@ impl Instance {
         Ok(())
     }
 
-    /// Sets all values or none.
+    /// Sets all values or none: every value is checked before any is written.
     fn set_values(&mut self, call: Call, kind: Kind, type_name: &str, vrs: &[u32], values: &[f64]) -> Status {
-        let mut targets = Vec::with_capacity(vrs.len());
         for (&vr, &value) in vrs.iter().zip(values) {
             let Some(v) = find(kind, vr) else {
                 return self.fail(call, unknown_vr(type_name, vr));
@@ -243,9 +242,11 @@ impl Instance {
             if kind == Kind::Integer && !v.admits(value) {
                 return self.fail(call, v.out_of_range(value).to_string());
             }
-            targets.push((v, value));
         }
-        for (v, value) in targets {
+        let mut parameters = false;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let v = find(kind, vr).expect("checked above");
+            parameters |= v.causality == Causality::Parameter;
             match &v.access {
                 Access::Real { set, .. } => set(&mut self.model.model, value),
                 Access::Integer { set, .. } => set(&mut self.model.model, value as i32),
@@ -254,7 +255,7 @@ impl Instance {
             }
         }
         if let Some(joint) = &mut self.model.joint {
-            joint.get_mut().hold(&self.model.model);
+            joint.get_mut().hold(&self.model.model, parameters);
         }
         Status::Ok
     }
@@ -310,21 +311,8 @@ impl Instance {
         if !current.is_finite() || (current - time).abs() > 1e-9 * time.abs().max(1.0) {
             return self.fail(CALL, format!("currentCommunicationPoint {current} differs from the FMU's time {time}"));
         }
-        let model = &self.model.model;
-        if let Err(e) = model.supply().validate(model.params.fluid.p_vap) {
+        if let Err(e) = self.model.model.check_step(h) {
             return self.fail(CALL, e.to_string());
-        }
-        if let Some(motion) = model.motion() {
-            // The imposed angle must keep both chambers' volumes positive over the step.
-            let (lo, hi) = model.params.actuator.volume_limits();
-            let end = motion.position + h * motion.velocity;
-            if !(motion.position > lo && motion.position < hi && end > lo && end < hi) {
-                let message = format!(
-                    "motion coupling: theta_in = {} rad with omega_in = {} rad/s leaves ({lo}, {hi}) rad within the step, where a chamber volume would vanish",
-                    motion.position, motion.velocity
-                );
-                return self.fail(CALL, message);
-            }
         }
         if no_set_prior {
             self.model.no_restore_before = Some(current);

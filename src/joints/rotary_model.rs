@@ -61,8 +61,9 @@ pub trait Running {
     fn time(&self) -> f64;
     fn advance_to(&mut self, t_end: f64) -> Result<(), IntegrationError>;
     fn outputs(&self) -> RotaryOutputs;
-    /// Holds new inputs, the imposed motion and the (tunable) parameters of `model`.
-    fn hold(&mut self, model: &RotaryModel);
+    /// Holds the inputs and imposed motion of `model`, and its (tunable) parameters
+    /// when `parameters` says they changed.
+    fn hold(&mut self, model: &RotaryModel, parameters: bool);
     /// The integrator's time, step and states: a rollback point, without allocation.
     fn checkpoint(&self) -> Checkpoint;
     fn rollback(&mut self, point: &Checkpoint);
@@ -135,10 +136,12 @@ impl<A: RotaryAssembly<N>, const N: usize> Running for Joint<A, N> {
     fn outputs(&self) -> RotaryOutputs {
         Joint::outputs(self)
     }
-    fn hold(&mut self, model: &RotaryModel) {
+    fn hold(&mut self, model: &RotaryModel, parameters: bool) {
         self.inputs = model.inputs;
         self.motion = model.motion();
-        self.params = A::params_of(model);
+        if parameters {
+            self.params = A::params_of(model);
+        }
     }
     fn checkpoint(&self) -> Checkpoint {
         let mut y = [0.0; Checkpoint::CAPACITY];
@@ -309,6 +312,23 @@ impl RotaryModel {
         Ok(())
     }
 
+    /// What a step of length `h` needs of the inputs held now: a supply above the tank, and
+    /// in motion coupling an imposed angle that keeps both chamber volumes positive.
+    pub fn check_step(&self, h: f64) -> Result<(), ParamError> {
+        self.supply().validate(self.params.fluid.p_vap)?;
+        if let Some(motion) = self.motion() {
+            let (lo, hi) = self.params.actuator.volume_limits();
+            let end = motion.position + h * motion.velocity;
+            if !(motion.position > lo && motion.position < hi && end > lo && end < hi) {
+                return Err(ParamError::Invalid(format!(
+                    "motion coupling: theta_in = {} rad with omega_in = {} rad/s leaves ({lo}, {hi}) rad within the step, where a chamber volume would vanish",
+                    motion.position, motion.velocity
+                )));
+            }
+        }
+        Ok(())
+    }
+
     /// The running joint of the chosen valve type, in its initial state at `t0`.
     pub fn build(&self, rtol: f64, t0: f64) -> Result<RunningJoint, ParamError> {
         self.validate()?;
@@ -316,7 +336,7 @@ impl RotaryModel {
             VALVE_PRESSURE => RunningJoint::Pressure(Joint::new(PressureRotary::params_of(self), self.inputs, &self.initial(), rtol, t0)?),
             _ => RunningJoint::Flow(Joint::new(FlowRotary::params_of(self), self.inputs, &self.initial(), rtol, t0)?),
         };
-        joint.get_mut().hold(self);
+        joint.get_mut().hold(self, true);
         Ok(joint)
     }
 
