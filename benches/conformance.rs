@@ -36,16 +36,15 @@ fn run(name: &str, table: &waterjoint::table::Table, rtol: f64) -> (f64, f64, u6
 /// The pressure servovalve driving the Maestro joint (valve_type 1 in the FMU): 10 s of a
 /// current sine with steps at 1 ms communication steps; returns simulated seconds per wall second.
 fn pressure_joint_speed() -> f64 {
-    use waterjoint::physics::{InitialState, Params, Supply};
-    use waterjoint::pressure_valve::{PressureJoint, PvParams};
-    let valve = PvParams::design();
-    let supply = Supply { p_s: valve.p_s, p_t: valve.p_t };
+    use waterjoint::joints::rotary_model::{RotaryModel, VALVE_PRESSURE};
+    let model = RotaryModel { valve_type: VALVE_PRESSURE, ..RotaryModel::default() };
     let runs = (0..5).map(|_| {
-        let mut j = PressureJoint::new(Params::maestro_water(), valve.clone(), supply, &InitialState::default(), waterjoint::joints::DEFAULT_TOLERANCE, 0.0).unwrap();
+        let mut running = model.build(waterjoint::joints::DEFAULT_TOLERANCE, 0.0).unwrap();
+        let waterjoint::joints::rotary_model::RunningJoint::Pressure(j) = &mut running else { unreachable!("valve_type 1") };
         let start = Instant::now();
         for k in 1..=10_000 {
             let t = k as f64 * 1e-3;
-            j.current_ma = 4.0 * (2.0 * std::f64::consts::PI * 0.5 * t).sin() + if (k / 1500) % 2 == 1 { 2.0 } else { 0.0 };
+            j.inputs.i_ma = 4.0 * (2.0 * std::f64::consts::PI * 0.5 * t).sin() + if (k / 1500) % 2 == 1 { 2.0 } else { 0.0 };
             j.advance_to(t).unwrap();
         }
         start.elapsed().as_secs_f64()

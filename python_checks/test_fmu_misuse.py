@@ -179,7 +179,7 @@ def fixture(ctx, state):
         return
     assert ctx.exit() == OK and ctx.step(0.0, T1) == OK
     if state == "StepFailed":
-        assert ctx.set("load.tau_offset", 1e308) == OK
+        assert ctx.set("tau_ext", 1e9) == OK  # the end of its range: the vane goes through its stop
         assert ctx.step(T1, 1e-3) == DISCARD
     elif state == "Terminated":
         assert ctx.call("fmi2Terminate", ctx.c) == OK
@@ -333,16 +333,16 @@ CASES = [
     ("Instantiated", "fmi2SetReal", "parameter valve.f_n = NaN", ERROR, ["valve.f_n", "not finite"], lambda x: x.set("valve.f_n", NAN), lambda x: x.get("valve.f_n") == 80.0 or pytest.fail("changed")),
     ("Init", "fmi2SetReal", "input p_S = +Inf", ERROR, ["p_S", "not finite"], lambda x: x.set("p_S", INF), lambda x: x.get("p_S") == 211e5 or pytest.fail("changed")),
     ("StepComplete", "fmi2SetReal", "u = 0.5 with tau_ext = NaN: all or nothing", ERROR, ["tau_ext"], lambda x: x.call("fmi2SetReal", x.c, (c_uint * 2)(x.vr("u"), x.vr("tau_ext")), 2, (c_double * 2)(0.5, NAN)), check_u),
-    ("StepComplete", "fmi2SetReal", "input p_S = -1 below its min 0", ERROR, ["p_S", ">= 0"], lambda x: x.set("p_S", -1.0), lambda x: x.get("p_S") == 211e5 or pytest.fail("changed")),
+    ("StepComplete", "fmi2SetReal", "input p_S = -1 below its min 0", ERROR, ["p_S = -1", "in [0, 1000000000] Pa"], lambda x: x.set("p_S", -1.0), lambda x: x.get("p_S") == 211e5 or pytest.fail("changed")),
     # ---- out-of-range parameters at fmi2ExitInitializationMode
-    ("Init", "fmi2ExitInitializationMode", "valve.f_n = -1", ERROR, ["valve.f_n = -1", "out of range", "> 0"], lambda x: exit_with(x, [("valve.f_n", -1.0)]), None),
-    ("Init", "fmi2ExitInitializationMode", "fluid.beta = 0", ERROR, ["fluid.beta = 0", "> 0"], lambda x: exit_with(x, [("fluid.beta", 0.0)]), None),
-    ("Init", "fmi2ExitInitializationMode", "friction.b_v = -5", ERROR, ["friction.b_v = -5", ">= 0"], lambda x: exit_with(x, [("friction.b_v", -5.0)]), None),
+    ("Init", "fmi2ExitInitializationMode", "valve.f_n = -1", ERROR, ["valve.f_n = -1", "out of range", "in [0.01, 100000] Hz"], lambda x: exit_with(x, [("valve.f_n", -1.0)]), None),
+    ("Init", "fmi2ExitInitializationMode", "fluid.beta = 0", ERROR, ["fluid.beta = 0", "in [100000, "], lambda x: exit_with(x, [("fluid.beta", 0.0)]), None),
+    ("Init", "fmi2ExitInitializationMode", "friction.b_v = -5", ERROR, ["friction.b_v = -5", "in [0, "], lambda x: exit_with(x, [("friction.b_v", -5.0)]), None),
     ("Init", "fmi2ExitInitializationMode", "theta_min >= theta_max", ERROR, ["actuator.theta_min", "< actuator.theta_max"], lambda x: exit_with(x, [("actuator.theta_min", 3.0)]), None),
     ("Init", "fmi2ExitInitializationMode", "p_T below fluid.p_vap", ERROR, ["p_T = 1000", "fluid.p_vap"], lambda x: exit_with(x, [("p_T", 1000.0)]), None),
     ("Init", "fmi2ExitInitializationMode", "p_S not above p_T", ERROR, ["p_S", "> p_T"], lambda x: exit_with(x, [("p_S", 1e5)]), None),
     ("Init", "fmi2ExitInitializationMode", "p_A_0 below fluid.p_vap (explicit)", ERROR, ["p_A_0 = 100", "fluid.p_vap"], lambda x: x.set_bool(0, 1) or exit_with(x, [("p_A_0", 100.0)]), None),
-    ("Init", "fmi2ExitInitializationMode", "p_B_0 below its min 0", ERROR, ["p_B_0 = -1", ">= 0"], lambda x: exit_with(x, [("p_B_0", -1.0)]), None),
+    ("Init", "fmi2ExitInitializationMode", "p_B_0 below its min 0", ERROR, ["p_B_0 = -1", "in [0, "], lambda x: exit_with(x, [("p_B_0", -1.0)]), None),
     ("Init", "fmi2ExitInitializationMode", "admissible values", OK, [], lambda x: exit_with(x, [("valve.f_n", 60.0), ("theta_0", -0.3), ("load.J", 2.0)]), lambda x: x.get("theta") == -0.3 or pytest.fail("theta")),
     # ---- fmi2SetupExperiment
     ("Instantiated", "fmi2SetupExperiment", "tolerance 0", ERROR, ["tolerance 0"], lambda x: x.call("fmi2SetupExperiment", x.c, 1, 0.0, 0.0, 0, 0.0), None),
@@ -362,10 +362,10 @@ CASES = [
     ("StepComplete", "fmi2DoStep", "current NaN", ERROR, ["currentCommunicationPoint NaN"], lambda x: x.step(NAN, 1e-3), None),
     ("StepComplete", "fmi2DoStep", "p_T set below fluid.p_vap", ERROR, ["p_T", "fluid.p_vap"], lambda x: x.set("p_T", 1000.0) or x.step(T1, 1e-3), None),
     ("StepComplete", "fmi2DoStep", "a regular step", OK, [], lambda x: x.step(T1, 1e-3), lambda x: x.lst() == (OK, 2e-3) or pytest.fail(str(x.lst()))),
-    ("StepComplete", "fmi2DoStep", "integrator underflow: discard", DISCARD, ["step size underflow", "last good point"], lambda x: x.set("load.tau_offset", 1e308) or x.step(T1, 1e-3), lambda x: (x.lst() == (OK, T1) or pytest.fail(str(x.lst()))) and check_finite(x)),
+    ("StepComplete", "fmi2DoStep", "integrator failure: discard", DISCARD, ["cannot reach t = 0.002", "last good point"], lambda x: x.set("tau_ext", 1e9) or x.step(T1, 1e-3), lambda x: (x.lst()[0] == OK and T1 <= x.lst()[1] < T1 + 1e-3 or pytest.fail(str(x.lst()))) and check_finite(x)),
     # ---- status inquiries
     ("StepComplete", "fmi2GetRealStatus", "fmi2LastSuccessfulTime", OK, [], lambda x: x.lst()[0], lambda x: x.lst() == (OK, T1) or pytest.fail("lst")),
-    ("StepFailed", "fmi2GetRealStatus", "fmi2LastSuccessfulTime after discard", OK, [], lambda x: x.lst()[0], lambda x: x.lst() == (OK, T1) or pytest.fail("lst")),
+    ("StepFailed", "fmi2GetRealStatus", "fmi2LastSuccessfulTime after discard", OK, [], lambda x: x.lst()[0], lambda x: T1 <= x.lst()[1] < T1 + 1e-3 or pytest.fail("lst")),
     ("StepComplete", "fmi2GetRealStatus", "value NULL", ERROR, ["NULL"], lambda x: x.call("fmi2GetRealStatus", x.c, 2, NP), None),
     ("StepComplete", "fmi2GetRealStatus", "kind not available", DISCARD, ["status kind 0"], lambda x: x.call("fmi2GetRealStatus", x.c, 0, byref(c_double())), None),
     ("StepComplete", "fmi2GetStatus", "fmi2DoStepStatus not available", DISCARD, ["not available"], lambda x: x.call("fmi2GetStatus", x.c, 0, byref(c_int())), None),
@@ -386,7 +386,7 @@ CASES = [
     ("StepComplete", "fmi2DeSerializeFMUstate", "size 0", ERROR, ["too short"], lambda x: x.deserialize(b""), None),
     ("StepComplete", "fmi2DeSerializeFMUstate", "truncated", ERROR, ["truncated"], lambda x: x.deserialize(valid_state_bytes(x)[:-9]), None),
     ("StepComplete", "fmi2DeSerializeFMUstate", "one payload byte flipped", ERROR, ["corrupted"], lambda x: x.deserialize(flip(valid_state_bytes(x), 40)), None),
-    ("StepComplete", "fmi2DeSerializeFMUstate", "other format version", ERROR, ["format version 3", "version 2"], lambda x: x.deserialize(with_version(valid_state_bytes(x), 3)), None),
+    ("StepComplete", "fmi2DeSerializeFMUstate", "other format version", ERROR, ["format version 4", "version 3"], lambda x: x.deserialize(with_version(valid_state_bytes(x), 4)), None),
     ("StepComplete", "fmi2DeSerializeFMUstate", "bad magic", ERROR, ["bad magic"], lambda x: x.deserialize(b"X" + valid_state_bytes(x)[1:]), None),
     ("StepComplete", "fmi2DeSerializeFMUstate", "valid bytes", OK, [], lambda x: x.deserialize(valid_state_bytes(x)), None),
     ("Instantiated", "fmi2GetFMUstate", "of an instantiated FMU", OK, [], lambda x: x.free_state(x.get_state()), None),
@@ -424,7 +424,7 @@ CASES = [
     ("NoInstance", "fmi2Instantiate", "resources file:///", INSTANCE, [], lambda x: x.instantiate(resources=b"file:///tmp/wj/resources"), None),
     ("NoInstance", "fmi2Instantiate", "resources file:/", INSTANCE, [], lambda x: x.instantiate(resources=b"file:/tmp/wj/resources"), None),
     ("NoInstance", "fmi2Instantiate", "resources percent-encoded", INSTANCE, [], lambda x: x.instantiate(resources=b"file:///tmp/my%20fmus/Water%4AJoint/resources"), None),
-    ("NoInstance", "fmi2Instantiate", "resources not a file URI: warning", INSTANCE, ["not a local file URI"], lambda x: x.instantiate(resources=b"http://example.com/resources"), None),
+    ("NoInstance", "fmi2Instantiate", "resources not a file URI: not needed, accepted", INSTANCE, [], lambda x: x.instantiate(resources=b"http://example.com/resources"), None),
     ("NoInstance", "fmi2Instantiate", "resources NULL", INSTANCE, [], lambda x: x.instantiate(resources=None), None),
     ("NoInstance", "fmi2Instantiate", "resources as fmpy passes them", INSTANCE, [], lambda x: x.instantiate(resources=x.resources), None),
 ]
