@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{0ace56b3-00e3-76cc-0ffc-7093e6240764}" description="Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load" author="WaterJoint" version="0.1.0" generationTool="WaterJoint" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{fdc2a077-c55e-f9b7-6798-f81c90570f05}" description="Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load" author="WaterJoint" version="0.1.0" generationTool="WaterJoint" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WaterJoint" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -235,6 +235,9 @@
     <ScalarVariable name="stop.d" valueReference="126" description="End-stop damping" causality="parameter" variability="fixed">
       <Real unit="N.m.s/rad" start="10000" min="0" max="1e9" nominal="10000"/>
     </ScalarVariable>
+    <ScalarVariable name="stop.cushion" valueReference="127" description="Extension: the stops engage this far before each end of stroke (0 = at the ends, spec v1)" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="deg" start="0" min="0" max="1"/>
+    </ScalarVariable>
     <ScalarVariable name="pvalve.k_g" valueReference="300" description="Torque-motor force per current, referred to the nozzle; used only when valve_type = 1" causality="parameter" variability="fixed">
       <Real unit="N/A" start="130" min="0.001" max="1000000" nominal="130"/>
     </ScalarVariable>
@@ -279,13 +282,13 @@
       <Unknown index="12" dependencies="23 25"/>
       <Unknown index="13" dependencies="22 26 27 38"/>
       <Unknown index="14" dependencies="29 50 51 52 53 54"/>
-      <Unknown index="15" dependencies="3 4 22 23 25 26 30 31 34 35 37 59 60"/>
-      <Unknown index="16" dependencies="3 4 22 23 25 27 30 31 34 35 37 59 60"/>
-      <Unknown index="17" dependencies="3 4 22 23 25 26 27 30 31 34 35 37 59 60"/>
-      <Unknown index="18" dependencies="3 4 22 23 25 26 27 30 31 34 35 37 59 60"/>
+      <Unknown index="15" dependencies="3 4 22 23 25 26 30 31 34 35 37 60 61"/>
+      <Unknown index="16" dependencies="3 4 22 23 25 27 30 31 34 35 37 60 61"/>
+      <Unknown index="17" dependencies="3 4 22 23 25 26 27 30 31 34 35 37 60 61"/>
+      <Unknown index="18" dependencies="3 4 22 23 25 26 27 30 31 34 35 37 60 61"/>
       <Unknown index="19" dependencies="22 26 27 42"/>
       <Unknown index="20" dependencies=""/>
-      <Unknown index="21" dependencies="3 4 22 23 26 27 59"/>
+      <Unknown index="21" dependencies="3 4 22 23 26 27 60"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

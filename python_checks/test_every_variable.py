@@ -27,6 +27,7 @@ CONTEXT = {
     "explicit_start_pressures": {"p_A_0": 150e5, "p_B_0": 50e5},
     "stop.k": {"theta_0": 2.3, "u": 1.0},
     "stop.d": {"theta_0": 2.3, "u": 1.0},
+    "stop.cushion": {"theta_0": 2.3, "u": 1.0},
     "friction.omega_s": {"friction.b_s": 40.0},
     # an overrunning load pulls the vane faster than the valve fills chamber A: it cavitates
     "fluid.p_vap": {"tau_ext": 5000.0, "u": 0.05},
@@ -34,7 +35,7 @@ CONTEXT = {
 # Test values where the generic rule (half again the start) would not act.
 VALUE = {"valve.p_tr": 5e6, "fluid.p_vap": 5e4, "fluid.alpha_air": 0.05, "load.M_y": 50.0, "valve.x_d": 0.1,
          "theta_in": 0.3, "omega_in": 0.5, "x_v_0": 0.5, "theta_0": 0.5, "omega_0": 0.5, "valve_type": 1, "coupling": 1,
-         "explicit_start_pressures": True, "pvalve.i_0": 0.5, "pvalve.c_fb": 6.5e-6, "pvalve.i_rated": 2.0}
+         "explicit_start_pressures": True, "pvalve.i_0": 0.5, "pvalve.c_fb": 6.5e-6, "pvalve.i_rated": 2.0, "stop.cushion": 0.1}
 
 
 def context_of(name):
