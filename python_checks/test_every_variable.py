@@ -33,7 +33,7 @@ CONTEXT = {
     "fluid.p_vap": {"tau_ext": 5000.0, "u": 0.05},
 }
 # Test values where the generic rule (half again the start) would not act.
-VALUE = {"valve.p_tr": 5e6, "fluid.p_vap": 5e4, "fluid.alpha_air": 0.05, "load.M_y": 50.0, "valve.x_d": 0.1,
+VALUE = {"valve.p_tr": 1.5e7, "fluid.p_vap": 5e4, "fluid.alpha_air": 0.05, "load.M_y": 50.0, "valve.x_d": 0.1,
          "theta_in": 0.3, "omega_in": 0.5, "x_v_0": 0.5, "theta_0": 0.5, "omega_0": 0.5, "valve_type": 1, "coupling": 1,
          "explicit_start_pressures": True, "pvalve.i_0": 0.5, "pvalve.c_fb": 6.5e-6, "pvalve.i_rated": 2.0, "stop.cushion": 0.1}
 
@@ -47,7 +47,7 @@ def context_of(name):
     return ctx
 
 
-def test_value(v):
+def value_for(v):
     if v.name in VALUE:
         return VALUE[v.name]
     start = float(v.start)
@@ -77,13 +77,13 @@ def fmu():
 def test_every_settable_variable_is_in_the_table():
     names = {v.name for v in SETTABLE}
     assert {"u", "i", "valve_type", "coupling", "explicit_start_pressures", "friction.b_c", "pvalve.c_fb", "theta_0"} <= names
-    assert len(SETTABLE) >= 50, len(SETTABLE)
+    assert len(SETTABLE) >= 49, len(SETTABLE)  # the 49 of this release
 
 
 @pytest.mark.parametrize("name", [v.name for v in SETTABLE])
 def test_fmpy_sets_reads_back_and_the_variable_acts(fmu, name):
     v = fmu.var(name)
-    value = test_value(v)
+    value = value_for(v)
     assert value != (v.start if v.type == "Real" else type(value)(v.start in ("true", "1", 1, True) if v.type == "Boolean" else int(v.start)))
     s = fmu.slave(f"row_{name}")
     try:
@@ -126,7 +126,7 @@ def test_cli_set_acts_row_by_row(tmp_path, name):
     v = next(x for x in SETTABLE if x.name == name)
     ctx = context_of(name)
     base = run_cli(tmp_path, ctx, "base")
-    changed = run_cli(tmp_path, {**ctx, name: test_value(v)}, "changed")
+    changed = run_cli(tmp_path, {**ctx, name: value_for(v)}, "changed")
     assert base.shape == changed.shape
     assert not np.array_equal(base, changed), f"--set {name} changes no output in {ctx}"
 

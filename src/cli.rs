@@ -116,9 +116,6 @@ pub fn configure(preset: &str, settings: &[String]) -> Result<RotaryModel, Strin
         let (name, value) = setting(text)?;
         model.set(name, value).map_err(|e: ParamError| format!("--set '{text}': {e}"))?;
     }
-    if settings.iter().any(|s| s.trim_start().starts_with("p_A_0") || s.trim_start().starts_with("p_B_0")) {
-        model.explicit_start_pressures = true;
-    }
     model.validate().map_err(|e| e.to_string())?;
     Ok(model)
 }

@@ -25,12 +25,10 @@ pub struct ParamRow<G> {
 }
 
 impl<G> ParamRow<G> {
-    pub fn admits(&self, value: f64) -> bool {
-        value.is_finite() && value >= self.min && value <= self.max
-    }
-
-    pub fn describe_range(&self) -> String {
-        format!("in [{}, {}] {}", self.min, self.max, self.unit)
+    /// A fixed (not tunable) parameter.
+    #[allow(clippy::too_many_arguments)]
+    pub const fn new(name: &'static str, unit: &'static str, default: f64, [min, max]: [f64; 2], description: &'static str, get: fn(&G) -> f64, set: fn(&mut G, f64)) -> Self {
+        ParamRow { name, unit, default, min, max, tunable: false, description, get, set }
     }
 }
 
