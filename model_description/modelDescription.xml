@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{fdc2a077-c55e-f9b7-6798-f81c90570f05}" description="Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load" author="WaterJoint" version="0.1.0" generationTool="WaterJoint" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{3e93a4de-f02d-70ce-2dfa-eb36d2ba62e5}" description="Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load" author="WaterJoint" version="0.1.0" generationTool="WaterJoint" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WaterJoint" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -74,10 +74,10 @@
       <Real unit="N.m" start="0" min="-1e9" max="1e9" nominal="100"/>
     </ScalarVariable>
     <ScalarVariable name="p_S" valueReference="2" description="Supply pressure (absolute); must exceed p_T" causality="input" variability="continuous">
-      <Real unit="Pa" displayUnit="bar" start="2.11e7" min="0" max="1e9" nominal="1e7"/>
+      <Real unit="Pa" displayUnit="bar" start="2.11e7" min="1000" max="1e9" nominal="1e7"/>
     </ScalarVariable>
-    <ScalarVariable name="p_T" valueReference="3" description="Tank pressure (absolute); at least fluid.p_vap" causality="input" variability="continuous">
-      <Real unit="Pa" displayUnit="bar" start="100000" min="0" max="1e9" nominal="100000"/>
+    <ScalarVariable name="p_T" valueReference="3" description="Tank pressure (absolute); at least fluid.p_vap, below p_S" causality="input" variability="continuous">
+      <Real unit="Pa" displayUnit="bar" start="100000" min="1" max="5e8" nominal="100000"/>
     </ScalarVariable>
     <ScalarVariable name="i" valueReference="4" description="Torque-motor current of the pressure servovalve (210 bar at 10 mA); used only when valve_type = 1" causality="input" variability="continuous">
       <Real unit="mA" start="0" min="-1000" max="1000" nominal="10"/>
@@ -181,11 +181,11 @@
     <ScalarVariable name="actuator.D" valueReference="108" description="Vane displacement" causality="parameter" variability="fixed">
       <Real unit="m3/rad" displayUnit="cm3/rad" start="6.2e-5" min="1e-9" max="1" nominal="6.2e-5"/>
     </ScalarVariable>
-    <ScalarVariable name="actuator.theta_min" valueReference="109" description="Lower end of stroke" causality="parameter" variability="fixed">
-      <Real unit="rad" displayUnit="deg" start="-2.35619449" min="-100" max="100" nominal="2.35619449"/>
+    <ScalarVariable name="actuator.theta_min" valueReference="109" description="Lower end of stroke (theta is 0 at mid stroke or inside the stroke)" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="deg" start="-2.35619449" min="-100" max="0" nominal="2.35619449"/>
     </ScalarVariable>
-    <ScalarVariable name="actuator.theta_max" valueReference="110" description="Upper end of stroke" causality="parameter" variability="fixed">
-      <Real unit="rad" displayUnit="deg" start="2.35619449" min="-100" max="100" nominal="2.35619449"/>
+    <ScalarVariable name="actuator.theta_max" valueReference="110" description="Upper end of stroke; above theta_min" causality="parameter" variability="fixed">
+      <Real unit="rad" displayUnit="deg" start="2.35619449" min="0" max="100" nominal="2.35619449"/>
     </ScalarVariable>
     <ScalarVariable name="actuator.V_0" valueReference="111" description="Dead volume per chamber" causality="parameter" variability="fixed">
       <Real unit="m3" displayUnit="L" start="3e-5" min="1e-12" max="10" nominal="3e-5"/>

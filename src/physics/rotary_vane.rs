@@ -5,8 +5,8 @@ crate::element_params! {
     /// The vane actuator's parameters (`actuator.*`).
     pub struct VaneParams = "actuator" {
         d: "D", "m3/rad", 6.2e-5, [1e-9, 1.0], fixed, "Vane displacement";
-        theta_min: "theta_min", "rad", -2.35619449, [-100.0, 100.0], fixed, "Lower end of stroke";
-        theta_max: "theta_max", "rad", 2.35619449, [-100.0, 100.0], fixed, "Upper end of stroke";
+        theta_min: "theta_min", "rad", -2.35619449, [-100.0, 0.0], fixed, "Lower end of stroke (theta is 0 at mid stroke or inside the stroke)";
+        theta_max: "theta_max", "rad", 2.35619449, [0.0, 100.0], fixed, "Upper end of stroke; above theta_min";
         v_0: "V_0", "m3", 3.0e-5, [1e-12, 10.0], fixed, "Dead volume per chamber";
         c_l: "C_L", "m3/(s.Pa)", 5.0e-13, [0.0, 1e-6], fixed, "Cross-vane laminar leakage coefficient";
     }
