@@ -1,9 +1,12 @@
-//! RODAS4 (Hairer & Wanner, Solving ODEs II, §IV.7): a 6-stage, order 4(3),
-//! L-stable, stiffly accurate Rosenbrock method with embedded error control.
+//! Linearly implicit one-step integrators with embedded error control: RODAS4
+//! (Hairer & Wanner, Solving ODEs II, §IV.7; 6 stages, order 4(3)) at tight
+//! tolerances and ROS3P (3 stages, order 3(2)) at loose ones ([`Method::for_tolerance`]);
+//! RODAS3 and ROS34PW2 stay selectable for comparison (`cargo bench --bench methods`).
 //!
 //! It is one-step: everything it carries between calls is (t, y, h) in
 //! [`IntegratorState`], so a saved state continues bit-identically.
-//! See docs/integrator.md for why this is written here rather than taken from a crate.
+//! See docs/integrator.md for why this is written here rather than taken from a crate,
+//! and for the measured error and cost of each method.
 
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -47,13 +50,20 @@ pub struct Tolerances<const N: usize> {
     pub atol: [f64; N],
 }
 
-/// Work counters, accumulated over calls.
+/// Work counters, accumulated over calls. `rhs_evals` counts every evaluation of f,
+/// including the one `rhs_and_jacobian` makes with each Jacobian.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Stats {
     pub rhs_evals: u64,
     pub jac_evals: u64,
     pub accepted: u64,
     pub rejected: u64,
+    /// LU factorisations of the iteration matrix, one per attempted step (a singular one included).
+    #[serde(default)]
+    pub factorizations: u64,
+    /// Forward and back substitutions with a factorisation, one per stage.
+    #[serde(default)]
+    pub solves: u64,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -77,34 +87,162 @@ impl fmt::Display for IntegrationError {
 
 impl std::error::Error for IntegrationError {}
 
-const GAMMA: f64 = 0.25;
-const A: [[f64; 5]; 6] = [
-    [0.0, 0.0, 0.0, 0.0, 0.0],
-    [1.544, 0.0, 0.0, 0.0, 0.0],
-    [0.9466785280815826, 0.2557011698983284, 0.0, 0.0, 0.0],
-    [3.314825187068521, 2.896124015972201, 0.9986419139977817, 0.0, 0.0],
-    [1.221224509226641, 6.019134481288629, 12.53708332932087, -0.687886036105895, 0.0],
-    [1.221224509226641, 6.019134481288629, 12.53708332932087, -0.687886036105895, 1.0],
-];
-const C: [[f64; 5]; 6] = [
-    [0.0, 0.0, 0.0, 0.0, 0.0],
-    [-5.6688, 0.0, 0.0, 0.0, 0.0],
-    [-2.430093356833875, -0.2063599157091915, 0.0, 0.0, 0.0],
-    [-0.1073529058151375, -9.594562251023355, -20.47028614809616, 0.0, 0.0],
-    [7.496443313967647, -10.24680431464352, -33.99990352819905, 11.7089089320616, 0.0],
-    [8.083246795921522, -7.981132988064893, -31.52159432874371, 16.31930543123136, -6.058818238834054],
-];
-/// The solution weights: stiffly accurate, y1 = Y_6 + K_6; the error estimate is K_6.
-const M: [f64; 6] = [1.221224509226641, 6.019134481288629, 12.53708332932087, -0.687886036105895, 1.0, 1.0];
+/// A Rosenbrock method in the transformed form of Hairer & Wanner (IV.7.25), which
+/// needs no products with J: stage i solves
+/// (I/(h·gamma) − J) U_i = f(y + Σ_j a_ij U_j) + Σ_j (c_ij/h) U_j,
+/// then y1 = y + Σ m_i U_i and Σ e_i U_i estimates the local error.
+struct Tableau<const S: usize> {
+    gamma: f64,
+    a: [[f64; S]; S],
+    c: [[f64; S]; S],
+    m: [f64; S],
+    e: [f64; S],
+    /// False where stage i has stage i-1's argument (a rows equal) and reuses its f.
+    new_f: [bool; S],
+    /// Order of the error estimate's leading term (embedded order + 1): 3 or 4.
+    q: u8,
+}
+
+/// RODAS4 (coefficients of `rodas.f`): L-stable, stiffly accurate, y1 = Y_6 + U_6, error U_6.
+const RODAS4: Tableau<6> = Tableau {
+    gamma: 0.25,
+    a: [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [1.544, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.9466785280815826, 0.2557011698983284, 0.0, 0.0, 0.0, 0.0],
+        [3.314825187068521, 2.896124015972201, 0.9986419139977817, 0.0, 0.0, 0.0],
+        [1.221224509226641, 6.019134481288629, 12.53708332932087, -0.687886036105895, 0.0, 0.0],
+        [1.221224509226641, 6.019134481288629, 12.53708332932087, -0.687886036105895, 1.0, 0.0],
+    ],
+    c: [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [-5.6688, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [-2.430093356833875, -0.2063599157091915, 0.0, 0.0, 0.0, 0.0],
+        [-0.1073529058151375, -9.594562251023355, -20.47028614809616, 0.0, 0.0, 0.0],
+        [7.496443313967647, -10.24680431464352, -33.99990352819905, 11.7089089320616, 0.0, 0.0],
+        [8.083246795921522, -7.981132988064893, -31.52159432874371, 16.31930543123136, -6.058818238834054, 0.0],
+    ],
+    m: [1.221224509226641, 6.019134481288629, 12.53708332932087, -0.687886036105895, 1.0, 1.0],
+    e: [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+    new_f: [true; 6],
+    q: 4,
+};
+
+/// RODAS3 (Sandu et al., Atmos. Environ. 31, 1997): order 3(2), L-stable, stiffly
+/// accurate; stage 2 sits at y (a_21 = 0), so 3 evaluations of f for 4 stages.
+const RODAS3: Tableau<4> = Tableau {
+    gamma: 0.5,
+    a: [[0.0; 4], [0.0, 0.0, 0.0, 0.0], [2.0, 0.0, 0.0, 0.0], [2.0, 0.0, 1.0, 0.0]],
+    c: [[0.0; 4], [4.0, 0.0, 0.0, 0.0], [1.0, -1.0, 0.0, 0.0], [1.0, -1.0, -8.0 / 3.0, 0.0]],
+    m: [2.0, 0.0, 1.0, 1.0],
+    e: [0.0, 0.0, 0.0, 1.0],
+    new_f: [true, false, true, true],
+    q: 3,
+};
+
+/// ROS3P (Lang & Verwer, BIT 41, 2001): order 3(2), A-stable but not L-stable
+/// (R(∞) = −0.73); stage 3 shares stage 2's argument, so 2 evaluations of f.
+/// Transformed by scripts/rosenbrock-coefficients.
+const ROS3P: Tableau<3> = Tableau {
+    gamma: 7.88675134594812866e-1,
+    a: [[0.0; 3], [1.26794919243112281, 0.0, 0.0], [1.26794919243112281, 0.0, 0.0]],
+    c: [[0.0; 3], [-1.60769515458673617, 0.0, 0.0], [-3.46410161513775439, -1.73205080756887719, 0.0]],
+    m: [2.0, 5.77350269189625731e-1, 4.22649730810374213e-1],
+    e: [-1.13248654051871178e-1, -4.22649730810374213e-1, 0.0],
+    new_f: [true, true, false],
+    q: 3,
+};
+
+/// ROS34PW2 (Rang & Angermann, BIT 45, 2005): a W-method of order 3(2), L-stable,
+/// stiffly accurate, 4 evaluations of f. Transformed by scripts/rosenbrock-coefficients.
+const ROS34PW2: Tableau<4> = Tableau {
+    gamma: 4.35866521508459004e-1,
+    a: [
+        [0.0; 4],
+        [2.0, 0.0, 0.0, 0.0],
+        [1.41921731745576474, -2.59232211672969726e-1, 0.0, 0.0],
+        [4.18476048231916042, -2.85192017355495930e-1, 2.29428036027904181, 0.0],
+    ],
+    c: [
+        [0.0; 4],
+        [-4.58856072055808362, 0.0, 0.0, 0.0],
+        [-4.18476048231916042, 2.85192017355495930e-1, 0.0, 0.0],
+        [-6.36817920012835792, -6.79562094446683584, 2.87009860433105590, 0.0],
+    ],
+    m: [4.18476048231916042, -2.85192017355495875e-1, 2.29428036027904136, 1.0],
+    e: [2.77749947647968121e-1, -1.40323989517599901, 1.77263012766755068, 0.5],
+    new_f: [true; 4],
+    q: 3,
+};
+
+/// The integration methods; [`integrate_to`] picks one with [`Method::for_tolerance`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    Rodas4,
+    Rodas3,
+    Ros3p,
+    Ros34pw2,
+}
+
+/// From this relative tolerance up, ROS3P replaces RODAS4: at 1e-6 it takes as few steps
+/// (one per 1 ms interval) with a third of the stages and stays far inside the spec's
+/// bounds. Below, its error no longer falls with the tolerance (its estimate misses the
+/// error of the stiff components), so RODAS4 takes over. Figures: docs/integrator.md.
+pub const LOOSE_RTOL: f64 = 1e-6;
+
+impl Method {
+    pub const ALL: [Method; 4] = [Method::Rodas4, Method::Rodas3, Method::Ros3p, Method::Ros34pw2];
+
+    pub fn for_tolerance(rtol: f64) -> Method {
+        if rtol >= LOOSE_RTOL { Method::Ros3p } else { Method::Rodas4 }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Rodas4 => "RODAS4",
+            Method::Rodas3 => "RODAS3",
+            Method::Ros3p => "ROS3P",
+            Method::Ros34pw2 => "ROS34PW2",
+        }
+    }
+}
 
 const FAC_MIN: f64 = 0.2;
 const FAC_MAX: f64 = 6.0;
 const SAFETY: f64 = 0.9;
 const MAX_STEPS_PER_CALL: usize = 1_000_000;
 
-/// Advances `state` to exactly `t_end`. On error, `state` is left at the last
-/// accepted point, which is always finite.
+/// Advances `state` to exactly `t_end` with the method for `tol.rtol`. On error,
+/// `state` is left at the last accepted point, which is always finite.
 pub fn integrate_to<const N: usize, S: OdeSystem<N>>(
+    system: &S,
+    state: &mut IntegratorState<N>,
+    t_end: f64,
+    tol: &Tolerances<N>,
+    stats: &mut Stats,
+) -> Result<(), IntegrationError> {
+    integrate_with(Method::for_tolerance(tol.rtol), system, state, t_end, tol, stats)
+}
+
+/// [`integrate_to`] with a given method.
+pub fn integrate_with<const N: usize, S: OdeSystem<N>>(
+    method: Method,
+    system: &S,
+    state: &mut IntegratorState<N>,
+    t_end: f64,
+    tol: &Tolerances<N>,
+    stats: &mut Stats,
+) -> Result<(), IntegrationError> {
+    match method {
+        Method::Rodas4 => run(&RODAS4, system, state, t_end, tol, stats),
+        Method::Rodas3 => run(&RODAS3, system, state, t_end, tol, stats),
+        Method::Ros3p => run(&ROS3P, system, state, t_end, tol, stats),
+        Method::Ros34pw2 => run(&ROS34PW2, system, state, t_end, tol, stats),
+    }
+}
+
+fn run<const N: usize, const K: usize, S: OdeSystem<N>>(
+    tab: &Tableau<K>,
     system: &S,
     state: &mut IntegratorState<N>,
     t_end: f64,
@@ -132,12 +270,8 @@ pub fn integrate_to<const N: usize, S: OdeSystem<N>>(
             return Err(IntegrationError::StepSizeUnderflow { t: state.t, h });
         }
 
-        let (y_new, err) = rodas4_step(system, &state.y, h, tol, stats);
-        let fac = if err.is_finite() {
-            (SAFETY / err.max(1e-10).powf(0.25)).clamp(FAC_MIN, FAC_MAX)
-        } else {
-            FAC_MIN
-        };
+        let (y_new, err) = step(tab, system, &state.y, h, tol, stats);
+        let fac = step_factor(err, tab.q);
         if err <= 1.0 {
             stats.accepted += 1;
             state.y = y_new;
@@ -159,108 +293,262 @@ pub fn integrate_to<const N: usize, S: OdeSystem<N>>(
     Ok(())
 }
 
-/// One RODAS4 step of size h; returns the new state and its scaled error norm
-/// (infinite if anything became non-finite).
-fn rodas4_step<const N: usize, S: OdeSystem<N>>(
+/// The step-size factor SAFETY·err^(−1/q), clamped to [FAC_MIN, FAC_MAX]. The root is
+/// taken only where the clamp does not decide: at one step per input interval most
+/// errors are far below 1, and a root costs as much as a quarter of the stage solves.
+fn step_factor(err: f64, q: u8) -> f64 {
+    let pow_q = |x: f64| if q == 4 { (x * x) * (x * x) } else { x * x * x };
+    if !(err < pow_q(SAFETY / FAC_MIN)) {
+        FAC_MIN // also for a non-finite error
+    } else if err <= pow_q(SAFETY / FAC_MAX) {
+        FAC_MAX
+    } else {
+        let root = if q == 4 { err.sqrt().sqrt() } else { err.cbrt() };
+        (SAFETY / root).clamp(FAC_MIN, FAC_MAX)
+    }
+}
+
+/// One step of size h; returns the new state and its scaled error norm (infinite if
+/// anything became non-finite). The tableau is a constant, so after inlining the
+/// zero coefficients drop out of the stage sums.
+#[inline(always)]
+fn step<const N: usize, const K: usize, S: OdeSystem<N>>(
+    tab: &Tableau<K>,
     system: &S,
     y: &[f64; N],
     h: f64,
     tol: &Tolerances<N>,
     stats: &mut Stats,
 ) -> ([f64; N], f64) {
-    let (f0, jac) = system.rhs_and_jacobian(y);
+    let (mut f, jac) = system.rhs_and_jacobian(y);
+    stats.rhs_evals += 1;
     stats.jac_evals += 1;
-    let mut g = jac.map(|row| row.map(|v| -v));
-    let inv_hg = 1.0 / (h * GAMMA);
-    for (i, row) in g.iter_mut().enumerate() {
-        row[i] += inv_hg;
-    }
-    let Some(lu) = Lu::factor(g) else {
+    stats.factorizations += 1;
+    let Some(lu) = Lu::iteration_matrix(jac, 1.0 / (h * tab.gamma)) else {
         return (*y, f64::INFINITY);
     };
 
-    let mut k = [[0.0; N]; 6];
-    for stage in 0..6 {
-        let mut y_stage = *y;
-        for (j, kj) in k.iter().enumerate().take(stage) {
-            for i in 0..N {
-                y_stage[i] += A[stage][j] * kj[i];
+    let inv_h = 1.0 / h;
+    let mut u = [[0.0; N]; K];
+    for stage in 0..K {
+        if stage > 0 && tab.new_f[stage] {
+            let mut y_stage = *y;
+            for (&a, uj) in tab.a[stage].iter().zip(&u).take(stage) {
+                if a != 0.0 {
+                    for i in 0..N {
+                        y_stage[i] += a * uj[i];
+                    }
+                }
             }
+            f = system.rhs(&y_stage);
+            stats.rhs_evals += 1;
         }
-        // Stage 1 is at y itself (A[0] = 0), evaluated with the Jacobian.
-        let f = if stage == 0 { f0 } else { system.rhs(&y_stage) };
-        stats.rhs_evals += 1;
         let mut b = f;
-        for (j, kj) in k.iter().enumerate().take(stage) {
-            let c = C[stage][j] / h;
-            for i in 0..N {
-                b[i] += c * kj[i];
+        for (&c, uj) in tab.c[stage].iter().zip(&u).take(stage) {
+            if c != 0.0 {
+                let c = c * inv_h;
+                for i in 0..N {
+                    b[i] += c * uj[i];
+                }
             }
         }
-        lu.solve(&mut b);
-        k[stage] = b;
+        u[stage] = lu.solve(&b);
+        stats.solves += 1;
     }
 
     let mut y_new = *y;
-    for (mj, kj) in M.iter().zip(k.iter()) {
+    let mut e = [0.0; N];
+    for ((&m, &ek), uk) in tab.m.iter().zip(&tab.e).zip(&u) {
         for i in 0..N {
-            y_new[i] += mj * kj[i];
+            if m != 0.0 {
+                y_new[i] += m * uk[i];
+            }
+            if ek != 0.0 {
+                e[i] += ek * uk[i];
+            }
         }
     }
     let mut sum = 0.0;
     for i in 0..N {
         let scale = tol.atol[i] + tol.rtol * y[i].abs().max(y_new[i].abs());
-        let e = k[5][i] / scale;
-        sum += e * e;
+        let r = e[i] / scale;
+        sum += r * r;
     }
     let err = (sum / N as f64).sqrt();
     if err.is_finite() && y_new.iter().all(|v| v.is_finite()) { (y_new, err) } else { (*y, f64::INFINITY) }
 }
 
-/// Dense LU factorisation with partial pivoting, on the stack. nalgebra's LU
-/// needs typenum bounds that do not compose with a const-generic N, and the
-/// system is tiny (6 x 6), so this is the simpler tool here.
+/// Dense LU factorisation P·A = L·U with partial pivoting, on the stack. nalgebra's LU
+/// needs typenum bounds that do not compose with a const-generic N, and the system is
+/// tiny (6 or 10 states), so this is the simpler tool here. It keeps the reciprocals of
+/// U's diagonal and the row permutation as a gather, so a solve has no division and
+/// no serial chain of swaps.
 struct Lu<const N: usize> {
+    /// L below the diagonal (unit diagonal implied), U on and above it; rows in pivoted order.
     lu: [[f64; N]; N],
-    pivot: [usize; N],
+    inv_diag: [f64; N],
+    /// Row i of P·A is row perm[i] of A.
+    perm: [usize; N],
 }
 
 impl<const N: usize> Lu<N> {
-    fn factor(mut a: [[f64; N]; N]) -> Option<Self> {
-        let mut pivot = [0usize; N];
-        for col in 0..N {
-            let p = (col..N).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))?;
-            if !(a[p][col].abs() > 0.0) || !a[p][col].is_finite() {
-                return None;
+    /// Factors I·d − J, built in the factorisation's own storage (no copy of the matrix).
+    /// `None` if a pivot is zero or not finite.
+    fn iteration_matrix(jac: [[f64; N]; N], d: f64) -> Option<Self> {
+        let mut lu = Lu { lu: jac, inv_diag: [0.0; N], perm: std::array::from_fn(|i| i) };
+        for (i, row) in lu.lu.iter_mut().enumerate() {
+            for (j, v) in row.iter_mut().enumerate() {
+                *v = if i == j { d - *v } else { -*v };
             }
-            a.swap(col, p);
-            pivot[col] = p;
+        }
+        lu.factor().then_some(lu)
+    }
+
+    fn factor(&mut self) -> bool {
+        let a = &mut self.lu;
+        for col in 0..N {
+            let mut p = col;
+            let mut best = a[col][col].abs();
+            for (row, r) in a.iter().enumerate().skip(col + 1) {
+                if r[col].abs() > best {
+                    best = r[col].abs();
+                    p = row;
+                }
+            }
+            if !(best > 0.0 && best.is_finite()) {
+                return false;
+            }
+            // Swapping a row with itself still costs a round trip through memory.
+            if p != col {
+                a.swap(col, p);
+                self.perm.swap(col, p);
+            }
             let inv = 1.0 / a[col][col];
-            for row in col + 1..N {
-                let factor = a[row][col] * inv;
-                a[row][col] = factor;
-                for k in col + 1..N {
-                    a[row][k] -= factor * a[col][k];
+            self.inv_diag[col] = inv;
+            let pivot_row = a[col];
+            for row in a.iter_mut().skip(col + 1) {
+                // Jacobians are sparse: most multipliers are zero.
+                if row[col] != 0.0 {
+                    let factor = row[col] * inv;
+                    row[col] = factor;
+                    for k in col + 1..N {
+                        row[k] -= factor * pivot_row[k];
+                    }
                 }
             }
         }
-        Some(Lu { lu: a, pivot })
+        true
     }
 
-    fn solve(&self, b: &mut [f64; N]) {
-        for col in 0..N {
-            b.swap(col, self.pivot[col]);
-        }
-        for row in 0..N {
+    fn solve(&self, b: &[f64; N]) -> [f64; N] {
+        let mut x: [f64; N] = std::array::from_fn(|i| b[self.perm[i]]);
+        for row in 1..N {
+            let mut s = x[row];
             for k in 0..row {
-                b[row] -= self.lu[row][k] * b[k];
+                s -= self.lu[row][k] * x[k];
             }
+            x[row] = s;
         }
         for row in (0..N).rev() {
+            let mut s = x[row];
             for k in row + 1..N {
-                b[row] -= self.lu[row][k] * b[k];
+                s -= self.lu[row][k] * x[k];
             }
-            b[row] /= self.lu[row][row];
+            x[row] = s * self.inv_diag[row];
         }
+        x
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A stiff nonlinear test problem (Robertson-like scaling kept mild so every method converges).
+    struct Stiff;
+    impl OdeSystem<3> for Stiff {
+        fn rhs(&self, y: &[f64; 3]) -> [f64; 3] {
+            [-0.04 * y[0] + 10.0 * y[1] * y[2], 0.04 * y[0] - 10.0 * y[1] * y[2] - 300.0 * y[1] * y[1], 300.0 * y[1] * y[1]]
+        }
+        fn jacobian(&self, y: &[f64; 3]) -> [[f64; 3]; 3] {
+            [
+                [-0.04, 10.0 * y[2], 10.0 * y[1]],
+                [0.04, -10.0 * y[2] - 600.0 * y[1], -10.0 * y[1]],
+                [0.0, 600.0 * y[1], 0.0],
+            ]
+        }
+    }
+
+    /// Fixed steps of h (tolerances so loose that no step is rejected) from 0 to 1.
+    fn fixed_steps(method: Method, h: f64) -> ([f64; 3], Stats) {
+        let mut stats = Stats::default();
+        let mut state = IntegratorState { t: 0.0, y: [1.0, 0.0, 0.0], h };
+        let tol = Tolerances { rtol: 0.5, atol: [1e3; 3] };
+        let n = (1.0 / h).round() as usize;
+        for k in 1..=n {
+            state.h = h;
+            integrate_with(method, &Stiff, &mut state, k as f64 * h, &tol, &mut stats).unwrap();
+        }
+        (state.y, stats)
+    }
+
+    #[test]
+    fn each_method_converges_at_its_order() {
+        let (reference, _) = fixed_steps(Method::Rodas4, 1.0 / 4096.0);
+        for (method, order) in [(Method::Rodas4, 4.0), (Method::Rodas3, 3.0), (Method::Ros3p, 3.0), (Method::Ros34pw2, 3.0)] {
+            let err = |h: f64| {
+                let (y, _) = fixed_steps(method, h);
+                y.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
+            };
+            let observed = (err(1.0 / 32.0) / err(1.0 / 64.0)).log2();
+            assert!((observed - order).abs() < 0.4, "{}: observed order {observed:.2}, expected {order}", method.name());
+        }
+    }
+
+    #[test]
+    fn counters_follow_the_stages() {
+        for (method, stages, evals) in [(Method::Rodas4, 6, 6), (Method::Rodas3, 4, 3), (Method::Ros3p, 3, 2), (Method::Ros34pw2, 4, 4)] {
+            let (_, s) = fixed_steps(method, 1.0 / 16.0);
+            let steps = s.accepted + s.rejected;
+            assert_eq!((s.accepted, s.rejected), (16, 0), "{}", method.name());
+            assert_eq!(s.jac_evals, steps);
+            assert_eq!(s.factorizations, steps);
+            assert_eq!(s.solves, stages * steps, "{}", method.name());
+            assert_eq!(s.rhs_evals, evals * steps, "{}", method.name());
+        }
+    }
+
+    #[test]
+    fn step_factor_is_the_clamped_root() {
+        for q in [3u8, 4] {
+            for err in [0.0, 1e-12, 1e-4, 3e-3, 0.01, 0.5, 1.0, 2.0, 50.0, 100.0, 1e6, f64::INFINITY, f64::NAN] {
+                let root = if q == 4 { err.sqrt().sqrt() } else { err.cbrt() };
+                let expected = if err.is_finite() { (SAFETY / root).clamp(FAC_MIN, FAC_MAX) } else { FAC_MIN };
+                assert_eq!(step_factor(err, q), expected, "q {q}, err {err}");
+            }
+        }
+    }
+
+    #[test]
+    fn stats_without_the_new_counters_still_read() {
+        let old = r#"{"rhs_evals":12,"jac_evals":2,"accepted":2,"rejected":0}"#;
+        let s: Stats = serde_json::from_str(old).unwrap();
+        assert_eq!(s, Stats { rhs_evals: 12, jac_evals: 2, accepted: 2, rejected: 0, factorizations: 0, solves: 0 });
+    }
+
+    #[test]
+    fn lu_solves_with_pivoting() {
+        // The first pivot is 0: a row exchange is needed from the start.
+        let a = [[0.0, 2.0, 1.0, 0.5], [1.0, 1.0, 0.0, 3.0], [4.0, -1.0, 2.0, 0.0], [-2.0, 0.5, 5.0, 1.0]];
+        let x = [1.0, -2.0, 0.5, 3.0];
+        let b: [f64; 4] = std::array::from_fn(|i| (0..4).map(|j| a[i][j] * x[j]).sum());
+        // I·0 − (−A) = A
+        let lu = |a: [[f64; 4]; 4]| Lu::iteration_matrix(a.map(|r| r.map(|v| -v)), 0.0);
+        let solved = lu(a).unwrap().solve(&b);
+        for (s, e) in solved.iter().zip(&x) {
+            assert!((s - e).abs() < 1e-14, "{solved:?}");
+        }
+        let singular = [[1.0, 2.0, 0.0, 0.0], [2.0, 4.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
+        assert!(lu(singular).is_none());
     }
 }

@@ -630,6 +630,11 @@ impl Instance {
 
     pub fn terminate(&mut self) -> Status {
         self.phase = Phase::Terminated;
+        // The work counters, for benches/fmu_step_bench.c (a master sees no other way to them).
+        if let Some(s) = self.model.joint.as_ref().map(|p| match p { Plant::Flow(j) => j.stats, Plant::Pressure(j) => j.stats }) {
+            let line = format!("integrator statistics: accepted={} rejected={} rhs={} jacobians={} factorizations={} solves={}", s.accepted, s.rejected, s.rhs_evals, s.jac_evals, s.factorizations, s.solves);
+            self.log(Status::Ok, CAT_EVENTS, &line);
+        }
         self.log(Status::Ok, CAT_EVENTS, "terminated");
         Status::Ok
     }
