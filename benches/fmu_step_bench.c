@@ -10,7 +10,7 @@
  * Built with -DWITH_CVODE it also times a CVODE peer (cvode_peer.c) advanced as a
  * Modelica tool's FMU is: CVodeReInit at every input change, BDF, dense LU with the
  * analytic Jacobian. Repetitions are interleaved across FMUs, scenarios and
- * tolerances; the table gives the median and range of ns per 1 ms step.
+ * tolerances; the table gives the median and range of CPU ns per 1 ms step.
  *
  *   fmu_step_bench [--check] [--reps N] [--tol T]... [--only SCENARIO] --vectors DIR LABEL=FMU_DIR...
  *
@@ -272,9 +272,11 @@ typedef struct {
     double dtheta, domega, dp; /* largest deviations from the vector (flow scenarios) */
 } Result;
 
+/* The thread's CPU time: on a machine shared with other jobs, time spent descheduled
+ * is left out (cache and core sharing still show as spread). */
 static double now(void) {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -487,8 +489,8 @@ int main(int argc, char **argv) {
                 }
 
     int failures = 0;
-    printf("%-22s %5s %-8s %21s %7s %6s %6s %6s %6s %6s %9s %9s\n", check ? "scenario" : "scenario", "rtol", "impl",
-           check ? "" : "ns/step med [range]", check ? "" : "xCVODE", "acc", "rej", "rhs", "jac", "LU", "dtheta", "dp [Pa]");
+    printf("%-22s %5s %-8s %21s %7s %6s %6s %6s %6s %6s %6s %9s %9s\n", "scenario", "rtol", "impl", check ? "" : "ns/step med [range]",
+           check ? "" : "xCVODE", "acc", "rej", "rhs", "jac", "LU", "solves", "dtheta", "dp [Pa]");
     for (int s = 0; s < N_SCEN; s++)
         for (int t = 0; t < n_tols && selected[s]; t++) {
             double ref = 0.0;
@@ -497,7 +499,7 @@ int main(int argc, char **argv) {
                 if (i == n_fmus && !scen[s].flow) continue;
                 const Result *r = &last[s][t][i];
                 const char *label = i < n_fmus ? fmus[i].label : "cvode";
-                char timing[64] = "", ratio[16] = "", acc[16] = "n/a", rej[16] = "", rhs[16] = "", jac[16] = "", lu[16] = "";
+                char timing[64] = "", ratio[16] = "", acc[16] = "n/a", rej[16] = "", rhs[16] = "", jac[16] = "", lu[16] = "", sol[16] = "";
                 if (!check) {
                     double med = median(ns[s][t][i], reps);
                     snprintf(timing, sizeof timing, "%7.0f [%.0f-%.0f]", med, ns[s][t][i][0], ns[s][t][i][reps - 1]);
@@ -510,12 +512,13 @@ int main(int argc, char **argv) {
                     snprintf(rhs, sizeof rhs, "%.2f", r->counts.rhs / n);
                     snprintf(jac, sizeof jac, "%.3f", r->counts.jacobians / n);
                     snprintf(lu, sizeof lu, "%.3f", r->counts.factorizations / n);
+                    snprintf(sol, sizeof sol, "%.2f", r->counts.solves / n);
                 }
                 char dth[16], dp[16];
                 snprintf(dth, sizeof dth, "%.2e", r->dtheta);
                 snprintf(dp, sizeof dp, "%.2e", r->dp);
-                printf("%-22s %5.0e %-8s %21s %7s %6s %6s %6s %6s %6s %9s %9s\n", scen[s].name, tols[t], label, timing, ratio, acc, rej, rhs,
-                       jac, lu, dth, dp);
+                printf("%-22s %5.0e %-8s %21s %7s %6s %6s %6s %6s %6s %6s %9s %9s\n", scen[s].name, tols[t], label, timing, ratio, acc, rej, rhs,
+                       jac, lu, sol, dth, dp);
                 if (check && i < n_fmus) {
                     const char *why = implausible(r);
                     if (!why && scen[s].flow) why = out_of_bounds(r, &scen[s], tols[t]);
@@ -527,8 +530,8 @@ int main(int argc, char **argv) {
             }
         }
     if (!check)
-        printf("ns per 1 ms step incl. fmi2SetReal/fmi2DoStep/fmi2GetReal; median [min-max] of %d interleaved repetitions; "
-               "counts per 1 ms step (cvode: steps, failed steps, f evaluations, Jacobians, linear-solver setups)\n", reps);
+        printf("CPU ns per 1 ms step incl. fmi2SetReal/fmi2DoStep/fmi2GetReal; median [min-max] of %d interleaved repetitions; "
+               "counts per 1 ms step (cvode: steps, failed steps, f evaluations, Jacobians, linear-solver setups, Newton iterations)\n", reps);
     if (check) printf(failures ? "check: %d failure(s)\n" : "check: counts present and plausible, conformance bounds met\n", failures);
     return failures ? 1 : 0;
 }
