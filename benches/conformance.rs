@@ -1,6 +1,7 @@
 //! Speed of the four conformance scenarios: simulated seconds per wall second
 //! and right-hand-side evaluations per simulated second, at the default
-//! tolerance and at 1e-8. Medians of repeated runs, all in this one process.
+//! tolerance and at 1e-8, with the method the tolerance selects. Medians of
+//! repeated runs, all in this one process.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -54,7 +55,7 @@ fn pressure_joint_speed() -> f64 {
 }
 
 fn main() {
-    println!("{:<24} {:>8} {:>16} {:>18} {:>12}", "scenario", "rtol", "x real time", "RHS evals/sim s", "median ms");
+    println!("{:<24} {:>8} {:>8} {:>16} {:>18} {:>12}", "scenario", "rtol", "method", "x real time", "RHS evals/sim s", "median ms");
     let mut worst = [f64::INFINITY; 2];
     for name in VECTORS {
         let table = common::load_vector(name);
@@ -64,7 +65,8 @@ fn main() {
             let (_, sim, rhs) = runs[0];
             let speed = sim / wall;
             worst[slot] = worst[slot].min(speed);
-            println!("{name:<24} {rtol:>8.0e} {speed:>16.0} {:>18.0} {:>12.3}", rhs as f64 / sim, wall * 1e3);
+            let method = waterjoint::integrator::Method::for_tolerance(rtol).name();
+            println!("{name:<24} {rtol:>8.0e} {method:>8} {speed:>16.0} {:>18.0} {:>12.3}", rhs as f64 / sim, wall * 1e3);
         }
     }
     println!(
