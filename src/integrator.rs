@@ -185,9 +185,10 @@ pub enum Method {
 }
 
 /// From this relative tolerance up, ROS3P replaces RODAS4: at 1e-6 it takes as few steps
-/// (one per 1 ms interval) with a third of the stages and stays far inside the spec's
-/// bounds. Below, its error no longer falls with the tolerance (its estimate misses the
-/// error of the stiff components), so RODAS4 takes over. Figures: docs/integrator.md.
+/// (one per 1 ms interval) with half the stages and a third of the f evaluations, and
+/// stays far inside the spec's bounds. Below, its error no longer falls with the
+/// tolerance (its estimate misses the error of the stiff components), so RODAS4 takes
+/// over. Figures: docs/integrator.md.
 pub const LOOSE_RTOL: f64 = 1e-6;
 
 impl Method {
