@@ -455,7 +455,7 @@ fn cases() -> Vec<Case> {
             s(fmi2SetReal(f.c, vrs.as_ptr(), 2, [0.5, f64::NAN].as_ptr()))
         })
         .check(check_u_untouched),
-        case(StepComplete, "fmi2SetReal", "input p_S = -1 below its min 0", s(Error), &["p_S = -1", "in [0, 1000000000] Pa"], |f| s(set1(f, vr("p_S"), -1.0)))
+        case(StepComplete, "fmi2SetReal", "input p_S = -1 below its min 0", s(Error), &["p_S = -1", "in [1000, 1000000000] Pa"], |f| s(set1(f, vr("p_S"), -1.0)))
             .check(|f| assert_eq!(f.get("p_S"), 211e5)),
         // ---- out-of-range parameters: error at fmi2ExitInitializationMode -----------
         case(Init, "fmi2ExitInitializationMode", "valve.f_n = -1", s(Error), &["valve.f_n = -1", "out of range", "in [0.01, 100000] Hz"], |f| {
@@ -466,7 +466,7 @@ fn cases() -> Vec<Case> {
             s(exit_with(f, &[("friction.b_v", -5.0)]))
         }),
         case(Init, "fmi2ExitInitializationMode", "theta_min >= theta_max", s(Error), &["actuator.theta_min", "< actuator.theta_max"], |f| {
-            s(exit_with(f, &[("actuator.theta_min", 3.0)]))
+            s(exit_with(f, &[("actuator.theta_min", 0.0), ("actuator.theta_max", 0.0)]))
         }),
         case(Init, "fmi2ExitInitializationMode", "p_T below fluid.p_vap", s(Error), &["p_T = 1000", "fluid.p_vap"], |f| s(exit_with(f, &[("p_T", 1000.0)]))),
         case(Init, "fmi2ExitInitializationMode", "p_S not above p_T", s(Error), &["p_S", "> p_T"], |f| s(exit_with(f, &[("p_S", 1e5)]))),

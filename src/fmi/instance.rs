@@ -148,11 +148,12 @@ impl Instance {
 
     pub fn terminate(&mut self) -> Status {
         self.phase = Phase::Terminated;
+        // The work counters, for benches/fmu_step_bench.c (a master sees no other way to them).
         if let Some(joint) = &self.model.joint {
             let s = joint.get().stats();
             let message = format!(
-                "integrator statistics: accepted={} rejected={} rhs={} jacobians={}",
-                s.accepted, s.rejected, s.rhs_evals, s.jac_evals
+                "integrator statistics: accepted={} rejected={} rhs={} jacobians={} factorizations={} solves={}",
+                s.accepted, s.rejected, s.rhs_evals, s.jac_evals, s.factorizations, s.solves
             );
             self.logger.log(Status::Ok, CAT_EVENTS, &message);
         }

@@ -7,7 +7,7 @@ pub mod pressure_rotary;
 pub mod rotary;
 pub mod rotary_model;
 
-use crate::integrator::{self, IntegrationError, IntegratorState, OdeSystem, Stats, Tolerances};
+use crate::integrator::{self, IntegrationError, IntegratorState, Method, OdeSystem, Stats, Tolerances};
 use crate::physics::ParamError;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
@@ -130,15 +130,21 @@ impl<A: Assembly<N>, const N: usize> Joint<A, N> {
         self.state.t
     }
 
-    /// Integrates with the current inputs held, to exactly `t_end`.
+    /// Integrates with the current inputs held, to exactly `t_end`, by the method that
+    /// suits the tolerance.
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), IntegrationError> {
+        self.advance_with(Method::for_tolerance(self.rtol), t_end)
+    }
+
+    /// [`Joint::advance_to`] by a given method.
+    pub fn advance_with(&mut self, method: Method, t_end: f64) -> Result<(), IntegrationError> {
         if let Some(m) = self.motion {
             self.state.y[A::POSITION] = m.position;
             self.state.y[A::VELOCITY] = m.velocity;
         }
         let held = Held::<A, N> { params: &self.params, inputs: self.inputs, imposed_velocity: self.motion.map(|m| m.velocity) };
         let tol = Tolerances { rtol: self.rtol, atol: A::scales(&self.params, &self.inputs).map(|s| s * self.rtol) };
-        integrator::integrate_to(&held, &mut self.state, t_end, &tol, &mut self.stats)
+        integrator::integrate_with(method, &held, &mut self.state, t_end, &tol, &mut self.stats)
     }
 
     pub fn outputs(&self) -> A::Outputs {
