@@ -626,6 +626,25 @@ fn cases() -> Vec<Case> {
             joint.params.valve.f_n = -1.0;
             deserialize_expect(f, &snap.to_bytes())
         }),
+        case(StepComplete, "fmi2DeSerializeFMUstate", "forged: theta 10 rad, beyond the stops", s(Error), &["theta = 10", "chamber volume"], |f| {
+            let mut snap = Snapshot::from_bytes(&valid_state_bytes()).unwrap();
+            let Some(RunningJoint::Flow(joint)) = snap.model.joint.as_mut() else { panic!("a flow joint") };
+            joint.state.y[4] = 10.0;
+            deserialize_expect(f, &snap.to_bytes())
+        }),
+        case(StepComplete, "fmi2DeSerializeFMUstate", "forged: p_A 1e12 Pa", s(Error), &["p_A = 1000000000000", "outside"], |f| {
+            let mut snap = Snapshot::from_bytes(&valid_state_bytes()).unwrap();
+            let Some(RunningJoint::Flow(joint)) = snap.model.joint.as_mut() else { panic!("a flow joint") };
+            joint.state.y[2] = 1e12;
+            deserialize_expect(f, &snap.to_bytes())
+        }),
+        case(StepComplete, "fmi2DeSerializeFMUstate", "forged: p_S below p_T", s(Error), &["p_S = 50000", "> p_T"], |f| {
+            let mut snap = Snapshot::from_bytes(&valid_state_bytes()).unwrap();
+            snap.model.model.inputs.p_s = 5e4;
+            let Some(RunningJoint::Flow(joint)) = snap.model.joint.as_mut() else { panic!("a flow joint") };
+            joint.inputs.p_s = 5e4;
+            deserialize_expect(f, &snap.to_bytes())
+        }),
         case(StepComplete, "fmi2DeSerializeFMUstate", "checksummed garbage payload", s(Error), &["unreadable"], |f| {
             deserialize_expect(f, &waterjoint::fmi::saved_state::frame_state(STATE_FORMAT_VERSION, b"{\"phase\": 17, \"model\": [}"))
         }),

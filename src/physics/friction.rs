@@ -13,11 +13,18 @@ crate::element_params! {
 }
 
 impl FrictionParams {
-    /// Friction torque against omega and d(torque)/d(omega).
+    /// Friction torque against omega and d(torque)/d(omega). The exponential and the tanh
+    /// are evaluated only where they act (Stribeck peak above Coulomb; any dry friction).
     #[inline(always)]
     pub fn torque(&self, omega: f64) -> (f64, f64) {
+        if self.b_c == 0.0 && self.b_s == 0.0 {
+            return (self.b_v * omega, self.b_v);
+        }
         let s = (omega / self.omega_reg).tanh();
         let ds = (1.0 - s * s) / self.omega_reg;
+        if self.b_s == self.b_c {
+            return (self.b_v * omega + s * self.b_c, self.b_v + ds * self.b_c);
+        }
         let e = (-omega.abs() / self.omega_s).exp();
         let de = -omega.signum() / self.omega_s * e;
         let coulomb = self.b_c + (self.b_s - self.b_c) * e;

@@ -12,9 +12,12 @@ crate::element_params! {
 }
 
 impl LoadParams {
-    /// Gravity torque and its derivative d/dtheta.
+    /// Gravity torque and its derivative d/dtheta (no trigonometry for a balanced link).
     #[inline(always)]
     pub fn gravity(&self, theta: f64) -> (f64, f64) {
+        if self.m_x == 0.0 && self.m_y == 0.0 {
+            return (0.0, 0.0);
+        }
         let (sin, cos) = theta.sin_cos();
         (self.m_x * sin + self.m_y * cos, self.m_x * cos - self.m_y * sin)
     }
