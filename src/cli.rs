@@ -1,11 +1,12 @@
 //! The `waterjoint` command line, kept thin: parse, call the library, report.
 
+use crate::atomic_file::{self, is_within, same_file, AtomicDir};
 use crate::joint::{Joint, DEFAULT_TOLERANCE};
 use crate::physics::{InitialState, ParamError, Params, PRESETS};
-use crate::simulate::{simulate_table, INPUT_OPTIONAL, INPUT_REQUIRED};
-use crate::table::Table;
+use crate::simulate::{self as sim, INPUT_OPTIONAL, INPUT_REQUIRED};
+use crate::table::{show, InputError, Table, TableReader, TableWriter};
 use clap::{Parser, Subcommand};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -28,11 +29,17 @@ enum Command {
         /// Parameter or initial value, NAME=VALUE (e.g. load.M_x=0, theta_0=0.5).
         #[arg(long = "set", value_name = "NAME=VALUE")]
         settings: Vec<String>,
-        #[arg(long, default_value_t = DEFAULT_TOLERANCE)]
+        #[arg(long, default_value_t = DEFAULT_TOLERANCE, allow_negative_numbers = true)]
         tolerance: f64,
         /// Output step in seconds.
-        #[arg(long, default_value_t = 1e-3)]
+        #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
         step: f64,
+        /// Most output rows a run may write (refused before it starts).
+        #[arg(long, default_value_t = sim::DEFAULT_MAX_ROWS, allow_negative_numbers = true)]
+        max_rows: f64,
+        /// Most simulated seconds a run may take (refused before it starts).
+        #[arg(long, default_value_t = sim::DEFAULT_MAX_TIME, allow_negative_numbers = true)]
+        max_time: f64,
     },
     /// Diagnose a test-rig recording: where it differs from the model, which physics is missing, fitted.
     Diagnose {
@@ -119,18 +126,61 @@ pub fn configure(preset: &str, settings: &[String]) -> Result<(Params, crate::ph
     Ok((params, supply, init))
 }
 
-fn write_file(path: &std::path::Path, content: &str) -> Result<(), ExitCode> {
-    std::fs::write(path, content).map_err(|e| {
-        eprintln!("error: cannot write {}: {e}", path.display());
-        ExitCode::from(EXIT_FAILED)
-    })
+fn write_file(path: &Path, content: &str) -> Result<(), ExitCode> {
+    atomic_file::write(path, content).map_err(|e| cannot_write(path, e))
+}
+
+fn cannot_write(path: &Path, e: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: cannot write {}: {e} ({} is left as it was)", path.display(), path.display());
+    ExitCode::from(EXIT_FAILED)
+}
+
+/// Refuses an output that is also an input (it would be destroyed while being read, or
+/// replaced by the other output), naming both; checked before any work.
+fn distinct(output: (&str, &Path), other: (&str, &Path)) -> Result<(), ExitCode> {
+    if same_file(output.1, other.1) {
+        return Err(bad_input(format!(
+            "{} {} and {} {} are the same file: refusing to overwrite it; choose another {}",
+            output.0,
+            output.1.display(),
+            other.0,
+            other.1.display(),
+            output.0
+        )));
+    }
+    Ok(())
+}
+
+/// Refuses a report directory that holds `input` (replacing the directory would delete
+/// it), is a file, or holds files no report writes (they would go with the old report).
+fn replaceable_dir(flag: &str, dir: &Path, inputs: &[(&str, &Path)], known: &[&str]) -> Result<(), ExitCode> {
+    for (what, path) in inputs {
+        if is_within(path, dir) {
+            return Err(bad_input(format!(
+                "{flag} {} contains {what} {}: the directory is replaced as a whole; choose another {flag}",
+                dir.display(),
+                path.display()
+            )));
+        }
+    }
+    if dir.exists() && !dir.is_dir() {
+        return Err(bad_input(format!("{flag} {}: is not a directory", dir.display())));
+    }
+    match atomic_file::foreign_entries(dir, known) {
+        Ok(foreign) if foreign.is_empty() => Ok(()),
+        Ok(foreign) => Err(bad_input(format!(
+            "{flag} {} holds files it does not write ({}): it is replaced as a whole; choose a new or empty directory",
+            dir.display(),
+            foreign.join(", ")
+        ))),
+        Err(e) => Err(bad_input(format!("{flag} {}: {e}", dir.display()))),
+    }
 }
 
 /// Writes a generated recording and, if asked, what it conceals.
-fn write_recording(table: &Table, concealed: &crate::diagnose::record::Truth, out: &std::path::Path, truth: Option<&std::path::Path>) -> ExitCode {
+fn write_recording(table: &Table, concealed: &crate::diagnose::record::Truth, out: &Path, truth: Option<&Path>) -> ExitCode {
     if let Err(e) = table.write(out) {
-        eprintln!("error: cannot write {}: {e}", out.display());
-        return ExitCode::from(EXIT_FAILED);
+        return cannot_write(out, e);
     }
     if let Some(path) = truth {
         if let Err(code) = write_file(path, &serde_json::to_string_pretty(concealed).expect("serializable")) {
@@ -162,7 +212,7 @@ fn effect_by_id<E: Copy>(id: &str, all: &[E], id_of: impl Fn(E) -> &'static str)
     })
 }
 
-fn record_valve(effect: &str, params: &[String], seed: u64, out: &std::path::Path, truth: Option<&std::path::Path>, duration: f64) -> ExitCode {
+fn record_valve(effect: &str, params: &[String], seed: u64, out: &Path, truth: Option<&Path>, duration: f64) -> ExitCode {
     use crate::diagnose::valve::{record_valve, ValveEffect};
     let effect = match effect_by_id(effect, &ValveEffect::ALL, |e| e.id()) {
         Ok(e) => e,
@@ -186,8 +236,11 @@ fn record_valve(effect: &str, params: &[String], seed: u64, out: &std::path::Pat
     }
 }
 
-fn record(preset: &str, effect: &str, params: &[String], seed: u64, out: &std::path::Path, truth: Option<&std::path::Path>, duration: f64) -> ExitCode {
+fn record(preset: &str, effect: &str, params: &[String], seed: u64, out: &Path, truth: Option<&Path>, duration: f64) -> ExitCode {
     use crate::diagnose::effects::Effect;
+    if let Some(Err(code)) = truth.map(|truth| distinct(("--truth", truth), ("--out", out))) {
+        return code;
+    }
     if !(duration.is_finite() && duration >= 1.0 && duration <= 3600.0) {
         return bad_input(format!("--duration {duration}: must be between 1 and 3600 s"));
     }
@@ -224,13 +277,14 @@ fn record(preset: &str, effect: &str, params: &[String], seed: u64, out: &std::p
     }
 }
 
-/// Writes the JSON result and the report of a diagnosis, if asked.
+/// Writes the JSON result and the report of a diagnosis, if asked: the report is built
+/// beside `report` and swapped in, so no file of an earlier report stays.
 fn write_outputs(
-    recording: &std::path::Path,
+    recording: &Path,
     result: &impl serde::Serialize,
-    json: Option<&std::path::Path>,
-    report: Option<&std::path::Path>,
-    write_report: impl Fn(&std::path::Path, &str) -> Result<(), String>,
+    json: Option<&Path>,
+    report: Option<&Path>,
+    write_report: impl Fn(&Path, &str) -> Result<(), String>,
 ) -> ExitCode {
     if let Some(path) = json {
         if let Err(code) = write_file(path, &serde_json::to_string_pretty(result).expect("serializable")) {
@@ -239,9 +293,16 @@ fn write_outputs(
     }
     if let Some(dir) = report {
         let name = recording.file_name().map_or_else(|| recording.display().to_string(), |n| n.to_string_lossy().into_owned());
-        if let Err(e) = write_report(dir, &name) {
-            eprintln!("error: {e}");
+        let built = match AtomicDir::create(dir) {
+            Ok(b) => b,
+            Err(e) => return cannot_write(dir, e),
+        };
+        if let Err(e) = write_report(built.path(), &name) {
+            eprintln!("error: {e} ({} is left as it was)", dir.display());
             return ExitCode::from(EXIT_FAILED);
+        }
+        if let Err(e) = built.commit() {
+            return cannot_write(dir, e);
         }
         println!("report: {}", dir.join("index.html").display());
     }
@@ -270,7 +331,7 @@ fn configure_valve(settings: &[String]) -> Result<crate::pressure_valve::PvParam
     Ok(valve)
 }
 
-fn diagnose_valve(recording: &std::path::Path, preset: Option<&str>, settings: &[String], report: Option<&std::path::Path>, json: Option<&std::path::Path>) -> ExitCode {
+fn diagnose_valve(recording: &Path, preset: Option<&str>, settings: &[String], report: Option<&Path>, json: Option<&Path>) -> ExitCode {
     use crate::diagnose::report::write_valve_report;
     use crate::diagnose::valve::{diagnose_valve, GainRecording, VALVE_PRESET};
     if let Some(other) = preset.filter(|p| *p != VALVE_PRESET) {
@@ -295,10 +356,29 @@ fn diagnose_valve(recording: &std::path::Path, preset: Option<&str>, settings: &
     write_outputs(recording, &result, json, report, |dir, name| write_valve_report(dir, &result, name))
 }
 
-fn diagnose(recording: &std::path::Path, preset: Option<&str>, settings: &[String], report: Option<&std::path::Path>, json: Option<&std::path::Path>) -> ExitCode {
-    use crate::diagnose::{diagnose, recording::Recording, report::write_report, Settings};
-    if crate::diagnose::valve::GainRecording::is_gain_recording(recording) {
-        return diagnose_valve(recording, preset, settings, report, json);
+/// Refuses outputs that would overwrite the recording or each other, before any work.
+fn check_diagnose_outputs(recording: &Path, report: Option<&Path>, json: Option<&Path>) -> Result<(), ExitCode> {
+    if let Some(json) = json {
+        distinct(("--json", json), ("the recording", recording))?;
+    }
+    if let Some(dir) = report {
+        let mut inputs = vec![("the recording", recording)];
+        inputs.extend(json.map(|j| ("--json", j)));
+        replaceable_dir("--report", dir, &inputs, crate::diagnose::report::REPORT_FILES)?;
+    }
+    Ok(())
+}
+
+fn diagnose(recording: &Path, preset: Option<&str>, settings: &[String], report: Option<&Path>, json: Option<&Path>) -> ExitCode {
+    use crate::diagnose::recording::{Kind, Recording};
+    use crate::diagnose::{diagnose, report::write_report, Settings};
+    if let Err(code) = check_diagnose_outputs(recording, report, json) {
+        return code;
+    }
+    match Kind::of_file(recording) {
+        Ok(Kind::ValveBench) => return diagnose_valve(recording, preset, settings, report, json),
+        Ok(Kind::Joint) => {}
+        Err(e) => return bad_input(e),
     }
     let (params, supply, _) = match configure(preset.unwrap_or("maestro_water"), settings) {
         Ok(c) => c,
@@ -316,19 +396,161 @@ fn diagnose(recording: &std::path::Path, preset: Option<&str>, settings: &[Strin
     write_outputs(recording, &result, json, report, |dir, name| write_report(dir, &result, name))
 }
 
+/// The pressure servovalve's figures, built beside `out` and swapped in.
+fn pressure_valve(out: &Path) -> ExitCode {
+    if out.exists() && !out.is_dir() {
+        return bad_input(format!("--out {}: is not a directory", out.display()));
+    }
+    let built = match AtomicDir::create(out) {
+        Ok(b) => b,
+        Err(e) => return cannot_write(out, e),
+    };
+    let summary = match crate::pressure_valve::run_scenarios(built.path()) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e} ({} is left as it was)", out.display());
+            return ExitCode::from(EXIT_FAILED);
+        }
+    };
+    let names: Vec<&str> = summary.files.iter().filter_map(|f| f.file_name()?.to_str()).collect();
+    // Only files an earlier run wrote may go with the old directory.
+    match atomic_file::foreign_entries(out, &names) {
+        Ok(foreign) if foreign.is_empty() => {}
+        Ok(foreign) => {
+            return bad_input(format!("--out {} holds files it does not write ({}): it is replaced as a whole; choose a new or empty directory", out.display(), foreign.join(", ")));
+        }
+        Err(e) => return cannot_write(out, e),
+    }
+    if let Err(e) = final_file_names(&built.path().join("summary.json"), out) {
+        return cannot_write(out, e);
+    }
+    if let Err(e) = built.commit() {
+        return cannot_write(out, e);
+    }
+    println!("{}", std::fs::read_to_string(out.join("README.md")).unwrap_or_default());
+    println!("written to {}", out.display());
+    ExitCode::SUCCESS
+}
+
+/// summary.json lists its files under the directory they were written in, here the
+/// temporary one: name them under `out`, where they end up.
+fn final_file_names(summary: &Path, out: &Path) -> Result<(), String> {
+    let text = std::fs::read_to_string(summary).map_err(|e| e.to_string())?;
+    let mut value: serde_json::Value = serde_json::from_str(&text).map_err(|e| e.to_string())?;
+    if let Some(files) = value.get_mut("files").and_then(|f| f.as_array_mut()) {
+        for file in files {
+            if let Some(name) = file.as_str().and_then(|f| Path::new(f).file_name()) {
+                *file = serde_json::Value::String(out.join(name).display().to_string());
+            }
+        }
+    }
+    std::fs::write(summary, serde_json::to_string_pretty(&value).expect("serializable")).map_err(|e| e.to_string())
+}
+
+/// The input table of `simulate`, readable twice: a pipe or FIFO is copied into an
+/// unnamed temporary file first.
+fn open_input(path: &Path) -> Result<TableReader, InputError> {
+    let cannot = |e: std::io::Error| InputError { file: path.to_path_buf(), line: 0, column: 0, message: format!("cannot open: {e}") };
+    let mut file = std::fs::File::open(path).map_err(cannot)?;
+    let source: Box<dyn crate::table::Rewind> = if file.metadata().map_err(cannot)?.is_file() {
+        Box::new(file)
+    } else {
+        let mut spool = tempfile::tempfile().map_err(cannot)?;
+        std::io::copy(&mut file, &mut spool).map_err(cannot)?;
+        std::io::Seek::rewind(&mut spool).map_err(cannot)?;
+        Box::new(spool)
+    };
+    TableReader::from_source(path, source, INPUT_REQUIRED, INPUT_OPTIONAL)
+}
+
+/// The command-line limits of `simulate`, checked before anything is read.
+fn check_simulate_flags(tolerance: f64, step: f64, max_rows: f64, max_time: f64) -> Result<(), String> {
+    let [step_lo, step_hi] = sim::STEP_RANGE;
+    if !(step >= step_lo && step <= step_hi) {
+        return Err(format!("--step {}: must be between {} and {} s", show(step), show(step_lo), show(step_hi)));
+    }
+    let [tol_lo, tol_hi] = sim::TOLERANCE_RANGE;
+    if !(tolerance >= tol_lo && tolerance <= tol_hi) {
+        return Err(format!("--tolerance {}: must be between {} and {}", show(tolerance), show(tol_lo), show(tol_hi)));
+    }
+    if !(max_rows >= 1.0) {
+        return Err(format!("--max-rows {}: must be at least 1", show(max_rows)));
+    }
+    if !(max_time > 0.0) {
+        return Err(format!("--max-time {}: must be > 0 s", show(max_time)));
+    }
+    Ok(())
+}
+
+struct SimulateArgs {
+    preset: String,
+    input: PathBuf,
+    out: PathBuf,
+    settings: Vec<String>,
+    tolerance: f64,
+    step: f64,
+    max_rows: f64,
+    max_time: f64,
+}
+
+fn simulate(a: SimulateArgs) -> ExitCode {
+    if let Err(e) = check_simulate_flags(a.tolerance, a.step, a.max_rows, a.max_time) {
+        return bad_input(e);
+    }
+    let (params, supply, init) = match configure(&a.preset, &a.settings) {
+        Ok(c) => c,
+        Err(e) => return bad_input(e),
+    };
+    if let Err(code) = distinct(("--out", &a.out), ("--input", &a.input)) {
+        return code;
+    }
+    let mut reader = match open_input(&a.input) {
+        Ok(r) => r,
+        Err(e) => return bad_input(e),
+    };
+    let span = match sim::check_inputs(&mut reader, &params, supply) {
+        Ok(s) => s,
+        Err(e) => return bad_input(e),
+    };
+    let rows = match span.check_work(a.step, a.max_rows, a.max_time) {
+        Ok(r) => r,
+        Err(e) => return bad_input(format!("{}: {e}", a.input.display())),
+    };
+    let mut joint = match Joint::new(params, supply, &init, a.tolerance, span.t0) {
+        Ok(j) => j,
+        Err(e) => return bad_input(e),
+    };
+    let mut writer = match TableWriter::create(&a.out, &sim::output_columns()) {
+        Ok(w) => w,
+        Err(e) => return cannot_write(&a.out, e),
+    };
+    match sim::simulate_stream(&mut joint, &mut reader, &span, a.step, rows, &mut writer) {
+        Ok(()) => {}
+        Err(sim::SimError::Input(e)) => return bad_input(e),
+        Err(sim::SimError::Write(e)) => return cannot_write(&a.out, e),
+        Err(sim::SimError::Integration(m)) => {
+            eprintln!("error: simulation failed: {m}\n({} is left as it was)", a.out.display());
+            return ExitCode::from(EXIT_FAILED);
+        }
+    }
+    if let Err(e) = writer.commit() {
+        return cannot_write(&a.out, e);
+    }
+    eprintln!(
+        "simulated {:.3} s: {rows} rows -> {} ({} steps, {} rejected, {} RHS evaluations)",
+        joint.time() - span.t0,
+        a.out.display(),
+        joint.stats.accepted,
+        joint.stats.rejected,
+        joint.stats.rhs_evals
+    );
+    ExitCode::SUCCESS
+}
+
 pub fn run(cli: Cli) -> ExitCode {
+    atomic_file::remove_on_interrupt();
     match cli.command {
-        Command::PressureValve { out } => match crate::pressure_valve::run_scenarios(&out) {
-            Ok(_) => {
-                println!("{}", std::fs::read_to_string(out.join("README.md")).unwrap_or_default());
-                println!("written to {}", out.display());
-                ExitCode::SUCCESS
-            }
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::from(EXIT_FAILED)
-            }
-        },
+        Command::PressureValve { out } => pressure_valve(&out),
         Command::Diagnose { recording, preset, settings, report, json } => {
             diagnose(&recording, preset.as_deref(), &settings, report.as_deref(), json.as_deref())
         }
@@ -339,6 +561,9 @@ pub fn run(cli: Cli) -> ExitCode {
             let Some(library) = library.or_else(crate::package::default_library) else {
                 return bad_input("cannot locate libwaterjoint.so; pass --library");
             };
+            if let Err(code) = distinct(("--out", &out), ("--library", &library)) {
+                return code;
+            }
             match crate::package::write_fmu(&library, &out) {
                 Ok(size) => {
                     eprintln!("wrote {} ({size} bytes)", out.display());
@@ -350,44 +575,8 @@ pub fn run(cli: Cli) -> ExitCode {
                 }
             }
         }
-        Command::Simulate { preset, input, out, settings, tolerance, step } => {
-            if !(step.is_finite() && step > 0.0) {
-                return bad_input(format!("--step {step}: must be finite and > 0"));
-            }
-            let (params, supply, init) = match configure(&preset, &settings) {
-                Ok(c) => c,
-                Err(e) => return bad_input(e),
-            };
-            let table = match Table::read(&input, INPUT_REQUIRED, INPUT_OPTIONAL) {
-                Ok(t) => t,
-                Err(e) => return bad_input(e),
-            };
-            let mut joint = match Joint::new(params, supply, &init, tolerance, table.rows[0][0]) {
-                Ok(j) => j,
-                Err(e) => return bad_input(e),
-            };
-            match simulate_table(&mut joint, &table, step) {
-                Ok(result) => {
-                    if let Err(e) = result.write(&out) {
-                        eprintln!("error: cannot write {}: {e}", out.display());
-                        return ExitCode::from(EXIT_FAILED);
-                    }
-                    eprintln!(
-                        "simulated {:.3} s: {} rows -> {} ({} steps, {} rejected, {} RHS evaluations)",
-                        joint.time() - table.rows[0][0],
-                        result.rows.len(),
-                        out.display(),
-                        joint.stats.accepted,
-                        joint.stats.rejected,
-                        joint.stats.rhs_evals
-                    );
-                    ExitCode::SUCCESS
-                }
-                Err(e) => {
-                    eprintln!("error: simulation failed: {e}");
-                    ExitCode::from(EXIT_FAILED)
-                }
-            }
+        Command::Simulate { preset, input, out, settings, tolerance, step, max_rows, max_time } => {
+            simulate(SimulateArgs { preset, input, out, settings, tolerance, step, max_rows, max_time })
         }
     }
 }

@@ -1,6 +1,7 @@
 //! WaterJoint: a water-hydraulic robot joint (four-way servovalve driving a
 //! rotary vane actuator) as a simulation component.
 
+pub mod atomic_file;
 pub mod integrator;
 pub mod joint;
 pub mod physics;

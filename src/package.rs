@@ -4,7 +4,7 @@
 use crate::fmi::instance::VARIABLES;
 use crate::fmi::var_table::{Causality, Kind, Variability};
 use crate::physics::{Params, PARAMS, PRESETS};
-use std::io::Write;
+use std::io::{Seek, Write};
 use std::path::{Path, PathBuf};
 
 /// The generated model description (build.rs), embedded so that the packager
@@ -175,7 +175,7 @@ pub fn write_fmu(library: &Path, out: &Path) -> Result<u64, String> {
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     }
-    let file = std::fs::File::create(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let file = crate::atomic_file::AtomicFile::create(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     let mut entries: Vec<(String, Vec<u8>)> = vec![
@@ -190,6 +190,8 @@ pub fn write_fmu(library: &Path, out: &Path) -> Result<u64, String> {
         zip.start_file(name.as_str(), options).map_err(|e| format!("zip {name}: {e}"))?;
         zip.write_all(&data).map_err(|e| format!("zip {name}: {e}"))?;
     }
-    zip.finish().map_err(|e| format!("cannot finish {}: {e}", out.display()))?;
-    std::fs::metadata(out).map(|m| m.len()).map_err(|e| e.to_string())
+    let mut file = zip.finish().map_err(|e| format!("cannot finish {}: {e}", out.display()))?;
+    let size = file.stream_position().map_err(|e| e.to_string())?;
+    file.commit().map_err(|e| format!("cannot write {}: {e} ({} is left as it was)", out.display(), out.display()))?;
+    Ok(size)
 }

@@ -1,6 +1,8 @@
 //! Numeric CSV tables with a header: reading with precise error positions, and writing.
 
+use crate::atomic_file::AtomicFile;
 use std::fmt;
+use std::io::{Read, Seek};
 use std::path::{Path, PathBuf};
 
 /// An error in an input file, located by line (1-based, the header is line 1) and column.
@@ -45,17 +47,66 @@ impl Table {
     /// Reads `path`. Every column must be in `required` or `optional`, every
     /// required one present, each only once.
     pub fn read(path: &Path, required: &[&str], optional: &[&str]) -> Result<Table, InputError> {
-        let err = |line: u64, column: usize, message: String| InputError {
-            file: path.to_path_buf(),
-            line,
-            column,
-            message,
-        };
-        let mut reader = csv::ReaderBuilder::new()
-            .has_headers(true)
-            .trim(csv::Trim::All)
-            .from_path(path)
-            .map_err(|e| err(0, 0, format!("cannot open: {e}")))?;
+        let mut reader = TableReader::open(path, required, optional)?;
+        let mut rows: Vec<Vec<f64>> = Vec::new();
+        while let Some(row) = reader.next_row()? {
+            rows.push(row.to_vec());
+        }
+        Ok(Table { columns: reader.columns, rows })
+    }
+
+    /// Writes the table with full float precision, atomically (see [`crate::atomic_file`]).
+    pub fn write(&self, path: &Path) -> std::io::Result<()> {
+        let mut writer = TableWriter::create(path, &self.columns)?;
+        for row in &self.rows {
+            writer.write_row(row)?;
+        }
+        writer.commit()
+    }
+}
+
+/// True when the first line ends in CR LF; leaves `source` at its start.
+fn ends_lines_with_crlf(source: &mut Box<dyn Rewind>) -> std::io::Result<bool> {
+    let (mut previous, mut byte) = (0u8, [0u8]);
+    // The header line is short: byte by byte reads no further than needed.
+    while source.read(&mut byte)? == 1 && byte[0] != b'\n' {
+        previous = byte[0];
+    }
+    source.rewind()?;
+    Ok(byte[0] == b'\n' && previous == b'\r')
+}
+
+/// A source that can be read twice: a check pass, then the work.
+pub trait Rewind: Read + Seek {}
+impl<T: Read + Seek> Rewind for T {}
+
+/// Reads a table row by row, with the checks and error positions of [`Table::read`], in
+/// constant memory.
+pub struct TableReader {
+    file: PathBuf,
+    pub columns: Vec<String>,
+    reader: csv::Reader<Box<dyn Rewind>>,
+    record: csv::StringRecord,
+    row: Vec<f64>,
+    previous_time: Option<f64>,
+    /// Data rows returned so far.
+    pub rows_read: usize,
+    /// Lines end in CR LF: the csv crate counts each record's LF with the next record.
+    crlf: bool,
+}
+
+impl TableReader {
+    pub fn open(path: &Path, required: &[&str], optional: &[&str]) -> Result<TableReader, InputError> {
+        let file = std::fs::File::open(path)
+            .map_err(|e| InputError { file: path.to_path_buf(), line: 0, column: 0, message: format!("cannot open: {e}") })?;
+        Self::from_source(path, Box::new(file), required, optional)
+    }
+
+    /// Reads `source`; errors name `path`.
+    pub fn from_source(path: &Path, mut source: Box<dyn Rewind>, required: &[&str], optional: &[&str]) -> Result<TableReader, InputError> {
+        let err = |line: u64, column: usize, message: String| InputError { file: path.to_path_buf(), line, column, message };
+        let crlf = ends_lines_with_crlf(&mut source).map_err(|e| err(1, 0, format!("cannot read header: {e}")))?;
+        let mut reader = csv::ReaderBuilder::new().has_headers(true).trim(csv::Trim::All).from_reader(source);
         let header = reader.headers().map_err(|e| err(1, 0, format!("cannot read header: {e}")))?.clone();
         let columns: Vec<String> = header.iter().map(str::to_string).collect();
         for (i, name) in columns.iter().enumerate() {
@@ -71,52 +122,131 @@ impl Table {
         if columns.first().map(String::as_str) != Some("time") {
             return Err(err(1, 1, "the first column must be 'time'".into()));
         }
-        for name in required {
-            if !columns.iter().any(|c| c == name) {
-                return Err(err(1, 0, format!("missing required column '{name}'")));
-            }
+        let missing: Vec<String> = required.iter().filter(|name| !columns.iter().any(|c| c == *name)).map(|name| format!("'{name}'")).collect();
+        match missing.len() {
+            0 => {}
+            1 => return Err(err(1, 0, format!("missing required column {}", missing[0]))),
+            _ => return Err(err(1, 0, format!("missing required columns {}", missing.join(", ")))),
         }
-
-        let mut rows: Vec<Vec<f64>> = Vec::new();
-        for record in reader.records() {
-            let record = record.map_err(|e| {
-                let line = e.position().map_or(0, |p| p.line());
-                err(line, 0, format!("malformed row: {e}"))
-            })?;
-            let line = record.position().map_or(0, |p| p.line());
-            if record.len() != columns.len() {
-                return Err(err(line, 0, format!("expected {} fields, found {}", columns.len(), record.len())));
-            }
-            let mut row = Vec::with_capacity(columns.len());
-            for (i, field) in record.iter().enumerate() {
-                let value: f64 = field
-                    .parse()
-                    .map_err(|_| err(line, i + 1, format!("'{field}' in column '{}' is not a number", columns[i])))?;
-                if !value.is_finite() {
-                    return Err(err(line, i + 1, format!("value in column '{}' is not finite", columns[i])));
-                }
-                row.push(value);
-            }
-            if let Some(previous) = rows.last() {
-                if row[0] <= previous[0] {
-                    return Err(err(line, 1, format!("time {} does not increase (previous {})", row[0], previous[0])));
-                }
-            }
-            rows.push(row);
-        }
-        if rows.is_empty() {
-            return Err(err(1, 0, "no data rows".into()));
-        }
-        Ok(Table { columns, rows })
+        Ok(TableReader {
+            file: path.to_path_buf(),
+            row: Vec::with_capacity(columns.len()),
+            columns,
+            reader,
+            record: csv::StringRecord::new(),
+            previous_time: None,
+            rows_read: 0,
+            crlf,
+        })
     }
 
-    /// Writes the table with full float precision.
-    pub fn write(&self, path: &Path) -> std::io::Result<()> {
-        let mut writer = csv::Writer::from_path(path)?;
-        writer.write_record(&self.columns)?;
-        for row in &self.rows {
-            writer.write_record(row.iter().map(|v| format!("{v:e}")))?;
+    pub fn column_index(&self, name: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c == name)
+    }
+
+    pub fn error(&self, line: u64, column: usize, message: String) -> InputError {
+        InputError { file: self.file.clone(), line, column, message }
+    }
+
+    /// The file line of the row last returned (the header is line 1).
+    pub fn line(&self) -> u64 {
+        match self.record.position() {
+            Some(p) if self.crlf && p.record() > 0 => p.line() + 1,
+            Some(p) => p.line(),
+            None => 0,
         }
-        writer.flush()
+    }
+
+    /// The next row: finite numbers, time strictly increasing; `None` at the end. A table
+    /// without data rows is an error.
+    pub fn next_row(&mut self) -> Result<Option<&[f64]>, InputError> {
+        let more = self.reader.read_record(&mut self.record).map_err(|e| {
+            let line = e.position().map_or(0, |p| p.line());
+            self.error(line, 0, format!("malformed row: {e}"))
+        })?;
+        if !more {
+            return if self.rows_read == 0 { Err(self.error(1, 0, "no data rows".into())) } else { Ok(None) };
+        }
+        let line = self.line();
+        if self.record.len() != self.columns.len() {
+            return Err(self.error(line, 0, format!("expected {} fields, found {}", self.columns.len(), self.record.len())));
+        }
+        self.row.clear();
+        for (i, field) in self.record.iter().enumerate() {
+            let value: f64 = match field.parse() {
+                Ok(v) => v,
+                Err(_) => return Err(self.error(line, i + 1, format!("'{field}' in column '{}' is not a number", self.columns[i]))),
+            };
+            if !value.is_finite() {
+                return Err(self.error(line, i + 1, format!("value in column '{}' is not finite", self.columns[i])));
+            }
+            self.row.push(value);
+        }
+        if let Some(previous) = self.previous_time {
+            if self.row[0] <= previous {
+                return Err(self.error(line, 1, format!("time {} does not increase (previous {previous})", self.row[0])));
+            }
+        }
+        self.previous_time = Some(self.row[0]);
+        self.rows_read += 1;
+        Ok(Some(&self.row))
+    }
+
+    /// Back to the first data row, for a second pass.
+    pub fn rewind(&mut self) -> Result<(), InputError> {
+        let mut position = csv::Position::new();
+        position.set_byte(0).set_line(1).set_record(0);
+        self.reader.seek(position).map_err(|e| self.error(0, 0, format!("cannot reread: {e}")))?;
+        self.reader.read_record(&mut self.record).map_err(|e| self.error(1, 0, format!("cannot reread the header: {e}")))?;
+        self.previous_time = None;
+        self.rows_read = 0;
+        Ok(())
+    }
+}
+
+/// Writes a table row by row to a temporary that replaces the target on [`TableWriter::commit`].
+pub struct TableWriter {
+    writer: csv::Writer<AtomicFile>,
+    field: String,
+}
+
+impl TableWriter {
+    pub fn create(path: &Path, columns: &[impl AsRef<[u8]>]) -> std::io::Result<TableWriter> {
+        let mut writer = csv::Writer::from_writer(AtomicFile::create(path)?);
+        writer.write_record(columns)?;
+        Ok(TableWriter { writer, field: String::new() })
+    }
+
+    /// One row, every value with full float precision.
+    pub fn write_row(&mut self, row: &[f64]) -> std::io::Result<()> {
+        use std::fmt::Write;
+        for value in row {
+            self.field.clear();
+            write!(self.field, "{value:e}").expect("writing to a String");
+            self.writer.write_field(&self.field)?;
+        }
+        // An empty record ends the one built field by field.
+        Ok(self.writer.write_record(None::<&[u8]>)?)
+    }
+
+    pub fn commit(self) -> std::io::Result<()> {
+        self.writer.into_inner().map_err(|e| e.into_error())?.commit()
+    }
+}
+
+/// A number for a message: plain between 1e-3 and 1e6, else in e-notation, with at most
+/// five significant digits (`1e-300`, `0.0234`, `1.3139e9`).
+pub fn show(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let e = format!("{x:.4e}");
+    let (mantissa, exponent) = e.split_once('e').expect("e-notation");
+    let exponent: i32 = exponent.parse().expect("integer exponent");
+    let trim = |s: &str| if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s.to_string() };
+    if (-3..6).contains(&exponent) {
+        trim(&format!("{:.*}", (4 - exponent).max(0) as usize, x))
+    } else {
+        format!("{}e{exponent}", trim(mantissa))
     }
 }

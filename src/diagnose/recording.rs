@@ -1,6 +1,6 @@
 //! A test-rig recording: loading and plausibility checks.
 
-use crate::table::{InputError, Table};
+use crate::table::{show, InputError, Table};
 use std::path::Path;
 
 pub const REQUIRED: &[&str] = &["time", "u", "theta"];
@@ -37,6 +37,11 @@ impl Recording {
     pub fn read(path: &Path) -> Result<Recording, InputError> {
         let table = read_checked(path, REQUIRED, OPTIONAL, &["p_A", "p_B", "p_S", "p_T"])?;
         let err = |row: usize, column: &str, message: String| located(path, &table, row, column, message);
+        for (name, limit, unit) in crate::simulate::INPUT_LIMITS.iter().filter(|l| ["u", "tau_ext"].contains(&l.0)) {
+            if let Some((i, v)) = table.column(name).and_then(|c| c.into_iter().enumerate().find(|(_, v)| v.abs() > *limit)) {
+                return Err(err(i, name, format!("{name} = {}{unit} is outside its range -{}..{}{unit}", show(v), show(*limit), show(*limit))));
+            }
+        }
         let theta = table.column("theta").expect("required");
         if let Some((i, v)) = theta.iter().copied().enumerate().find(|(_, v)| v.abs() > 2.0 * std::f64::consts::PI) {
             return Err(err(i, "theta", format!("theta = {v} exceeds a full turn: angles must be in rad (degrees?)")));
@@ -70,16 +75,113 @@ pub(super) fn located(path: &Path, table: &Table, row: usize, column: &str, mess
     }
 }
 
-/// Reads a recording table and makes the checks every recording kind shares: enough
-/// samples, uniform sampling, and the `pressures` columns present absolute and in Pa.
+/// The kinds of recording `diagnose` reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// A joint on its rig: `time,u,theta[,omega][,p_A][,p_B][,p_S][,p_T][,tau_ext]`.
+    Joint,
+    /// The pressure servovalve on its blocked-port bench: `time,i,p_1,p_2[,p_S][,p_T]`.
+    ValveBench,
+}
+
+impl Kind {
+    const ALL: [Kind; 2] = [Kind::Joint, Kind::ValveBench];
+
+    fn columns(self) -> (&'static [&'static str], &'static [&'static str]) {
+        match self {
+            Kind::Joint => (REQUIRED, OPTIONAL),
+            Kind::ValveBench => (super::valve::REQUIRED, super::valve::OPTIONAL),
+        }
+    }
+
+    fn describe(self) -> String {
+        let (required, optional) = self.columns();
+        let what = match self {
+            Kind::Joint => "a joint rig recording",
+            Kind::ValveBench => "a pressure-valve bench recording",
+        };
+        format!("{what} has the columns {}[,{}]", required.join(","), optional.join("][,"))
+    }
+
+    /// The kind whose own columns (those the other kind lacks) the header names most;
+    /// a tie is a joint recording, the usual kind. Column errors then name what that kind
+    /// misses rather than what the other does not know.
+    pub fn of_header(header: &[&str]) -> Kind {
+        let own = |kind: Kind, other: Kind| {
+            let (r, o) = kind.columns();
+            let (ro, oo) = other.columns();
+            header.iter().filter(|c| (r.contains(c) || o.contains(c)) && !ro.contains(c) && !oo.contains(c)).count()
+        };
+        if own(Kind::ValveBench, Kind::Joint) > own(Kind::Joint, Kind::ValveBench) { Kind::ValveBench } else { Kind::Joint }
+    }
+
+    /// The kind of the recording at `path`, from its header line.
+    pub fn of_file(path: &Path) -> Result<Kind, InputError> {
+        use std::io::BufRead;
+        let err = |message: String| InputError { file: path.to_path_buf(), line: 1, column: 0, message };
+        let file = std::fs::File::open(path).map_err(|e| InputError { line: 0, ..err(format!("cannot open: {e}")) })?;
+        let mut first = String::new();
+        std::io::BufReader::new(file).read_line(&mut first).map_err(|e| err(format!("cannot read header: {e}")))?;
+        let header: Vec<&str> = first.split(',').map(str::trim).collect();
+        Ok(Kind::of_header(&header))
+    }
+}
+
+/// Sampling intervals the method is built for: the joint's and the valve's dynamics
+/// (tens of Hz to kHz) need 0.1-10 ms.
+pub const SAMPLE_INTERVAL_RANGE: [f64; 2] = [1e-4, 1e-2];
+/// Longest recording diagnosed: the fits' work grows with it (some 0.3 s per recorded
+/// second); 10 min at 1 kHz is already far beyond what the method needs.
+pub const MAX_DURATION: f64 = 600.0;
+pub const MAX_SAMPLES: usize = 1_000_000;
+pub const MIN_SAMPLES: usize = 1000;
+
+/// Refuses a sampling interval outside [`SAMPLE_INTERVAL_RANGE`], guessing the unit slip.
+fn check_interval(dt: f64) -> Result<(), String> {
+    let [dt_min, dt_max] = SAMPLE_INTERVAL_RANGE;
+    if (dt_min..=dt_max).contains(&dt) {
+        return Ok(());
+    }
+    let hint = if dt > dt_max { "is the time column in ms?" } else { "is the time column in s?" };
+    Err(format!("sampling interval {} s: expected {}-{} ms; {hint}", show(dt), show(dt_min * 1e3), show(dt_max * 1e3)))
+}
+
+/// Reads a recording table and makes the checks every recording kind shares:
+/// enough samples, not too many, an interval the method handles, uniform sampling, the
+/// `pressures` columns present absolute and in Pa, and a supply above the tank.
 pub(super) fn read_checked(path: &Path, required: &[&str], optional: &[&str], pressures: &[&str]) -> Result<Table, InputError> {
-    let table = Table::read(path, required, optional)?;
+    let kind = Kind::ALL.into_iter().find(|k| k.columns() == (required, optional));
+    let with_kind = |mut e: InputError| {
+        if let Some(kind) = kind.filter(|_| e.line == 1 && e.message.contains("column")) {
+            e.message += &format!(" ({})", kind.describe());
+        }
+        e
+    };
+    let mut reader = crate::table::TableReader::open(path, required, optional).map_err(with_kind)?;
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    while let Some(row) = reader.next_row()? {
+        let (row, t) = (row.to_vec(), row[0]);
+        if rows.len() == MAX_SAMPLES {
+            return Err(reader.error(reader.line(), 0, format!("more than {MAX_SAMPLES} samples: a diagnosis takes at most {MAX_SAMPLES} ({MAX_DURATION} s, and 1 kHz is enough)")));
+        }
+        if rows.len() == 1 {
+            check_interval(t - rows[0][0]).map_err(|m| reader.error(reader.line(), 1, m))?;
+        }
+        if let Some(first) = rows.first() {
+            if t - first[0] > MAX_DURATION {
+                return Err(reader.error(reader.line(), 1, format!("time {t} s is more than {MAX_DURATION} s after the start ({} s): a diagnosis takes at most {MAX_DURATION} s (is the time column in s?)", first[0])));
+            }
+        }
+        rows.push(row);
+    }
+    let table = Table { columns: reader.columns, rows };
     let err = |row: usize, column: &str, message: String| located(path, &table, row, column, message);
-    if table.rows.len() < 1000 {
-        return Err(InputError { file: path.to_path_buf(), line: 1, column: 0, message: format!("{} samples: a diagnosis needs at least 1000 (1 s at 1 kHz)", table.rows.len()) });
+    if table.rows.len() < MIN_SAMPLES {
+        return Err(InputError { file: path.to_path_buf(), line: 1, column: 0, message: format!("{} samples: a diagnosis needs at least {MIN_SAMPLES} (1 s at 1 kHz)", table.rows.len()) });
     }
     let time = table.column("time").expect("required");
     let dt = sample_interval(&time);
+    check_interval(dt).map_err(|m| err(1, "time", m))?;
     for (i, pair) in time.windows(2).enumerate() {
         let step = pair[1] - pair[0];
         if (step - dt).abs() > 0.01 * dt {
@@ -98,6 +200,19 @@ pub(super) fn read_checked(path: &Path, required: &[&str], optional: &[&str], pr
             }
             if let Some((i, v)) = values.iter().copied().enumerate().find(|(_, v)| *v > 1e9) {
                 return Err(err(i, name, format!("{name} = {v} Pa is implausible (above 10 kbar)")));
+            }
+        }
+    }
+    // The tank is at least at vacuum and the supply above it, sample by sample.
+    if let Some((i, v)) = table.column("p_T").and_then(|p_t| p_t.into_iter().enumerate().find(|(_, v)| *v < 0.0)) {
+        return Err(err(i, "p_T", format!("p_T = {} Pa is below 0: the tank pressure must be absolute, in Pa", show(v))));
+    }
+    if let Some(p_s) = table.column("p_S") {
+        let p_t = table.column("p_T");
+        for (i, &v) in p_s.iter().enumerate() {
+            let tank = p_t.as_ref().map_or(0.0, |p| p[i]);
+            if v <= tank {
+                return Err(err(i, "p_S", format!("p_S = {} Pa does not exceed p_T = {} Pa: the supply must be above the tank", show(v), show(tank))));
             }
         }
     }

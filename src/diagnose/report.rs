@@ -5,6 +5,10 @@ use super::Diagnosis;
 use plotters::prelude::*;
 use std::path::Path;
 
+/// Every file a report (of either kind) writes: a report directory holding anything else
+/// is not replaced.
+pub const REPORT_FILES: &[&str] = &["index.html", "report.md", "signals.svg", "residuals.svg", "before_after.svg", "gain.svg"];
+
 fn percent_drop(before: f64, after: f64) -> f64 {
     100.0 * (before - after) / before
 }
