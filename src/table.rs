@@ -5,7 +5,8 @@ use std::fmt;
 use std::io::{Read, Seek};
 use std::path::{Path, PathBuf};
 
-/// An error in an input file, located by line (1-based, the header is line 1) and column.
+/// An error in an input file, located by line (1-based, the header is line 1; 0 when the
+/// file as a whole is meant) and column.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InputError {
     pub file: PathBuf,
@@ -17,8 +18,11 @@ pub struct InputError {
 
 impl fmt::Display for InputError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}:{}", self.file.display(), self.line)?;
-        if self.column > 0 {
+        write!(f, "{}", self.file.display())?;
+        if self.line > 0 {
+            write!(f, ":{}", self.line)?;
+        }
+        if self.line > 0 && self.column > 0 {
             write!(f, ":{}", self.column)?;
         }
         write!(f, ": {}", self.message)

@@ -135,6 +135,7 @@ pub const SAMPLE_INTERVAL_RANGE: [f64; 2] = [1e-4, 1e-2];
 pub const MAX_DURATION: f64 = 600.0;
 pub const MAX_SAMPLES: usize = 1_000_000;
 pub const MIN_SAMPLES: usize = 1000;
+pub const MIN_DURATION: f64 = 1.0;
 
 /// Refuses a sampling interval outside [`SAMPLE_INTERVAL_RANGE`], guessing the unit slip.
 fn check_interval(dt: f64) -> Result<(), String> {
@@ -182,6 +183,10 @@ pub(super) fn read_checked(path: &Path, required: &[&str], optional: &[&str], pr
     let time = table.column("time").expect("required");
     let dt = sample_interval(&time);
     check_interval(dt).map_err(|m| err(1, "time", m))?;
+    let duration = time[time.len() - 1] - time[0];
+    if duration < MIN_DURATION {
+        return Err(InputError { file: path.to_path_buf(), line: 0, column: 0, message: format!("the recording lasts {} s: a diagnosis needs at least {MIN_DURATION} s (the joint's slowest modes, a few Hz)", show(duration)) });
+    }
     for (i, pair) in time.windows(2).enumerate() {
         let step = pair[1] - pair[0];
         if (step - dt).abs() > 0.01 * dt {
