@@ -47,7 +47,8 @@ fn write_input(path: &Path, rows: usize) {
 }
 
 /// Runs `args` `INTERRUPTIONS` times, each interrupted with SIGINT at a random time within
-/// 1.3 times the full run's `wall`, preparing with `before` and checking with `after`.
+/// 1.2 times the full run's `wall` (every other one in its last third, where a program
+/// that writes at the end writes), preparing with `before` and checking with `after`.
 fn interrupt_repeatedly(args: &[&str], wall: Duration, mut before: impl FnMut(usize), mut after: impl FnMut(usize, i32)) {
     let seed: u64 = rand::rng().random();
     println!("interruption seed {seed}, full run {wall:?}");
@@ -56,7 +57,7 @@ fn interrupt_repeatedly(args: &[&str], wall: Duration, mut before: impl FnMut(us
     for k in 0..INTERRUPTIONS {
         before(k);
         let mut child = bin().args(args).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
-        std::thread::sleep(wall.mul_f64(rng.random_range(0.0..1.3)));
+        std::thread::sleep(wall.mul_f64(if k % 4 < 2 { rng.random_range(0.0..1.2) } else { rng.random_range(0.7..1.05) }));
         Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
         let code = child.wait().unwrap().code().unwrap_or(-1);
         assert!(code == 0 || code == 130 || code == -1, "run {k} (seed {seed}): exit {code}");
@@ -71,14 +72,15 @@ fn interrupted_simulate_leaves_old_or_complete_output() {
     let dir = TempDir::new().unwrap();
     let d = dir.path();
     let input = d.join("in.csv");
-    write_input(&input, 300_000);
+    write_input(&input, 200_000);
     let (out, reference) = (d.join("out.csv"), d.join("reference.csv"));
+    // A row per input row: a large output, long to write.
     let start = Instant::now();
-    let (code, text) = run(&["simulate", "--input", s(&input), "--out", s(&reference)]);
+    let (code, text) = run(&["simulate", "--input", s(&input), "--out", s(&reference), "--step", "1e-4"]);
     assert_eq!(code, 0, "{text}");
     let wall = start.elapsed();
     let complete = std::fs::read(&reference).unwrap();
-    let args = ["simulate", "--input", s(&input), "--out", s(&out)];
+    let args = ["simulate", "--input", s(&input), "--out", s(&out), "--step", "1e-4"];
     interrupt_repeatedly(
         &args,
         wall,
