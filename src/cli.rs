@@ -421,7 +421,7 @@ fn pressure_valve(out: &Path) -> ExitCode {
         }
         Err(e) => return cannot_write(out, e),
     }
-    if let Err(e) = final_file_names(&built.path().join("summary.json"), out) {
+    if let Err(e) = final_file_names(&built.path().join("summary.json"), built.path(), out) {
         return cannot_write(out, e);
     }
     if let Err(e) = built.commit() {
@@ -432,19 +432,16 @@ fn pressure_valve(out: &Path) -> ExitCode {
     ExitCode::SUCCESS
 }
 
-/// summary.json lists its files under the directory they were written in, here the
-/// temporary one: name them under `out`, where they end up.
-fn final_file_names(summary: &Path, out: &Path) -> Result<(), String> {
+/// summary.json names its files under the directory they were written in, here the
+/// temporary `built`: name them under `out`, where they end up (the temporary's name is
+/// random, so replacing it as text touches nothing else).
+fn final_file_names(summary: &Path, built: &Path, out: &Path) -> Result<(), String> {
     let text = std::fs::read_to_string(summary).map_err(|e| e.to_string())?;
-    let mut value: serde_json::Value = serde_json::from_str(&text).map_err(|e| e.to_string())?;
-    if let Some(files) = value.get_mut("files").and_then(|f| f.as_array_mut()) {
-        for file in files {
-            if let Some(name) = file.as_str().and_then(|f| Path::new(f).file_name()) {
-                *file = serde_json::Value::String(out.join(name).display().to_string());
-            }
-        }
-    }
-    std::fs::write(summary, serde_json::to_string_pretty(&value).expect("serializable")).map_err(|e| e.to_string())
+    let json_text = |p: &Path| {
+        let quoted = serde_json::to_string(&p.display().to_string()).expect("serializable");
+        quoted[1..quoted.len() - 1].to_string()
+    };
+    std::fs::write(summary, text.replace(&json_text(built), &json_text(out))).map_err(|e| e.to_string())
 }
 
 /// The input table of `simulate`, readable twice: a pipe or FIFO is copied into an

@@ -289,3 +289,22 @@ fn column_messages_fit_the_kind_of_recording() {
     let mixed = write(d, "mixed.csv", "time,u,theta,i\n0,0,0,0\n");
     refused(&["diagnose", s(&mixed)], &["unknown column 'i'"], &[]);
 }
+
+#[test]
+fn pressure_valve_figures_are_swapped_in() {
+    let dir = TempDir::new().unwrap();
+    let out = dir.path().join("pv");
+    for _ in 0..2 {
+        let (code, text) = waterjoint(&["pressure-valve", "--out", s(&out)]);
+        assert_eq!(code, 0, "{text}");
+    }
+    let listed = ["README.md", "bode.csv", "bode.svg", "eq30_fit.csv", "eq30_fit_75.svg", "gain_curve.csv", "gain_curve.svg", "summary.json"];
+    assert_eq!(names(&out), listed);
+    assert_eq!(names(dir.path()), ["pv"], "no temporary left");
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for file in summary["files"].as_array().unwrap() {
+        assert!(Path::new(file.as_str().unwrap()).starts_with(&out), "{file} is not under {}", out.display());
+    }
+    write(&out, "mine.txt", "mine");
+    refused(&["pressure-valve", "--out", s(&out)], &["mine.txt", "new or empty directory"], &[(&out.join("mine.txt"), "mine")]);
+}
