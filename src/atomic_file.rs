@@ -54,7 +54,7 @@ pub fn remove_on_interrupt() {
                 std::fs::remove_file(path).ok();
             }
         }
-        eprintln!("interrupted: no output written");
+        eprintln!("interrupted: unfinished outputs removed");
         std::process::exit(EXIT_INTERRUPTED);
     });
     if let Err(e) = installed {
@@ -110,17 +110,28 @@ fn sync_dir(dir: &Path) -> io::Result<()> {
 }
 
 /// A file being written; it replaces `target` on [`AtomicFile::commit`], never earlier.
+/// A target that is a device or pipe (`/dev/stdout`, `/dev/null`, a FIFO) cannot be
+/// replaced and is written directly.
 pub struct AtomicFile {
-    writer: BufWriter<NamedTempFile>,
+    sink: Sink,
     target: PathBuf,
-    _registered: Registered,
+}
+
+enum Sink {
+    Temp(BufWriter<NamedTempFile>, Registered),
+    Direct(BufWriter<File>),
 }
 
 impl AtomicFile {
     pub fn create(target: &Path) -> io::Result<AtomicFile> {
         let target = resolve(target);
-        if target.is_dir() {
-            return Err(io::Error::new(io::ErrorKind::IsADirectory, "is a directory"));
+        match std::fs::metadata(&target) {
+            Ok(m) if m.is_dir() => return Err(io::Error::new(io::ErrorKind::IsADirectory, "is a directory")),
+            Ok(m) if !m.is_file() => {
+                let file = std::fs::OpenOptions::new().write(true).open(&target)?;
+                return Ok(AtomicFile { sink: Sink::Direct(BufWriter::new(file)), target });
+            }
+            _ => {}
         }
         // 0o666 less the umask, as File::create would: NamedTempFile's default is 0o600.
         let temp = tempfile::Builder::new()
@@ -129,34 +140,48 @@ impl AtomicFile {
             .permissions(Permissions::from_mode(0o666))
             .tempfile_in(parent_of(&target))?;
         let registered = Registered::new(temp.path());
-        Ok(AtomicFile { writer: BufWriter::with_capacity(1 << 16, temp), target, _registered: registered })
+        Ok(AtomicFile { sink: Sink::Temp(BufWriter::with_capacity(1 << 16, temp), registered), target })
     }
 
     /// Flushes, fsyncs and renames over the target.
     pub fn commit(self) -> io::Result<()> {
-        let AtomicFile { writer, target, _registered } = self;
+        let (writer, _registered) = match self.sink {
+            Sink::Temp(writer, registered) => (writer, registered),
+            Sink::Direct(mut writer) => return writer.flush(),
+        };
         let temp = writer.into_inner().map_err(|e| e.into_error())?;
         temp.as_file().sync_all()?;
         {
             let _renaming = pending();
-            temp.persist(&target).map_err(|e| e.error)?;
+            temp.persist(&self.target).map_err(|e| e.error)?;
         }
-        sync_dir(parent_of(&target))
+        sync_dir(parent_of(&self.target))
+    }
+
+    fn writer(&mut self) -> &mut dyn WriteSeek {
+        match &mut self.sink {
+            Sink::Temp(w, _) => w,
+            Sink::Direct(w) => w,
+        }
     }
 }
+
+trait WriteSeek: Write + Seek {}
+impl<T: Write + Seek> WriteSeek for T {}
 
 impl Write for AtomicFile {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
-        self.writer.write(buf)
+        self.writer().write(buf)
     }
     fn flush(&mut self) -> io::Result<()> {
-        self.writer.flush()
+        self.writer().flush()
     }
 }
 
+/// For writers that patch what they wrote (a zip archive's headers).
 impl Seek for AtomicFile {
     fn seek(&mut self, pos: SeekFrom) -> io::Result<u64> {
-        self.writer.seek(pos)
+        self.writer().seek(pos)
     }
 }
 

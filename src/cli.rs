@@ -460,7 +460,8 @@ fn open_input(path: &Path) -> Result<TableReader, InputError> {
     TableReader::from_source(path, source, INPUT_REQUIRED, INPUT_OPTIONAL)
 }
 
-/// The command-line limits of `simulate`, checked before anything is read.
+/// The command-line limits of `simulate`, checked before anything is read (written as
+/// negated ranges so that NaN fails them too).
 fn check_simulate_flags(tolerance: f64, step: f64, max_rows: f64, max_time: f64) -> Result<(), String> {
     let [step_lo, step_hi] = sim::STEP_RANGE;
     if !(step >= step_lo && step <= step_hi) {

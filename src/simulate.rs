@@ -44,7 +44,8 @@ impl InputSpan {
         ((self.t_last - self.t0) / step + 1e-9).floor() + 1.0
     }
 
-    /// Refuses a run above `max_rows` output rows or `max_time` simulated seconds.
+    /// Refuses a run above `max_rows` output rows or `max_time` simulated seconds (negated
+    /// comparisons: an overflowing span refuses too).
     pub fn check_work(&self, step: f64, max_rows: f64, max_time: f64) -> Result<usize, String> {
         let duration = self.t_last - self.t0;
         if !(duration <= max_time) {

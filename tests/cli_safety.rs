@@ -95,6 +95,10 @@ fn outputs_keep_permissions_and_links() {
     use std::os::unix::fs::PermissionsExt;
     assert_eq!(std::fs::metadata(&real).unwrap().permissions().mode() & 0o044, 0o044, "readable as File::create makes it");
     assert_eq!(names(d), ["in.csv", "out.csv", "real.csv"], "no temporary left");
+    // A device cannot be replaced: it is written directly.
+    let (code, text) = waterjoint(&["simulate", "--input", s(&input), "--out", "/dev/stdout"]);
+    assert_eq!(code, 0, "{text}");
+    assert!(text.contains("time,theta,omega"), "{text}");
 }
 
 #[test]
