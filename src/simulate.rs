@@ -44,11 +44,10 @@ impl InputSpan {
         ((self.t_last - self.t0) / step + 1e-9).floor() + 1.0
     }
 
-    /// Refuses a run above `max_rows` output rows or `max_time` simulated seconds (negated
-    /// comparisons: an overflowing span refuses too).
+    /// Refuses a run above `max_rows` output rows or `max_time` simulated seconds.
     pub fn check_work(&self, step: f64, max_rows: f64, max_time: f64) -> Result<usize, String> {
         let duration = self.t_last - self.t0;
-        if !(duration <= max_time) {
+        if duration > max_time {
             return Err(format!(
                 "the input spans {} s (time {} to {} s), above the limit of {} s of simulated time; raise it with --max-time if that is meant (is the time column in s?)",
                 show(duration),
@@ -58,7 +57,7 @@ impl InputSpan {
             ));
         }
         let rows = self.report_rows(step);
-        if !(rows <= max_rows) {
+        if rows > max_rows {
             return Err(format!(
                 "one row every {} s over {} s is {} rows (about {} GB), above the limit of {} rows; raise --step, or --max-rows if that is meant",
                 show(step),
