@@ -29,9 +29,14 @@ fn pending() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
 struct Registered(PathBuf);
 
 impl Registered {
-    fn new(path: &Path) -> Registered {
-        pending().push(path.to_path_buf());
-        Registered(path.to_path_buf())
+    /// Creates a temporary with `make` and lists it, under the lock: an interrupt then
+    /// either comes first (and nothing is created) or finds it listed.
+    fn create<T>(make: impl FnOnce() -> io::Result<T>, path: impl Fn(&T) -> &Path) -> io::Result<(T, Registered)> {
+        let mut pending = pending();
+        let made = make()?;
+        let path = path(&made).to_path_buf();
+        pending.push(path.clone());
+        Ok((made, Registered(path)))
     }
 }
 
@@ -134,12 +139,16 @@ impl AtomicFile {
             _ => {}
         }
         // 0o666 less the umask, as File::create would: NamedTempFile's default is 0o600.
-        let temp = tempfile::Builder::new()
-            .prefix(&prefix(&target))
-            .suffix(".tmp")
-            .permissions(Permissions::from_mode(0o666))
-            .tempfile_in(parent_of(&target))?;
-        let registered = Registered::new(temp.path());
+        let (temp, registered) = Registered::create(
+            || {
+                tempfile::Builder::new()
+                    .prefix(&prefix(&target))
+                    .suffix(".tmp")
+                    .permissions(Permissions::from_mode(0o666))
+                    .tempfile_in(parent_of(&target))
+            },
+            |t| t.path(),
+        )?;
         Ok(AtomicFile { sink: Sink::Temp(BufWriter::with_capacity(1 << 16, temp), registered), target })
     }
 
@@ -205,12 +214,10 @@ impl AtomicDir {
         let target = resolve(target);
         let parent = parent_of(&target);
         std::fs::create_dir_all(parent)?;
-        let temp = tempfile::Builder::new()
-            .prefix(&prefix(&target))
-            .suffix(".tmp")
-            .permissions(Permissions::from_mode(0o777))
-            .tempdir_in(parent)?;
-        let registered = Registered::new(temp.path());
+        let (temp, registered) = Registered::create(
+            || tempfile::Builder::new().prefix(&prefix(&target)).suffix(".tmp").permissions(Permissions::from_mode(0o777)).tempdir_in(parent),
+            |t| t.path(),
+        )?;
         Ok(AtomicDir { temp, target, _registered: registered })
     }
 
