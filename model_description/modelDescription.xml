@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{3e93a4de-f02d-70ce-2dfa-eb36d2ba62e5}" description="Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load" author="WaterJoint" version="0.1.0" generationTool="WaterJoint" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{f9c61756-d088-7918-4ca6-d9135dc9bf6e}" description="Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load" author="WaterJoint" version="0.1.0" generationTool="WaterJoint" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WaterJoint" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -68,10 +68,10 @@
   <DefaultExperiment startTime="0" stopTime="10" tolerance="1e-6" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="u" valueReference="0" description="Flow servovalve command, normalised; saturates at +-1; used only when valve_type = 0" causality="input" variability="continuous">
-      <Real start="0" min="-100" max="100" nominal="1"/>
+      <Real start="0" min="-10" max="10" nominal="1"/>
     </ScalarVariable>
-    <ScalarVariable name="tau_ext" valueReference="1" description="External torque on the joint" causality="input" variability="continuous">
-      <Real unit="N.m" start="0" min="-1e9" max="1e9" nominal="100"/>
+    <ScalarVariable name="tau_ext" valueReference="1" description="External torque on the joint (1e6 N.m is some 800 times what the Maestro&apos;s vane holds)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0" min="-1000000" max="1000000" nominal="100"/>
     </ScalarVariable>
     <ScalarVariable name="p_S" valueReference="2" description="Supply pressure (absolute); must exceed p_T" causality="input" variability="continuous">
       <Real unit="Pa" displayUnit="bar" start="2.11e7" min="1000" max="1e9" nominal="1e7"/>

@@ -27,6 +27,8 @@ OK, WARNING, DISCARD, ERROR, FATAL = 0, 1, 2, 3, 4
 NULL = "NULL"  # fmi2Instantiate returned NULL
 INSTANCE = "instance"  # fmi2Instantiate returned an instance
 T1 = 1e-3
+# A step long enough for tau_ext at the end of its range to drive the vane through its stop.
+SLAM = 0.2
 U0 = 0.2
 LAST_SUCCESSFUL_TIME = 2
 NAN, INF = float("nan"), float("inf")
@@ -179,8 +181,8 @@ def fixture(ctx, state):
         return
     assert ctx.exit() == OK and ctx.step(0.0, T1) == OK
     if state == "StepFailed":
-        assert ctx.set("tau_ext", 1e9) == OK  # the end of its range: the vane goes through its stop
-        assert ctx.step(T1, 1e-3) == DISCARD
+        assert ctx.set("tau_ext", 1e6) == OK  # the end of its range: the vane goes through its stop
+        assert ctx.step(T1, SLAM) == DISCARD
     elif state == "Terminated":
         assert ctx.call("fmi2Terminate", ctx.c) == OK
     elif state == "Error":
@@ -362,10 +364,10 @@ CASES = [
     ("StepComplete", "fmi2DoStep", "current NaN", ERROR, ["currentCommunicationPoint NaN"], lambda x: x.step(NAN, 1e-3), None),
     ("StepComplete", "fmi2DoStep", "p_T set below fluid.p_vap", ERROR, ["p_T", "fluid.p_vap"], lambda x: x.set("p_T", 1000.0) or x.step(T1, 1e-3), None),
     ("StepComplete", "fmi2DoStep", "a regular step", OK, [], lambda x: x.step(T1, 1e-3), lambda x: x.lst() == (OK, 2e-3) or pytest.fail(str(x.lst()))),
-    ("StepComplete", "fmi2DoStep", "integrator failure: discard", DISCARD, ["cannot reach t = 0.002", "last good point"], lambda x: x.set("tau_ext", 1e9) or x.step(T1, 1e-3), lambda x: (x.lst()[0] == OK and T1 <= x.lst()[1] < T1 + 1e-3 or pytest.fail(str(x.lst()))) and check_finite(x)),
+    ("StepComplete", "fmi2DoStep", "integrator failure: discard", DISCARD, ["cannot reach t = 0.201", "last good point"], lambda x: x.set("tau_ext", 1e6) or x.step(T1, SLAM), lambda x: (x.lst()[0] == OK and T1 <= x.lst()[1] < T1 + SLAM or pytest.fail(str(x.lst()))) and check_finite(x)),
     # ---- status inquiries
     ("StepComplete", "fmi2GetRealStatus", "fmi2LastSuccessfulTime", OK, [], lambda x: x.lst()[0], lambda x: x.lst() == (OK, T1) or pytest.fail("lst")),
-    ("StepFailed", "fmi2GetRealStatus", "fmi2LastSuccessfulTime after discard", OK, [], lambda x: x.lst()[0], lambda x: T1 <= x.lst()[1] < T1 + 1e-3 or pytest.fail("lst")),
+    ("StepFailed", "fmi2GetRealStatus", "fmi2LastSuccessfulTime after discard", OK, [], lambda x: x.lst()[0], lambda x: T1 <= x.lst()[1] < T1 + SLAM or pytest.fail("lst")),
     ("StepComplete", "fmi2GetRealStatus", "value NULL", ERROR, ["NULL"], lambda x: x.call("fmi2GetRealStatus", x.c, 2, NP), None),
     ("StepComplete", "fmi2GetRealStatus", "kind not available", DISCARD, ["status kind 0"], lambda x: x.call("fmi2GetRealStatus", x.c, 0, byref(c_double())), None),
     ("StepComplete", "fmi2GetStatus", "fmi2DoStepStatus not available", DISCARD, ["not available"], lambda x: x.call("fmi2GetStatus", x.c, 0, byref(c_int())), None),

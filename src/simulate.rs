@@ -1,51 +1,207 @@
-//! Zero-order-hold simulation of an input table, as the CLI's `simulate` runs it.
+//! Zero-order-hold simulation of an input table, as the CLI's `simulate` runs it: a check
+//! pass over the whole input (ranges, supply, the work it asks for), then the simulation,
+//! streaming rows in and out in constant memory.
 
-use crate::integrator::IntegrationError;
-use crate::joints::rotary_model::{RotaryModel, Running, OUTPUTS};
-use crate::table::Table;
+use crate::joints::rotary::RotaryInputs;
+use crate::joints::rotary_model::{RotaryModel, RotaryVariable, Running, OUTPUTS};
+use crate::table::{show, InputError, TableReader, TableWriter};
+use std::fmt;
 
 pub const INPUT_REQUIRED: &[&str] = &["time"];
-/// The input columns and the model's input each sets; `u` or `i` is required too.
+/// The input columns; `u` (or `i` with valve_type = 1) is required too.
 pub const INPUT_OPTIONAL: &[&str] = &["u", "i", "tau_ext", "p_S", "p_T"];
+const INPUT_COLUMNS: [&str; 5] = ["u", "i", "tau_ext", "p_S", "p_T"];
 
-/// Holds the inputs of row `k` of `table` in `model`: missing columns keep their value.
-fn hold_row(model: &mut RotaryModel, table: &Table, columns: &[Option<usize>; 5], k: usize) {
-    let row = &table.rows[k];
-    let inputs = &mut model.inputs;
-    let slots = [&mut inputs.u, &mut inputs.i_ma, &mut inputs.tau_ext, &mut inputs.p_s, &mut inputs.p_t];
-    for (slot, column) in slots.into_iter().zip(columns) {
-        if let Some(c) = column {
-            *slot = row[*c];
+/// Output rows and simulated seconds a run may take unless raised on the command line:
+/// 1e7 rows are a CSV of some 3 GB; 1e5 s are 28 h of joint time.
+pub const DEFAULT_MAX_ROWS: f64 = 1e7;
+pub const DEFAULT_MAX_TIME: f64 = 1e5;
+/// Bytes per output row, for the size quoted when a run is refused.
+const BYTES_PER_ROW: f64 = (1 + OUTPUTS.len()) as f64 * 23.0;
+
+/// The output step range: below 1 ns or above 1e6 s it is a typo or wrong unit.
+pub const STEP_RANGE: [f64; 2] = [1e-9, 1e6];
+/// The relative tolerance range the integrator handles in double precision.
+pub const TOLERANCE_RANGE: [f64; 2] = [1e-12, 1e-1];
+
+/// What the check pass found: the time span and how many input rows.
+#[derive(Debug, Clone, Copy)]
+pub struct InputSpan {
+    pub t0: f64,
+    pub t_last: f64,
+    pub rows: usize,
+}
+
+impl InputSpan {
+    /// Output rows at `step` (the grid t0 + k step up to the last input time); a float, so
+    /// that absurd spans stay comparable instead of overflowing.
+    pub fn report_rows(&self, step: f64) -> f64 {
+        ((self.t_last - self.t0) / step + 1e-9).floor() + 1.0
+    }
+
+    /// Refuses a run above `max_rows` output rows or `max_time` simulated seconds.
+    pub fn check_work(&self, step: f64, max_rows: f64, max_time: f64) -> Result<usize, String> {
+        let duration = self.t_last - self.t0;
+        if duration > max_time {
+            return Err(format!(
+                "the input spans {} s (time {} to {} s), above the limit of {} s of simulated time; raise it with --max-time if that is meant (is the time column in s?)",
+                show(duration),
+                show(self.t0),
+                show(self.t_last),
+                show(max_time)
+            ));
+        }
+        let rows = self.report_rows(step);
+        if rows > max_rows {
+            return Err(format!(
+                "one row every {} s over {} s is {} rows (about {} GB), above the limit of {} rows; raise --step, or --max-rows if that is meant",
+                show(step),
+                show(duration),
+                show(rows),
+                show(rows * BYTES_PER_ROW * 1e-9),
+                show(max_rows)
+            ));
+        }
+        Ok(rows as usize)
+    }
+}
+
+/// The inputs of one row; columns the table lacks keep `fallback`'s values.
+fn inputs_of(row: &[f64], columns: &[Option<usize>; 5], fallback: RotaryInputs) -> RotaryInputs {
+    let pick = |c: Option<usize>, value: f64| c.map_or(value, |i| row[i]);
+    RotaryInputs {
+        u: pick(columns[0], fallback.u),
+        i_ma: pick(columns[1], fallback.i_ma),
+        tau_ext: pick(columns[2], fallback.tau_ext),
+        p_s: pick(columns[3], fallback.p_s),
+        p_t: pick(columns[4], fallback.p_t),
+    }
+}
+
+fn input_columns(reader: &TableReader) -> [Option<usize>; 5] {
+    INPUT_COLUMNS.map(|name| reader.column_index(name))
+}
+
+/// The model's rows of the input columns, in [`INPUT_COLUMNS`] order: their declared ranges
+/// are the ones the FMU enforces.
+pub fn input_rows() -> Vec<RotaryVariable> {
+    let mut all = RotaryModel::variables();
+    INPUT_COLUMNS.map(|name| all.iter().position(|v| v.name == name).map(|i| all.swap_remove(i)).expect("an input row")).into()
+}
+
+/// The check pass: every row's inputs within their declared ranges and a supply the model
+/// takes (p_S > p_T >= fluid.p_vap, with `model`'s values standing in for absent columns).
+/// Leaves the reader rewound.
+pub fn check_inputs(reader: &mut TableReader, model: &RotaryModel) -> Result<InputSpan, InputError> {
+    let columns = input_columns(reader);
+    let rows = input_rows();
+    let p_vap = model.params.fluid.p_vap;
+    let mut span: Option<InputSpan> = None;
+    while let Some(row) = reader.next_row()? {
+        let (time, inputs) = (row[0], inputs_of(row, &columns, model.inputs));
+        let line = reader.line();
+        let at = |name: &str, message: String| {
+            let column = reader.column_index(name).map_or(0, |i| i + 1);
+            let mut e = reader.error(line, column, message);
+            if column == 0 {
+                e.message += &format!(" ({name} from the preset or --set)");
+            }
+            e
+        };
+        let values = [inputs.u, inputs.i_ma, inputs.tau_ext, inputs.p_s, inputs.p_t];
+        for (v, value) in rows.iter().zip(values) {
+            if !v.admits(value) {
+                return Err(at(&v.name, out_of_range(v, value)));
+            }
+        }
+        if inputs.p_t < p_vap {
+            return Err(at("p_T", format!("p_T = {} Pa is below the vapour pressure fluid.p_vap = {} Pa (pressures are absolute, in Pa)", show(inputs.p_t), show(p_vap))));
+        }
+        if inputs.p_s <= inputs.p_t {
+            return Err(at("p_S", format!("p_S = {} Pa does not exceed p_T = {} Pa: the supply must be above the tank (pressures are absolute, in Pa)", show(inputs.p_s), show(inputs.p_t))));
+        }
+        let s = span.get_or_insert(InputSpan { t0: time, t_last: time, rows: 0 });
+        s.t_last = time;
+        s.rows += 1;
+    }
+    reader.rewind()?;
+    Ok(span.expect("a table has data rows"))
+}
+
+/// "tau_ext = 1e308 N.m is outside its range -1e9..1e9 N.m"
+pub fn out_of_range(v: &RotaryVariable, value: f64) -> String {
+    let unit = if crate::variables::has_unit(v.unit) { format!(" {}", v.unit) } else { String::new() };
+    let (lo, hi) = (v.min.unwrap_or(f64::NEG_INFINITY), v.max.unwrap_or(f64::INFINITY));
+    format!("{} = {}{unit} is outside its range {}..{}{unit}", v.name, show(value), show(lo), show(hi))
+}
+
+/// Why a simulation stopped.
+#[derive(Debug)]
+pub enum SimError {
+    Input(InputError),
+    Write(std::io::Error),
+    /// The integrator failed; the message holds the time, states, inputs and likely cause.
+    Integration(String),
+}
+
+impl fmt::Display for SimError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SimError::Input(e) => write!(f, "{e}"),
+            SimError::Write(e) => write!(f, "{e}"),
+            SimError::Integration(m) => write!(f, "{m}"),
         }
     }
 }
 
-/// Simulates from the first to the last time of `table`, each row's inputs held
-/// until the next row, reporting the outputs every `step` seconds. The joint
-/// must start at the table's first time.
-pub fn simulate_table(model: &mut RotaryModel, joint: &mut dyn Running, table: &Table, step: f64) -> Result<Table, IntegrationError> {
-    let columns = ["u", "i", "tau_ext", "p_S", "p_T"].map(|name| table.column_index(name));
-    let t0 = table.rows[0][0];
-    let t_last = table.rows[table.rows.len() - 1][0];
+/// The header of the output table.
+pub fn output_columns() -> Vec<&'static str> {
+    std::iter::once("time").chain(OUTPUTS.iter().map(|o| o.0)).collect()
+}
+
+/// Simulates from the first to the last time of the (checked, rewound) input, each row's
+/// inputs held until the next row, writing the outputs every `step` seconds: `rows` rows
+/// (from [`InputSpan::check_work`]). The joint must start at the first input time.
+pub fn simulate_stream(
+    model: &mut RotaryModel,
+    joint: &mut dyn Running,
+    reader: &mut TableReader,
+    span: &InputSpan,
+    step: f64,
+    rows: usize,
+    out: &mut TableWriter,
+) -> Result<(), SimError> {
+    let columns = input_columns(reader);
+    let fallback = model.inputs;
+    let mut next = || -> Result<Option<(f64, RotaryInputs)>, SimError> {
+        Ok(reader.next_row().map_err(SimError::Input)?.map(|row| (row[0], inputs_of(row, &columns, fallback))))
+    };
     // Times closer than this count as equal, so a 1 ms grid meets 1 ms input rows.
     let eps = 1e-9 * step;
-    let n_steps = ((t_last - t0) / step + 1e-9).floor() as usize;
-
-    let names = std::iter::once("time").chain(OUTPUTS.iter().map(|o| o.0));
-    let mut out = Table { columns: names.map(String::from).collect(), rows: vec![] };
-    let mut next_row = 0;
-    for k in 0..=n_steps {
-        let t_report = t0 + k as f64 * step;
+    let theta_start = model.start.theta_0;
+    let mut pending = next()?;
+    let mut output = [0.0; 1 + OUTPUTS.len()];
+    for k in 0..rows {
+        let t_report = span.t0 + k as f64 * step;
         // Apply every input row up to the report time, integrating between them.
-        while next_row < table.rows.len() && table.rows[next_row][0] <= t_report + eps {
-            joint.advance_to(table.rows[next_row][0].max(joint.time()))?;
-            hold_row(model, table, &columns, next_row);
+        while let Some((time, inputs)) = pending.filter(|(time, _)| *time <= t_report + eps) {
+            advance(model, joint, time, theta_start)?;
+            model.inputs = inputs;
             joint.hold(model, false);
-            next_row += 1;
+            pending = next()?;
         }
-        joint.advance_to(t_report.max(joint.time()))?;
+        advance(model, joint, t_report, theta_start)?;
+        output[0] = t_report;
         let outputs = joint.outputs();
-        out.rows.push(std::iter::once(t_report).chain(OUTPUTS.iter().map(|o| (o.4)(&outputs))).collect());
+        for (slot, o) in output[1..].iter_mut().zip(&OUTPUTS) {
+            *slot = (o.4)(&outputs);
+        }
+        out.write_row(&output).map_err(SimError::Write)?;
     }
-    Ok(out)
+    Ok(())
+}
+
+fn advance(model: &RotaryModel, joint: &mut dyn Running, t: f64, theta_start: f64) -> Result<(), SimError> {
+    let t = t.max(joint.time());
+    joint.advance_to(t).map_err(|e| SimError::Integration(format!("{e}\n{}", model.explain_failure(joint, theta_start))))
 }

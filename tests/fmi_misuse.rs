@@ -52,6 +52,8 @@ impl St {
 
 /// Time of the StepComplete fixture.
 const T1: f64 = 1e-3;
+/// A step long enough for tau_ext at the end of its range to drive the vane through its stop.
+const SLAM: f64 = 0.2;
 /// The command every fixture sets before initialisation.
 const U0: f64 = 0.2;
 
@@ -91,8 +93,8 @@ fn fixture(st: St) -> Fmu {
         St::StepFailed => {
             // An absurd but admissible torque (at the end of tau_ext's range) drives the vane
             // through its stop until a chamber vanishes: the step cannot be completed.
-            assert_eq!(f.set("tau_ext", 1e9), Status::Ok);
-            assert_eq!(f.step(T1, 1e-3), Status::Discard, "{:?}", f.logs());
+            assert_eq!(f.set("tau_ext", 1e6), Status::Ok);
+            assert_eq!(f.step(T1, SLAM), Status::Discard, "{:?}", f.logs());
         }
         St::Terminated => assert_eq!(fmi2Terminate(f.c), Status::Ok),
         St::InError => assert_eq!(f.step(T1, -1.0), Status::Error),
@@ -513,21 +515,21 @@ fn cases() -> Vec<Case> {
         }),
         case(StepComplete, "fmi2DoStep", "a regular step", s(OK), &[], |f| s(f.step(T1, 1e-3)))
             .check(|f| assert_eq!(f.last_successful_time(), (OK, 2e-3))),
-        case(StepComplete, "fmi2DoStep", "integrator failure: discard", s(Discard), &["cannot reach t = 0.002", "last good point"], |f| {
-            assert_eq!(f.set("tau_ext", 1e9), OK);
-            s(f.step(T1, 1e-3))
+        case(StepComplete, "fmi2DoStep", "integrator failure: discard", s(Discard), &["cannot reach t = 0.201", "last good point", "likely cause: tau_ext"], |f| {
+            assert_eq!(f.set("tau_ext", 1e6), OK);
+            s(f.step(T1, SLAM))
         })
         .after(Phase::StepFailed)
         .check(|f| {
             let (status, reached) = f.last_successful_time();
-            assert!(status == OK && (T1..T1 + 1e-3).contains(&reached), "the last good point lies inside the failed step: {reached}");
+            assert!(status == OK && (T1..T1 + SLAM).contains(&reached), "the last good point lies inside the failed step: {reached}");
             check_outputs_finite(f);
         }),
         // ---- status inquiries ---------------------------------------------------------
         case(StepComplete, "fmi2GetRealStatus", "fmi2LastSuccessfulTime", s(OK), &[], |f| s(f.last_successful_time().0))
             .check(|f| assert_eq!(f.last_successful_time(), (OK, T1))),
         case(StepFailed, "fmi2GetRealStatus", "fmi2LastSuccessfulTime after discard", s(OK), &[], |f| s(f.last_successful_time().0))
-            .check(|f| assert!((T1..T1 + 1e-3).contains(&f.last_successful_time().1), "inside the failed step")),
+            .check(|f| assert!((T1..T1 + SLAM).contains(&f.last_successful_time().1), "inside the failed step")),
         case(StepComplete, "fmi2GetRealStatus", "value NULL", s(Error), &["NULL"], |f| {
             s(fmi2GetRealStatus(f.c, FMI2_LAST_SUCCESSFUL_TIME, null_mut()))
         }),

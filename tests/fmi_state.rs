@@ -185,6 +185,8 @@ fn reset_then_step_equals_a_fresh_instance() {
 /// fmi2LastSuccessfulTime, finite outputs; the master can restore and go on.
 #[test]
 fn integrator_failure_discards_at_the_last_good_point() {
+    // long enough for tau_ext at the end of its range to drive the vane through its stop
+    const SLAM: f64 = 0.2;
     let mut f = Fmu::new("discard");
     f.initialize();
     let mut t = 0.0;
@@ -195,12 +197,12 @@ fn integrator_failure_discards_at_the_last_good_point() {
     }
     let saved = f.get_state();
     let before = f.outputs();
-    assert_eq!(f.set("tau_ext", 1e9), Status::Ok);
-    assert_eq!(f.step(t, H), Status::Discard, "{:?}", f.logs());
+    assert_eq!(f.set("tau_ext", 1e6), Status::Ok);
+    assert_eq!(f.step(t, SLAM), Status::Discard, "{:?}", f.logs());
     assert_eq!(f.phase(), Some(Phase::StepFailed));
     let (status, lst) = f.last_successful_time();
     assert_eq!(status, Status::Ok);
-    assert!(lst > t && lst < t + H, "the integrator got part of the way: {t} < {lst} < {}", t + H);
+    assert!(lst > t && lst < t + SLAM, "the integrator got part of the way: {t} < {lst} < {}", t + SLAM);
     let msg = f.find_log(&["fmi2DoStep", "cannot reach", "last good point"]).expect("a discard message");
     assert_eq!(msg.status, Status::Discard as i32);
     assert_eq!(msg.category, "logStatusDiscard");

@@ -318,7 +318,8 @@ impl Instance {
         if no_set_prior {
             self.model.no_restore_before = Some(current);
         }
-        let Some(joint) = self.model.joint.as_mut() else {
+        let ModelData { model, joint, .. } = &mut self.model;
+        let Some(joint) = joint.as_mut() else {
             return self.fatal(CALL, "internal error: no integrator state in StepComplete; the instance must be freed");
         };
         let joint = joint.get_mut();
@@ -332,6 +333,7 @@ impl Instance {
             self.model.last_successful_time = joint.time();
             return Status::Ok;
         };
+        let context = model.explain_failure(joint, model.start.theta_0);
         if !joint.checkpoint().states().iter().all(|v| v.is_finite()) || !joint.outputs_finite() {
             // Never leave a non-finite state behind: go back to the start of this step.
             joint.rollback(&before);
@@ -340,7 +342,7 @@ impl Instance {
         self.model.last_successful_time = reached;
         self.phase = Phase::StepFailed;
         let message = format!(
-            "{}: cannot reach t = {} s: {why}; the state is kept at the last good point t = {reached} s (fmi2LastSuccessfulTime)",
+            "{}: cannot reach t = {} s: {why}; the state is kept at the last good point t = {reached} s (fmi2LastSuccessfulTime)\n{context}",
             CALL.name(),
             current + h
         );

@@ -329,6 +329,60 @@ impl RotaryModel {
         Ok(())
     }
 
+    /// Where a failed integration stopped and what most likely made the model unsolvable:
+    /// the states, the inputs and the causes found in them (`theta_start`: the angle the run
+    /// started from). The CLI and the FMU's fmi2Discard give the same context.
+    pub fn explain_failure(&self, joint: &dyn Running, theta_start: f64) -> String {
+        let show = crate::table::show;
+        let (p, i) = (&self.params, &self.inputs);
+        let point = joint.checkpoint();
+        let names = joint.state_names();
+        let states: Vec<String> = names.iter().zip(point.states()).map(|(n, v)| format!("{n} = {}", show(*v))).collect();
+        let theta = names.iter().position(|n| *n == "theta").map_or(theta_start, |k| point.y[k]);
+        let mut causes = vec![];
+        if point.states().iter().any(|v| !v.is_finite()) {
+            causes.push("a state is no longer finite: check the parameters".to_string());
+        }
+        let hydraulic = p.actuator.d * (i.p_s - i.p_t);
+        if i.tau_ext.abs() > 10.0 * hydraulic {
+            causes.push(format!(
+                "tau_ext = {} N.m is {:.0} times the largest torque the vane holds, D (p_S - p_T) = {} N.m: it slams the joint into an end stop",
+                show(i.tau_ext),
+                i.tau_ext.abs() / hydraulic,
+                show(hydraulic)
+            ));
+        }
+        let a = &p.actuator;
+        if theta > a.theta_max + 0.01 || theta < a.theta_min - 0.01 {
+            let (stop, chamber, stroke_left) = if theta > a.theta_max { (a.theta_max, "B", "theta_max - theta") } else { (a.theta_min, "A", "theta - theta_min") };
+            let volume = a.v_0 - a.d * (theta - stop).abs();
+            causes.push(format!(
+                "theta = {} rad is {} rad beyond the end stop at {} rad (the run started at theta = {} rad): the stop spring stop.k = {} N.m/rad pushes with {} N.m and chamber {chamber}'s volume V_0 + D ({stroke_left}) is down to {} m3 of V_0 = {} m3; check theta_0 and the load",
+                show(theta),
+                show((theta - stop).abs()),
+                show(stop),
+                show(theta_start),
+                show(p.stop.k),
+                show(p.stop.k * (theta - stop).abs()),
+                show(volume),
+                show(a.v_0)
+            ));
+        }
+        if causes.is_empty() {
+            causes.push("none found in the states and inputs: try a tighter tolerance, or check the parameters".to_string());
+        }
+        format!(
+            "  states: {}\n  inputs: u = {}, i = {} mA, tau_ext = {} N.m, p_S = {} Pa, p_T = {} Pa\n  likely cause: {}",
+            states.join(", "),
+            show(i.u),
+            show(i.i_ma),
+            show(i.tau_ext),
+            show(i.p_s),
+            show(i.p_t),
+            causes.join("; ")
+        )
+    }
+
     /// The running joint of the chosen valve type, in its initial state at `t0`.
     pub fn build(&self, rtol: f64, t0: f64) -> Result<RunningJoint, ParamError> {
         self.validate()?;
@@ -483,10 +537,10 @@ impl RotaryModel {
         use Causality::{Input, Parameter};
         const P_MAX: f64 = 1e9;
         let mut vars = vec![
-            value(("u", INPUT_VR_BASE, "1", 0.0, [-100.0, 100.0], 1.0,
+            value(("u", INPUT_VR_BASE, "1", 0.0, [-10.0, 10.0], 1.0,
                 "Flow servovalve command, normalised; saturates at +-1; used only when valve_type = 0"),
                 Input, |m| m.inputs.u, |m, v| m.inputs.u = v),
-            value(("tau_ext", INPUT_VR_BASE + 1, "N.m", 0.0, [-1e9, 1e9], 100.0, "External torque on the joint"),
+            value(("tau_ext", INPUT_VR_BASE + 1, "N.m", 0.0, [-1e6, 1e6], 100.0, "External torque on the joint (1e6 N.m is some 800 times what the Maestro's vane holds)"),
                 Input, |m| m.inputs.tau_ext, |m, v| m.inputs.tau_ext = v),
             value(("p_S", INPUT_VR_BASE + 2, "Pa", 211e5, [1e3, P_MAX], 1e7, "Supply pressure (absolute); must exceed p_T"),
                 Input, |m| m.inputs.p_s, |m, v| m.inputs.p_s = v),
