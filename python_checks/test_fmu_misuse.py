@@ -342,6 +342,7 @@ CASES = [
     ("Init", "fmi2ExitInitializationMode", "friction.b_v = -5", ERROR, ["friction.b_v = -5", "in [0, "], lambda x: exit_with(x, [("friction.b_v", -5.0)]), None),
     ("Init", "fmi2ExitInitializationMode", "theta_min >= theta_max", ERROR, ["actuator.theta_min", "< actuator.theta_max"], lambda x: exit_with(x, [("actuator.theta_min", 0.0), ("actuator.theta_max", 0.0)]), None),
     ("Init", "fmi2ExitInitializationMode", "p_T below fluid.p_vap", ERROR, ["p_T = 1000", "fluid.p_vap"], lambda x: exit_with(x, [("p_T", 1000.0)]), None),
+    ("Init", "fmi2ExitInitializationMode", "theta_0 = 10 rad, beyond the end stops", ERROR, ["theta_0 = 10", "end stops [-2.35619449, 2.35619449]"], lambda x: exit_with(x, [("theta_0", 10.0)]), None),
     ("Init", "fmi2ExitInitializationMode", "p_S not above p_T", ERROR, ["p_S", "> p_T"], lambda x: exit_with(x, [("p_S", 1e5)]), None),
     ("Init", "fmi2ExitInitializationMode", "p_A_0 below fluid.p_vap (explicit)", ERROR, ["p_A_0 = 100", "fluid.p_vap"], lambda x: x.set_bool(0, 1) or exit_with(x, [("p_A_0", 100.0)]), None),
     ("Init", "fmi2ExitInitializationMode", "p_B_0 below its min 0", ERROR, ["p_B_0 = -1", "in [0, "], lambda x: exit_with(x, [("p_B_0", -1.0)]), None),

@@ -267,15 +267,9 @@ fn integrator_failures_name_where_and_why() {
     }
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "old");
 
-    // A start far beyond the end stop: refused up front by the parameter ranges, or, if
-    // they let it through, a failure that names the angle and the stop.
+    // A start far beyond the end stop: refused up front, naming the value and the stops.
     let input = write(d, "in.csv", "time,u\n0,0\n0.5,0\n");
-    let (code, text) = waterjoint(&["simulate", "--input", s(&input), "--out", s(&out), "--set", "theta_0=10"]);
-    match code {
-        2 => assert!(text.contains("theta_0"), "{text}"),
-        1 => assert!(text.contains("likely cause: theta = ") && text.contains("beyond the end stop") && text.contains("started at theta = 10 rad"), "{text}"),
-        _ => panic!("theta_0 = 10 accepted: {text}"),
-    }
+    refused(&["simulate", "--input", s(&input), "--out", s(&out), "--set", "theta_0=10"], &["theta_0 = 10", "inside the end stops [-2.35619449, 2.35619449] rad"], &[]);
 }
 
 #[test]

@@ -471,6 +471,9 @@ fn cases() -> Vec<Case> {
             s(exit_with(f, &[("actuator.theta_min", 0.0), ("actuator.theta_max", 0.0)]))
         }),
         case(Init, "fmi2ExitInitializationMode", "p_T below fluid.p_vap", s(Error), &["p_T = 1000", "fluid.p_vap"], |f| s(exit_with(f, &[("p_T", 1000.0)]))),
+        case(Init, "fmi2ExitInitializationMode", "theta_0 = 10 rad, beyond the end stops", s(Error), &["theta_0 = 10", "end stops [-2.35619449, 2.35619449]"], |f| {
+            s(exit_with(f, &[("theta_0", 10.0)]))
+        }),
         case(Init, "fmi2ExitInitializationMode", "p_S not above p_T", s(Error), &["p_S", "> p_T"], |f| s(exit_with(f, &[("p_S", 1e5)]))),
         case(Init, "fmi2ExitInitializationMode", "p_A_0 below fluid.p_vap (explicit)", s(Error), &["p_A_0 = 100", "fluid.p_vap"], |f| {
             assert_eq!(set_bool(f, 0, 1), OK);
