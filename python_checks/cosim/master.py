@@ -4,6 +4,7 @@ import pathlib
 import subprocess
 import sys
 
+from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 
 # The FMU unzipped once with its model description: the helper the FMU checks use.
@@ -84,6 +85,8 @@ class Component:
     def free(self):
         try:
             self.slave.terminate()
+        except FMICallException:
+            pass  # an instance in the Error state (a refused input) is freed without it
         finally:
             if "PythonFMU" in (self.fmu.md.generationTool or ""):
                 # fmpy's freeInstance also dlcloses the library. A pythonfmu library runs

@@ -5,10 +5,37 @@ use crate::joints::rotary_model::{RotaryModel, RotaryVariable};
 use crate::variables::Kind;
 use std::sync::atomic::{AtomicPtr, Ordering};
 
-/// The table and its GUID.
+/// The table, its GUID, and per kind the position of each value reference (a lookup per
+/// value of every fmi2Get/Set call: no scan).
 pub struct Table {
     pub vars: Vec<RotaryVariable>,
     pub guid: String,
+    by_vr: [Vec<Option<usize>>; 3],
+}
+
+fn kind_slot(kind: Kind) -> usize {
+    match kind {
+        Kind::Real => 0,
+        Kind::Integer => 1,
+        Kind::Boolean => 2,
+    }
+}
+
+impl Table {
+    fn new(vars: Vec<RotaryVariable>) -> Table {
+        let guid = guid_for(&vars);
+        let mut by_vr: [Vec<Option<usize>>; 3] = Default::default();
+        for (k, v) in vars.iter().enumerate() {
+            let slots = &mut by_vr[kind_slot(v.kind())];
+            let vr = v.vr as usize;
+            if slots.len() <= vr {
+                slots.resize(vr + 1, None);
+            }
+            assert!(slots[vr].is_none(), "value reference {vr} used twice in one type");
+            slots[vr] = Some(k);
+        }
+        Table { vars, guid, by_vr }
+    }
 }
 
 impl std::ops::Deref for Table {
@@ -37,9 +64,7 @@ impl std::ops::Deref for Variables {
             // SAFETY: set below from Box::into_raw, freed only when the library is unloaded.
             return unsafe { &*current };
         }
-        let vars = RotaryModel::variables();
-        let guid = guid_for(&vars);
-        let built = Box::into_raw(Box::new(Table { vars, guid }));
+        let built = Box::into_raw(Box::new(Table::new(RotaryModel::variables())));
         match self.table.compare_exchange(std::ptr::null_mut(), built, Ordering::AcqRel, Ordering::Acquire) {
             Ok(_) => unsafe { &*built },
             Err(other) => {
@@ -67,7 +92,9 @@ extern "C" fn free_variables_table() {
 static FREE_VARIABLES_TABLE: extern "C" fn() = free_variables_table;
 
 pub fn find(kind: Kind, vr: u32) -> Option<&'static RotaryVariable> {
-    VARIABLES.iter().find(|v| v.kind() == kind && v.vr == vr)
+    let table: &'static Table = &VARIABLES;
+    let k = (*table.by_vr[kind_slot(kind)].get(vr as usize)?)?;
+    Some(&table.vars[k])
 }
 
 /// The FMU's GUID.
