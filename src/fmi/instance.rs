@@ -6,8 +6,8 @@ use super::logging::{Logger, CAT_ALL, CAT_EVENTS};
 use super::saved_state::{ModelData, Snapshot};
 use super::state_machine::{Call, Phase};
 use super::types::*;
-use super::variables::{find, unknown_vr, VARIABLES};
-use crate::joints::rotary_model::{RotaryModel, RotaryVariable};
+use super::variables::{find, unknown_vr};
+use crate::joints::rotary_model::{first_non_finite, RotaryModel, RotaryVariable};
 use crate::joints::rotary::RotaryOutputs;
 use crate::joints::DEFAULT_TOLERANCE;
 use crate::variables::{Access, Causality, Kind, Variability};
@@ -176,13 +176,8 @@ impl Instance {
             Some(joint) => joint.get().outputs(),
             None => self.model.model.build(self.model.tolerance, self.model.start_time).map_err(|e| e.to_string())?.get().outputs(),
         };
-        for v in VARIABLES.iter() {
-            if let Access::Output { get } = v.access {
-                let value = get(&outputs);
-                if !value.is_finite() {
-                    return Err(format!("output {} = {value} is not finite", v.name));
-                }
-            }
+        if let Some((name, value)) = first_non_finite(&outputs) {
+            return Err(format!("output {name} = {value} is not finite"));
         }
         Ok(outputs)
     }

@@ -74,9 +74,13 @@ pub trait Running {
     fn state_names(&self) -> &'static [&'static str];
 
     fn outputs_finite(&self) -> bool {
-        let outputs = self.outputs();
-        OUTPUTS.iter().all(|o| (o.4)(&outputs).is_finite())
+        first_non_finite(&self.outputs()).is_none()
     }
+}
+
+/// The first output that is not finite, with its value.
+pub fn first_non_finite(outputs: &RotaryOutputs) -> Option<(&'static str, f64)> {
+    OUTPUTS.iter().map(|o| (o.0, (o.4)(outputs))).find(|(_, v)| !v.is_finite())
 }
 
 /// (t, h, y) of the integrator, for up to [`Checkpoint::CAPACITY`] states.
