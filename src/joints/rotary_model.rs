@@ -477,6 +477,18 @@ fn value(
     }
 }
 
+/// An Integer switch: a fixed parameter, its first value the start.
+fn switch(name: &str, vr: u32, [first, last]: [i32; 2], get: fn(&RotaryModel) -> i32, set: fn(&mut RotaryModel, i32), description: &str) -> RotaryVariable {
+    Variable {
+        access: Access::Integer { get, set },
+        start: Some(first as f64),
+        min: Some(first as f64),
+        max: Some(last as f64),
+        description: description.to_string(),
+        ..real(name, vr, Causality::Parameter, Variability::Fixed, |_| 0.0, |_, _| {})
+    }
+}
+
 fn output(name: &str, vr: u32, unit: &'static str, nominal: f64, description: &str, get: fn(&RotaryOutputs) -> f64) -> RotaryVariable {
     Variable {
         name: name.to_string(),
@@ -569,26 +581,12 @@ impl RotaryModel {
             description: "false: both chambers start at the null-valve balance (p_S+p_T)/2; true: at p_A_0 and p_B_0".into(),
             ..real("explicit_start_pressures", EXPLICIT_START_PRESSURES_VR, Parameter, Variability::Fixed, |_| 0.0, |_, _| {})
         });
-        vars.push(Variable {
-            access: Access::Integer { get: |m| m.valve_type, set: |m, v| m.valve_type = v },
-            start: Some(VALVE_FLOW as f64),
-            min: Some(VALVE_FLOW as f64),
-            max: Some(VALVE_PRESSURE as f64),
-            description: "0 = four-way flow servovalve (spec v1; command u); \
-                          1 = CEA pressure-control servovalve (seed 000 4; command i in mA, parameters pvalve.*)"
-                .into(),
-            ..real("valve_type", VALVE_TYPE_VR, Parameter, Variability::Fixed, |_| 0.0, |_, _| {})
-        });
-        vars.push(Variable {
-            access: Access::Integer { get: |m| m.coupling, set: |m, v| m.coupling = v },
-            start: Some(COUPLING_TORQUE as f64),
-            min: Some(COUPLING_TORQUE as f64),
-            max: Some(COUPLING_MOTION as f64),
-            description: "0 = torque coupling (the FMU integrates the joint mechanics; the arm supplies tau_ext); \
-                          1 = motion coupling (the arm integrates the mechanics and supplies theta_in, omega_in; the FMU returns tau_hyd)"
-                .into(),
-            ..real("coupling", COUPLING_VR, Parameter, Variability::Fixed, |_| 0.0, |_, _| {})
-        });
+        vars.push(switch("valve_type", VALVE_TYPE_VR, [VALVE_FLOW, VALVE_PRESSURE], |m| m.valve_type, |m, v| m.valve_type = v,
+            "0 = four-way flow servovalve (spec v1; command u); \
+             1 = CEA pressure-control servovalve (seed 000 4; command i in mA, parameters pvalve.*)"));
+        vars.push(switch("coupling", COUPLING_VR, [COUPLING_TORQUE, COUPLING_MOTION], |m| m.coupling, |m, v| m.coupling = v,
+            "0 = torque coupling (the FMU integrates the joint mechanics; the arm supplies tau_ext); \
+             1 = motion coupling (the arm integrates the mechanics and supplies theta_in, omega_in; the FMU returns tau_hyd)"));
         vars.extend([
             value(("x_v_0", INITIAL_VR_BASE, "1", 0.0, [-1.0, 1.0], 1.0, "Initial spool position"),
                 Parameter, |m| m.start.x_v_0, |m, v| m.start.x_v_0 = v),
