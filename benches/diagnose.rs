@@ -2,7 +2,8 @@
 //! for a no-effect and an effect recording, median of 3 runs each.
 
 use std::time::Instant;
-use waterjoint::diagnose::{diagnose, effects::Effect, record::record, recording::Recording, Settings};
+use waterjoint::diagnose::recording_reader::RigRecording;
+use waterjoint::diagnose::rig::{diagnose, effects::Effect, generator::record, Settings};
 use waterjoint::physics::Params;
 
 fn main() {
@@ -17,7 +18,7 @@ fn main() {
         let (table, _) = record(&base, effect.as_ref().map(|(e, v)| (*e, v.as_slice())), 11, 12.0).unwrap();
         let path = dir.join(format!("{name}.csv"));
         table.write(&path).unwrap();
-        let rec = Recording::read(&path).unwrap();
+        let rec = RigRecording::read(&path).unwrap();
         let mut times: Vec<f64> = (0..3)
             .map(|_| {
                 let start = Instant::now();

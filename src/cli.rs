@@ -127,7 +127,7 @@ fn write_file(path: &std::path::Path, content: &str) -> Result<(), ExitCode> {
 }
 
 /// Writes a generated recording and, if asked, what it conceals.
-fn write_recording(table: &Table, concealed: &crate::diagnose::record::Truth, out: &std::path::Path, truth: Option<&std::path::Path>) -> ExitCode {
+fn write_recording(table: &Table, concealed: &crate::diagnose::sensors::Truth, out: &std::path::Path, truth: Option<&std::path::Path>) -> ExitCode {
     if let Err(e) = table.write(out) {
         eprintln!("error: cannot write {}: {e}", out.display());
         return ExitCode::from(EXIT_FAILED);
@@ -163,12 +163,13 @@ fn effect_by_id<E: Copy>(id: &str, all: &[E], id_of: impl Fn(E) -> &'static str)
 }
 
 fn record_valve(effect: &str, params: &[String], seed: u64, out: &std::path::Path, truth: Option<&std::path::Path>, duration: f64) -> ExitCode {
-    use crate::diagnose::valve::{record_valve, ValveEffect};
+    use crate::diagnose::pipeline::Effect as _;
+    use crate::diagnose::valve::{effects::ValveEffect, generator::record_valve};
     let effect = match effect_by_id(effect, &ValveEffect::ALL, |e| e.id()) {
         Ok(e) => e,
         Err(known) => return bad_input(format!("unknown effect '{effect}' for cea_pressure_valve; known: {known}")),
     };
-    let mut value = effect.map(|e| e.param().typical);
+    let mut value = effect.map(|e| e.typical());
     for setting in params {
         let (name, v) = match effect_setting(setting) {
             Ok(p) => p,
@@ -187,7 +188,8 @@ fn record_valve(effect: &str, params: &[String], seed: u64, out: &std::path::Pat
 }
 
 fn record(preset: &str, effect: &str, params: &[String], seed: u64, out: &std::path::Path, truth: Option<&std::path::Path>, duration: f64) -> ExitCode {
-    use crate::diagnose::effects::Effect;
+    use crate::diagnose::pipeline::Effect as _;
+    use crate::diagnose::rig::effects::Effect;
     if !(duration.is_finite() && duration >= 1.0 && duration <= 3600.0) {
         return bad_input(format!("--duration {duration}: must be between 1 and 3600 s"));
     }
@@ -218,7 +220,7 @@ fn record(preset: &str, effect: &str, params: &[String], seed: u64, out: &std::p
             }
         }
     }
-    match crate::diagnose::record::record(&base, effect.map(|e| (e, values.as_slice())), seed, duration) {
+    match crate::diagnose::rig::generator::record(&base, effect.map(|e| (e, values.as_slice())), seed, duration) {
         Ok((table, concealed)) => write_recording(&table, &concealed, out, truth),
         Err(e) => bad_input(e),
     }
@@ -271,8 +273,8 @@ fn configure_valve(settings: &[String]) -> Result<crate::pressure_valve::PvParam
 }
 
 fn diagnose_valve(recording: &std::path::Path, preset: Option<&str>, settings: &[String], report: Option<&std::path::Path>, json: Option<&std::path::Path>) -> ExitCode {
-    use crate::diagnose::report::write_valve_report;
-    use crate::diagnose::valve::{diagnose_valve, GainRecording, VALVE_PRESET};
+    use crate::diagnose::recording_reader::GainRecording;
+    use crate::diagnose::valve::{diagnose_valve, report::write_valve_report, VALVE_PRESET};
     if let Some(other) = preset.filter(|p| *p != VALVE_PRESET) {
         return bad_input(format!("{}: a blocked-port recording (columns i, p_1, p_2) is diagnosed against --preset {VALVE_PRESET}, not {other}", recording.display()));
     }
@@ -296,8 +298,9 @@ fn diagnose_valve(recording: &std::path::Path, preset: Option<&str>, settings: &
 }
 
 fn diagnose(recording: &std::path::Path, preset: Option<&str>, settings: &[String], report: Option<&std::path::Path>, json: Option<&std::path::Path>) -> ExitCode {
-    use crate::diagnose::{diagnose, recording::Recording, report::write_report, Settings};
-    if crate::diagnose::valve::GainRecording::is_gain_recording(recording) {
+    use crate::diagnose::recording_reader::{GainRecording, RigRecording};
+    use crate::diagnose::rig::{diagnose, report::write_report, Settings};
+    if GainRecording::is_gain_recording(recording) {
         return diagnose_valve(recording, preset, settings, report, json);
     }
     let (params, supply, _) = match configure(preset.unwrap_or("maestro_water"), settings) {
@@ -307,7 +310,7 @@ fn diagnose(recording: &std::path::Path, preset: Option<&str>, settings: &[Strin
     if let Err(e) = params.validate() {
         return bad_input(e);
     }
-    let rec = match Recording::read(recording) {
+    let rec = match RigRecording::read(recording) {
         Ok(r) => r,
         Err(e) => return bad_input(e),
     };

@@ -2,6 +2,7 @@
 //! rotary vane actuator) as a simulation component.
 
 pub mod integrator;
+pub mod least_squares;
 pub mod joint;
 pub mod physics;
 pub mod plant;

@@ -1,10 +1,11 @@
 //! Diagnosis building blocks: the rig recordings, the candidate library, and one
 //! end-to-end diagnosis.
 
-use waterjoint::diagnose::effects::Effect;
-use waterjoint::diagnose::record::record;
-use waterjoint::diagnose::recording::Recording;
-use waterjoint::diagnose::{diagnose, Settings};
+use waterjoint::diagnose::pipeline::Effect as _;
+use waterjoint::diagnose::recording_reader::RigRecording;
+use waterjoint::diagnose::rig::effects::Effect;
+use waterjoint::diagnose::rig::generator::record;
+use waterjoint::diagnose::rig::{diagnose, Settings};
 use waterjoint::physics::Params;
 
 fn maestro() -> Params {
@@ -54,7 +55,7 @@ fn a_concealed_valve_offset_is_found_and_sized() {
     let (table, _) = record(&base, Some((Effect::ValveOffset, &[u0])), 21, 12.0).unwrap();
     let path = std::env::temp_dir().join(format!("waterjoint-offset-{}.csv", std::process::id()));
     table.write(&path).unwrap();
-    let rec = Recording::read(&path).unwrap();
+    let rec = RigRecording::read(&path).unwrap();
     let d = diagnose(&rec, &base, Params::preset("maestro_water").unwrap().1, &Settings::default());
     assert_eq!(d.verdict, "valve_offset");
     let best = &d.findings[0];

@@ -8,7 +8,9 @@ mod common;
 use common::TempDir;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use waterjoint::diagnose::valve::*;
+use waterjoint::diagnose::pipeline::{Effect as _, UNEXPLAINED};
+use waterjoint::diagnose::recording_reader::GainRecording;
+use waterjoint::diagnose::valve::{bench_valve, diagnose_valve, effects::ValveEffect, generator::record_valve};
 
 /// The concealed effect of case `k`: pilot leakage in half of them.
 fn case(k: u64) -> Option<(ValveEffect, f64)> {

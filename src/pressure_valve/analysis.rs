@@ -4,6 +4,7 @@
 use super::model::{self, PvInputs, PvSystem, State, N, P_1, P_2, X_S};
 use super::params::PvParams;
 use crate::integrator::{integrate_to, IntegratorState, Stats, Tolerances};
+use crate::least_squares::{minimise, Block, LeastSquares, Options, Stop};
 use nalgebra::{Complex, DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -353,56 +354,36 @@ pub fn fit_eq30(freqs: &[f64], data_bar_per_ma: &[Complex<f64>], bandwidth_hz: f
     Eq30Fit { tf, rms_error: (sum / n as f64).sqrt(), max_error: max, band: [freqs[0], freqs[n - 1]] }
 }
 
-fn lm(start: Eq30, freqs: &[f64], data: &[Complex<f64>], scale: f64) -> (f64, Eq30) {
-    let mut theta = start.theta();
-    let cost_of = |t: &[f64; 7]| residuals(&Eq30::from_theta(t), freqs, data, scale).norm_squared();
-    let mut cost = cost_of(&theta);
-    let mut lambda = 1e-2;
-    for _ in 0..300 {
-        let r = residuals(&Eq30::from_theta(&theta), freqs, data, scale);
-        let mut jac = DMatrix::zeros(r.len(), 7);
+/// The eq. 30 fit as least squares in the log parameters (one block, no locals).
+struct Eq30Problem<'a> {
+    freqs: &'a [f64],
+    data: &'a [Complex<f64>],
+    scale: f64,
+}
+
+impl LeastSquares for Eq30Problem<'_> {
+    fn residuals(&self, theta: &[f64], _: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, String> {
+        let t: [f64; 7] = theta.try_into().expect("7 parameters");
+        Ok(vec![residuals(&Eq30::from_theta(&t), self.freqs, self.data, self.scale).as_slice().to_vec()])
+    }
+
+    fn linearise(&self, theta: &[f64], l: &[Vec<f64>], r: &[Vec<f64>], _: bool) -> Result<Vec<Block>, String> {
+        let mut jg = DMatrix::zeros(r[0].len(), 7);
         for j in 0..7 {
             let h = 1e-6 * theta[j].abs().max(1e-2);
-            let mut tp = theta;
+            let mut tp = theta.to_vec();
             tp[j] += h;
-            let rp = residuals(&Eq30::from_theta(&tp), freqs, data, scale);
-            jac.set_column(j, &((rp - &r) / h));
+            let rp = DVector::from_vec(self.residuals(&tp, l)?.remove(0));
+            jg.set_column(j, &((rp - DVector::from_column_slice(&r[0])) / h));
         }
-        let jtj = jac.transpose() * &jac;
-        let g = jac.transpose() * &r;
-        let mut improved = false;
-        for _ in 0..12 {
-            let mut m = jtj.clone();
-            for i in 0..7 {
-                m[(i, i)] += lambda * (jtj[(i, i)] + 1e-12);
-            }
-            let Some(step) = m.lu().solve(&(-&g)) else {
-                lambda *= 10.0;
-                continue;
-            };
-            let mut tn = theta;
-            for i in 0..7 {
-                tn[i] += step[i];
-            }
-            let cn = cost_of(&tn);
-            if cn.is_finite() && cn < cost {
-                let rel = (cost - cn) / cost.max(1e-300);
-                theta = tn;
-                cost = cn;
-                lambda = (lambda * 0.3).max(1e-12);
-                improved = true;
-                if rel < 1e-12 {
-                    return (cost, Eq30::from_theta(&theta));
-                }
-                break;
-            }
-            lambda *= 10.0;
-        }
-        if !improved {
-            break;
-        }
+        Ok(vec![Block { r: r[0].clone(), jl: DMatrix::zeros(r[0].len(), 0), jg }])
     }
-    (cost, Eq30::from_theta(&theta))
+}
+
+fn lm(start: Eq30, freqs: &[f64], data: &[Complex<f64>], scale: f64) -> (f64, Eq30) {
+    let options = Options { max_iterations: 300, lambda: 1e-2, lambda_down: 0.3, lambda_min: 1e-12, tries: 12, stop: Stop::Relative(1e-12) };
+    let s = minimise(&Eq30Problem { freqs, data, scale }, start.theta().to_vec(), vec![vec![]], true, &options).expect("the eq. 30 residuals cannot fail");
+    (s.chi2, Eq30::from_theta(&s.globals.try_into().expect("7 parameters")))
 }
 
 /// Amplitude [Pa/A] and phase [deg] of the Delta p response to a small current sine, by

@@ -1,14 +1,18 @@
-//! A test-rig recording: loading and plausibility checks.
+//! Reading recordings: the checks every kind shares (samples, uniform time, absolute
+//! pressures in Pa), then each kind's own: the rotary joint on its rig, and the pressure
+//! servovalve on blocked ports.
 
 use crate::table::{InputError, Table};
 use std::path::Path;
 
-pub const REQUIRED: &[&str] = &["time", "u", "theta"];
-pub const OPTIONAL: &[&str] = &["omega", "p_A", "p_B", "p_S", "p_T", "tau_ext"];
+const RIG_REQUIRED: &[&str] = &["time", "u", "theta"];
+const RIG_OPTIONAL: &[&str] = &["omega", "p_A", "p_B", "p_S", "p_T", "tau_ext"];
+const GAIN_REQUIRED: &[&str] = &["time", "i", "p_1", "p_2"];
+const GAIN_OPTIONAL: &[&str] = &["p_S", "p_T"];
 
-/// Signals of one recording, SI units, absolute pressures.
+/// A test-rig recording of the rotary joint: SI units, absolute pressures.
 #[derive(Debug, Clone)]
-pub struct Recording {
+pub struct RigRecording {
     pub time: Vec<f64>,
     pub u: Vec<f64>,
     pub theta: Vec<f64>,
@@ -20,7 +24,7 @@ pub struct Recording {
     pub tau_ext: Option<Vec<f64>>,
 }
 
-impl Recording {
+impl RigRecording {
     pub fn len(&self) -> usize {
         self.time.len()
     }
@@ -34,14 +38,14 @@ impl Recording {
         sample_interval(&self.time)
     }
 
-    pub fn read(path: &Path) -> Result<Recording, InputError> {
-        let table = read_checked(path, REQUIRED, OPTIONAL, &["p_A", "p_B", "p_S", "p_T"])?;
+    pub fn read(path: &Path) -> Result<RigRecording, InputError> {
+        let table = read_checked(path, RIG_REQUIRED, RIG_OPTIONAL, &["p_A", "p_B", "p_S", "p_T"])?;
         let err = |row: usize, column: &str, message: String| located(path, &table, row, column, message);
         let theta = table.column("theta").expect("required");
         if let Some((i, v)) = theta.iter().copied().enumerate().find(|(_, v)| v.abs() > 2.0 * std::f64::consts::PI) {
             return Err(err(i, "theta", format!("theta = {v} exceeds a full turn: angles must be in rad (degrees?)")));
         }
-        Ok(Recording {
+        Ok(RigRecording {
             time: table.column("time").expect("required"),
             u: table.column("u").expect("required"),
             theta,
@@ -55,13 +59,59 @@ impl Recording {
     }
 }
 
+/// A blocked-port recording of the pressure servovalve: current [mA] and absolute outlet
+/// pressures [Pa].
+#[derive(Debug, Clone)]
+pub struct GainRecording {
+    pub time: Vec<f64>,
+    pub current_ma: Vec<f64>,
+    pub p_1: Vec<f64>,
+    pub p_2: Vec<f64>,
+    pub p_s: Option<Vec<f64>>,
+    pub p_t: Option<Vec<f64>>,
+}
+
+impl GainRecording {
+    /// True when the CSV's header names a blocked-port recording (`i`, `p_1`, `p_2`).
+    pub fn is_gain_recording(path: &Path) -> bool {
+        use std::io::BufRead;
+        let Ok(file) = std::fs::File::open(path) else { return false };
+        let mut first = String::new();
+        if std::io::BufReader::new(file).read_line(&mut first).is_err() {
+            return false;
+        }
+        let header: Vec<&str> = first.split(',').map(str::trim).collect();
+        ["i", "p_1", "p_2"].iter().all(|c| header.contains(c))
+    }
+
+    pub fn read(path: &Path) -> Result<GainRecording, InputError> {
+        let table = read_checked(path, GAIN_REQUIRED, GAIN_OPTIONAL, &["p_1", "p_2", "p_S", "p_T"])?;
+        let current = table.column("i").expect("required");
+        if let Some((k, v)) = current.iter().copied().enumerate().find(|(_, v)| v.abs() > 100.0) {
+            return Err(located(path, &table, k, "i", format!("i = {v}: the current must be in mA (|i| <= 100)")));
+        }
+        Ok(GainRecording {
+            time: table.column("time").expect("required"),
+            current_ma: current,
+            p_1: table.column("p_1").expect("required"),
+            p_2: table.column("p_2").expect("required"),
+            p_s: table.column("p_S"),
+            p_t: table.column("p_T"),
+        })
+    }
+
+    pub fn dt(&self) -> f64 {
+        sample_interval(&self.time)
+    }
+}
+
 /// Mean sampling interval of a uniformly sampled time column (at least two samples).
-pub(super) fn sample_interval(time: &[f64]) -> f64 {
+pub fn sample_interval(time: &[f64]) -> f64 {
     (time[time.len() - 1] - time[0]) / (time.len() - 1) as f64
 }
 
 /// An error at data row `row` (0-based) and `column` of a recording table.
-pub(super) fn located(path: &Path, table: &Table, row: usize, column: &str, message: String) -> InputError {
+fn located(path: &Path, table: &Table, row: usize, column: &str, message: String) -> InputError {
     InputError {
         file: path.to_path_buf(),
         line: row as u64 + 2, // data row i is file line i + 2 (header is line 1)
@@ -72,7 +122,7 @@ pub(super) fn located(path: &Path, table: &Table, row: usize, column: &str, mess
 
 /// Reads a recording table and makes the checks every recording kind shares: enough
 /// samples, uniform sampling, and the `pressures` columns present absolute and in Pa.
-pub(super) fn read_checked(path: &Path, required: &[&str], optional: &[&str], pressures: &[&str]) -> Result<Table, InputError> {
+fn read_checked(path: &Path, required: &[&str], optional: &[&str], pressures: &[&str]) -> Result<Table, InputError> {
     let table = Table::read(path, required, optional)?;
     let err = |row: usize, column: &str, message: String| located(path, &table, row, column, message);
     if table.rows.len() < 1000 {

@@ -1,0 +1,96 @@
+//! The rig bench's one door to the joint model: parameter fields, state indices, the joint
+//! being simulated and the model's right-hand side. Everything else in the rig bench goes
+//! through these functions (and the candidate effects' `apply`), so a change of the model
+//! layer is met here.
+
+use crate::joint::Joint;
+use crate::physics::{self, InitialState, Inputs, Params, StateVec, Supply, OMEGA, P_A, P_B, THETA};
+
+/// Names of the nuisance parameters: load inertia J and bulk modulus beta.
+pub const NUISANCE: &[&str] = &["J", "beta"];
+
+pub fn nuisance(p: &Params) -> [f64; 2] {
+    [p.j, p.beta]
+}
+
+pub fn set_nuisance(p: &mut Params, values: &[f64]) {
+    p.j = values[0];
+    p.beta = values[1];
+}
+
+/// Index into the state vector of a measured signal.
+pub fn state_index(signal: &str) -> usize {
+    match signal {
+        "theta" => THETA,
+        "omega" => OMEGA,
+        "p_A" => P_A,
+        "p_B" => P_B,
+        other => unreachable!("no state for signal {other}"),
+    }
+}
+
+/// The spool's dynamics: natural frequency [Hz], damping ratio and null bias of the command.
+pub fn spool_dynamics(p: &Params) -> [f64; 3] {
+    [p.f_n, p.zeta, p.u_0]
+}
+
+/// The joint simulated from a given state, with the recorded command held between samples.
+pub struct Simulation(Joint);
+
+impl Simulation {
+    /// From spool position and velocity `spool` and `[theta, omega, p_A, p_B]`.
+    pub fn from_state(params: &Params, supply: Supply, spool: [f64; 2], local: &[f64], rtol: f64, t0: f64) -> Option<Simulation> {
+        let init = InitialState { x_v: spool[0], p_a: Some(local[2]), p_b: Some(local[3]), theta: local[0], omega: local[1] };
+        let mut joint = Joint::new(params.clone(), supply, &init, rtol, t0).ok()?;
+        joint.state.y[1] = spool[1];
+        Some(Simulation(joint))
+    }
+
+    /// At rest at `theta`, the spool centred and the chambers balanced.
+    pub fn at_rest(params: Params, supply: Supply, theta: f64, rtol: f64) -> Result<Simulation, String> {
+        let init = InitialState { theta, ..Default::default() };
+        Joint::new(params, supply, &init, rtol, 0.0).map(Simulation).map_err(|e| e.to_string())
+    }
+
+    pub fn advance_to(&mut self, t: f64) -> Result<(), String> {
+        self.0.advance_to(t).map_err(|e| e.to_string())
+    }
+
+    pub fn state(&self) -> &StateVec {
+        &self.0.state.y
+    }
+
+    /// The signal `index` (from `state_index`) of the current state.
+    pub fn signal(&self, index: usize) -> f64 {
+        self.0.state.y[index]
+    }
+
+    pub fn hold(&mut self, u: f64, tau_ext: f64) {
+        self.0.inputs.u = u;
+        self.0.inputs.tau_ext = tau_ext;
+    }
+}
+
+/// Right-hand side of the mechanics and both chambers, (omega', p_A', p_B'), at measured
+/// (smoothed) states and the simulated spool.
+pub fn rates(p: &Params, supply: Supply, u: f64, tau_ext: f64, spool: [f64; 2], theta: f64, omega: f64, p_a: f64, p_b: f64) -> [f64; 3] {
+    let inputs = Inputs { u, tau_ext, p_s: supply.p_s, p_t: supply.p_t };
+    let f = physics::rhs(p, &inputs, &[spool[0], spool[1], p_a, p_b, theta, omega]);
+    [f[OMEGA], f[P_A], f[P_B]]
+}
+
+/// What the equation residuals scale by: J, the chamber capacitances V_A/beta and V_B/beta
+/// at `theta`, the vapour pressure and the friction's regularising speed.
+pub struct Scales {
+    pub j: f64,
+    pub p_vap: f64,
+    pub omega_reg: f64,
+}
+
+pub fn scales(p: &Params) -> Scales {
+    Scales { j: p.j, p_vap: p.p_vap, omega_reg: p.omega_reg }
+}
+
+pub fn capacitances(p: &Params, theta: f64) -> [f64; 2] {
+    [(p.v_0 + p.d * (theta - p.theta_min)) / p.beta, (p.v_0 + p.d * (p.theta_max - theta)) / p.beta]
+}

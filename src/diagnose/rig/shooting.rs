@@ -1,0 +1,248 @@
+//! Multiple shooting: the recording is cut into short windows, each simulated
+//! from its own fitted initial state (theta, omega, p_A, p_B) with the recorded
+//! command, so closed-loop drift cannot build up. Global parameters (nuisance
+//! J, beta and an effect's parameters) are shared by all windows; the window
+//! states are the locals of the crate's least squares (arrow structure).
+
+use super::effects::Effect;
+use crate::diagnose::pipeline::Effect as _;
+use super::model::{self, Simulation};
+use super::Rig;
+use crate::diagnose::recording_reader::RigRecording;
+use crate::integrator::{integrate_to, IntegratorState, OdeSystem, Stats, Tolerances};
+use crate::least_squares::{cores, par_map, Block, LeastSquares};
+use crate::physics::Params;
+use nalgebra::DMatrix;
+use std::sync::Arc;
+
+/// Relative band of the nuisance recalibration of J and beta.
+pub const NUISANCE_J: f64 = 0.10;
+pub const NUISANCE_BETA: f64 = 0.15;
+
+/// Local unknowns of a window: its initial theta, omega, p_A, p_B.
+const LOCALS: usize = 4;
+const LOCAL_STEPS: [f64; LOCALS] = [1e-6, 1e-5, 100.0, 100.0];
+
+/// The rig's model with `effect` (none: the baseline) over shooting `windows`.
+pub struct Shooting<'a> {
+    pub rig: &'a Rig<'a>,
+    pub effect: Option<Effect>,
+    pub windows: &'a [(usize, usize)],
+}
+
+struct Spool {
+    omega_n: f64,
+    zeta: f64,
+    command: f64,
+}
+
+impl OdeSystem<2> for Spool {
+    fn rhs(&self, y: &[f64; 2]) -> [f64; 2] {
+        [y[1], self.omega_n * self.omega_n * (self.command - y[0]) - 2.0 * self.zeta * self.omega_n * y[1]]
+    }
+    fn jacobian(&self, _y: &[f64; 2]) -> [[f64; 2]; 2] {
+        [[0.0, 1.0], [-self.omega_n * self.omega_n, -2.0 * self.zeta * self.omega_n]]
+    }
+}
+
+/// Spool position and velocity at every sample, from rest, driven by the recorded command.
+/// The spool does not depend on the rest of the model, so it is simulated once per parameter set.
+pub fn spool_states(rec: &RigRecording, params: &Params, rtol: f64) -> Vec<[f64; 2]> {
+    let [f_n, zeta, u_0] = model::spool_dynamics(params);
+    let omega_n = 2.0 * std::f64::consts::PI * f_n;
+    let tol = Tolerances { rtol, atol: [rtol, rtol * omega_n] };
+    let mut state = IntegratorState { t: rec.time[0], y: [0.0, 0.0], h: 1e-4 };
+    let mut stats = Stats::default();
+    let mut out = Vec::with_capacity(rec.len());
+    for k in 0..rec.len() {
+        out.push(state.y);
+        if k + 1 < rec.len() {
+            let spool = Spool { omega_n, zeta, command: (rec.u[k] + u_0).clamp(-1.0, 1.0) };
+            // A linear ODE with a bounded input cannot fail to integrate.
+            integrate_to(&spool, &mut state, rec.time[k + 1], &tol, &mut stats).expect("spool integration");
+        }
+    }
+    out
+}
+
+impl Shooting<'_> {
+    /// Global parameter vector [J, beta, effect...] of the unmodified base.
+    pub fn neutral_globals(rig: &Rig, effect: Option<Effect>) -> Vec<f64> {
+        let mut g = model::nuisance(&rig.base).to_vec();
+        if let Some(e) = effect {
+            g.extend(e.neutral(&rig.base));
+        }
+        g
+    }
+
+    fn global_steps(&self, g: &[f64]) -> Vec<f64> {
+        let mut steps = vec![1e-5 * g[0].abs().max(1e-3), 1e-5 * g[1].abs().max(1e6)];
+        if let Some(e) = self.effect {
+            steps.extend(e.params().iter().map(|p| p.step));
+        }
+        steps
+    }
+
+    /// Parameters of the globals `g`.
+    pub fn params_of(&self, g: &[f64]) -> Params {
+        let mut p = self.rig.base.clone();
+        model::set_nuisance(&mut p, g);
+        if let Some(e) = self.effect {
+            e.apply(&self.rig.base, &g[model::NUISANCE.len()..], &mut p);
+        }
+        p
+    }
+
+    fn window_len(&self, w: usize) -> usize {
+        let (a, b) = self.windows[w];
+        (b - a) * self.rig.signals.len()
+    }
+
+    /// Initial guesses of the locals from the data: local polynomial fits at the window start.
+    pub fn guess_locals(&self) -> Vec<Vec<f64>> {
+        let rec = self.rig.rec;
+        let dt = rec.dt();
+        self.windows
+            .iter()
+            .map(|&(a, b)| {
+                let n = 25.min(b - a);
+                // Least-squares line through the first n samples of theta.
+                let (mut st, mut stt, mut sy, mut sty) = (0.0, 0.0, 0.0, 0.0);
+                for k in 0..n {
+                    let t = k as f64 * dt;
+                    st += t;
+                    stt += t * t;
+                    sy += rec.theta[a + k];
+                    sty += t * rec.theta[a + k];
+                }
+                let nf = n as f64;
+                let slope = (nf * sty - st * sy) / (nf * stt - st * st);
+                let intercept = (sy - slope * st) / nf;
+                let mean = |v: &Option<Vec<f64>>, fallback: f64| v.as_ref().map_or(fallback, |v| v[a..a + 5.min(b - a)].iter().sum::<f64>() / 5.0f64.min((b - a) as f64));
+                let balance = 0.5 * (self.rig.supply.p_s + self.rig.supply.p_t);
+                vec![intercept, slope, mean(&rec.p_a, balance), mean(&rec.p_b, balance)]
+            })
+            .collect()
+    }
+
+    /// Simulates window `w` from `local`, handing each sample's index and simulation to `visit`.
+    /// Returns false if the integrator failed.
+    fn simulate_window(&self, params: &Params, spool: &[[f64; 2]], w: usize, local: &[f64], mut visit: impl FnMut(usize, &Simulation)) -> bool {
+        let (a, b) = self.windows[w];
+        let rec = self.rig.rec;
+        let Some(mut sim) = Simulation::from_state(params, self.rig.supply, spool[a], local, self.rig.settings.rtol, rec.time[a]) else {
+            return false;
+        };
+        for k in a..b {
+            if k > a && sim.advance_to(rec.time[k]).is_err() {
+                return false;
+            }
+            visit(k, &sim);
+            sim.hold(rec.u[k], rec.tau_ext.as_ref().map_or(0.0, |t| t[k]));
+        }
+        true
+    }
+
+    /// Writes (prediction - measurement)/sigma of window `w`; false if the integrator failed.
+    fn window_residuals(&self, params: &Params, spool: &[[f64; 2]], w: usize, local: &[f64], out: &mut [f64]) -> bool {
+        let a = self.windows[w].0;
+        let signals = &self.rig.signals;
+        let states = &self.rig.states;
+        let ns = signals.len();
+        self.simulate_window(params, spool, w, local, |k, sim| {
+            for (s, signal) in signals.iter().enumerate() {
+                out[(k - a) * ns + s] = (sim.signal(states[s]) - signal.values[k]) / signal.sigma;
+            }
+        })
+    }
+
+    /// Predicted signals at every sample of the windows (NaN elsewhere and after a failure).
+    pub fn predictions(&self, g: &[f64], locals: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        let params = self.params_of(g);
+        let spool = self.rig.spool(&params);
+        let mut out = vec![vec![f64::NAN; self.rig.rec.len()]; self.rig.signals.len()];
+        for w in 0..self.windows.len() {
+            self.simulate_window(&params, &spool, w, &locals[w], |k, sim| {
+                for (s, o) in out.iter_mut().enumerate() {
+                    o[k] = sim.signal(self.rig.states[s]);
+                }
+            });
+        }
+        out
+    }
+}
+
+/// Residuals of a window whose simulation failed: far worse than any fit.
+const FAILED: f64 = 1e6;
+
+impl LeastSquares for Shooting<'_> {
+    fn residuals(&self, g: &[f64], locals: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, String> {
+        let params = self.params_of(g);
+        let spool = self.rig.spool(&params);
+        Ok(par_map(self.windows.len(), cores(), |w| {
+            let mut r = vec![0.0; self.window_len(w)];
+            if !self.window_residuals(&params, &spool, w, &locals[w], &mut r) {
+                r.fill(FAILED);
+            }
+            r
+        }))
+    }
+
+    /// Forward differences, window by window on all cores; the spool is simulated once per
+    /// perturbed parameter set, not per window.
+    fn linearise(&self, g: &[f64], locals: &[Vec<f64>], r: &[Vec<f64>], free_globals: bool) -> Result<Vec<Block>, String> {
+        let params = self.params_of(g);
+        let spool = self.rig.spool(&params);
+        let steps = self.global_steps(g);
+        let perturbed: Vec<(Params, Arc<Vec<[f64; 2]>>, f64)> = if free_globals {
+            (0..g.len())
+                .map(|i| {
+                    let mut gi = g.to_vec();
+                    gi[i] += steps[i];
+                    let pi = self.params_of(&gi);
+                    let si = self.rig.spool(&pi);
+                    (pi, si, steps[i])
+                })
+                .collect()
+        } else {
+            vec![]
+        };
+        Ok(par_map(self.windows.len(), cores(), |w| {
+            let r = &r[w];
+            let n = r.len();
+            let mut jl = DMatrix::zeros(n, LOCALS);
+            let mut tmp = vec![0.0; n];
+            for j in 0..LOCALS {
+                let mut l = locals[w].clone();
+                l[j] += LOCAL_STEPS[j];
+                if self.window_residuals(&params, &spool, w, &l, &mut tmp) {
+                    for k in 0..n {
+                        jl[(k, j)] = (tmp[k] - r[k]) / LOCAL_STEPS[j];
+                    }
+                }
+            }
+            let mut jg = DMatrix::zeros(n, perturbed.len());
+            for (i, (pi, si, step)) in perturbed.iter().enumerate() {
+                if self.window_residuals(pi, si, w, &locals[w], &mut tmp) {
+                    for k in 0..n {
+                        jg[(k, i)] = (tmp[k] - r[k]) / step;
+                    }
+                }
+            }
+            Block { r: r.clone(), jl, jg }
+        }))
+    }
+
+    /// Nuisance recalibration stays within a plausible band around the preset: it must not be
+    /// able to stand in for missing physics.
+    fn bound(&self, g: &mut [f64]) {
+        let [j, beta] = model::nuisance(&self.rig.base);
+        g[0] = g[0].clamp((1.0 - NUISANCE_J) * j, (1.0 + NUISANCE_J) * j);
+        g[1] = g[1].clamp((1.0 - NUISANCE_BETA) * beta, (1.0 + NUISANCE_BETA) * beta);
+        if let Some(e) = self.effect {
+            for (v, p) in g[model::NUISANCE.len()..].iter_mut().zip(e.params()) {
+                *v = v.clamp(p.lower, p.upper);
+            }
+        }
+    }
+}
