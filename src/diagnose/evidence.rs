@@ -202,16 +202,8 @@ pub fn interval(value: f64, variance: f64, robust_variance: f64, inflation: f64)
 mod tests {
     use super::*;
 
-    const RULE: Rule = Rule {
-        max_delta_bic: -10.0,
-        heldout_gain: 0.2,
-        reference: Reference::Excess,
-        min_heldout_drop: 25.0,
-        misfit_inflation: false,
-        explained: None,
-        ambiguous_within: None,
-        rank: Rank::HeldoutDelta,
-    };
+    /// The rig's thresholds; variants below switch on the valve bench's extras.
+    const RULE: Rule = <crate::diagnose::rig::Rig<'static> as crate::diagnose::pipeline::Bench>::RULE;
 
     fn chi2(train: f64, heldout: f64) -> Chi2 {
         Chi2 { train, n_train: 1000, heldout, n_heldout: 500 }
