@@ -78,7 +78,7 @@ pub trait Bench: Sync {
     fn split(&self) -> usize;
     fn candidates(&self) -> &'static [Self::Effect];
     /// Names of the nuisance parameters: the first globals of every model.
-    fn nuisance(&self) -> &'static [&'static str];
+    fn nuisance_names(&self) -> &'static [&'static str];
     /// The least-squares problem of the model with `effect` (the baseline without) on `part`.
     fn model(&self, effect: Option<Self::Effect>, part: Part) -> Self::Model<'_>;
     /// Starting globals (nuisance, then the effect's): one per start.
@@ -227,7 +227,7 @@ fn evidence<B: Bench>(bench: &B, baseline: &Tested, fits: Vec<Solution>) -> Resu
     let tested: Vec<Tested> = effects.iter().zip(fits).map(|(&e, fit)| test(bench, Some(e), fit)).collect::<Result<_, _>>()?;
     let best_chi2 = tested.iter().chain(std::iter::once(baseline)).map(|t| t.train.chi2).fold(f64::INFINITY, f64::min);
     let misfit = B::RULE.misfit(best_chi2 / baseline.train.n_residuals() as f64);
-    let nuisance = bench.nuisance().len();
+    let nuisance = bench.nuisance_names().len();
     let mut candidates: Vec<Candidate<B::Effect>> = effects
         .iter()
         .zip(tested)

@@ -73,7 +73,7 @@ pub struct EquationResiduals {
     pub x: Vec<f64>,
 }
 
-fn residuals(rig: &Rig, params: &Params, theta: &[f64], p_a: &[f64], p_b: &[f64], floor_margin: f64) -> EquationResiduals {
+fn equations_at(rig: &Rig, params: &Params, theta: &[f64], p_a: &[f64], p_b: &[f64], floor_margin: f64) -> EquationResiduals {
     let rec = rig.rec;
     let dt = rec.dt();
     let kernel = Kernel::new(HALF_WIDTH, dt);
@@ -126,14 +126,14 @@ pub fn equation_residuals(rig: &Rig, params: &Params) -> Option<(EquationResidua
     let (p_a, p_b) = (rec.p_a.as_ref()?, rec.p_b.as_ref()?);
     let sigma = |name: &str| rig.signals.iter().find(|s| s.name == name).map_or(0.0, |s| s.sigma);
     let floor_margin = 5.0 * sigma("p_A").max(sigma("p_B"));
-    let base = residuals(rig, params, &rec.theta, p_a, p_b, floor_margin);
+    let base = equations_at(rig, params, &rec.theta, p_a, p_b, floor_margin);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x5eed);
     let mut noisy = |v: &[f64], s: f64| {
         let normal = Normal::new(0.0, s.max(1e-300)).expect("finite sigma");
         v.iter().map(|x| x + normal.sample(&mut rng)).collect::<Vec<f64>>()
     };
     let (th, pa, pb) = (noisy(&rec.theta, sigma("theta")), noisy(p_a, sigma("p_A")), noisy(p_b, sigma("p_B")));
-    let perturbed = residuals(rig, params, &th, &pa, &pb, floor_margin);
+    let perturbed = equations_at(rig, params, &th, &pa, &pb, floor_margin);
     let spread = |a: &[f64], b: &[f64]| std_dev(a.iter().zip(b).map(|(x, y)| x - y));
     let sigmas = [
         spread(&base.mechanics, &perturbed.mechanics),
@@ -208,7 +208,7 @@ fn equation(z: &[Vec<f64>; 3], a: usize, b: usize) -> &'static str {
 /// sample), each attributed to the equation whose residual is largest there.
 /// Prediction errors decide where: they are white noise when the model is right,
 /// even through fast transients that bias any derivative estimate.
-pub fn mismatch_windows(rig: &Rig, params: &Params, shooting_z: &[Vec<f64>]) -> (Vec<MismatchWindow>, Option<(EquationResiduals, [f64; 3])>) {
+pub fn attributed_windows(rig: &Rig, params: &Params, shooting_z: &[Vec<f64>]) -> (Vec<MismatchWindow>, Option<(EquationResiduals, [f64; 3])>) {
     let Some((eq, sigmas)) = equation_residuals(rig, params) else { return (vec![], None) };
     let z = [
         eq.mechanics.iter().map(|r| r / sigmas[0]).collect::<Vec<f64>>(),

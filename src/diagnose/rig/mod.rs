@@ -204,7 +204,7 @@ impl Bench for Rig<'_> {
         &Effect::ALL
     }
 
-    fn nuisance(&self) -> &'static [&'static str] {
+    fn nuisance_names(&self) -> &'static [&'static str] {
         model::NUISANCE
     }
 
@@ -280,7 +280,7 @@ impl Rig<'_> {
             .zip(&self.signals)
             .map(|(t, s)| t.measured.iter().zip(&t.baseline).map(|(m, p)| (p - m) / s.sigma).collect())
             .collect();
-        let (mismatch_windows, equations) = equations::mismatch_windows(self, &baseline_params, &shooting_z);
+        let (mismatch_windows, equations) = equations::attributed_windows(self, &baseline_params, &shooting_z);
         let equation_z = equations.as_ref().map(|(eq, s)| {
             [
                 eq.mechanics.iter().map(|r| r / s[0]).collect(),

@@ -100,7 +100,7 @@ impl OdeSystem<{ model::N + 1 }> for BlockedPorts<'_> {
 
 /// Predicted outlet pressures at every `stride`-th sample of the recorded current, from the
 /// valve's steady state at the first sample's current.
-pub fn predict(valve: &PvParams, rec: &GainRecording, stride: usize, rtol: f64) -> Result<[Vec<f64>; 2], String> {
+pub fn simulate_outlets(valve: &PvParams, rec: &GainRecording, stride: usize, rtol: f64) -> Result<[Vec<f64>; 2], String> {
     let y0 = steady_state(valve, PvInputs { current: rec.current_ma[0] * 1e-3, f_ext: 0.0 }, null_state(valve)?, 0.1)?;
     let bench = BlockedPorts { valve, t0: rec.time[0], dt: rec.dt(), current_ma: &rec.current_ma };
     let mut y = [rec.time[0]; model::N + 1];
@@ -158,7 +158,7 @@ impl ValveModel<'_> {
     }
 
     fn prediction(&self, g: &[f64]) -> Result<[Vec<f64>; 2], String> {
-        predict(&self.valve(g), self.bench.rec, STRIDE, FIT_RTOL)
+        simulate_outlets(&self.valve(g), self.bench.rec, STRIDE, FIT_RTOL)
     }
 }
 
@@ -266,7 +266,7 @@ impl Bench for ValveBench<'_> {
         &ValveEffect::ALL
     }
 
-    fn nuisance(&self) -> &'static [&'static str] {
+    fn nuisance_names(&self) -> &'static [&'static str] {
         &["compliance_scale"]
     }
 
