@@ -122,15 +122,12 @@ impl Rule {
         }
     }
 
-    /// Order of the candidates, best first.
-    pub fn ranking(&self, evidence: &[Evidence]) -> Vec<usize> {
-        let key = |e: &Evidence| match self.rank {
+    /// Sort key of a candidate: lower ranks first.
+    pub fn rank_key(&self, e: &Evidence) -> f64 {
+        match self.rank {
             Rank::HeldoutDelta => e.heldout_delta,
             Rank::DeltaBic => e.delta_bic,
-        };
-        let mut order: Vec<usize> = (0..evidence.len()).collect();
-        order.sort_by(|&a, &b| key(&evidence[a]).total_cmp(&key(&evidence[b])));
-        order
+        }
     }
 
     /// The verdict over `ranked` (best first). An effect is named only if significant and it
@@ -256,8 +253,9 @@ mod tests {
         let baseline = chi2(2000.0, 1500.0);
         let a = RULE.weigh(chi2(1000.0, 900.0), baseline, 1, 1.0);
         let b = RULE.weigh(chi2(1500.0, 600.0), baseline, 1, 1.0);
-        assert_eq!(RULE.ranking(&[a, b]), vec![1, 0]);
-        assert_eq!(Rule { rank: Rank::DeltaBic, ..RULE }.ranking(&[a, b]), vec![0, 1]);
+        assert!(RULE.rank_key(&b) < RULE.rank_key(&a));
+        let by_bic = Rule { rank: Rank::DeltaBic, ..RULE };
+        assert!(by_bic.rank_key(&a) < by_bic.rank_key(&b));
     }
 
     #[test]

@@ -170,15 +170,11 @@ impl<E: Effect> Outcome<E> {
 /// The verdict when a mismatch remains that no candidate removes.
 pub const UNEXPLAINED: &str = "unexplained";
 
-fn options(plan: &Plan, max_iterations: usize) -> Options {
-    Options { max_iterations, ..plan.lm }
-}
-
 /// Held-out evaluation: globals frozen, locals fitted on the held-out part.
 fn test<B: Bench>(bench: &B, effect: Option<B::Effect>, train: Solution) -> Result<Tested, String> {
     let plan = bench.plan();
     let model = bench.model(effect, Part::Heldout);
-    let heldout = minimise(&model, train.globals.clone(), bench.guess_locals(Part::Heldout), false, &options(&plan, plan.lm.max_iterations))?;
+    let heldout = minimise(&model, train.globals.clone(), bench.guess_locals(Part::Heldout), false, &plan.lm)?;
     let nrmse = bench.nrmse(&heldout.residuals);
     let whiteness = Whiteness::of(&train.residuals, bench.signals().len());
     Ok(Tested { train, heldout, nrmse, whiteness })
@@ -188,7 +184,7 @@ fn test<B: Bench>(bench: &B, effect: Option<B::Effect>, train: Solution) -> Resu
 fn baseline<B: Bench>(bench: &B) -> Result<Tested, String> {
     let plan = bench.plan();
     let start = bench.starts(None).remove(0);
-    let fit = minimise(&bench.model(None, Part::Train), start, bench.guess_locals(Part::Train), true, &options(&plan, plan.lm.max_iterations))?;
+    let fit = minimise(&bench.model(None, Part::Train), start, bench.guess_locals(Part::Train), true, &plan.lm)?;
     test(bench, None, fit)
 }
 
@@ -196,7 +192,7 @@ fn baseline<B: Bench>(bench: &B) -> Result<Tested, String> {
 fn candidates<B: Bench>(bench: &B, baseline: &Solution) -> Result<Vec<Solution>, String> {
     let plan = bench.plan();
     let effects = bench.candidates();
-    let screening = options(&plan, plan.screening_iterations);
+    let screening = Options { max_iterations: plan.screening_iterations, ..plan.lm };
     let screened: Vec<Result<Solution, String>> = par_map(effects.len(), plan.threads, |i| {
         let model = bench.model(Some(effects[i]), Part::Train);
         let mut best: Option<Solution> = None;
@@ -215,7 +211,7 @@ fn candidates<B: Bench>(bench: &B, baseline: &Solution) -> Result<Vec<Solution>,
         let fit = &screened[i];
         if fit.iterations >= plan.screening_iterations {
             let model = bench.model(Some(effects[i]), Part::Train);
-            screened[i] = minimise(&model, fit.globals.clone(), fit.locals.clone(), true, &options(&plan, plan.lm.max_iterations))?;
+            screened[i] = minimise(&model, fit.globals.clone(), fit.locals.clone(), true, &plan.lm)?;
         }
     }
     Ok(screened)
@@ -224,7 +220,8 @@ fn candidates<B: Bench>(bench: &B, baseline: &Solution) -> Result<Vec<Solution>,
 /// Stage 5, evidence: held-out test, intervals and the rule's verdict; candidates best first.
 fn evidence<B: Bench>(bench: &B, baseline: &Tested, fits: Vec<Solution>) -> Result<(Vec<Candidate<B::Effect>>, Verdict), String> {
     let effects = bench.candidates();
-    let tested: Vec<Tested> = effects.iter().zip(fits).map(|(&e, fit)| test(bench, Some(e), fit)).collect::<Result<_, _>>()?;
+    let tested = par_map(effects.len(), bench.plan().threads, |i| test(bench, Some(effects[i]), fits[i].clone()));
+    let tested: Vec<Tested> = tested.into_iter().collect::<Result<_, _>>()?;
     let best_chi2 = tested.iter().chain(std::iter::once(baseline)).map(|t| t.train.chi2).fold(f64::INFINITY, f64::min);
     let misfit = B::RULE.misfit(best_chi2 / baseline.train.n_residuals() as f64);
     let nuisance = bench.nuisance_names().len();
@@ -246,11 +243,9 @@ fn evidence<B: Bench>(bench: &B, baseline: &Tested, fits: Vec<Solution>) -> Resu
             Candidate { effect, tested, evidence, params, ci95 }
         })
         .collect();
-    let order = B::RULE.ranking(&candidates.iter().map(|c| c.evidence).collect::<Vec<_>>());
-    let mut slots: Vec<Option<Candidate<B::Effect>>> = candidates.drain(..).map(Some).collect();
-    let ranked: Vec<Candidate<B::Effect>> = order.iter().map(|&i| slots[i].take().expect("each once")).collect();
-    let verdict = B::RULE.verdict(&ranked.iter().map(|c| c.evidence).collect::<Vec<_>>(), baseline.chi2());
-    Ok((ranked, verdict))
+    candidates.sort_by(|a, b| B::RULE.rank_key(&a.evidence).total_cmp(&B::RULE.rank_key(&b.evidence)));
+    let verdict = B::RULE.verdict(&candidates.iter().map(|c| c.evidence).collect::<Vec<_>>(), baseline.chi2());
+    Ok((candidates, verdict))
 }
 
 /// Window-wise predictions of a tested model over both parts.

@@ -4,7 +4,7 @@
 //! layer is met here.
 
 use crate::joint::Joint;
-use crate::physics::{self, InitialState, Inputs, Params, StateVec, Supply, OMEGA, P_A, P_B, THETA};
+use crate::physics::{self, InitialState, Inputs, Params, Supply, OMEGA, P_A, P_B, THETA};
 
 /// Names of the nuisance parameters: load inertia J and bulk modulus beta.
 pub const NUISANCE: &[&str] = &["J", "beta"];
@@ -56,10 +56,6 @@ impl Simulation {
         self.0.advance_to(t).map_err(|e| e.to_string())
     }
 
-    pub fn state(&self) -> &StateVec {
-        &self.0.state.y
-    }
-
     /// The signal `index` (from `state_index`) of the current state.
     pub fn signal(&self, index: usize) -> f64 {
         self.0.state.y[index]
@@ -79,8 +75,8 @@ pub fn rates(p: &Params, supply: Supply, u: f64, tau_ext: f64, spool: [f64; 2], 
     [f[OMEGA], f[P_A], f[P_B]]
 }
 
-/// What the equation residuals scale by: J, the chamber capacitances V_A/beta and V_B/beta
-/// at `theta`, the vapour pressure and the friction's regularising speed.
+/// What the equation residuals use besides the rates: J (torque balance), the vapour
+/// pressure (cavitation floor) and the friction's regularising speed (hint features).
 pub struct Scales {
     pub j: f64,
     pub p_vap: f64,
@@ -91,6 +87,7 @@ pub fn scales(p: &Params) -> Scales {
     Scales { j: p.j, p_vap: p.p_vap, omega_reg: p.omega_reg }
 }
 
+/// Chamber capacitances V_A/beta and V_B/beta at `theta`.
 pub fn capacitances(p: &Params, theta: f64) -> [f64; 2] {
     [(p.v_0 + p.d * (theta - p.theta_min)) / p.beta, (p.v_0 + p.d * (p.theta_max - theta)) / p.beta]
 }
