@@ -367,9 +367,10 @@ impl LeastSquares for Eq30Problem<'_> {
         Ok(vec![residuals(&Eq30::from_theta(&t), self.freqs, self.data, self.scale).as_slice().to_vec()])
     }
 
-    fn linearise(&self, theta: &[f64], l: &[Vec<f64>], r: &[Vec<f64>], _: bool) -> Result<Vec<Block>, String> {
-        let mut jg = DMatrix::zeros(r[0].len(), 7);
-        for j in 0..7 {
+    fn linearise(&self, theta: &[f64], l: &[Vec<f64>], r: &[Vec<f64>], free_globals: bool) -> Result<Vec<Block>, String> {
+        let columns = if free_globals { theta.len() } else { 0 };
+        let mut jg = DMatrix::zeros(r[0].len(), columns);
+        for j in 0..columns {
             let h = 1e-6 * theta[j].abs().max(1e-2);
             let mut tp = theta.to_vec();
             tp[j] += h;
