@@ -91,6 +91,20 @@ impl Verdict {
 }
 
 impl Rule {
+    /// The thresholds every bench starts from: delta BIC below -10 and the held-out chi-square
+    /// down by 20 % of the baseline's excess over noise; a bench overrides what its
+    /// calibration needs.
+    pub const DEFAULT: Rule = Rule {
+        max_delta_bic: -10.0,
+        heldout_gain: 0.2,
+        reference: Reference::Excess,
+        min_heldout_drop: 0.0,
+        misfit_inflation: false,
+        explained: None,
+        ambiguous_within: None,
+        rank: Rank::HeldoutDelta,
+    };
+
     fn explains(&self, chi2_per_value: [f64; 2]) -> bool {
         self.explained.is_none_or(|[train, heldout]| chi2_per_value[0] < train && chi2_per_value[1] < heldout)
     }

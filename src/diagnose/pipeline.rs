@@ -167,6 +167,10 @@ impl<E: Effect> Outcome<E> {
     }
 }
 
+/// Fraction of a recording, from its start, that is fitted; the rest is held out (a
+/// blocked split in time).
+pub const TRAIN_FRACTION: f64 = 2.0 / 3.0;
+
 /// The verdict when a mismatch remains that no candidate removes.
 pub const UNEXPLAINED: &str = "unexplained";
 

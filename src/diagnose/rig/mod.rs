@@ -10,8 +10,8 @@ pub mod model;
 pub mod report;
 pub mod shooting;
 
-use super::evidence::{Rank, Reference, Rule};
-use super::pipeline::{self, measure, Bench, Effect as _, Outcome, Part, Plan, Signal, Traces};
+use super::evidence::Rule;
+use super::pipeline::{self, measure, Bench, Effect as _, Outcome, Part, Plan, Signal, Traces, TRAIN_FRACTION};
 use super::recording_reader::RigRecording;
 use crate::least_squares::{Options, Solution, Stop};
 use crate::physics::{Params, Supply};
@@ -34,7 +34,7 @@ pub struct Settings {
 
 impl Default for Settings {
     fn default() -> Self {
-        Settings { window: 400, train_fraction: 2.0 / 3.0, rtol: 1e-6, max_iterations: 12 }
+        Settings { window: 400, train_fraction: TRAIN_FRACTION, rtol: 1e-6, max_iterations: 12 }
     }
 }
 
@@ -170,16 +170,9 @@ impl Bench for Rig<'_> {
         = Shooting<'b>
     where
         Self: 'b;
-    const RULE: Rule = Rule {
-        max_delta_bic: -10.0,
-        heldout_gain: 0.2,
-        reference: Reference::Excess,
-        min_heldout_drop: 25.0,
-        misfit_inflation: false,
-        explained: None,
-        ambiguous_within: None,
-        rank: Rank::HeldoutDelta,
-    };
+    /// The candidate that lowers the held-out chi-square most, by at least 25 besides the
+    /// shared thresholds.
+    const RULE: Rule = Rule { min_heldout_drop: 25.0, ..Rule::DEFAULT };
 
     fn plan(&self) -> Plan {
         // A chi-square change of 0.02 is ~0.1 sigma of a parameter.

@@ -14,7 +14,7 @@ pub mod report;
 
 use super::evidence::{Rank, Reference, Rule, Verdict};
 use super::locate::spans;
-use super::pipeline::{self, measure, Bench, Effect as _, Outcome, Part, Plan, Signal, Traces, UNEXPLAINED};
+use super::pipeline::{self, measure, Bench, Effect as _, Outcome, Part, Plan, Signal, Traces, TRAIN_FRACTION, UNEXPLAINED};
 use super::recording_reader::GainRecording;
 use crate::integrator::{integrate_to, IntegratorState, OdeSystem, Stats, Tolerances};
 use crate::least_squares::{Block, LeastSquares, Options, Solution, Stop};
@@ -30,7 +30,6 @@ use std::collections::BTreeMap;
 pub const VALVE_PRESET: &str = "cea_pressure_valve";
 /// Dead volume on each outlet of the bench: 75 % of a Maestro chamber (seed Fig. 12's largest).
 pub const BENCH_DEAD_VOLUME_FRACTION: f64 = 0.75;
-const TRAIN_FRACTION: f64 = 2.0 / 3.0;
 /// The one NRMSE the results give: of p_1 - p_2, over the range of the measured one.
 const DP: &str = "p_1 - p_2";
 
@@ -234,14 +233,12 @@ impl Bench for ValveBench<'_> {
     /// model the generated recordings leave chi-square per value 0.97-1.02 fitted and 1.0-1.2
     /// held out (the noise estimate and the step transients).
     const RULE: Rule = Rule {
-        max_delta_bic: -10.0,
-        heldout_gain: 0.2,
         reference: Reference::Total,
-        min_heldout_drop: 0.0,
         misfit_inflation: true,
         explained: Some([1.1, 1.5]),
         ambiguous_within: Some(10.0),
         rank: Rank::DeltaBic,
+        ..Rule::DEFAULT
     };
 
     /// Every model fitted to convergence from each start, two at a time.
