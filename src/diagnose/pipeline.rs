@@ -221,8 +221,11 @@ fn candidates<B: Bench>(bench: &B, baseline: &Solution) -> Result<Vec<Solution>,
     Ok(screened)
 }
 
+/// The candidates best first, and the verdict over them.
+type Ranked<E> = (Vec<Candidate<E>>, Verdict);
+
 /// Stage 5, evidence: held-out test, intervals and the rule's verdict; candidates best first.
-fn evidence<B: Bench>(bench: &B, baseline: &Tested, fits: Vec<Solution>) -> Result<(Vec<Candidate<B::Effect>>, Verdict), String> {
+fn evidence<B: Bench>(bench: &B, baseline: &Tested, fits: Vec<Solution>) -> Result<Ranked<B::Effect>, String> {
     let effects = bench.candidates();
     let tested = par_map(effects.len(), bench.plan().threads, |i| test(bench, Some(effects[i]), fits[i].clone()));
     let tested: Vec<Tested> = tested.into_iter().collect::<Result<_, _>>()?;

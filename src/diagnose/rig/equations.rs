@@ -87,7 +87,7 @@ fn equations_at(rig: &Rig, params: &Params, theta: &[f64], p_a: &[f64], p_b: &[f
             continue;
         }
         let tau_ext = rec.tau_ext.as_ref().map_or(0.0, |t| t[k]);
-        [f_omega[k], f_pa[k], f_pb[k]] = model::rates(params, rig.supply, rec.u[k], tau_ext, spool[k], theta[k], omega_raw[k], p_a[k], p_b[k]);
+        [f_omega[k], f_pa[k], f_pb[k]] = model::rates(params, rig.supply, rec.u[k], tau_ext, spool[k], [theta[k], omega_raw[k], p_a[k], p_b[k]]);
     }
     // NaNs at the ends propagate through the kernel, which is what we want there.
     let smooth = |v: &[f64]| kernel.apply(&kernel.k0, v);

@@ -68,9 +68,10 @@ impl Simulation {
 }
 
 /// Right-hand side of the mechanics and both chambers, (omega', p_A', p_B'), at measured
-/// (smoothed) states and the simulated spool.
-pub fn rates(p: &Params, supply: Supply, u: f64, tau_ext: f64, spool: [f64; 2], theta: f64, omega: f64, p_a: f64, p_b: f64) -> [f64; 3] {
+/// (smoothed) `[theta, omega, p_A, p_B]` and the simulated spool.
+pub fn rates(p: &Params, supply: Supply, u: f64, tau_ext: f64, spool: [f64; 2], measured: [f64; 4]) -> [f64; 3] {
     let inputs = Inputs { u, tau_ext, p_s: supply.p_s, p_t: supply.p_t };
+    let [theta, omega, p_a, p_b] = measured;
     let f = physics::rhs(p, &inputs, &[spool[0], spool[1], p_a, p_b, theta, omega]);
     [f[OMEGA], f[P_A], f[P_B]]
 }

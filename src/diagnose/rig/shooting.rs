@@ -161,8 +161,8 @@ impl Shooting<'_> {
         let params = self.params_of(g);
         let spool = self.rig.spool(&params);
         let mut out = vec![vec![f64::NAN; self.rig.rec.len()]; self.rig.signals.len()];
-        for w in 0..self.windows.len() {
-            self.simulate_window(&params, &spool, w, &locals[w], |k, sim| {
+        for (w, local) in locals.iter().enumerate() {
+            self.simulate_window(&params, &spool, w, local, |k, sim| {
                 for (s, o) in out.iter_mut().enumerate() {
                     o[k] = sim.signal(self.rig.states[s]);
                 }
