@@ -58,6 +58,9 @@ pub struct Plan {
     pub refined: usize,
     /// Candidates fitted at once (a bench whose models parallelise inside takes 1).
     pub threads: usize,
+    /// Candidates start from the baseline's locals (the rig's window states: fewer
+    /// iterations); otherwise the baseline is fitted alongside them.
+    pub candidates_from_baseline: bool,
 }
 
 /// A test bench with its recording: what the pipeline diagnoses.
@@ -184,30 +187,38 @@ fn test<B: Bench>(bench: &B, effect: Option<B::Effect>, train: Solution) -> Resu
     Ok(Tested { train, heldout, nrmse, whiteness })
 }
 
-/// Stage 3, baseline: the bench's model with only its nuisance parameters fitted.
-fn baseline<B: Bench>(bench: &B) -> Result<Tested, String> {
-    let plan = bench.plan();
-    let start = bench.starts(None).remove(0);
-    let fit = minimise(&bench.model(None, Part::Train), start, bench.guess_locals(Part::Train), true, &plan.lm)?;
-    test(bench, None, fit)
+/// The model of `effect` fitted on the training part from each of its starts, the best kept.
+fn fit_from_starts<B: Bench>(bench: &B, effect: Option<B::Effect>, locals: &[Vec<f64>], options: &Options) -> Result<Solution, String> {
+    let model = bench.model(effect, Part::Train);
+    let mut best: Option<Solution> = None;
+    for start in bench.starts(effect) {
+        let fit = minimise(&model, start, locals.to_vec(), true, options)?;
+        if best.as_ref().is_none_or(|b| fit.chi2 < b.chi2) {
+            best = Some(fit);
+        }
+    }
+    Ok(best.expect("at least one start"))
 }
 
-/// Stage 4, candidates: each screened from each of its starts, the most promising refined.
-fn candidates<B: Bench>(bench: &B, baseline: &Solution) -> Result<Vec<Solution>, String> {
+/// Stages 3 and 4, baseline and candidates: the baseline with only its nuisance parameters
+/// fitted; each candidate screened from each of its starts, the most promising refined.
+fn fits<B: Bench>(bench: &B) -> Result<(Solution, Vec<Solution>), String> {
     let plan = bench.plan();
     let effects = bench.candidates();
     let screening = Options { max_iterations: plan.screening_iterations, ..plan.lm };
-    let screened: Vec<Result<Solution, String>> = par_map(effects.len(), plan.threads, |i| {
-        let model = bench.model(Some(effects[i]), Part::Train);
-        let mut best: Option<Solution> = None;
-        for start in bench.starts(Some(effects[i])) {
-            let fit = minimise(&model, start, baseline.locals.clone(), true, &screening)?;
-            if best.as_ref().is_none_or(|b| fit.chi2 < b.chi2) {
-                best = Some(fit);
-            }
-        }
-        Ok(best.expect("at least one start"))
-    });
+    let guess = bench.guess_locals(Part::Train);
+    let (baseline, screened) = if plan.candidates_from_baseline {
+        let baseline = fit_from_starts(bench, None, &guess, &plan.lm)?;
+        let screened = par_map(effects.len(), plan.threads, |i| fit_from_starts(bench, Some(effects[i]), &baseline.locals, &screening));
+        (baseline, screened)
+    } else {
+        let mut all = par_map(1 + effects.len(), plan.threads, |i| match i {
+            0 => fit_from_starts(bench, None, &guess, &plan.lm),
+            _ => fit_from_starts(bench, Some(effects[i - 1]), &guess, &screening),
+        });
+        let baseline = all.remove(0)?;
+        (baseline, all)
+    };
     let mut screened: Vec<Solution> = screened.into_iter().collect::<Result<_, _>>()?;
     let mut by_chi2: Vec<usize> = (0..screened.len()).collect();
     by_chi2.sort_by(|&a, &b| screened[a].chi2.total_cmp(&screened[b].chi2));
@@ -218,7 +229,7 @@ fn candidates<B: Bench>(bench: &B, baseline: &Solution) -> Result<Vec<Solution>,
             screened[i] = minimise(&model, fit.globals.clone(), fit.locals.clone(), true, &plan.lm)?;
         }
     }
-    Ok(screened)
+    Ok((baseline, screened))
 }
 
 /// The candidates best first, and the verdict over them.
@@ -271,8 +282,8 @@ fn predictions<B: Bench>(bench: &B, effect: Option<B::Effect>, tested: &Tested) 
 
 /// Stages 3 to 5 on a bench, and the traces the locate and report stages read.
 pub fn run<B: Bench>(bench: &B) -> Result<Outcome<B::Effect>, String> {
-    let baseline = baseline(bench)?;
-    let fits = candidates(bench, &baseline.train)?;
+    let (baseline, fits) = fits(bench)?;
+    let baseline = test(bench, None, baseline)?;
     let (candidates, verdict) = evidence(bench, &baseline, fits)?;
     let baseline_pred = predictions(bench, None, &baseline);
     let n = bench.time().len();

@@ -178,7 +178,7 @@ impl Bench for Rig<'_> {
         // A chi-square change of 0.02 is ~0.1 sigma of a parameter.
         let lm = Options { max_iterations: self.settings.max_iterations, lambda: 1e-3, lambda_down: 0.2, lambda_min: 1e-9, tries: 8, stop: Stop::Absolute(0.02) };
         // The windows run on all cores, so the candidates one after the other.
-        Plan { lm, screening_iterations: 3, refined: 3, threads: 1 }
+        Plan { lm, screening_iterations: 3, refined: 3, threads: 1, candidates_from_baseline: true }
     }
 
     fn signals(&self) -> &[Signal] {

@@ -244,7 +244,7 @@ impl Bench for ValveBench<'_> {
     /// Every model fitted to convergence from each start, two at a time.
     fn plan(&self) -> Plan {
         let lm = Options { max_iterations: 12, lambda: 1e-3, lambda_down: 0.3, lambda_min: 1e-7, tries: 6, stop: Stop::Relative(1e-7) };
-        Plan { lm, screening_iterations: lm.max_iterations, refined: 0, threads: 2 }
+        Plan { lm, screening_iterations: lm.max_iterations, refined: 0, threads: 2, candidates_from_baseline: false }
     }
 
     fn signals(&self) -> &[Signal] {
