@@ -179,7 +179,7 @@ fn replaceable_dir(flag: &str, dir: &Path, inputs: &[(&str, &Path)], known: &[&s
 }
 
 /// Writes a generated recording and, if asked, what it conceals.
-fn write_recording(table: &Table, concealed: &crate::diagnose::record::Truth, out: &Path, truth: Option<&Path>) -> ExitCode {
+fn write_recording(table: &Table, concealed: &crate::diagnose::sensors::Truth, out: &Path, truth: Option<&Path>) -> ExitCode {
     if let Err(e) = table.write(out) {
         return cannot_write(out, e);
     }
@@ -214,12 +214,13 @@ fn effect_by_id<E: Copy>(id: &str, all: &[E], id_of: impl Fn(E) -> &'static str)
 }
 
 fn record_valve(effect: &str, params: &[String], seed: u64, out: &Path, truth: Option<&Path>, duration: f64) -> ExitCode {
-    use crate::diagnose::valve::{record_valve, ValveEffect};
+    use crate::diagnose::pipeline::Effect as _;
+    use crate::diagnose::valve::{effects::ValveEffect, generator::record_valve};
     let effect = match effect_by_id(effect, &ValveEffect::ALL, |e| e.id()) {
         Ok(e) => e,
         Err(known) => return bad_input(format!("unknown effect '{effect}' for cea_pressure_valve; known: {known}")),
     };
-    let mut value = effect.map(|e| e.param().typical);
+    let mut value = effect.map(|e| e.typical());
     for setting in params {
         let (name, v) = match effect_setting(setting) {
             Ok(p) => p,
@@ -238,7 +239,8 @@ fn record_valve(effect: &str, params: &[String], seed: u64, out: &Path, truth: O
 }
 
 fn record(preset: &str, effect: &str, params: &[String], seed: u64, out: &Path, truth: Option<&Path>, duration: f64) -> ExitCode {
-    use crate::diagnose::effects::Effect;
+    use crate::diagnose::pipeline::Effect as _;
+    use crate::diagnose::rig::effects::Effect;
     if let Some(Err(code)) = truth.map(|truth| distinct(("--truth", truth), ("--out", out))) {
         return code;
     }
@@ -272,7 +274,7 @@ fn record(preset: &str, effect: &str, params: &[String], seed: u64, out: &Path, 
             }
         }
     }
-    match crate::diagnose::record::record(&base, effect.map(|e| (e, values.as_slice())), seed, duration) {
+    match crate::diagnose::rig::generator::record(&base, effect.map(|e| (e, values.as_slice())), seed, duration) {
         Ok((table, concealed)) => write_recording(&table, &concealed, out, truth),
         Err(e) => bad_input(e),
     }
@@ -332,8 +334,8 @@ fn configure_valve(settings: &[String]) -> Result<PvParams, String> {
 }
 
 fn diagnose_valve(recording: &Path, preset: Option<&str>, settings: &[String], report: Option<&Path>, json: Option<&Path>) -> ExitCode {
-    use crate::diagnose::report::write_valve_report;
-    use crate::diagnose::valve::{diagnose_valve, GainRecording, VALVE_PRESET};
+    use crate::diagnose::recording_reader::GainRecording;
+    use crate::diagnose::valve::{diagnose_valve, report::write_valve_report, VALVE_PRESET};
     if let Some(other) = preset.filter(|p| *p != VALVE_PRESET) {
         return bad_input(format!("{}: a blocked-port recording (columns i, p_1, p_2) is diagnosed against --preset {VALVE_PRESET}, not {other}", recording.display()));
     }
@@ -370,8 +372,8 @@ fn check_diagnose_outputs(recording: &Path, report: Option<&Path>, json: Option<
 }
 
 fn diagnose(recording: &Path, preset: Option<&str>, settings: &[String], report: Option<&Path>, json: Option<&Path>) -> ExitCode {
-    use crate::diagnose::recording::{Kind, Recording};
-    use crate::diagnose::{diagnose, report::write_report, Settings};
+    use crate::diagnose::recording_reader::{Kind, RigRecording};
+    use crate::diagnose::rig::{diagnose, report::write_report, Settings};
     if let Err(code) = check_diagnose_outputs(recording, report, json) {
         return code;
     }
@@ -385,7 +387,7 @@ fn diagnose(recording: &Path, preset: Option<&str>, settings: &[String], report:
         Err(e) => return bad_input(e),
     };
     let (params, supply) = (model.params.clone(), model.supply());
-    let rec = match Recording::read(recording) {
+    let rec = match RigRecording::read(recording) {
         Ok(r) => r,
         Err(e) => return bad_input(e),
     };

@@ -9,6 +9,7 @@ pub mod diagnose;
 pub mod fmi;
 pub mod integrator;
 pub mod joints;
+pub mod least_squares;
 pub mod package;
 pub mod physics;
 pub mod pressure_valve;
