@@ -19,7 +19,10 @@ def test_practice_recording_gets_the_right_verdict(case, tmp_path):
                    check=True, capture_output=True)
     d = json.loads(out.read_text())
     assert d["verdict"] == truth["effect"], d["findings"][:2]
-    assert set(d) == {"verdict", "findings", "mismatch_windows", "noise"}
+    # the first version's keys stay; later keys come only from the documented additions
+    assert {"verdict", "findings", "mismatch_windows", "noise"} <= set(d), set(d)
+    assert set(d) - {"verdict", "findings", "mismatch_windows", "noise"} <= {"warnings"}, set(d)
+    assert all(isinstance(w, str) for w in d["warnings"])
     if truth["effect"] == "none":
         # Nothing missing: no window where an equation exceeds the sensor noise.
         assert d["mismatch_windows"] == []

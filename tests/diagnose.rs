@@ -73,3 +73,21 @@ fn a_concealed_valve_offset_is_found_and_sized() {
     assert!(!d.mismatch_windows.is_empty());
     std::fs::remove_file(path).ok();
 }
+
+/// A recording of another rig than the preset: the model does not fit, so the verdict is
+/// "unexplained" (never "none", never a library effect), and the recalibration pushed to
+/// its bound is said, not silent.
+#[test]
+fn a_recording_of_another_rig_is_unexplained_with_a_warning() {
+    let (table, _) = record(&maestro(), None, 11, 12.0).unwrap();
+    let path = std::env::temp_dir().join(format!("waterjoint-other-rig-{}.csv", std::process::id()));
+    table.write(&path).unwrap();
+    let rec = RigRecording::read(&path).unwrap();
+    let (iha, supply) = FlowRotary::preset("iha_tapwater").unwrap();
+    let d = diagnose(&rec, &iha, supply, &Settings::default());
+    std::fs::remove_file(&path).ok();
+    assert_eq!(d.verdict, "unexplained", "{}", d.details.summary);
+    assert!(d.warnings.iter().any(|w| w.starts_with("J = ") && w.contains("end of its recalibration range")), "{:?}", d.warnings);
+    assert!(d.details.summary.contains("Warning: J = "), "{}", d.details.summary);
+    assert!(!d.details.summary.contains("Missing physics"), "{}", d.details.summary);
+}

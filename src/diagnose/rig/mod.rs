@@ -11,7 +11,7 @@ pub mod report;
 pub mod shooting;
 
 use super::evidence::Rule;
-use super::pipeline::{self, measure, Bench, Effect as _, Outcome, Part, Plan, Signal, Traces, TRAIN_FRACTION};
+use super::pipeline::{self, measure, Bench, Effect as _, Outcome, Part, Plan, Signal, Traces, TRAIN_FRACTION, UNEXPLAINED};
 use super::recording_reader::RigRecording;
 use crate::least_squares::{Options, Solution, Stop};
 use crate::joints::flow_rotary::FlowJointParams as Params;
@@ -71,6 +71,8 @@ pub struct Diagnosis {
     pub findings: Vec<Finding>,
     pub mismatch_windows: Vec<MismatchWindow>,
     pub noise: BTreeMap<String, f64>,
+    /// What the user should check: a nuisance recalibrated to the end of its range.
+    pub warnings: Vec<String>,
     #[serde(skip)]
     pub details: Details,
 }
@@ -262,6 +264,24 @@ pub fn diagnose(rec: &RigRecording, base: &Params, preset_supply: Supply, settin
 }
 
 impl Rig<'_> {
+    /// A warning for each nuisance (J, beta) that the fit pushed to the end of its range: the
+    /// recalibration then stands in for something else, often another rig than the preset.
+    fn nuisance_warnings(&self, fitted: &[f64]) -> Vec<String> {
+        let base = model::nuisance(&self.base);
+        let ranges = [("J", "kg.m2", shooting::NUISANCE_J), ("beta", "Pa", shooting::NUISANCE_BETA)];
+        ranges
+            .iter()
+            .zip(base.iter().zip(fitted))
+            .filter_map(|(&(name, unit, range), (&nominal, &value))| {
+                let (lo, hi) = ((1.0 - range) * nominal, (1.0 + range) * nominal);
+                let at_end = (value - lo).abs() <= 1e-6 * nominal || (hi - value).abs() <= 1e-6 * nominal;
+                at_end.then(|| {
+                    format!("{name} = {value:.5e} {unit} is at the end of its recalibration range [{lo:.5e}, {hi:.5e}] {unit}: is this the right preset?")
+                })
+            })
+            .collect()
+    }
+
     /// Stages 6 and 7: the mismatch windows with their equation and regime, and the result.
     fn conclude(&self, outcome: Outcome<Effect>) -> Diagnosis {
         let nuisance = model::NUISANCE.len();
@@ -285,6 +305,7 @@ impl Rig<'_> {
         let baseline = &outcome.baseline;
         let baseline_chi2_per_sample = baseline.train.chi2 / baseline.train.n_residuals() as f64;
         let best = outcome.best().map(|c| c.tested.whiteness.pooled_rho());
+        // No candidate named, yet the baseline does not fit: never call that recording clean.
         let unexplained = best.is_none() && (baseline_chi2_per_sample > UNEXPLAINED_CHI2 || !mismatch_windows.is_empty());
         let hint = if unexplained { equations.as_ref().map(|(eq, s)| equations::sparse_hint(eq, s, &baseline_params)) } else { None };
         let covariance = baseline.train.information.covariance();
@@ -308,8 +329,11 @@ impl Rig<'_> {
                 nuisance: c.nuisance(nuisance).try_into().expect("J and beta"),
             })
             .collect();
+        let named_nuisance = outcome.best().map(|c| c.nuisance(nuisance).to_vec());
+        let warnings = self.nuisance_warnings(named_nuisance.as_deref().unwrap_or(&baseline.train.globals[..nuisance]));
         let mut diagnosis = Diagnosis {
-            verdict: outcome.verdict_id(),
+            verdict: if unexplained { UNEXPLAINED.to_string() } else { outcome.verdict_id() },
+            warnings,
             findings,
             mismatch_windows,
             noise: outcome.noise,

@@ -2,7 +2,8 @@
 
 use super::effects::Effect;
 use super::equations::THRESHOLD;
-use super::{Diagnosis, UNEXPLAINED_CHI2};
+use super::Diagnosis;
+use crate::diagnose::pipeline::UNEXPLAINED;
 use crate::diagnose::pipeline::Effect as _;
 use crate::diagnose::report::{thin, write, Figure, Panel, AUGMENTED, BASELINE, MEASURED};
 use std::path::Path;
@@ -43,7 +44,9 @@ pub fn in_words(d: &Diagnosis) -> String {
             by_time(regimes)
         )
     };
-    match d.findings.first().filter(|_| d.verdict != "none") {
+    // A finding is named only under a named verdict; "none" and "unexplained" name none.
+    let named = d.findings.first().filter(|_| d.verdict != "none" && d.verdict != UNEXPLAINED);
+    match named {
         Some(f) => {
             let effect = Effect::from_id(f.effect).expect("finding of a known effect");
             s += &format!("Missing physics: {} ({}).\n", f.effect, effect.describe());
@@ -61,11 +64,14 @@ pub fn in_words(d: &Diagnosis) -> String {
             s += ".\n";
         }
         None => {
-            if d.details.hint.is_some() || d.details.baseline_chi2_per_sample > UNEXPLAINED_CHI2 {
+            if d.verdict == UNEXPLAINED {
                 s += &format!(
                     "No candidate explains the mismatch (baseline chi2 per sample {:.2}; {where_}).\n",
                     d.details.baseline_chi2_per_sample
                 );
+                if let Some(f) = d.findings.first().filter(|f| f.significant) {
+                    s += &format!("The best candidate, {}, improves the held-out fit but leaves a mismatch, so it is not named.\n", f.effect);
+                }
                 if let Some(h) = &d.details.hint {
                     s += &format!("Data-driven hint for the engineer: {h}.\n");
                 }
@@ -77,7 +83,10 @@ pub fn in_words(d: &Diagnosis) -> String {
             }
         }
     }
-    match d.findings.first().filter(|_| d.verdict != "none") {
+    for w in &d.warnings {
+        s += &format!("Warning: {w}\n");
+    }
+    match named {
         Some(f) => s += &format!(
             "Nuisance recalibration with it (not missing physics): J = {:.4} kg.m2, beta = {:.4e} Pa.\n",
             f.nuisance[0], f.nuisance[1]
