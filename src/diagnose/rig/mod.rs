@@ -175,7 +175,11 @@ impl Bench for Rig<'_> {
         Self: 'b;
     /// The candidate that lowers the held-out chi-square most, by at least 25 besides the
     /// shared thresholds.
-    const RULE: Rule = Rule { min_heldout_drop: 25.0, ..Rule::DEFAULT };
+    /// An effect is named only when the model with it leaves about nothing but noise: its
+    /// chi-square per value below 1.5 on the fitted part and 2 on the held-out part (a right
+    /// single effect leaves 0.96-1.01 on generated recordings; a second effect, physics outside
+    /// the library or another rig than the preset leave 25 to 1e6).
+    const RULE: Rule = Rule { min_heldout_drop: 25.0, explained: Some([1.5, 2.0]), ..Rule::DEFAULT };
 
     fn plan(&self) -> Plan {
         // A chi-square change of 0.02 is ~0.1 sigma of a parameter.

@@ -13,6 +13,9 @@ fn percent_drop(before: f64, after: f64) -> f64 {
 }
 
 /// Which physics is missing, where it acts and how large it is, in words.
+/// Share of the recording above which the mismatch windows are said to be everywhere.
+const EVERYWHERE: f64 = 0.75;
+
 pub fn in_words(d: &Diagnosis) -> String {
     let mut s = String::new();
     let where_ = if d.mismatch_windows.is_empty() {
@@ -37,12 +40,15 @@ pub fn in_words(d: &Diagnosis) -> String {
             list.iter().map(|(k, t)| format!("{k} {t:.1} s")).collect::<Vec<_>>().join(", ")
         };
         let total: f64 = d.mismatch_windows.iter().map(|w| w.t_end - w.t_start).sum();
-        format!(
-            "{} window(s), {total:.1} s in all; by equation: {}; by regime: {}",
-            d.mismatch_windows.len(),
-            by_time(equations),
-            by_time(regimes)
-        )
+        let time = &d.details.traces.time;
+        let duration = time.last().zip(time.first()).map_or(0.0, |(b, a)| b - a);
+        // Windows over (nearly) all of it say where nothing in particular: "everywhere".
+        let extent = if total >= EVERYWHERE * duration {
+            format!("everywhere ({:.0} % of the recording)", 100.0 * total / duration)
+        } else {
+            format!("{} window(s), {total:.1} s in all", d.mismatch_windows.len())
+        };
+        format!("{extent}; by equation: {}; by regime: {}", by_time(equations), by_time(regimes))
     };
     // A finding is named only under a named verdict; "none" and "unexplained" name none.
     let named = d.findings.first().filter(|_| d.verdict != "none" && d.verdict != UNEXPLAINED);
