@@ -1,6 +1,8 @@
 //! The `waterjoint` command line, kept thin: parse, call the library, report.
 
 use crate::atomic_file::{self, is_within, same_file, AtomicDir};
+use crate::diagnose::recording_reader::ReadOptions;
+use crate::diagnose::recording_units::DEFAULT_AMBIENT;
 use crate::joints::flow_rotary::FlowRotary;
 use crate::joints::rotary::PRESETS;
 use crate::joints::rotary_model::{RotaryModel, VALVE_PRESSURE};
@@ -49,7 +51,17 @@ enum Command {
     Diagnose {
         /// Recording CSV: time,u,theta[,omega][,p_A][,p_B][,p_S][,p_T][,tau_ext], SI units; or a
         /// pressure servovalve's blocked-port recording: time,i,p_1,p_2[,p_S][,p_T] (i in mA).
+        /// A header column may give its unit in brackets: time[ms], theta[deg], p_A[bar], p_B[barg].
         recording: PathBuf,
+        /// The pressure columns are gauge (the ambient pressure is added), unless their unit says `a`.
+        #[arg(long)]
+        gauge: bool,
+        /// Ambient pressure [Pa] added to gauge readings.
+        #[arg(long, default_value_t = DEFAULT_AMBIENT, allow_negative_numbers = true)]
+        ambient: f64,
+        /// The header's column SOURCE is the recording's TARGET (e.g. theta=Angle or theta=Angle[deg]).
+        #[arg(long = "column", value_name = "TARGET=SOURCE")]
+        columns: Vec<String>,
         /// Joint preset (default maestro_water); blocked-port recordings use cea_pressure_valve.
         #[arg(long)]
         preset: Option<String>,
@@ -333,7 +345,7 @@ fn configure_valve(settings: &[String]) -> Result<PvParams, String> {
     Ok(valve)
 }
 
-fn diagnose_valve(recording: &Path, preset: Option<&str>, settings: &[String], report: Option<&Path>, json: Option<&Path>) -> ExitCode {
+fn diagnose_valve(recording: &Path, options: &ReadOptions, preset: Option<&str>, settings: &[String], report: Option<&Path>, json: Option<&Path>) -> ExitCode {
     use crate::diagnose::recording_reader::GainRecording;
     use crate::diagnose::valve::{diagnose_valve, report::write_valve_report, VALVE_PRESET};
     if let Some(other) = preset.filter(|p| *p != VALVE_PRESET) {
@@ -343,7 +355,7 @@ fn diagnose_valve(recording: &Path, preset: Option<&str>, settings: &[String], r
         Ok(v) => v,
         Err(e) => return bad_input(e),
     };
-    let rec = match GainRecording::read(recording) {
+    let rec = match GainRecording::read_with(recording, options) {
         Ok(r) => r,
         Err(e) => return bad_input(e),
     };
@@ -371,14 +383,22 @@ fn check_diagnose_outputs(recording: &Path, report: Option<&Path>, json: Option<
     Ok(())
 }
 
-fn diagnose(recording: &Path, preset: Option<&str>, settings: &[String], report: Option<&Path>, json: Option<&Path>) -> ExitCode {
+/// Ambient pressures `--ambient` takes [Pa]: sea level to some 10 km altitude, and a
+/// value in bar refused.
+const AMBIENT_RANGE: [f64; 2] = [2e4, 1.2e5];
+
+fn diagnose(recording: &Path, options: &ReadOptions, preset: Option<&str>, settings: &[String], report: Option<&Path>, json: Option<&Path>) -> ExitCode {
     use crate::diagnose::recording_reader::{Kind, RigRecording};
     use crate::diagnose::rig::{diagnose, report::write_report, Settings};
     if let Err(code) = check_diagnose_outputs(recording, report, json) {
         return code;
     }
-    match Kind::of_file(recording) {
-        Ok(Kind::ValveBench) => return diagnose_valve(recording, preset, settings, report, json),
+    let [lo, hi] = AMBIENT_RANGE;
+    if !(options.ambient >= lo && options.ambient <= hi) {
+        return bad_input(format!("--ambient {}: must be between {} and {} Pa", show(options.ambient), show(lo), show(hi)));
+    }
+    match Kind::of_file(recording, options) {
+        Ok(Kind::ValveBench) => return diagnose_valve(recording, options, preset, settings, report, json),
         Ok(Kind::Joint) => {}
         Err(e) => return bad_input(e),
     }
@@ -387,7 +407,7 @@ fn diagnose(recording: &Path, preset: Option<&str>, settings: &[String], report:
         Err(e) => return bad_input(e),
     };
     let (params, supply) = (model.params.clone(), model.supply());
-    let rec = match RigRecording::read(recording) {
+    let rec = match RigRecording::read_with(recording, options) {
         Ok(r) => r,
         Err(e) => return bad_input(e),
     };
@@ -554,8 +574,9 @@ pub fn run(cli: Cli) -> ExitCode {
     atomic_file::remove_on_interrupt();
     match cli.command {
         Command::PressureValve { out } => pressure_valve(&out),
-        Command::Diagnose { recording, preset, settings, report, json } => {
-            diagnose(&recording, preset.as_deref(), &settings, report.as_deref(), json.as_deref())
+        Command::Diagnose { recording, gauge, ambient, columns, preset, settings, report, json } => {
+            let options = ReadOptions { gauge, ambient, columns };
+            diagnose(&recording, &options, preset.as_deref(), &settings, report.as_deref(), json.as_deref())
         }
         Command::Record { preset, effect, params, seed, out, truth, duration } => {
             record(&preset, &effect, &params, seed, &out, truth.as_deref(), duration)

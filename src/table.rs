@@ -80,6 +80,11 @@ fn ends_lines_with_crlf(source: &mut Box<dyn Rewind>) -> std::io::Result<bool> {
     Ok(byte[0] == b'\n' && previous == b'\r')
 }
 
+/// The header's names as they are.
+fn own_names(header: &[&str]) -> Result<Vec<String>, InputError> {
+    Ok(header.iter().map(|c| c.to_string()).collect())
+}
+
 /// A source that can be read twice: a check pass, then the work.
 pub trait Rewind: Read + Seek {}
 impl<T: Read + Seek> Rewind for T {}
@@ -101,18 +106,39 @@ pub struct TableReader {
 
 impl TableReader {
     pub fn open(path: &Path, required: &[&str], optional: &[&str]) -> Result<TableReader, InputError> {
-        let file = std::fs::File::open(path)
-            .map_err(|e| InputError { file: path.to_path_buf(), line: 0, column: 0, message: format!("cannot open: {e}") })?;
-        Self::from_source(path, Box::new(file), required, optional)
+        Self::open_named(path, required, optional, own_names)
     }
 
     /// Reads `source`; errors name `path`.
-    pub fn from_source(path: &Path, mut source: Box<dyn Rewind>, required: &[&str], optional: &[&str]) -> Result<TableReader, InputError> {
+    pub fn from_source(path: &Path, source: Box<dyn Rewind>, required: &[&str], optional: &[&str]) -> Result<TableReader, InputError> {
+        Self::from_source_named(path, source, required, optional, own_names)
+    }
+
+    /// Reads `path`, the header's names first passed through `names` (a recording's
+    /// logger names and units onto the expected names), then checked as in [`Self::open`].
+    pub fn open_named(
+        path: &Path,
+        required: &[&str],
+        optional: &[&str],
+        names: impl FnOnce(&[&str]) -> Result<Vec<String>, InputError>,
+    ) -> Result<TableReader, InputError> {
+        let file = std::fs::File::open(path)
+            .map_err(|e| InputError { file: path.to_path_buf(), line: 0, column: 0, message: format!("cannot open: {e}") })?;
+        Self::from_source_named(path, Box::new(file), required, optional, names)
+    }
+
+    fn from_source_named(
+        path: &Path,
+        mut source: Box<dyn Rewind>,
+        required: &[&str],
+        optional: &[&str],
+        names: impl FnOnce(&[&str]) -> Result<Vec<String>, InputError>,
+    ) -> Result<TableReader, InputError> {
         let err = |line: u64, column: usize, message: String| InputError { file: path.to_path_buf(), line, column, message };
         let crlf = ends_lines_with_crlf(&mut source).map_err(|e| err(1, 0, format!("cannot read header: {e}")))?;
         let mut reader = csv::ReaderBuilder::new().has_headers(true).trim(csv::Trim::All).from_reader(source);
         let header = reader.headers().map_err(|e| err(1, 0, format!("cannot read header: {e}")))?.clone();
-        let columns: Vec<String> = header.iter().map(str::to_string).collect();
+        let columns = names(&header.iter().collect::<Vec<_>>())?;
         for (i, name) in columns.iter().enumerate() {
             if !required.contains(&name.as_str()) && !optional.contains(&name.as_str()) {
                 let mut known: Vec<&str> = required.to_vec();

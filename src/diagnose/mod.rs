@@ -13,6 +13,7 @@ pub mod locate;
 pub mod noise;
 pub mod pipeline;
 pub mod recording_reader;
+pub mod recording_units;
 pub mod report;
 pub mod rig;
 pub mod sensors;

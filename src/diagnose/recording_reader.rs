@@ -2,6 +2,7 @@
 //! duration, absolute pressures in Pa, supply above tank), then each kind's own: the rotary
 //! joint on its rig, and the pressure servovalve on blocked ports.
 
+pub use super::recording_units::ReadOptions;
 use crate::table::{show, InputError, Table};
 use std::path::Path;
 
@@ -38,8 +39,14 @@ impl RigRecording {
         sample_interval(&self.time)
     }
 
+    /// Reads a recording in SI units, absolute pressures, named as expected.
     pub fn read(path: &Path) -> Result<RigRecording, InputError> {
-        let table = read_checked(path, RIG_REQUIRED, RIG_OPTIONAL, &["p_A", "p_B", "p_S", "p_T"])?;
+        Self::read_with(path, &ReadOptions::default())
+    }
+
+    /// Reads a recording with header units, gauge pressures and a column map (`options`).
+    pub fn read_with(path: &Path, options: &ReadOptions) -> Result<RigRecording, InputError> {
+        let table = read_checked(path, RIG_REQUIRED, RIG_OPTIONAL, &["p_A", "p_B", "p_S", "p_T"], options)?;
         let err = |row: usize, column: &str, message: String| located(path, &table, row, column, message);
         for v in crate::simulate::input_rows().iter().filter(|v| v.name == "u" || v.name == "tau_ext") {
             if let Some((i, value)) = table.column(&v.name).and_then(|c| c.into_iter().enumerate().find(|(_, x)| !v.admits(*x))) {
@@ -89,8 +96,14 @@ impl GainRecording {
         ["i", "p_1", "p_2"].iter().all(|c| header.contains(c))
     }
 
+    /// Reads a recording in SI units (current in mA), absolute pressures, named as expected.
     pub fn read(path: &Path) -> Result<GainRecording, InputError> {
-        let table = read_checked(path, GAIN_REQUIRED, GAIN_OPTIONAL, &["p_1", "p_2", "p_S", "p_T"])?;
+        Self::read_with(path, &ReadOptions::default())
+    }
+
+    /// Reads a recording with header units, gauge pressures and a column map (`options`).
+    pub fn read_with(path: &Path, options: &ReadOptions) -> Result<GainRecording, InputError> {
+        let table = read_checked(path, GAIN_REQUIRED, GAIN_OPTIONAL, &["p_1", "p_2", "p_S", "p_T"], options)?;
         let current = table.column("i").expect("required");
         if let Some((k, v)) = current.iter().copied().enumerate().find(|(_, v)| v.abs() > 100.0) {
             return Err(located(path, &table, k, "i", format!("i = {v}: the current must be in mA (|i| <= 100)")));
@@ -165,15 +178,16 @@ impl Kind {
         if own(Kind::ValveBench, Kind::Joint) > own(Kind::Joint, Kind::ValveBench) { Kind::ValveBench } else { Kind::Joint }
     }
 
-    /// The kind of the recording at `path`, from its header line.
-    pub fn of_file(path: &Path) -> Result<Kind, InputError> {
+    /// The kind of the recording at `path`, from its header line read with `options`' column map.
+    pub fn of_file(path: &Path, options: &ReadOptions) -> Result<Kind, InputError> {
         use std::io::BufRead;
         let err = |message: String| InputError { file: path.to_path_buf(), line: 1, column: 0, message };
         let file = std::fs::File::open(path).map_err(|e| InputError { line: 0, ..err(format!("cannot open: {e}")) })?;
         let mut first = String::new();
         std::io::BufReader::new(file).read_line(&mut first).map_err(|e| err(format!("cannot read header: {e}")))?;
         let header: Vec<&str> = first.split(',').map(str::trim).collect();
-        Ok(Kind::of_header(&header))
+        let names = super::recording_units::expected_names(&header, options);
+        Ok(Kind::of_header(&names.iter().map(String::as_str).collect::<Vec<_>>()))
     }
 }
 
@@ -199,8 +213,9 @@ fn check_interval(dt: f64) -> Result<(), String> {
 
 /// Reads a recording table and makes the checks every recording kind shares:
 /// enough samples, not too many, an interval the method handles, uniform sampling, the
-/// `pressures` columns present absolute and in Pa, and a supply above the tank.
-pub(super) fn read_checked(path: &Path, required: &[&str], optional: &[&str], pressures: &[&str]) -> Result<Table, InputError> {
+/// `pressures` columns present absolute and in Pa, and a supply above the tank. The header's
+/// units and `options` are applied first, so the checks see SI, absolute values.
+pub(super) fn read_checked(path: &Path, required: &[&str], optional: &[&str], pressures: &[&str], options: &ReadOptions) -> Result<Table, InputError> {
     let kind = Kind::ALL.into_iter().find(|k| k.columns() == (required, optional));
     let with_kind = |mut e: InputError| {
         if let Some(kind) = kind.filter(|_| e.line == 1 && e.message.contains("column")) {
@@ -208,10 +223,19 @@ pub(super) fn read_checked(path: &Path, required: &[&str], optional: &[&str], pr
         }
         e
     };
-    let mut reader = crate::table::TableReader::open(path, required, optional).map_err(with_kind)?;
+    let known = [required, optional].concat();
+    let mut conversions = Vec::new();
+    let names = |header: &[&str]| {
+        let (names, c) = super::recording_units::resolve(header, &known, options)
+            .map_err(|(column, message)| InputError { file: path.to_path_buf(), line: 1, column, message })?;
+        conversions = c;
+        Ok(names)
+    };
+    let mut reader = crate::table::TableReader::open_named(path, required, optional, names).map_err(with_kind)?;
     let mut rows: Vec<Vec<f64>> = Vec::new();
     while let Some(row) = reader.next_row()? {
-        let (row, t) = (row.to_vec(), row[0]);
+        let row: Vec<f64> = row.iter().zip(&conversions).map(|(&raw, c)| c.apply(raw)).collect();
+        let t = row[0];
         if rows.len() == MAX_SAMPLES {
             return Err(reader.error(reader.line(), 0, format!("more than {MAX_SAMPLES} samples: a diagnosis takes at most {MAX_SAMPLES} ({MAX_DURATION} s, and 1 kHz is enough)")));
         }
