@@ -250,7 +250,12 @@ mod tests {
         let good = RULE.weigh(chi2(1000.0, 520.0), baseline, 1, 1.0);
         let weak = RULE.weigh(chi2(1999.0, 1490.0), baseline, 1, 1.0);
         assert_eq!(RULE.verdict(&[good, weak], baseline), Verdict::Named(0));
-        assert_eq!(RULE.verdict(&[weak, good], baseline), Verdict::Nothing);
+        // the rig names nothing, and calls nothing missing, where the baseline does not fit
+        assert_eq!(RULE.verdict(&[weak, good], baseline), Verdict::Unexplained { best: None });
+        assert_eq!(RULE.verdict(&[weak], chi2(1000.0, 500.0)), Verdict::Nothing);
+        let leaves_a_mismatch = RULE.weigh(chi2(1600.0, 1200.0), chi2(4000.0, 3000.0), 1, 1.0);
+        assert!(leaves_a_mismatch.significant && !leaves_a_mismatch.explains);
+        assert_eq!(RULE.verdict(&[leaves_a_mismatch], chi2(4000.0, 3000.0)), Verdict::Unexplained { best: Some(0) });
         let strict = Rule { explained: Some([1.1, 1.5]), ambiguous_within: Some(10.0), ..RULE };
         let good = strict.weigh(chi2(1000.0, 520.0), baseline, 1, 1.0);
         let close = strict.weigh(chi2(1005.0, 530.0), baseline, 1, 1.0);
