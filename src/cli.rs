@@ -24,7 +24,7 @@ pub struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Simulate an input CSV (time,u[,tau_ext][,p_S][,p_T]) with zero-order hold.
+    /// Simulate an input CSV (time,u[,i][,tau_ext][,p_S][,p_T]) with zero-order hold.
     Simulate {
         #[arg(long, default_value = "maestro_water")]
         preset: String,
@@ -32,7 +32,7 @@ enum Command {
         input: PathBuf,
         #[arg(long)]
         out: PathBuf,
-        /// Parameter or initial value, NAME=VALUE (e.g. load.M_x=0, theta_0=0.5).
+        /// Any FMU variable but an output, by its FMU name, inside its declared range (e.g. load.M_x=0, theta_0=0.5, valve_type=1).
         #[arg(long = "set", value_name = "NAME=VALUE")]
         settings: Vec<String>,
         #[arg(long, default_value_t = DEFAULT_TOLERANCE, allow_negative_numbers = true)]
@@ -65,6 +65,7 @@ enum Command {
         /// Joint preset (default maestro_water); blocked-port recordings use cea_pressure_valve.
         #[arg(long)]
         preset: Option<String>,
+        /// A parameter of the preset, NAME=VALUE (as for simulate; for a blocked-port recording pvalve.* or bench.V_dead).
         #[arg(long = "set", value_name = "NAME=VALUE")]
         settings: Vec<String>,
         /// Directory for the report (index.html, report.md, SVG plots).
