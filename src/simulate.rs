@@ -3,7 +3,7 @@
 //! streaming rows in and out in constant memory.
 
 use crate::joints::rotary::RotaryInputs;
-use crate::joints::rotary_model::{RotaryModel, RotaryVariable, Running, OUTPUTS};
+use crate::joints::rotary_model::{RotaryModel, Running, OUTPUTS};
 use crate::table::{show, InputError, TableReader, TableWriter};
 use std::fmt;
 
@@ -82,19 +82,12 @@ fn input_columns(reader: &TableReader) -> [Option<usize>; 5] {
     INPUT_COLUMNS.map(|name| reader.column_index(name))
 }
 
-/// The model's rows of the input columns, in [`INPUT_COLUMNS`] order: their declared ranges
-/// are the ones the FMU enforces.
-pub fn input_rows() -> Vec<RotaryVariable> {
-    let mut all = RotaryModel::variables();
-    INPUT_COLUMNS.map(|name| all.iter().position(|v| v.name == name).map(|i| all.swap_remove(i)).expect("an input row")).into()
-}
-
 /// The check pass: every row's inputs within their declared ranges and a supply the model
 /// takes (p_S > p_T >= fluid.p_vap, with `model`'s values standing in for absent columns).
 /// Leaves the reader rewound.
 pub fn check_inputs(reader: &mut TableReader, model: &RotaryModel) -> Result<InputSpan, InputError> {
     let columns = input_columns(reader);
-    let rows = input_rows();
+    let rows = RotaryModel::variables_named(&INPUT_COLUMNS);
     let p_vap = model.params.fluid.p_vap;
     let mut span: Option<InputSpan> = None;
     while let Some(row) = reader.next_row()? {
@@ -111,7 +104,7 @@ pub fn check_inputs(reader: &mut TableReader, model: &RotaryModel) -> Result<Inp
         let values = [inputs.u, inputs.i_ma, inputs.tau_ext, inputs.p_s, inputs.p_t];
         for (v, value) in rows.iter().zip(values) {
             if !v.admits(value) {
-                return Err(at(&v.name, out_of_range(v, value)));
+                return Err(at(&v.name, v.outside_range(value)));
             }
         }
         if inputs.p_t < p_vap {
@@ -128,12 +121,6 @@ pub fn check_inputs(reader: &mut TableReader, model: &RotaryModel) -> Result<Inp
     Ok(span.expect("a table has data rows"))
 }
 
-/// "tau_ext = 1e308 N.m is outside its range -1e9..1e9 N.m"
-pub fn out_of_range(v: &RotaryVariable, value: f64) -> String {
-    let unit = if crate::variables::has_unit(v.unit) { format!(" {}", v.unit) } else { String::new() };
-    let (lo, hi) = (v.min.unwrap_or(f64::NEG_INFINITY), v.max.unwrap_or(f64::INFINITY));
-    format!("{} = {}{unit} is outside its range {}..{}{unit}", v.name, show(value), show(lo), show(hi))
-}
 
 /// Why a simulation stopped.
 #[derive(Debug)]

@@ -68,17 +68,14 @@ impl<M: 'static, O> Variable<M, O> {
         let nominal = (row.default != 0.0).then(|| row.default.abs());
         let (min, max) = (row.min.is_finite().then_some(row.min), row.max.is_finite().then_some(row.max));
         let (name, unit, default, tunable, description) = (row.name.clone(), row.unit, row.default, row.tunable, row.description);
-        let row = std::sync::Arc::new(row);
-        let setter = row.clone();
+        // before initialisation any finite value is accepted; the ranges are checked there
+        let (get, set) = row.into_accessors();
         Variable {
             name,
             vr,
             causality: Causality::Parameter,
             variability: if tunable { Variability::Tunable } else { Variability::Fixed },
-            access: Access::Real {
-                get: Box::new(move |m| row.get(m)),
-                set: Box::new(move |m, v| setter.write(m, v)),
-            },
+            access: Access::Real { get, set },
             start: Some(default),
             unit,
             min,
@@ -102,8 +99,17 @@ impl<M: 'static, O> Variable<M, O> {
             (None, Some(hi)) => format!("<= {hi}"),
             (None, None) => "finite".to_string(),
         };
-        let unit = if self.unit.is_empty() || self.unit == "1" { String::new() } else { format!(" {}", self.unit) };
+        let unit = if has_unit(self.unit) { format!(" {}", self.unit) } else { String::new() };
         ParamError::OutOfRange { name: self.name.clone(), value, allowed: format!("{range}{unit}") }
+    }
+
+    /// A value from a file outside the declared range, in the words of a file check:
+    /// "tau_ext = 1e308 N.m is outside its range -1e6..1e6 N.m".
+    pub fn outside_range(&self, value: f64) -> String {
+        let unit = if has_unit(self.unit) { format!(" {}", self.unit) } else { String::new() };
+        let show = crate::table::show;
+        let (lo, hi) = (self.min.unwrap_or(f64::NEG_INFINITY), self.max.unwrap_or(f64::INFINITY));
+        format!("{} = {}{unit} is outside its range {}..{}{unit}", self.name, show(value), show(lo), show(hi))
     }
 
     /// Sets a non-output variable from a number, range-checked (`--set NAME=VALUE`).

@@ -3,6 +3,7 @@
 //! joint on its rig, and the pressure servovalve on blocked ports.
 
 pub use super::recording_units::ReadOptions;
+use crate::joints::rotary_model::RotaryModel;
 use crate::table::{show, InputError, Table};
 use std::path::Path;
 
@@ -48,9 +49,9 @@ impl RigRecording {
     pub fn read_with(path: &Path, options: &ReadOptions) -> Result<RigRecording, InputError> {
         let table = read_checked(path, RIG_REQUIRED, RIG_OPTIONAL, &["p_A", "p_B", "p_S", "p_T"], options)?;
         let err = |row: usize, column: &str, message: String| located(path, &table, row, column, message);
-        for v in crate::simulate::input_rows().iter().filter(|v| v.name == "u" || v.name == "tau_ext") {
+        for v in RotaryModel::variables_named(&["u", "tau_ext"]) {
             if let Some((i, value)) = table.column(&v.name).and_then(|c| c.into_iter().enumerate().find(|(_, x)| !v.admits(*x))) {
-                return Err(err(i, &v.name, crate::simulate::out_of_range(v, value)));
+                return Err(err(i, &v.name, v.outside_range(value)));
             }
         }
         let theta = table.column("theta").expect("required");

@@ -150,9 +150,4 @@ impl<A: Assembly<N>, const N: usize> Joint<A, N> {
     pub fn outputs(&self) -> A::Outputs {
         A::outputs(&self.params, &self.inputs, &self.state.y)
     }
-
-    /// The model's right-hand side at state `y` with the inputs held now.
-    pub fn rhs(&self, y: &[f64; N]) -> [f64; N] {
-        A::rhs(&self.params, &self.inputs, y)
-    }
 }

@@ -37,6 +37,11 @@ impl<V: ParamGroup> RotaryParams<V> {
     /// Every row in range and the stroke consistent.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.check_ranges()?;
+        self.check_stroke()
+    }
+
+    /// The stroke's ends in order (the cross-check the rows' ranges cannot make).
+    pub fn check_stroke(&self) -> Result<(), ParamError> {
         let a = &self.actuator;
         if a.theta_min >= a.theta_max {
             return Err(ParamError::OutOfRange {

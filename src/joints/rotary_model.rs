@@ -68,7 +68,6 @@ pub trait Running {
     fn checkpoint(&self) -> Checkpoint;
     fn rollback(&mut self, point: &Checkpoint);
     fn stats(&self) -> Stats;
-    fn rtol(&self) -> f64;
     /// A restored joint is one the model could have built: valid, finite, inside its ranges.
     fn check(&self, model: &RotaryModel) -> Result<(), String>;
     fn state_names(&self) -> &'static [&'static str];
@@ -158,9 +157,6 @@ impl<A: RotaryAssembly<N>, const N: usize> Running for Joint<A, N> {
     }
     fn stats(&self) -> Stats {
         self.stats
-    }
-    fn rtol(&self) -> f64 {
-        self.rtol
     }
     fn check(&self, model: &RotaryModel) -> Result<(), String> {
         super::check_tolerance(self.rtol).map_err(|e| e.to_string())?;
@@ -289,7 +285,8 @@ impl RotaryModel {
                 }
             }
         }
-        self.params.validate()?;
+        // the ranges were checked through the rows above: what remains are the cross-checks
+        self.params.check_stroke()?;
         self.supply().validate(self.params.fluid.p_vap)?;
         // the pressure valve's parameters are checked whichever valve runs, as the others are
         PvParams { p_s: self.inputs.p_s, p_t: self.inputs.p_t, ..self.pvalve.clone() }.validate().map_err(ParamError::Invalid)?;
@@ -548,6 +545,12 @@ fn output_step_deps(name: &str) -> Vec<&'static str> {
 }
 
 impl RotaryModel {
+    /// The variables of these names, in this order (each must exist).
+    pub fn variables_named(names: &[&str]) -> Vec<RotaryVariable> {
+        let mut all = RotaryModel::variables();
+        names.iter().map(|name| all.iter().position(|v| v.name == *name).map(|i| all.swap_remove(i)).expect("a variable of the model")).collect()
+    }
+
     /// Every variable, in modelDescription order: one row each, bound to its field.
     pub fn variables() -> Vec<RotaryVariable> {
         use Causality::{Input, Parameter};

@@ -86,14 +86,8 @@ impl<T: 'static> BoundRow<T> {
         if !self.admits(value) {
             return Err(self.out_of_range(value));
         }
-        self.write(target, value);
+        (self.set)(target, value);
         Ok(())
-    }
-
-    /// Writes the value unchecked: the FMU accepts any finite parameter before
-    /// initialisation and checks the ranges there.
-    pub fn write(&self, target: &mut T, value: f64) {
-        (self.set)(target, value)
     }
 
     pub fn admits(&self, value: f64) -> bool {
@@ -102,6 +96,12 @@ impl<T: 'static> BoundRow<T> {
 
     pub fn out_of_range(&self, value: f64) -> ParamError {
         ParamError::OutOfRange { name: self.name.clone(), value, allowed: format!("in [{}, {}] {}", self.min, self.max, self.unit) }
+    }
+
+    /// The row's getter and unchecked setter (a model's variables table owns them).
+    #[allow(clippy::type_complexity)]
+    pub fn into_accessors(self) -> (Box<dyn Fn(&T) -> f64 + Send + Sync>, Box<dyn Fn(&mut T, f64) + Send + Sync>) {
+        (self.get, self.set)
     }
 
     /// The rows of group `G` inside `T`, reached through `lens`/`lens_mut`.
@@ -142,10 +142,6 @@ impl<T: 'static> BoundRow<T> {
 /// A composed parameter set: every row of every group it holds.
 pub trait Parameters: Sized + 'static {
     fn rows() -> Vec<BoundRow<Self>>;
-
-    fn get(&self, name: &str) -> Option<f64> {
-        Self::rows().into_iter().find(|r| r.name == name).map(|r| r.get(self))
-    }
 
     /// Sets a parameter by its full name, range-checked.
     fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
