@@ -9,6 +9,15 @@ from conftest import BINARY, ROOT, SHARED
 
 PRACTICE = SHARED / "recordings" / "practice"
 TRUTH = json.loads((PRACTICE / "truth.json").read_text())
+PRACTICE2 = SHARED / "recordings" / "practice2"
+TRUTH2 = json.loads((PRACTICE2 / "truth.json").read_text())
+# The keys the diagnosis issues added to the first version's.
+ADDED_KEYS = {"warnings", "effects", "remaining", "closure", "alternatives", "remaining_windows"}
+
+
+def same_verdict(a, b):
+    """Verdicts compared as sets of effect ids ("a+b" is "b+a")."""
+    return set(a.split("+")) == set(b.split("+"))
 
 
 @pytest.mark.parametrize("case", sorted(TRUTH))
@@ -21,7 +30,7 @@ def test_practice_recording_gets_the_right_verdict(case, tmp_path):
     assert d["verdict"] == truth["effect"], d["findings"][:2]
     # the first version's keys stay; later keys come only from the documented additions
     assert {"verdict", "findings", "mismatch_windows", "noise"} <= set(d), set(d)
-    assert set(d) - {"verdict", "findings", "mismatch_windows", "noise"} <= {"warnings"}, set(d)
+    assert set(d) - {"verdict", "findings", "mismatch_windows", "noise"} <= ADDED_KEYS, set(d)
     assert all(isinstance(w, str) for w in d["warnings"])
     if truth["effect"] == "none":
         # Nothing missing: no window where an equation exceeds the sensor noise.
@@ -31,6 +40,26 @@ def test_practice_recording_gets_the_right_verdict(case, tmp_path):
         assert best["effect"] == truth["effect"]
         assert best["delta_bic"] < -10
         assert any(w["t_end"] > w["t_start"] for w in d["mismatch_windows"])
+
+
+@pytest.mark.parametrize("case", sorted(TRUTH2))
+def test_practice2_recording_gets_the_right_verdict(case, tmp_path):
+    """Two effects at once, physics outside the library, a set-up error."""
+    truth = TRUTH2[case]
+    out = tmp_path / "d.json"
+    subprocess.run([BINARY, "diagnose", PRACTICE2 / f"{case}.csv", "--preset", truth["preset"], "--json", out],
+                   check=True, capture_output=True)
+    d = json.loads(out.read_text())
+    assert same_verdict(d["verdict"], truth["effect"]), (d["verdict"], d["effects"], d["remaining"], d["warnings"])
+    if truth["effect"] != "unexplained":
+        assert set(d["effects"]) == set(truth["effect"].split("+"))
+        named = {f["effect"]: f for f in d["findings"] if f["in_model"]}
+        for name, value in truth["effect_params"].items():
+            lo, hi = next(f["ci95"][name] for f in named.values() if name in f["ci95"])
+            assert lo <= value <= hi, (name, value, lo, hi)
+        assert all(v < 2.0 for v in d["remaining"].values()), d["remaining"]
+    else:
+        assert not any(f["in_model"] for f in d["findings"]) or max(d["remaining"].values()) >= 2.0 or d["warnings"]
 
 
 def test_generated_recordings_meet_the_acceptance(tmp_path):

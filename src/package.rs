@@ -108,7 +108,7 @@ Mechanics:  tau_f = b_v omega + tanh(omega/omega_reg) (b_c + (b_s - b_c) exp(-|o
             tau_g = M_x sin(theta) + M_y cos(theta),  tau_hyd = D (p_A - p_B),  end stops: k, d beyond theta_min/max
             J omega' = tau_hyd - tau_f - tau_g - tau_offset + tau_ext + tau_stop
 Extensions (off by default): valve.u_0 null bias, valve.x_d spool overlap (opening = sign(x) max(|x| - x_d, 0)),
-            fluid.alpha_air entrained air (1/beta_eff = 1/beta + alpha_air 1e5 / p^2)
+            fluid.alpha_air entrained air (1/beta_eff = 1/beta + alpha_air (1e5/p)^(1/1.4) / (1.4 p))
 </pre>
 
 <h2>Equations, valve_type = 1: pressure servovalve (seed 000 §4)</h2>

@@ -87,7 +87,7 @@ fn a_mismatch_outside_the_candidates_is_called_unexplained() {
         let wrong = waterjoint::physics::pressure_valve::PvParams { x_o, ..bench_valve() };
         let d = diagnose_valve(&rec, &wrong).unwrap();
         assert_eq!(d.verdict, UNEXPLAINED, "x_o {x_o}: {}", d.summary);
-        assert!(d.summary.contains("no candidate explains"), "{}", d.summary);
+        assert!(d.summary.contains("no set of candidates explains"), "{}", d.summary);
     }
     let right = diagnose_valve(&rec, &bench_valve()).unwrap();
     assert_eq!(right.verdict, "none", "{}", right.summary);

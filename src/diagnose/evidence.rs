@@ -1,5 +1,5 @@
-//! The evidence rule: when a fitted candidate counts as the missing physics, the verdict
-//! over all candidates, and the 95 % interval of a fitted parameter. One rule for every
+//! The evidence rule: when a fitted model with more effects is better than one with fewer,
+//! when a model leaves nothing but noise, and the 95 % interval of a fitted parameter. One rule for every
 //! bench; a bench sets its thresholds (`Rule`), calibrated on its generated recordings.
 
 /// Chi-squares (residuals in units of their noise) of one model on the two parts.
@@ -50,7 +50,8 @@ pub struct Rule {
     /// A model explains the recording when its chi-square per value is below these on the
     /// fitted and the held-out part; without them every significant candidate does.
     pub explained: Option<[f64; 2]>,
-    /// Name two candidates ("A or B") when the runner-up's delta BIC is within this of the best's.
+    /// Another set of effects that explains the recording is an alternative to the verdict's
+    /// when its delta BIC is within this of the verdict's (without: whenever it explains).
     pub ambiguous_within: Option<f64>,
     pub rank: Rank,
 }
@@ -68,28 +69,6 @@ pub struct Evidence {
     pub explains: bool,
 }
 
-/// The verdict over the candidates as ranked (indices into them).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Verdict {
-    Nothing,
-    Named(usize),
-    /// The two explain the recording about equally well.
-    Either(usize, usize),
-    /// A mismatch remains that no candidate removes; `best` is the significant one, if any.
-    Unexplained { best: Option<usize> },
-}
-
-impl Verdict {
-    /// The candidate whose predictions stand next to the baseline's in a report.
-    pub fn best(self) -> Option<usize> {
-        match self {
-            Verdict::Named(i) | Verdict::Either(i, _) => Some(i),
-            Verdict::Unexplained { best } => best,
-            Verdict::Nothing => None,
-        }
-    }
-}
-
 impl Rule {
     /// The thresholds every bench starts from: delta BIC below -10 and the held-out chi-square
     /// down by 20 % of the baseline's excess over noise; a bench overrides what its
@@ -105,7 +84,8 @@ impl Rule {
         rank: Rank::HeldoutDelta,
     };
 
-    fn explains(&self, chi2_per_value: [f64; 2]) -> bool {
+    /// A model with these chi-squares per value (fitted, held out) leaves nothing but noise.
+    pub fn explains(&self, chi2_per_value: [f64; 2]) -> bool {
         self.explained.is_none_or(|[train, heldout]| chi2_per_value[0] < train && chi2_per_value[1] < heldout)
     }
 
@@ -141,20 +121,6 @@ impl Rule {
         match self.rank {
             Rank::HeldoutDelta => e.heldout_delta,
             Rank::DeltaBic => e.delta_bic,
-        }
-    }
-
-    /// The verdict over `ranked` (best first). An effect is named only if significant and it
-    /// explains the recording; a mismatch that nothing removes is unexplained.
-    pub fn verdict(&self, ranked: &[Evidence], baseline: Chi2) -> Verdict {
-        match ranked.first().filter(|e| e.significant) {
-            Some(best) if !best.explains => Verdict::Unexplained { best: Some(0) },
-            Some(best) => match (ranked.get(1), self.ambiguous_within) {
-                (Some(r), Some(margin)) if r.significant && r.explains && r.delta_bic - best.delta_bic < margin => Verdict::Either(0, 1),
-                _ => Verdict::Named(0),
-            },
-            None if self.explains(baseline.per_value()) => Verdict::Nothing,
-            None => Verdict::Unexplained { best: None },
         }
     }
 }
@@ -245,26 +211,16 @@ mod tests {
     }
 
     #[test]
-    fn verdicts() {
-        let baseline = chi2(2000.0, 1500.0);
-        let good = RULE.weigh(chi2(1000.0, 520.0), baseline, 1, 1.0);
-        let weak = RULE.weigh(chi2(1999.0, 1490.0), baseline, 1, 1.0);
-        assert_eq!(RULE.verdict(&[good, weak], baseline), Verdict::Named(0));
-        // the rig names nothing, and calls nothing missing, where the baseline does not fit
-        assert_eq!(RULE.verdict(&[weak, good], baseline), Verdict::Unexplained { best: None });
-        assert_eq!(RULE.verdict(&[weak], chi2(1000.0, 500.0)), Verdict::Nothing);
+    fn explaining_needs_both_parts_near_noise() {
+        let strict = Rule { explained: Some([1.1, 1.5]), ..RULE };
+        assert!(strict.explains([1.05, 1.4]));
+        assert!(!strict.explains([1.2, 1.0]));
+        assert!(!strict.explains([1.0, 1.6]));
+        assert!(Rule::DEFAULT.explains([100.0, 100.0]));
+        let good = RULE.weigh(chi2(1000.0, 520.0), chi2(2000.0, 1500.0), 1, 1.0);
+        assert!(good.significant && good.explains);
         let leaves_a_mismatch = RULE.weigh(chi2(1600.0, 1200.0), chi2(4000.0, 3000.0), 1, 1.0);
         assert!(leaves_a_mismatch.significant && !leaves_a_mismatch.explains);
-        assert_eq!(RULE.verdict(&[leaves_a_mismatch], chi2(4000.0, 3000.0)), Verdict::Unexplained { best: Some(0) });
-        let strict = Rule { explained: Some([1.1, 1.5]), ambiguous_within: Some(10.0), ..RULE };
-        let good = strict.weigh(chi2(1000.0, 520.0), baseline, 1, 1.0);
-        let close = strict.weigh(chi2(1005.0, 530.0), baseline, 1, 1.0);
-        assert_eq!(strict.verdict(&[good, close], baseline), Verdict::Either(0, 1));
-        let partial = strict.weigh(chi2(1500.0, 1000.0), baseline, 1, 1.0);
-        assert!(partial.significant && !partial.explains);
-        assert_eq!(strict.verdict(&[partial], baseline), Verdict::Unexplained { best: Some(0) });
-        assert_eq!(strict.verdict(&[weak], baseline), Verdict::Unexplained { best: None });
-        assert_eq!(strict.verdict(&[weak], chi2(1000.0, 500.0)), Verdict::Nothing);
     }
 
     #[test]

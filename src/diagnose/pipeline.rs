@@ -1,9 +1,10 @@
 //! The diagnosis pipeline, written once over the `Bench` trait: read and check, noise,
-//! baseline fit, candidates, evidence, locate, report. A bench (the rotary joint on its
-//! rig, the pressure servovalve on blocked ports) supplies its signals, its simulation as
-//! least-squares problems, its candidate effects and its nuisance parameters.
+//! baseline fit, a search over combinations of candidate effects, evidence, locate, report.
+//! A bench (the rotary joint on its rig, the pressure servovalve on blocked ports) supplies
+//! its signals, its simulation of any set of effects as least-squares problems, its
+//! candidate effects and its nuisance parameters.
 
-use super::evidence::{interval, Chi2, Evidence, Rule, Verdict, Whiteness};
+use super::evidence::{interval, Chi2, Evidence, Rule, Whiteness};
 use super::noise::white_noise_sigma;
 use crate::least_squares::{minimise, par_map, LeastSquares, Options, Solution};
 use std::collections::BTreeMap;
@@ -82,10 +83,16 @@ pub trait Bench: Sync {
     fn candidates(&self) -> &'static [Self::Effect];
     /// Names of the nuisance parameters: the first globals of every model.
     fn nuisance_names(&self) -> &'static [&'static str];
-    /// The least-squares problem of the model with `effect` (the baseline without) on `part`.
-    fn model(&self, effect: Option<Self::Effect>, part: Part) -> Self::Model<'_>;
-    /// Starting globals (nuisance, then the effect's): one per start.
-    fn starts(&self, effect: Option<Self::Effect>) -> Vec<Vec<f64>>;
+    /// The least-squares problem of the model with `effects` (none: the baseline) on `part`;
+    /// its globals are the nuisance, then each effect's parameters in the order given.
+    fn model(&self, effects: &[Self::Effect], part: Part) -> Self::Model<'_>;
+    /// Nominal nuisance values: where every fit starts them (the baseline may push them to
+    /// their bounds to stand in for missing physics, so no fit starts from its values).
+    fn nominal(&self) -> Vec<f64>;
+    /// Starting values of an effect's parameters: one vector per start.
+    fn effect_starts(&self, effect: Self::Effect) -> Vec<Vec<f64>>;
+    /// Values of an effect's parameters that leave the model as it is ("no effect").
+    fn neutral(&self, effect: Self::Effect) -> Vec<f64>;
     /// Initial guesses of each block's locals on `part`.
     fn guess_locals(&self, part: Part) -> Vec<Vec<f64>>;
     /// Predictions of every signal at every sample (NaN where the model does not predict).
@@ -102,15 +109,94 @@ pub struct Tested {
     pub heldout: Solution,
     pub nrmse: BTreeMap<String, f64>,
     pub whiteness: Whiteness,
+    /// Per signal, chi-square per value on the fitted and on the held-out part (noise: 1).
+    pub per_signal: Vec<[f64; 2]>,
 }
 
 impl Tested {
-    fn chi2(&self) -> Chi2 {
+    pub fn chi2(&self) -> Chi2 {
         Chi2 { train: self.train.chi2, n_train: self.train.n_residuals(), heldout: self.heldout.chi2, n_heldout: self.heldout.n_residuals() }
     }
 }
 
-/// A candidate after the evidence stage.
+/// Chi-square per value of each of `signals` interleaved signals in `blocks`.
+fn chi2_per_signal(blocks: &[Vec<f64>], signals: usize) -> Vec<f64> {
+    let (mut sum, mut count) = (vec![0.0; signals], vec![0usize; signals]);
+    for r in blocks {
+        for (k, v) in r.iter().enumerate() {
+            sum[k % signals] += v * v;
+            count[k % signals] += 1;
+        }
+    }
+    sum.iter().zip(&count).map(|(s, &c)| s / c.max(1) as f64).collect()
+}
+
+/// A set of effects (in the order they joined the model), fitted and tested.
+#[derive(Debug, Clone)]
+pub struct Fitted<E> {
+    pub effects: Vec<E>,
+    pub tested: Tested,
+}
+
+/// One effect's parameters in a fitted model, with their 95 % intervals.
+#[derive(Debug, Clone)]
+pub struct Estimate<E> {
+    pub effect: E,
+    pub params: BTreeMap<String, f64>,
+    pub ci95: BTreeMap<String, [f64; 2]>,
+    /// Some parameter's interval leaves out its "no effect" value.
+    pub excludes_neutral: bool,
+}
+
+impl<E: Effect> Fitted<E> {
+    /// The values of `effect`'s parameters among the globals, if it is in the model.
+    fn values(&self, nuisance: usize, effect: E) -> Option<&[f64]> {
+        let mut at = nuisance;
+        for &e in &self.effects {
+            let n = e.params().len();
+            if e == effect {
+                return Some(&self.tested.train.globals[at..at + n]);
+            }
+            at += n;
+        }
+        None
+    }
+
+    /// The nuisance values fitted together with the effects.
+    pub fn nuisance(&self, n: usize) -> &[f64] {
+        &self.tested.train.globals[..n]
+    }
+
+    /// Each effect's estimate and interval: the wider of the model-based variance inflated by
+    /// the residuals' whiteness and the cluster-robust variance.
+    pub fn estimates<B: Bench<Effect = E>>(&self, bench: &B) -> Vec<Estimate<E>> {
+        let train = &self.tested.train;
+        let (covariance, robust) = (train.information.covariance(), train.information.robust_covariance());
+        let inflation = self.tested.whiteness.inflation();
+        let mut g = bench.nuisance_names().len();
+        self.effects
+            .iter()
+            .map(|&effect| {
+                let (mut params, mut ci95, mut excludes_neutral) = (BTreeMap::new(), BTreeMap::new(), false);
+                for (p, neutral) in effect.params().iter().zip(bench.neutral(effect)) {
+                    let value = train.globals[g];
+                    let ci = interval(value, covariance[(g, g)], robust[(g, g)], inflation);
+                    excludes_neutral |= !(ci[0] <= neutral && neutral <= ci[1]);
+                    params.insert(p.name.to_string(), value);
+                    ci95.insert(p.name.to_string(), ci);
+                    g += 1;
+                }
+                Estimate { effect, params, ci95, excludes_neutral }
+            })
+            .collect()
+    }
+
+    fn ids(&self) -> String {
+        self.effects.iter().map(|e| e.id()).collect::<Vec<_>>().join("+")
+    }
+}
+
+/// A single candidate added to the baseline: the table of candidates.
 #[derive(Debug, Clone)]
 pub struct Candidate<E> {
     pub effect: E,
@@ -118,6 +204,10 @@ pub struct Candidate<E> {
     pub evidence: Evidence,
     pub params: BTreeMap<String, f64>,
     pub ci95: BTreeMap<String, [f64; 2]>,
+    /// Signals whose held-out fit it makes worse beyond their noise.
+    pub worse: Vec<String>,
+    /// Significant by the rule, its interval leaves out "no effect", and no signal worse.
+    pub significant: bool,
 }
 
 impl<E> Candidate<E> {
@@ -127,7 +217,7 @@ impl<E> Candidate<E> {
     }
 }
 
-/// A measured signal next to the baseline's and the best candidate's predictions.
+/// A measured signal next to the baseline's and the final model's predictions.
 #[derive(Debug, Clone, Default)]
 pub struct Trace {
     pub name: String,
@@ -143,30 +233,59 @@ pub struct Traces {
     pub signals: Vec<Trace>,
 }
 
+/// The verdict over the search.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Verdict {
+    /// The baseline leaves nothing but noise, and no candidate is significant.
+    Nothing,
+    /// The final model's effects leave nothing but noise on every signal.
+    Named,
+    /// A mismatch remains that the final model (its effects, if any) does not remove.
+    Unexplained,
+}
+
+/// One step of the model search, for the report: the model it tried, kept or dropped.
+#[derive(Debug, Clone)]
+pub struct Step {
+    pub model: String,
+    pub heldout_chi2_per_value: f64,
+    pub kept: bool,
+    pub note: String,
+}
+
 /// What the pipeline concludes before the bench locates and reports it.
 pub struct Outcome<E> {
     pub baseline: Tested,
-    /// Best first.
+    /// Each candidate alone on the baseline, best first.
     pub candidates: Vec<Candidate<E>>,
+    /// The final model of the search (no effects: the baseline).
+    pub model: Fitted<E>,
+    /// The final model's effects with their intervals, most important first.
+    pub effects: Vec<Estimate<E>>,
+    /// Per effect of `effects`: the final model without it (what it explains, and where).
+    pub without: Vec<Tested>,
     pub verdict: Verdict,
+    /// Other sets of effects that explain the recording as well as the final model.
+    pub alternatives: Vec<String>,
+    pub steps: Vec<Step>,
     pub traces: Traces,
     pub noise: BTreeMap<String, f64>,
     pub split_time: f64,
 }
 
 impl<E: Effect> Outcome<E> {
-    /// The verdict in the results' words: an effect id, "A or B", "none" or "unexplained".
+    /// The verdict in the results' words: "none", effect ids joined by "+", or "unexplained".
     pub fn verdict_id(&self) -> String {
         match self.verdict {
             Verdict::Nothing => "none".to_string(),
-            Verdict::Named(i) => self.candidates[i].effect.id().to_string(),
-            Verdict::Either(i, j) => format!("{} or {}", self.candidates[i].effect.id(), self.candidates[j].effect.id()),
-            Verdict::Unexplained { .. } => UNEXPLAINED.to_string(),
+            Verdict::Named => self.effects.iter().map(|e| e.effect.id()).collect::<Vec<_>>().join("+"),
+            Verdict::Unexplained => UNEXPLAINED.to_string(),
         }
     }
 
-    pub fn best(&self) -> Option<&Candidate<E>> {
-        self.verdict.best().map(|i| &self.candidates[i])
+    /// Held-out chi-square per value of each signal after the final model.
+    pub fn remaining(&self, signals: &[Signal]) -> BTreeMap<String, f64> {
+        signals.iter().zip(&self.model.tested.per_signal).map(|(s, c)| (s.name.to_string(), c[1])).collect()
     }
 }
 
@@ -177,21 +296,56 @@ pub const TRAIN_FRACTION: f64 = 2.0 / 3.0;
 /// The verdict when a mismatch remains that no candidate removes.
 pub const UNEXPLAINED: &str = "unexplained";
 
-/// Held-out evaluation: globals frozen, locals fitted on the held-out part.
-fn test<B: Bench>(bench: &B, effect: Option<B::Effect>, train: Solution) -> Result<Tested, String> {
-    let plan = bench.plan();
-    let model = bench.model(effect, Part::Heldout);
-    let heldout = minimise(&model, train.globals.clone(), bench.guess_locals(Part::Heldout), false, &plan.lm)?;
-    let nrmse = bench.nrmse(&heldout.residuals);
-    let whiteness = Whiteness::of(&train.residuals, bench.signals().len());
-    Ok(Tested { train, heldout, nrmse, whiteness })
+/// Most effects the search puts into one model.
+pub const MAX_EFFECTS: usize = 3;
+
+/// A signal's held-out chi-square per value counts as worse when it grows by more than 5 %
+/// and by more than 5 standard deviations of a chi-square per value of noise (sqrt(2/n)).
+fn worse_signals<B: Bench>(bench: &B, after: &Tested, before: &Tested) -> Vec<String> {
+    let ns = bench.signals().len();
+    let per_signal_values = (after.heldout.n_residuals() / ns).max(1) as f64;
+    let noise = 5.0 * (2.0 / per_signal_values).sqrt();
+    bench
+        .signals()
+        .iter()
+        .zip(after.per_signal.iter().zip(&before.per_signal))
+        .filter(|(_, (a, b))| a[1] > 1.05 * b[1] + noise)
+        .map(|(s, _)| s.name.to_string())
+        .collect()
 }
 
-/// The model of `effect` fitted on the training part from each of its starts, the best kept.
-fn fit_from_starts<B: Bench>(bench: &B, effect: Option<B::Effect>, locals: &[Vec<f64>], options: &Options) -> Result<Solution, String> {
-    let model = bench.model(effect, Part::Train);
+/// Held-out evaluation: globals frozen, locals fitted on the held-out part.
+fn test<B: Bench>(bench: &B, effects: &[B::Effect], train: Solution) -> Result<Tested, String> {
+    let plan = bench.plan();
+    let model = bench.model(effects, Part::Heldout);
+    let heldout = minimise(&model, train.globals.clone(), bench.guess_locals(Part::Heldout), false, &plan.lm)?;
+    let nrmse = bench.nrmse(&heldout.residuals);
+    let ns = bench.signals().len();
+    let whiteness = Whiteness::of(&train.residuals, ns);
+    let per_signal = chi2_per_signal(&train.residuals, ns).into_iter().zip(chi2_per_signal(&heldout.residuals, ns)).map(|(a, b)| [a, b]).collect();
+    Ok(Tested { train, heldout, nrmse, whiteness, per_signal })
+}
+
+/// Starting globals of the model with `effects`: the nominal nuisance, each effect that `known`
+/// holds at its values there, and every combination of the others' own starts.
+fn starts<B: Bench>(bench: &B, effects: &[B::Effect], known: Option<&Fitted<B::Effect>>) -> Vec<Vec<f64>> {
+    let nuisance = bench.nuisance_names().len();
+    let mut out = vec![bench.nominal()];
+    for &e in effects {
+        let options = match known.and_then(|k| k.values(nuisance, e)) {
+            Some(values) => vec![values.to_vec()],
+            None => bench.effect_starts(e),
+        };
+        out = out.iter().flat_map(|head| options.iter().map(move |o| [head.clone(), o.clone()].concat())).collect();
+    }
+    out
+}
+
+/// The model with `effects` fitted on the training part from each start, the best kept.
+fn fit_from_starts<B: Bench>(bench: &B, effects: &[B::Effect], known: Option<&Fitted<B::Effect>>, locals: &[Vec<f64>], options: &Options) -> Result<Solution, String> {
+    let model = bench.model(effects, Part::Train);
     let mut best: Option<Solution> = None;
-    for start in bench.starts(effect) {
+    for start in starts(bench, effects, known) {
         let fit = minimise(&model, start, locals.to_vec(), true, options)?;
         if best.as_ref().is_none_or(|b| fit.chi2 < b.chi2) {
             best = Some(fit);
@@ -200,97 +354,187 @@ fn fit_from_starts<B: Bench>(bench: &B, effect: Option<B::Effect>, locals: &[Vec
     Ok(best.expect("at least one start"))
 }
 
-/// Stages 3 and 4, baseline and candidates: the baseline with only its nuisance parameters
-/// fitted; each candidate screened from each of its starts, the most promising refined.
-fn fits<B: Bench>(bench: &B) -> Result<(Solution, Vec<Solution>), String> {
+/// Each of `models` fitted from the known values of `known` (screened from each start, the
+/// most promising refined) and tested; `locals` start every fit.
+fn fit_all<B: Bench>(bench: &B, models: &[Vec<B::Effect>], known: Option<&Fitted<B::Effect>>, locals: &[Vec<f64>]) -> Result<Vec<Fitted<B::Effect>>, String> {
     let plan = bench.plan();
-    let effects = bench.candidates();
     let screening = Options { max_iterations: plan.screening_iterations, ..plan.lm };
-    let guess = bench.guess_locals(Part::Train);
-    let (baseline, screened) = if plan.candidates_from_baseline {
-        let baseline = fit_from_starts(bench, None, &guess, &plan.lm)?;
-        let screened = par_map(effects.len(), plan.threads, |i| fit_from_starts(bench, Some(effects[i]), &baseline.locals, &screening));
-        (baseline, screened)
-    } else {
-        let mut all = par_map(1 + effects.len(), plan.threads, |i| match i {
-            0 => fit_from_starts(bench, None, &guess, &plan.lm),
-            _ => fit_from_starts(bench, Some(effects[i - 1]), &guess, &screening),
-        });
-        let baseline = all.remove(0)?;
-        (baseline, all)
-    };
-    let mut screened: Vec<Solution> = screened.into_iter().collect::<Result<_, _>>()?;
+    let mut screened: Vec<Solution> =
+        par_map(models.len(), plan.threads, |i| fit_from_starts(bench, &models[i], known, locals, &screening)).into_iter().collect::<Result<_, _>>()?;
     let mut by_chi2: Vec<usize> = (0..screened.len()).collect();
     by_chi2.sort_by(|&a, &b| screened[a].chi2.total_cmp(&screened[b].chi2));
     for &i in by_chi2.iter().take(plan.refined) {
         let fit = &screened[i];
         if fit.iterations >= plan.screening_iterations {
-            let model = bench.model(Some(effects[i]), Part::Train);
+            let model = bench.model(&models[i], Part::Train);
             screened[i] = minimise(&model, fit.globals.clone(), fit.locals.clone(), true, &plan.lm)?;
         }
     }
-    Ok((baseline, screened))
+    let tested = par_map(models.len(), plan.threads, |i| test(bench, &models[i], screened[i].clone()));
+    models.iter().zip(tested).map(|(effects, t)| Ok(Fitted { effects: effects.clone(), tested: t? })).collect()
 }
 
-/// The candidates best first, and the verdict over them.
-type Ranked<E> = (Vec<Candidate<E>>, Verdict);
+/// The evidence that `bigger` (`smaller` and `added` more parameters) is needed: the rule's
+/// significance, no signal worse on held-out data, and the new effect's interval leaving
+/// out "no effect".
+struct Judged {
+    evidence: Evidence,
+    worse: Vec<String>,
+    accepted: bool,
+}
 
-/// Stage 5, evidence: held-out test, intervals and the rule's verdict; candidates best first.
-fn evidence<B: Bench>(bench: &B, baseline: &Tested, fits: Vec<Solution>) -> Result<Ranked<B::Effect>, String> {
+fn judge<B: Bench>(bench: &B, bigger: &Fitted<B::Effect>, smaller: &Fitted<B::Effect>, misfit: f64) -> Judged {
+    let new: Vec<B::Effect> = bigger.effects.iter().copied().filter(|e| !smaller.effects.contains(e)).collect();
+    let k = new.iter().map(|e| e.params().len()).sum();
+    let evidence = B::RULE.weigh(bigger.tested.chi2(), smaller.tested.chi2(), k, misfit);
+    let worse = worse_signals(bench, &bigger.tested, &smaller.tested);
+    let excludes = bigger.estimates(bench).iter().filter(|e| new.contains(&e.effect)).all(|e| e.excludes_neutral);
+    Judged { accepted: evidence.significant && worse.is_empty() && excludes, evidence, worse }
+}
+
+/// The misfit factor over a set of models: the best fitted chi-square per value among them.
+fn misfit_of<'m, E: 'm>(models: impl Iterator<Item = &'m Fitted<E>>) -> f64 {
+    models.map(|m| m.tested.train.chi2 / m.tested.train.n_residuals() as f64).fold(f64::INFINITY, f64::min)
+}
+
+/// The model leaves nothing but noise: chi-square per value below the rule's thresholds
+/// overall and on every signal, on the fitted and the held-out part.
+fn explains<B: Bench>(tested: &Tested) -> bool {
+    B::RULE.explains(tested.chi2().per_value()) && tested.per_signal.iter().all(|&c| B::RULE.explains(c))
+}
+
+/// Stages 3 to 5 on a bench: the baseline, each candidate alone, then forward selection with
+/// a joint refit of every retained effect, a backward check that each is still needed, the
+/// verdict, and the traces the locate and report stages read.
+pub fn run<B: Bench>(bench: &B) -> Result<Outcome<B::Effect>, String> {
+    let plan = bench.plan();
     let effects = bench.candidates();
-    let tested = par_map(effects.len(), bench.plan().threads, |i| test(bench, Some(effects[i]), fits[i].clone()));
-    let tested: Vec<Tested> = tested.into_iter().collect::<Result<_, _>>()?;
-    let best_chi2 = tested.iter().chain(std::iter::once(baseline)).map(|t| t.train.chi2).fold(f64::INFINITY, f64::min);
-    let misfit = B::RULE.misfit(best_chi2 / baseline.train.n_residuals() as f64);
-    let nuisance = bench.nuisance_names().len();
-    let mut candidates: Vec<Candidate<B::Effect>> = effects
+    let guess = bench.guess_locals(Part::Train);
+    let singles_models: Vec<Vec<B::Effect>> = effects.iter().map(|&e| vec![e]).collect();
+    let (baseline, singles) = if plan.candidates_from_baseline {
+        let fit = fit_from_starts(bench, &[], None, &guess, &plan.lm)?;
+        let baseline = Fitted { effects: vec![], tested: test(bench, &[], fit)? };
+        let singles = fit_all(bench, &singles_models, None, &baseline.tested.train.locals)?;
+        (baseline, singles)
+    } else {
+        let mut all = fit_all(bench, &[vec![]].into_iter().chain(singles_models.iter().cloned()).collect::<Vec<_>>(), None, &guess)?;
+        (all.remove(0), all)
+    };
+
+    // The table of candidates: each alone against the baseline.
+    let misfit = B::RULE.misfit(misfit_of(singles.iter().chain(std::iter::once(&baseline))));
+    let mut candidates: Vec<Candidate<B::Effect>> = singles
         .iter()
-        .zip(tested)
-        .map(|(&effect, tested)| {
-            let evidence = B::RULE.weigh(tested.chi2(), baseline.chi2(), effect.params().len(), misfit);
-            let (covariance, robust) = (tested.train.information.covariance(), tested.train.information.robust_covariance());
-            let inflation = tested.whiteness.inflation();
-            let mut params = BTreeMap::new();
-            let mut ci95 = BTreeMap::new();
-            for (i, p) in effect.params().iter().enumerate() {
-                let g = nuisance + i;
-                let value = tested.train.globals[g];
-                params.insert(p.name.to_string(), value);
-                ci95.insert(p.name.to_string(), interval(value, covariance[(g, g)], robust[(g, g)], inflation));
+        .map(|f| {
+            let judged = judge(bench, f, &baseline, misfit);
+            let estimate = f.estimates(bench).remove(0);
+            Candidate {
+                effect: f.effects[0],
+                tested: f.tested.clone(),
+                evidence: judged.evidence,
+                params: estimate.params,
+                ci95: estimate.ci95,
+                worse: judged.worse,
+                significant: judged.accepted,
             }
-            Candidate { effect, tested, evidence, params, ci95 }
         })
         .collect();
     candidates.sort_by(|a, b| B::RULE.rank_key(&a.evidence).total_cmp(&B::RULE.rank_key(&b.evidence)));
-    let verdict = B::RULE.verdict(&candidates.iter().map(|c| c.evidence).collect::<Vec<_>>(), baseline.chi2());
-    Ok((candidates, verdict))
-}
 
-/// Window-wise predictions of a tested model over both parts.
-fn predictions<B: Bench>(bench: &B, effect: Option<B::Effect>, tested: &Tested) -> Vec<Vec<f64>> {
-    let mut out = bench.predict(&bench.model(effect, Part::Train), &tested.train);
-    let heldout = bench.predict(&bench.model(effect, Part::Heldout), &tested.heldout);
-    for (o, h) in out.iter_mut().zip(heldout) {
-        for (v, hv) in o.iter_mut().zip(h) {
-            if hv.is_finite() {
-                *v = hv;
+    // Forward selection: at each step the extension that lowers the held-out chi-square most
+    // among those the evidence accepts. An effect that does harm alone may be needed next to
+    // another (a valve offset beside a leakage), so every candidate is tried at every step.
+    let mut steps = vec![Step { model: "baseline".into(), heldout_chi2_per_value: baseline.tested.chi2().per_value()[1], kept: true, note: String::new() }];
+    let pool: Vec<B::Effect> = candidates.iter().map(|c| c.effect).collect();
+    let mut current = baseline.clone();
+    let mut alternatives: Vec<String> = vec![];
+    let mut tried = singles;
+    while current.effects.len() < MAX_EFFECTS && !explains::<B>(&current.tested) {
+        if !current.effects.is_empty() {
+            let extensions: Vec<Vec<B::Effect>> =
+                pool.iter().filter(|e| !current.effects.contains(e)).map(|&e| [current.effects.clone(), vec![e]].concat()).collect();
+            if extensions.is_empty() {
+                break;
+            }
+            tried = fit_all(bench, &extensions, Some(&current), &current.tested.train.locals)?;
+        }
+        let misfit = B::RULE.misfit(misfit_of(tried.iter().chain(std::iter::once(&current))));
+        let mut accepted: Vec<(Fitted<B::Effect>, Judged)> = vec![];
+        for f in tried.drain(..) {
+            let judged = judge(bench, &f, &current, misfit);
+            steps.push(Step {
+                model: f.ids(),
+                heldout_chi2_per_value: f.tested.chi2().per_value()[1],
+                kept: false,
+                note: if judged.accepted {
+                    String::new()
+                } else if !judged.worse.is_empty() {
+                    format!("makes {} worse on held-out data", judged.worse.join(", "))
+                } else {
+                    "not significant on held-out data".into()
+                },
+            });
+            if judged.accepted {
+                accepted.push((f, judged));
+            }
+        }
+        accepted.sort_by(|a, b| a.0.tested.heldout.chi2.total_cmp(&b.0.tested.heldout.chi2));
+        let Some((best, best_judged)) = accepted.first() else { break };
+        alternatives = accepted[1..]
+            .iter()
+            .filter(|(f, j)| explains::<B>(&f.tested) && B::RULE.ambiguous_within.is_none_or(|m| j.evidence.delta_bic - best_judged.evidence.delta_bic < m))
+            .map(|(f, _)| f.ids())
+            .collect();
+        if let Some(s) = steps.iter_mut().rev().find(|s| s.model == best.ids()) {
+            s.kept = true;
+        }
+        current = best.clone();
+    }
+
+    // Backward check: each retained effect must still be needed next to the others; the
+    // model without it also says what it explains and where.
+    let mut without: Vec<Tested>;
+    loop {
+        without = vec![];
+        if current.effects.len() < 2 {
+            without.extend((current.effects.len() == 1).then(|| baseline.tested.clone()));
+            break;
+        }
+        let reduced: Vec<Vec<B::Effect>> = (0..current.effects.len()).map(|i| current.effects.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &e)| e).collect()).collect();
+        let fits = fit_all(bench, &reduced, Some(&current), &current.tested.train.locals)?;
+        let misfit = B::RULE.misfit(misfit_of(fits.iter().chain(std::iter::once(&current))));
+        let unneeded = fits.iter().position(|f| !judge(bench, &current, f, misfit).accepted);
+        match unneeded {
+            Some(i) => {
+                steps.push(Step { model: fits[i].ids(), heldout_chi2_per_value: fits[i].tested.chi2().per_value()[1], kept: true, note: format!("{} no longer needed", current.effects[i].id()) });
+                current = fits[i].clone();
+                alternatives.clear();
+            }
+            None => {
+                without = fits.into_iter().map(|f| f.tested).collect();
+                break;
             }
         }
     }
-    out
-}
 
-/// Stages 3 to 5 on a bench, and the traces the locate and report stages read.
-pub fn run<B: Bench>(bench: &B) -> Result<Outcome<B::Effect>, String> {
-    let (baseline, fits) = fits(bench)?;
-    let baseline = test(bench, None, baseline)?;
-    let (candidates, verdict) = evidence(bench, &baseline, fits)?;
-    let baseline_pred = predictions(bench, None, &baseline);
-    let n = bench.time().len();
-    let best_pred = match verdict.best() {
-        Some(i) => predictions(bench, Some(candidates[i].effect), &candidates[i].tested),
-        None => vec![vec![f64::NAN; n]; bench.signals().len()],
+    // Most important first: the effect whose removal costs the held-out fit most.
+    let mut order: Vec<usize> = (0..current.effects.len()).collect();
+    order.sort_by(|&a, &b| without[b].heldout.chi2.total_cmp(&without[a].heldout.chi2));
+    let all_estimates = current.estimates(bench);
+    let effects_ranked: Vec<Estimate<B::Effect>> = order.iter().map(|&i| all_estimates[i].clone()).collect();
+    let without: Vec<Tested> = order.iter().map(|&i| without[i].clone()).collect();
+
+    let verdict = if current.effects.is_empty() {
+        if explains::<B>(&baseline.tested) && !candidates.iter().any(|c| c.significant) { Verdict::Nothing } else { Verdict::Unexplained }
+    } else if explains::<B>(&current.tested) {
+        Verdict::Named
+    } else {
+        Verdict::Unexplained
     };
+
+    let n = bench.time().len();
+    let baseline_pred = predictions(bench, &[], &baseline.tested);
+    let best_pred = if current.effects.is_empty() { vec![vec![f64::NAN; n]; bench.signals().len()] } else { predictions(bench, &current.effects, &current.tested) };
     let traces = Traces {
         time: bench.time().to_vec(),
         signals: bench
@@ -303,9 +547,28 @@ pub fn run<B: Bench>(bench: &B) -> Result<Outcome<B::Effect>, String> {
     Ok(Outcome {
         noise: bench.signals().iter().map(|s| (s.name.to_string(), s.sigma)).collect(),
         split_time: bench.time()[bench.split()],
-        baseline,
+        baseline: baseline.tested,
         candidates,
+        model: current,
+        effects: effects_ranked,
+        without,
         verdict,
+        alternatives,
+        steps,
         traces,
     })
+}
+
+/// Window-wise predictions of a tested model over both parts.
+pub fn predictions<B: Bench>(bench: &B, effects: &[B::Effect], tested: &Tested) -> Vec<Vec<f64>> {
+    let mut out = bench.predict(&bench.model(effects, Part::Train), &tested.train);
+    let heldout = bench.predict(&bench.model(effects, Part::Heldout), &tested.heldout);
+    for (o, h) in out.iter_mut().zip(heldout) {
+        for (v, hv) in o.iter_mut().zip(h) {
+            if hv.is_finite() {
+                *v = hv;
+            }
+        }
+    }
+    out
 }

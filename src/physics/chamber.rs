@@ -11,8 +11,10 @@ crate::element_params! {
     }
 }
 
-/// Effective bulk modulus with entrained air (isothermal gas of volume fraction
-/// alpha_air at 1 bar), with d(beta_eff)/dp. Equal to beta when alpha_air = 0.
+/// Effective bulk modulus with entrained air, with d(beta_eff)/dp: a gas of volume fraction
+/// alpha_air at 1 bar compressed adiabatically (n = 1.4: the pressure changes of a servo
+/// joint are too fast for heat exchange), 1/beta_eff = 1/beta + alpha_air (1e5/p)^(1/n) / (n p).
+/// Equal to beta when alpha_air = 0.
 #[inline]
 pub fn bulk_modulus(f: &FluidParams, pressure: f64) -> (f64, f64) {
     if f.alpha_air == 0.0 {
@@ -20,8 +22,10 @@ pub fn bulk_modulus(f: &FluidParams, pressure: f64) -> (f64, f64) {
     }
     const P_ATM: f64 = 1e5;
     let pr = pressure.max(f.p_vap);
-    let compliance = 1.0 / f.beta + f.alpha_air * P_ATM / (pr * pr);
-    let d_compliance = if pressure > f.p_vap { -2.0 * f.alpha_air * P_ATM / (pr * pr * pr) } else { 0.0 };
+    const N: f64 = 1.4;
+    let gas = f.alpha_air * (P_ATM / pr).powf(1.0 / N) / (N * pr);
+    let compliance = 1.0 / f.beta + gas;
+    let d_compliance = if pressure > f.p_vap { -(1.0 / N + 1.0) * gas / pr } else { 0.0 };
     (1.0 / compliance, -d_compliance / (compliance * compliance))
 }
 

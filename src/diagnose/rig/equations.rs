@@ -203,6 +203,31 @@ fn equation(z: &[Vec<f64>; 3], a: usize, b: usize) -> &'static str {
     }
 }
 
+/// Samples where a model's window-wise prediction errs by more than the sensor noise explains:
+/// the 50 ms RMS of some signal's prediction error / sigma (`shooting_z`) above the threshold.
+pub fn missed(shooting_z: &[Vec<f64>]) -> Vec<bool> {
+    let n = shooting_z.first().map_or(0, Vec::len);
+    let half = HALF_WIDTH;
+    (0..n)
+        .map(|k| {
+            if k < half || k + half >= n {
+                return false;
+            }
+            shooting_z.iter().any(|zs| {
+                let piece: Vec<f64> = zs[k - half..=k + half].iter().copied().filter(|x| x.is_finite()).collect();
+                !piece.is_empty() && (piece.iter().map(|x| x * x).sum::<f64>() / piece.len() as f64).sqrt() > PREDICTION_THRESHOLD
+            })
+        })
+        .collect()
+}
+
+/// Sample ranges of the runs of `flagged`: runs up to MIN_SPAN samples apart are one, spans of
+/// fewer than MIN_SPAN samples are dropped (half a sample of margin against rounding of time).
+pub fn flagged_spans(time: &[f64], flagged: &[bool]) -> Vec<(usize, usize)> {
+    let dt = (time[time.len() - 1] - time[0]) / (time.len() - 1).max(1) as f64;
+    spans(time, flagged, (MIN_SPAN as f64 + 0.5) * dt, (MIN_SPAN as f64 - 1.5) * dt)
+}
+
 /// Time spans where the model's window-wise prediction errs by more than the
 /// sensor noise explains (`shooting_z`: prediction error / sigma per signal and
 /// sample), each attributed to the equation whose residual is largest there.
@@ -216,23 +241,9 @@ pub fn attributed_windows(rig: &Rig, params: &Params, shooting_z: &[Vec<f64>]) -
         eq.chamber_b.iter().map(|r| r / sigmas[2]).collect(),
     ];
     let rec = rig.rec;
-    let n = rec.len();
-    let half = HALF_WIDTH;
-    let flagged: Vec<bool> = (0..n)
-        .map(|k| {
-            if k < half || k + half >= n {
-                return false;
-            }
-            shooting_z.iter().any(|zs| {
-                let piece: Vec<f64> = zs[k - half..=k + half].iter().copied().filter(|x| x.is_finite()).collect();
-                !piece.is_empty() && (piece.iter().map(|x| x * x).sum::<f64>() / piece.len() as f64).sqrt() > PREDICTION_THRESHOLD
-            })
-        })
-        .collect();
-    // Runs up to MIN_SPAN samples apart are one; spans of fewer than MIN_SPAN samples are
-    // dropped (half a sample of margin against rounding of the time column).
+    let flagged = missed(shooting_z);
     let dt = rec.dt();
-    let spans = spans(&rec.time, &flagged, (MIN_SPAN as f64 + 0.5) * dt, (MIN_SPAN as f64 - 1.5) * dt);
+    let spans = flagged_spans(&rec.time, &flagged);
     // Long spans are cut where the operating regime or the dominant equation changes,
     // judged on 100 ms pieces, so each reported window has one regime.
     let piece = (0.1 / dt).round().max(1.0) as usize;

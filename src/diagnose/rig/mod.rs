@@ -8,10 +8,11 @@ pub mod equations;
 pub mod generator;
 pub mod model;
 pub mod report;
+pub mod setup;
 pub mod shooting;
 
 use super::evidence::Rule;
-use super::pipeline::{self, measure, Bench, Effect as _, Outcome, Part, Plan, Signal, Traces, TRAIN_FRACTION, UNEXPLAINED};
+use super::pipeline::{self, measure, predictions, Bench, Effect as _, Outcome, Part, Plan, Signal, Step, Traces, Verdict, TRAIN_FRACTION, UNEXPLAINED};
 use super::recording_reader::RigRecording;
 use crate::least_squares::{Options, Solution, Stop};
 use crate::joints::flow_rotary::FlowJointParams as Params;
@@ -39,7 +40,16 @@ impl Default for Settings {
     }
 }
 
-/// One tested candidate, as the JSON output lists it.
+/// A span of time.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Window {
+    pub t_start: f64,
+    pub t_end: f64,
+}
+
+/// One candidate, as the JSON output lists it: an effect of the final model with its values
+/// from the joint fit of all of them (evidence against the model without it), or a candidate
+/// alone on the baseline.
 #[derive(Debug, Clone, Serialize)]
 pub struct Finding {
     pub effect: &'static str,
@@ -49,9 +59,14 @@ pub struct Finding {
     pub delta_bic: f64,
     pub heldout_nrmse_before: BTreeMap<String, f64>,
     pub heldout_nrmse_after: BTreeMap<String, f64>,
-    #[serde(skip)]
+    /// Significant on the fitted part, better on held-out data with no signal worse beyond
+    /// its noise, and its interval leaves out "no effect".
     pub significant: bool,
-    /// J and beta recalibrated together with this candidate.
+    /// In the final model of the search.
+    pub in_model: bool,
+    /// Where adding it removes the mismatch (in-model effects only).
+    pub windows: Vec<Window>,
+    /// J and beta recalibrated together with it.
     #[serde(skip)]
     pub nuisance: [f64; 2],
 }
@@ -67,12 +82,22 @@ pub struct MismatchWindow {
 /// The result of `waterjoint diagnose` on a rig recording.
 #[derive(Debug, Clone, Serialize)]
 pub struct Diagnosis {
+    /// "none", the final model's effect ids joined by "+" (most important first), or "unexplained".
     pub verdict: String,
-    pub findings: Vec<Finding>,
-    pub mismatch_windows: Vec<MismatchWindow>,
-    pub noise: BTreeMap<String, f64>,
-    /// What the user should check: a nuisance recalibrated to the end of its range.
+    /// The effects of the final model, most important first (named or not).
+    pub effects: Vec<&'static str>,
+    /// Per signal, the held-out chi-square per value left after the final model (noise: 1).
+    pub remaining: BTreeMap<String, f64>,
+    /// What the user should check: set-up errors, a nuisance at the end of its range.
     pub warnings: Vec<String>,
+    /// Other sets of effects that explain the recording as well as the verdict's.
+    pub alternatives: Vec<String>,
+    pub findings: Vec<Finding>,
+    /// Where the baseline misses.
+    pub mismatch_windows: Vec<MismatchWindow>,
+    /// Where the final model still misses, and in which equation.
+    pub remaining_windows: Vec<MismatchWindow>,
+    pub noise: BTreeMap<String, f64>,
     #[serde(skip)]
     pub details: Details,
 }
@@ -83,7 +108,7 @@ pub struct Details {
     /// J and beta recalibrated by the baseline fit: value and 95 % half-width.
     pub nuisance: BTreeMap<String, [f64; 2]>,
     pub baseline_chi2_per_sample: f64,
-    /// Lag-1 autocorrelation of the standardized residuals, baseline and best candidate.
+    /// Lag-1 autocorrelation of the standardized residuals, baseline and final model.
     pub whiteness_before: f64,
     pub whiteness_after: Option<f64>,
     pub split_time: f64,
@@ -93,10 +118,9 @@ pub struct Details {
     pub traces: Traces,
     /// Equation residuals in units of their noise: mechanics, chamber A, chamber B.
     pub equation_z: Option<[Vec<f64>; 3]>,
+    /// The model search, step by step.
+    pub steps: Vec<Step>,
 }
-
-/// Baseline chi-square per sample above which a mismatch that no candidate explains is reported.
-pub const UNEXPLAINED_CHI2: f64 = 1.5;
 
 fn mean(v: &[f64]) -> f64 {
     v.iter().sum::<f64>() / v.len() as f64
@@ -208,23 +232,24 @@ impl Bench for Rig<'_> {
         model::NUISANCE
     }
 
-    fn model(&self, effect: Option<Effect>, part: Part) -> Shooting<'_> {
-        Shooting { rig: self, effect, windows: self.windows(part) }
+    fn model(&self, effects: &[Effect], part: Part) -> Shooting<'_> {
+        Shooting { rig: self, effects: effects.to_vec(), windows: self.windows(part) }
     }
 
-    /// The baseline from the preset; a candidate's nuisance from the nominal values too, not
-    /// from the baseline's: the baseline may have pushed J and beta to their bounds to stand
-    /// in for the missing physics.
-    fn starts(&self, effect: Option<Effect>) -> Vec<Vec<f64>> {
-        let nominal = Shooting::neutral_globals(self, None);
-        match effect {
-            None => vec![nominal],
-            Some(e) => e.starts(&self.base).into_iter().map(|s| [nominal.clone(), s].concat()).collect(),
-        }
+    fn nominal(&self) -> Vec<f64> {
+        model::nuisance(&self.base).to_vec()
+    }
+
+    fn effect_starts(&self, effect: Effect) -> Vec<Vec<f64>> {
+        effect.starts(&self.base)
+    }
+
+    fn neutral(&self, effect: Effect) -> Vec<f64> {
+        effect.neutral(&self.base)
     }
 
     fn guess_locals(&self, part: Part) -> Vec<Vec<f64>> {
-        self.model(None, part).guess_locals()
+        self.model(&[], part).guess_locals()
     }
 
     fn predict(&self, model: &Shooting<'_>, solution: &Solution) -> Vec<Vec<f64>> {
@@ -263,8 +288,9 @@ impl Bench for Rig<'_> {
 /// the recording has no supply pressures).
 pub fn diagnose(rec: &RigRecording, base: &Params, preset_supply: Supply, settings: &Settings) -> Diagnosis {
     let rig = Rig::new(rec, base, preset_supply, settings);
+    let setup = setup::check(rec, base, rig.supply, settings);
     let outcome = pipeline::run(&rig).expect("the rig's simulations report failure in their residuals");
-    rig.conclude(outcome)
+    rig.conclude(outcome, setup)
 }
 
 impl Rig<'_> {
@@ -286,19 +312,19 @@ impl Rig<'_> {
             .collect()
     }
 
-    /// Stages 6 and 7: the mismatch windows with their equation and regime, and the result.
-    fn conclude(&self, outcome: Outcome<Effect>) -> Diagnosis {
+    /// Prediction error over noise of each signal, from window-wise predictions.
+    fn shooting_z(&self, predicted: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        predicted.iter().zip(&self.signals).map(|(p, s)| p.iter().zip(&s.values).map(|(p, m)| (p - m) / s.sigma).collect()).collect()
+    }
+
+    /// Stages 6 and 7: where the baseline misses, where each effect acts and where the final
+    /// model still misses (each with its equation and regime), the verdict and the result.
+    fn conclude(&self, outcome: Outcome<Effect>, setup_warnings: Vec<String>) -> Diagnosis {
         let nuisance = model::NUISANCE.len();
-        let baseline_model = self.model(None, Part::Train);
-        let baseline_params = baseline_model.params_of(&outcome.baseline.train.globals);
-        let shooting_z: Vec<Vec<f64>> = outcome
-            .traces
-            .signals
-            .iter()
-            .zip(&self.signals)
-            .map(|(t, s)| t.measured.iter().zip(&t.baseline).map(|(m, p)| (p - m) / s.sigma).collect())
-            .collect();
-        let (mismatch_windows, equations) = equations::attributed_windows(self, &baseline_params, &shooting_z);
+        let baseline_params = self.model(&[], Part::Train).params_of(&outcome.baseline.train.globals);
+        let baseline_pred: Vec<Vec<f64>> = outcome.traces.signals.iter().map(|t| t.baseline.clone()).collect();
+        let baseline_z = self.shooting_z(&baseline_pred);
+        let (mismatch_windows, equations) = equations::attributed_windows(self, &baseline_params, &baseline_z);
         let equation_z = equations.as_ref().map(|(eq, s)| {
             [
                 eq.mechanics.iter().map(|r| r / s[0]).collect(),
@@ -306,51 +332,95 @@ impl Rig<'_> {
                 eq.chamber_b.iter().map(|r| r / s[2]).collect(),
             ]
         });
+        let final_model = &outcome.model;
+        let final_params = self.model(&final_model.effects, Part::Train).params_of(&final_model.tested.train.globals);
+        let final_z = if final_model.effects.is_empty() {
+            baseline_z.clone()
+        } else {
+            self.shooting_z(&outcome.traces.signals.iter().map(|t| t.best.clone()).collect::<Vec<_>>())
+        };
+        let remaining_windows = if final_model.effects.is_empty() { mismatch_windows.clone() } else { equations::attributed_windows(self, &final_params, &final_z).0 };
+        let still_missed = equations::missed(&final_z);
+
         let baseline = &outcome.baseline;
-        let baseline_chi2_per_sample = baseline.train.chi2 / baseline.train.n_residuals() as f64;
-        let best = outcome.best().map(|c| c.tested.whiteness.pooled_rho());
-        // No candidate named, yet the baseline does not fit: never call that recording clean.
-        let unexplained = best.is_none() && (baseline_chi2_per_sample > UNEXPLAINED_CHI2 || !mismatch_windows.is_empty());
-        let hint = if unexplained { equations.as_ref().map(|(eq, s)| equations::sparse_hint(eq, s, &baseline_params)) } else { None };
+        let mut findings: Vec<Finding> = outcome
+            .effects
+            .iter()
+            .zip(&outcome.without)
+            .map(|(estimate, without)| {
+                let others: Vec<Effect> = final_model.effects.iter().copied().filter(|&e| e != estimate.effect).collect();
+                let missed_without = equations::missed(&self.shooting_z(&predictions(self, &others, without)));
+                let removed: Vec<bool> = missed_without.iter().zip(&still_missed).map(|(&w, &f)| w && !f).collect();
+                let windows = equations::flagged_spans(&self.rec.time, &removed).into_iter().map(|(a, b)| Window { t_start: self.rec.time[a], t_end: self.rec.time[b - 1] }).collect();
+                let evidence = Self::RULE.weigh(final_model.tested.chi2(), without.chi2(), estimate.effect.params().len(), 1.0);
+                Finding {
+                    effect: estimate.effect.id(),
+                    params: estimate.params.clone(),
+                    ci95: estimate.ci95.clone(),
+                    delta_aic: evidence.delta_aic,
+                    delta_bic: evidence.delta_bic,
+                    heldout_nrmse_before: without.nrmse.clone(),
+                    heldout_nrmse_after: final_model.tested.nrmse.clone(),
+                    significant: true,
+                    in_model: true,
+                    windows,
+                    nuisance: final_model.nuisance(nuisance).try_into().expect("J and beta"),
+                }
+            })
+            .collect();
+        findings.extend(outcome.candidates.iter().filter(|c| !final_model.effects.contains(&c.effect)).map(|c| Finding {
+            effect: c.effect.id(),
+            params: c.params.clone(),
+            ci95: c.ci95.clone(),
+            delta_aic: c.evidence.delta_aic,
+            delta_bic: c.evidence.delta_bic,
+            heldout_nrmse_before: baseline.nrmse.clone(),
+            heldout_nrmse_after: c.tested.nrmse.clone(),
+            significant: c.significant,
+            in_model: false,
+            windows: vec![],
+            nuisance: c.nuisance(nuisance).try_into().expect("J and beta"),
+        }));
+
+        let nuisance_warnings = self.nuisance_warnings(final_model.nuisance(nuisance));
+        // Never a library verdict on a recording wired otherwise than the model reads it, or
+        // fitted only by pushing a nuisance to its bound; never "none" where the baseline misses.
+        let mut verdict = outcome.verdict;
+        if !setup_warnings.is_empty() || !nuisance_warnings.is_empty() || (verdict == Verdict::Nothing && !mismatch_windows.is_empty()) {
+            verdict = Verdict::Unexplained;
+        }
+        let verdict_id = match verdict {
+            Verdict::Unexplained => UNEXPLAINED.to_string(),
+            _ => outcome.verdict_id(),
+        };
+        let hint = if verdict == Verdict::Unexplained { equations.as_ref().map(|(eq, s)| equations::sparse_hint(eq, s, &final_params)) } else { None };
         let covariance = baseline.train.information.covariance();
         let nuisance_ci = model::NUISANCE
             .iter()
             .enumerate()
             .map(|(i, name)| (name.to_string(), [baseline.train.globals[i], 1.96 * covariance[(i, i)].sqrt()]))
             .collect();
-        let findings = outcome
-            .candidates
-            .iter()
-            .map(|c| Finding {
-                effect: c.effect.id(),
-                params: c.params.clone(),
-                ci95: c.ci95.clone(),
-                delta_aic: c.evidence.delta_aic,
-                delta_bic: c.evidence.delta_bic,
-                heldout_nrmse_before: baseline.nrmse.clone(),
-                heldout_nrmse_after: c.tested.nrmse.clone(),
-                significant: c.evidence.significant,
-                nuisance: c.nuisance(nuisance).try_into().expect("J and beta"),
-            })
-            .collect();
-        let named_nuisance = outcome.best().map(|c| c.nuisance(nuisance).to_vec());
-        let warnings = self.nuisance_warnings(named_nuisance.as_deref().unwrap_or(&baseline.train.globals[..nuisance]));
         let mut diagnosis = Diagnosis {
-            verdict: if unexplained { UNEXPLAINED.to_string() } else { outcome.verdict_id() },
-            warnings,
+            verdict: verdict_id,
+            effects: outcome.effects.iter().map(|e| e.effect.id()).collect(),
+            remaining: outcome.remaining(&self.signals),
+            warnings: [setup_warnings, nuisance_warnings].concat(),
+            alternatives: if verdict == Verdict::Named { outcome.alternatives.clone() } else { vec![] },
             findings,
             mismatch_windows,
+            remaining_windows,
             noise: outcome.noise,
             details: Details {
                 nuisance: nuisance_ci,
-                baseline_chi2_per_sample,
+                baseline_chi2_per_sample: baseline.train.chi2 / baseline.train.n_residuals() as f64,
                 whiteness_before: baseline.whiteness.pooled_rho(),
-                whiteness_after: best,
+                whiteness_after: (!final_model.effects.is_empty()).then(|| final_model.tested.whiteness.pooled_rho()),
                 split_time: outcome.split_time,
                 hint,
                 summary: String::new(),
                 traces: outcome.traces,
                 equation_z,
+                steps: outcome.steps,
             },
         };
         diagnosis.details.summary = report::in_words(&diagnosis);

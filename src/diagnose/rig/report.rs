@@ -2,7 +2,8 @@
 
 use super::effects::Effect;
 use super::equations::THRESHOLD;
-use super::Diagnosis;
+use super::{Diagnosis, Finding, MismatchWindow};
+use std::collections::BTreeMap;
 use crate::diagnose::pipeline::UNEXPLAINED;
 use crate::diagnose::pipeline::Effect as _;
 use crate::diagnose::report::{thin, write, Figure, Panel, AUGMENTED, BASELINE, MEASURED};
@@ -12,91 +13,130 @@ fn percent_drop(before: f64, after: f64) -> f64 {
     100.0 * (before - after) / before
 }
 
-/// Which physics is missing, where it acts and how large it is, in words.
-/// Share of the recording above which the mismatch windows are said to be everywhere.
+/// Share of the recording above which windows are said to be everywhere.
 const EVERYWHERE: f64 = 0.75;
 
-pub fn in_words(d: &Diagnosis) -> String {
-    let mut s = String::new();
-    let where_ = if d.mismatch_windows.is_empty() {
-        "no time window where the prediction error exceeds the sensor noise".to_string()
+fn duration(d: &Diagnosis) -> f64 {
+    let time = &d.details.traces.time;
+    time.last().zip(time.first()).map_or(0.0, |(b, a)| b - a)
+}
+
+/// Where a set of windows lies, in words: "everywhere" when it covers most of the recording,
+/// else the count, total time and the first few.
+fn extent(spans: &[(f64, f64)], duration: f64) -> String {
+    let total: f64 = spans.iter().map(|(a, b)| b - a).sum();
+    if spans.is_empty() {
+        "nowhere".to_string()
+    } else if total >= EVERYWHERE * duration {
+        format!("everywhere ({:.0} % of the recording)", 100.0 * total / duration)
     } else {
-        // Time spent per equation and per regime word, largest first.
-        let mut equations: Vec<(String, f64)> = vec![];
-        let mut regimes: Vec<(String, f64)> = vec![];
-        let add = |list: &mut Vec<(String, f64)>, key: &str, dt: f64| match list.iter_mut().find(|(k, _)| k == key) {
-            Some(entry) => entry.1 += dt,
-            None => list.push((key.to_string(), dt)),
-        };
-        for w in &d.mismatch_windows {
-            let dt = w.t_end - w.t_start;
-            add(&mut equations, &w.equation, dt);
-            for r in w.regime.split(", ") {
-                add(&mut regimes, r, dt);
-            }
-        }
-        let by_time = |mut list: Vec<(String, f64)>| {
-            list.sort_by(|a, b| b.1.total_cmp(&a.1));
-            list.iter().map(|(k, t)| format!("{k} {t:.1} s")).collect::<Vec<_>>().join(", ")
-        };
-        let total: f64 = d.mismatch_windows.iter().map(|w| w.t_end - w.t_start).sum();
-        let time = &d.details.traces.time;
-        let duration = time.last().zip(time.first()).map_or(0.0, |(b, a)| b - a);
-        // Windows over (nearly) all of it say where nothing in particular: "everywhere".
-        let extent = if total >= EVERYWHERE * duration {
-            format!("everywhere ({:.0} % of the recording)", 100.0 * total / duration)
-        } else {
-            format!("{} window(s), {total:.1} s in all", d.mismatch_windows.len())
-        };
-        format!("{extent}; by equation: {}; by regime: {}", by_time(equations), by_time(regimes))
+        let first: Vec<String> = spans.iter().take(4).map(|(a, b)| format!("{a:.2}-{b:.2} s")).collect();
+        let more = if spans.len() > 4 { ", ..." } else { "" };
+        format!("{} window(s), {total:.1} s in all ({}{more})", spans.len(), first.join(", "))
+    }
+}
+
+/// Where mismatch windows lie and, by time spent, in which equation and regime.
+fn located(windows: &[MismatchWindow], duration: f64) -> String {
+    if windows.is_empty() {
+        return "no time window where the prediction error exceeds the sensor noise".to_string();
+    }
+    let mut equations: Vec<(String, f64)> = vec![];
+    let mut regimes: Vec<(String, f64)> = vec![];
+    let add = |list: &mut Vec<(String, f64)>, key: &str, dt: f64| match list.iter_mut().find(|(k, _)| k == key) {
+        Some(entry) => entry.1 += dt,
+        None => list.push((key.to_string(), dt)),
     };
-    // A finding is named only under a named verdict; "none" and "unexplained" name none.
-    let named = d.findings.first().filter(|_| d.verdict != "none" && d.verdict != UNEXPLAINED);
-    match named {
-        Some(f) => {
-            let effect = Effect::from_id(f.effect).expect("finding of a known effect");
-            s += &format!("Missing physics: {} ({}).\n", f.effect, effect.describe());
-            s += &format!("Where: {where_}.\n");
-            s += "Size (95 % interval):";
-            for (name, value) in &f.params {
-                let [lo, hi] = f.ci95[name];
-                s += &format!(" {name} = {value:.4e} [{lo:.4e}, {hi:.4e}];");
-            }
-            s += &format!("\nEvidence: delta AIC {:.1}, delta BIC {:.1} on the fitted part; on held-out data NRMSE", f.delta_aic, f.delta_bic);
-            for (signal, before) in &f.heldout_nrmse_before {
-                let after = f.heldout_nrmse_after[signal];
-                s += &format!(" {signal} {before:.4} -> {after:.4} ({:+.0} %)", -percent_drop(*before, after));
-            }
-            s += ".\n";
+    for w in windows {
+        let dt = w.t_end - w.t_start;
+        add(&mut equations, &w.equation, dt);
+        for r in w.regime.split(", ") {
+            add(&mut regimes, r, dt);
         }
-        None => {
-            if d.verdict == UNEXPLAINED {
-                s += &format!(
-                    "No candidate explains the mismatch (baseline chi2 per sample {:.2}; {where_}).\n",
-                    d.details.baseline_chi2_per_sample
-                );
-                if let Some(f) = d.findings.first().filter(|f| f.significant) {
-                    s += &format!("The best candidate, {}, improves the held-out fit but leaves a mismatch, so it is not named.\n", f.effect);
-                }
-                if let Some(h) = &d.details.hint {
-                    s += &format!("Data-driven hint for the engineer: {h}.\n");
-                }
+    }
+    let by_time = |mut list: Vec<(String, f64)>| {
+        list.sort_by(|a, b| b.1.total_cmp(&a.1));
+        list.iter().map(|(k, t)| format!("{k} {t:.1} s")).collect::<Vec<_>>().join(", ")
+    };
+    let spans: Vec<(f64, f64)> = windows.iter().map(|w| (w.t_start, w.t_end)).collect();
+    format!("{}; by equation: {}; by regime: {}", extent(&spans, duration), by_time(equations), by_time(regimes))
+}
+
+fn per_signal(values: &BTreeMap<String, f64>) -> String {
+    values.iter().map(|(s, v)| format!("{s} {v:.2}")).collect::<Vec<_>>().join(", ")
+}
+
+/// An effect of the final model: what it is, its size, where it acts, its evidence.
+fn effect_in_words(f: &Finding, duration: f64) -> String {
+    let effect = Effect::from_id(f.effect).expect("finding of a known effect");
+    let mut s = format!("- {} ({}).\n  Size (95 % interval):", f.effect, effect.describe());
+    for (name, value) in &f.params {
+        let [lo, hi] = f.ci95[name];
+        s += &format!(" {name} = {value:.4e} [{lo:.4e}, {hi:.4e}];");
+    }
+    let spans: Vec<(f64, f64)> = f.windows.iter().map(|w| (w.t_start, w.t_end)).collect();
+    s += &format!("\n  Acts: {}.\n", extent(&spans, duration));
+    s += &format!("  Evidence against the model without it: delta BIC {:.1}; held-out NRMSE", f.delta_bic);
+    for (signal, before) in &f.heldout_nrmse_before {
+        let after = f.heldout_nrmse_after[signal];
+        s += &format!(" {signal} {before:.4} -> {after:.4} ({:+.0} %)", -percent_drop(*before, after));
+    }
+    s + ".\n"
+}
+
+/// The verdict in words, first; then the effects with their intervals, what remains, the
+/// warnings and the nuisance recalibration.
+pub fn in_words(d: &Diagnosis) -> String {
+    let duration = duration(d);
+    let [train, heldout] = <crate::diagnose::rig::Rig<'static> as crate::diagnose::pipeline::Bench>::RULE.explained.expect("the rig's rule has thresholds");
+    let threshold = format!("chi2 per value below {train} fitted and {heldout} held out on every signal; noise alone: 1");
+    let in_model: Vec<&Finding> = d.findings.iter().filter(|f| f.in_model).collect();
+    let mut s = String::new();
+    match d.verdict.as_str() {
+        "none" => {
+            s += &format!(
+                "Nothing is missing: the baseline model, with J and beta recalibrated, explains the recording to within sensor noise ({threshold}; baseline chi2 per sample {:.2}).\n",
+                d.details.baseline_chi2_per_sample
+            );
+        }
+        UNEXPLAINED => {
+            s += "Unexplained: a mismatch remains that no set of library candidates removes";
+            s += if d.warnings.iter().any(|w| w.starts_with("set-up")) || d.warnings.iter().any(|w| w.contains("right preset")) {
+                "; see the warnings first.\n"
             } else {
-                s += &format!(
-                    "Nothing is missing: the baseline model, with J and beta recalibrated, explains the recording to within sensor noise (chi2 per sample {:.2}; {where_}).\n",
-                    d.details.baseline_chi2_per_sample
-                );
+                ".\n"
+            };
+            if !in_model.is_empty() {
+                s += "What the retained effects explain (not named as the cause, since a mismatch remains):\n";
+                for f in &in_model {
+                    s += &effect_in_words(f, duration);
+                }
             }
         }
+        _ => {
+            let names: Vec<&str> = in_model.iter().map(|f| f.effect).collect();
+            s += &format!("Missing physics: {}. With {} the model leaves nothing but noise ({threshold}).\n", names.join(" and "), if names.len() > 1 { "them" } else { "it" });
+            for f in &in_model {
+                s += &effect_in_words(f, duration);
+            }
+            for other in &d.alternatives {
+                s += &format!("Alternative: {other} explains the recording about as well; this recording cannot tell it from {}.\n", d.verdict);
+            }
+        }
+    }
+    s += &format!("Baseline mismatch: {}.\n", located(&d.mismatch_windows, duration));
+    if d.verdict != "none" {
+        s += &format!("What remains after the final model: held-out chi2 per value {}", per_signal(&d.remaining));
+        s += &if d.verdict == UNEXPLAINED { format!("; where: {}.\n", located(&d.remaining_windows, duration)) } else { " (noise).\n".to_string() };
+    }
+    if let Some(h) = &d.details.hint {
+        s += &format!("Data-driven hint for the engineer: {h}.\n");
     }
     for w in &d.warnings {
         s += &format!("Warning: {w}\n");
     }
-    match named {
-        Some(f) => s += &format!(
-            "Nuisance recalibration with it (not missing physics): J = {:.4} kg.m2, beta = {:.4e} Pa.\n",
-            f.nuisance[0], f.nuisance[1]
-        ),
+    match in_model.first() {
+        Some(f) => s += &format!("Nuisance recalibration with the final model (not missing physics): J = {:.4} kg.m2, beta = {:.4e} Pa.\n", f.nuisance[0], f.nuisance[1]),
         None => {
             let [j, dj] = d.details.nuisance["J"];
             let [b, db] = d.details.nuisance["beta"];
@@ -106,7 +146,6 @@ pub fn in_words(d: &Diagnosis) -> String {
     s
 }
 
-
 /// The report of a rig diagnosis: the page and its three figures.
 pub fn write_report(dir: &Path, d: &Diagnosis, recording_name: &str) -> Result<(), String> {
     let tr = &d.details.traces;
@@ -114,15 +153,20 @@ pub fn write_report(dir: &Path, d: &Diagnosis, recording_name: &str) -> Result<(
     let has_after = tr.signals.iter().any(|s| s.best.iter().any(|v| v.is_finite()));
     let label = d.verdict.as_str();
 
+    // Pressures in bar, as engineers read them; the rest in SI.
+    let shown = |name: &str, v: &[f64]| -> (Vec<f64>, &'static str) {
+        if name.starts_with("p_") { (v.iter().map(|x| x * 1e-5).collect(), "bar") } else { (v.to_vec(), if name == "theta" { "rad" } else { "rad/s" }) }
+    };
     let panels: Vec<Panel> = tr
         .signals
         .iter()
         .map(|s| {
-            let mut series = vec![("measured", MEASURED, thin(&tr.time, &s.measured)), ("baseline model", BASELINE, thin(&tr.time, &s.baseline))];
+            let (measured, unit) = shown(&s.name, &s.measured);
+            let mut series = vec![("measured", MEASURED, thin(&tr.time, &measured)), ("baseline model", BASELINE, thin(&tr.time, &shown(&s.name, &s.baseline).0))];
             if has_after {
-                series.push((label, AUGMENTED, thin(&tr.time, &s.best)));
+                series.push((label, AUGMENTED, thin(&tr.time, &shown(&s.name, &s.best).0)));
             }
-            Panel { title: format!("{}: measured and window-wise predictions (held out after the black line)", s.name), series, spans: spans.clone(), hlines: vec![] }
+            Panel { title: format!("{} [{unit}]: measured and window-wise predictions (held out after the black line)", s.name), series, spans: spans.clone(), hlines: vec![] }
         })
         .collect();
     let mut figures = vec![Figure { file: "signals.svg", panels, marker: Some(d.details.split_time), x_desc: "time [s]" }];
@@ -149,12 +193,16 @@ pub fn write_report(dir: &Path, d: &Diagnosis, recording_name: &str) -> Result<(
         .signals
         .iter()
         .map(|s| {
-            let err = |pred: &[f64]| heldout.iter().map(|&k| pred[k] - s.measured[k]).collect::<Vec<f64>>();
+            let (measured, unit) = shown(&s.name, &s.measured);
+            let err = |pred: &[f64]| {
+                let pred = shown(&s.name, pred).0;
+                heldout.iter().map(|&k| pred[k] - measured[k]).collect::<Vec<f64>>()
+            };
             let mut series = vec![("baseline error", BASELINE, thin(&ho_time, &err(&s.baseline)))];
             if has_after {
-                series.push(("error with fitted effect", AUGMENTED, thin(&ho_time, &err(&s.best))));
+                series.push(("error with the final model", AUGMENTED, thin(&ho_time, &err(&s.best))));
             }
-            Panel { title: format!("{}: held-out prediction error, before and after", s.name), series, spans: vec![], hlines: vec![0.0] }
+            Panel { title: format!("{} [{unit}]: held-out prediction error, before and after", s.name), series, spans: vec![], hlines: vec![0.0] }
         })
         .collect();
     figures.push(Figure { file: "before_after.svg", panels, marker: None, x_desc: "time [s]" });
@@ -166,20 +214,29 @@ pub fn write_report(dir: &Path, d: &Diagnosis, recording_name: &str) -> Result<(
     if let Some(h) = &d.details.hint {
         md += &format!("Hint (sparse regression of the residuals on physical features): `{h}`\n\n");
     }
-    md += "## Candidates, best first\n\n| effect | significant | parameters (95 % interval) | delta AIC | delta BIC | held-out NRMSE before -> after |\n|---|---|---|---|---|---|\n";
+    md += "## The model search\n\nForward selection with a joint refit of every retained effect, then a check that each is still needed; a step is kept when it is significant on the fitted part, better on held-out data with no signal worse beyond its noise, and its interval leaves out \"no effect\".\n\n| model | held-out chi2 per value | kept | why not |\n|---|---|---|---|\n";
+    for step in &d.details.steps {
+        md += &format!("| {} | {:.3} | {} | {} |\n", step.model, step.heldout_chi2_per_value, if step.kept { "yes" } else { "no" }, step.note);
+    }
+    md += "\n## Candidates\n\nThe final model's effects first (values from their joint fit, evidence against the model without each), then each other candidate alone on the baseline.\n\n| effect | in final model | significant | parameters (95 % interval) | delta AIC | delta BIC | held-out NRMSE before -> after |\n|---|---|---|---|---|---|---|\n";
     for f in &d.findings {
         let params: Vec<String> = f.params.iter().map(|(k, v)| format!("{k} = {v:.4e} [{:.4e}, {:.4e}]", f.ci95[k][0], f.ci95[k][1])).collect();
         let nrmse: Vec<String> = f.heldout_nrmse_before.iter().map(|(s, b)| format!("{s} {b:.4} -> {:.4}", f.heldout_nrmse_after[s])).collect();
-        md += &format!("| {} | {} | {} | {:.1} | {:.1} | {} |\n", f.effect, if f.significant { "yes" } else { "no" }, params.join("; "), f.delta_aic, f.delta_bic, nrmse.join("; "));
+        let yes = |b: bool| if b { "yes" } else { "no" };
+        md += &format!("| {} | {} | {} | {} | {:.1} | {:.1} | {} |\n", f.effect, yes(f.in_model), yes(f.significant), params.join("; "), f.delta_aic, f.delta_bic, nrmse.join("; "));
     }
-    md += "\n## Where the mismatch is\n\n";
-    if d.mismatch_windows.is_empty() {
-        md += "No window where an equation residual exceeds the sensor noise.\n";
-    } else {
-        md += "| from [s] | to [s] | equation | regime |\n|---|---|---|---|\n";
-        for w in &d.mismatch_windows {
-            md += &format!("| {:.3} | {:.3} | {} | {} |\n", w.t_start, w.t_end, w.equation, w.regime);
+    let table = |windows: &[MismatchWindow]| {
+        let mut t = "| from [s] | to [s] | equation | regime |\n|---|---|---|---|\n".to_string();
+        for w in windows {
+            t += &format!("| {:.3} | {:.3} | {} | {} |\n", w.t_start, w.t_end, w.equation, w.regime);
         }
+        t
+    };
+    md += "\n## Where the baseline misses\n\n";
+    md += &if d.mismatch_windows.is_empty() { "No window where the prediction error exceeds the sensor noise.\n".to_string() } else { table(&d.mismatch_windows) };
+    if d.verdict != "none" {
+        md += "\n## Where the final model still misses\n\n";
+        md += &if d.remaining_windows.is_empty() { "No window where the prediction error exceeds the sensor noise.\n".to_string() } else { table(&d.remaining_windows) };
     }
     md += "\n## Noise and residual whiteness\n\n";
     for (signal, sigma) in &d.noise {

@@ -23,10 +23,10 @@ pub const NUISANCE_BETA: f64 = 0.15;
 const LOCALS: usize = 4;
 const LOCAL_STEPS: [f64; LOCALS] = [1e-6, 1e-5, 100.0, 100.0];
 
-/// The rig's model with `effect` (none: the baseline) over shooting `windows`.
+/// The rig's model with `effects` (none: the baseline) over shooting `windows`.
 pub struct Shooting<'a> {
     pub rig: &'a Rig<'a>,
-    pub effect: Option<Effect>,
+    pub effects: Vec<Effect>,
     pub windows: &'a [(usize, usize)],
 }
 
@@ -66,29 +66,28 @@ pub fn spool_states(rec: &RigRecording, params: &Params, rtol: f64) -> Vec<[f64;
 }
 
 impl Shooting<'_> {
-    /// Global parameter vector [J, beta, effect...] of the unmodified base.
-    pub fn neutral_globals(rig: &Rig, effect: Option<Effect>) -> Vec<f64> {
-        let mut g = model::nuisance(&rig.base).to_vec();
-        if let Some(e) = effect {
-            g.extend(e.neutral(&rig.base));
-        }
-        g
-    }
-
     fn global_steps(&self, g: &[f64]) -> Vec<f64> {
         let mut steps = vec![1e-5 * g[0].abs().max(1e-3), 1e-5 * g[1].abs().max(1e6)];
-        if let Some(e) = self.effect {
-            steps.extend(e.params().iter().map(|p| p.step));
-        }
+        steps.extend(self.effects.iter().flat_map(|e| e.params().iter().map(|p| p.step)));
         steps
+    }
+
+    /// The effects' parameter values among the globals `g`, each effect with its own.
+    fn effect_values<'g>(&self, g: &'g [f64]) -> impl Iterator<Item = (Effect, &'g [f64])> + use<'_, 'g> {
+        let mut at = model::NUISANCE.len();
+        self.effects.iter().map(move |&e| {
+            let n = e.params().len();
+            at += n;
+            (e, &g[at - n..at])
+        })
     }
 
     /// Parameters of the globals `g`.
     pub fn params_of(&self, g: &[f64]) -> Params {
         let mut p = self.rig.base.clone();
         model::set_nuisance(&mut p, g);
-        if let Some(e) = self.effect {
-            e.apply(&self.rig.base, &g[model::NUISANCE.len()..], &mut p);
+        for (e, values) in self.effect_values(g) {
+            e.apply(&self.rig.base, values, &mut p);
         }
         p
     }
@@ -239,10 +238,9 @@ impl LeastSquares for Shooting<'_> {
         let [j, beta] = model::nuisance(&self.rig.base);
         g[0] = g[0].clamp((1.0 - NUISANCE_J) * j, (1.0 + NUISANCE_J) * j);
         g[1] = g[1].clamp((1.0 - NUISANCE_BETA) * beta, (1.0 + NUISANCE_BETA) * beta);
-        if let Some(e) = self.effect {
-            for (v, p) in g[model::NUISANCE.len()..].iter_mut().zip(e.params()) {
-                *v = v.clamp(p.lower, p.upper);
-            }
+        let params = self.effects.iter().flat_map(|e| e.params());
+        for (v, p) in g[model::NUISANCE.len()..].iter_mut().zip(params) {
+            *v = v.clamp(p.lower, p.upper);
         }
     }
 }

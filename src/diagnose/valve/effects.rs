@@ -66,6 +66,15 @@ impl ValveEffect {
         }
     }
 
+    /// The value at which the effect leaves `base` as it is.
+    pub fn neutral(self, base: &PvParams) -> f64 {
+        match self {
+            ValveEffect::PilotLeakage => base.c_fb,
+            ValveEffect::CurrentOffset => base.i_0 * 1e3,
+            ValveEffect::MotorGain => 1.0,
+        }
+    }
+
     /// Starting points of the fit.
     pub fn starts(self) -> &'static [f64] {
         match self {

@@ -12,7 +12,7 @@ pub mod effects;
 pub mod generator;
 pub mod report;
 
-use super::evidence::{Rank, Reference, Rule, Verdict};
+use super::evidence::{Rank, Reference, Rule};
 use super::locate::spans;
 use super::pipeline::{self, measure, Bench, Effect as _, Outcome, Part, Plan, Signal, Traces, TRAIN_FRACTION, UNEXPLAINED};
 use super::recording_reader::GainRecording;
@@ -127,25 +127,22 @@ pub struct ValveBench<'a> {
     split: usize,
 }
 
-/// A model of the bench: the baseline or one candidate, compared on one part.
+/// A model of the bench: the baseline with a set of candidates, compared on one part.
 pub struct ValveModel<'a> {
     bench: &'a ValveBench<'a>,
-    effect: Option<ValveEffect>,
+    effects: Vec<ValveEffect>,
     part: Part,
 }
 
 impl ValveModel<'_> {
     fn valve(&self, g: &[f64]) -> PvParams {
         let p = with_compliance(&self.bench.base, g[0]);
-        match self.effect {
-            Some(e) => e.apply(&p, g[1]),
-            None => p,
-        }
+        self.effects.iter().zip(&g[1..]).fold(p, |p, (e, &value)| e.apply(&p, value))
     }
 
     fn bounds(&self) -> Vec<[f64; 2]> {
         let mut b = vec![COMPLIANCE_BOUNDS];
-        b.extend(self.effect.map(|e| [e.param().lower, e.param().upper]));
+        b.extend(self.effects.iter().map(|e| [e.param().lower, e.param().upper]));
         b
     }
 
@@ -267,15 +264,20 @@ impl Bench for ValveBench<'_> {
         &["compliance_scale"]
     }
 
-    fn model(&self, effect: Option<ValveEffect>, part: Part) -> ValveModel<'_> {
-        ValveModel { bench: self, effect, part }
+    fn model(&self, effects: &[ValveEffect], part: Part) -> ValveModel<'_> {
+        ValveModel { bench: self, effects: effects.to_vec(), part }
     }
 
-    fn starts(&self, effect: Option<ValveEffect>) -> Vec<Vec<f64>> {
-        match effect {
-            None => vec![vec![1.0]],
-            Some(e) => e.starts().iter().map(|&s| vec![1.0, s]).collect(),
-        }
+    fn nominal(&self) -> Vec<f64> {
+        vec![1.0]
+    }
+
+    fn effect_starts(&self, effect: ValveEffect) -> Vec<Vec<f64>> {
+        effect.starts().iter().map(|&s| vec![s]).collect()
+    }
+
+    fn neutral(&self, effect: ValveEffect) -> Vec<f64> {
+        vec![effect.neutral(&self.base)]
     }
 
     fn guess_locals(&self, _: Part) -> Vec<Vec<f64>> {
@@ -323,10 +325,13 @@ fn missed(error: &[f64], sigma_dp: f64) -> Vec<bool> {
         .collect()
 }
 
-/// One candidate as the result lists it.
+/// One candidate as the result lists it: an effect of the final model (values from the joint
+/// fit, evidence against the model without it) or a candidate alone on the baseline.
 #[derive(Debug, Clone, Serialize)]
 pub struct ValveFinding {
     pub effect: &'static str,
+    pub in_model: bool,
+    pub significant: bool,
     pub param: &'static str,
     pub unit: &'static str,
     pub value: f64,
@@ -351,11 +356,16 @@ pub struct RegimeError {
 
 #[derive(Debug, Clone, Serialize)]
 pub struct ValveDiagnosis {
-    /// The missing physics, "none", "A or B" when the evidence hardly separates two, or
-    /// "unexplained" when a mismatch remains that no candidate removes.
+    /// The missing physics (ids joined by "+"), "none", or "unexplained" when a mismatch
+    /// remains that no set of candidates removes.
     pub verdict: String,
-    /// The runner-up of an "A or B" verdict.
-    pub ambiguous_with: Option<String>,
+    /// The effects of the final model, most important first (named or not).
+    pub effects: Vec<&'static str>,
+    /// Held-out chi-square per value of p_1 and p_2 after the final model (noise: 1).
+    pub remaining: BTreeMap<String, f64>,
+    pub warnings: Vec<String>,
+    /// Other sets of effects that explain the recording about as well (delta BIC within 10).
+    pub alternatives: Vec<String>,
     pub findings: Vec<ValveFinding>,
     /// [start, end] of the time windows where the baseline misses by more than 3 noise sigmas.
     pub mismatch_windows: Vec<[f64; 2]>,
@@ -411,36 +421,64 @@ impl ValveBench<'_> {
         let sigma_dp = self.sigma_dp();
         let mismatch_windows = spans(&self.time, &missed(&error, sigma_dp), 0.05, 0.02).into_iter().map(|(a, b)| [self.time[a], self.time[b - 1]]).collect();
         let baseline = &outcome.baseline;
-        let findings = outcome
-            .candidates
+        let model = &outcome.model;
+        let mut findings: Vec<ValveFinding> = outcome
+            .effects
             .iter()
-            .map(|c| {
-                let p = c.effect.param();
-                let value = c.params[p.name];
+            .zip(&outcome.without)
+            .map(|(estimate, without)| {
+                let p = estimate.effect.param();
+                let evidence = Self::RULE.weigh(model.tested.chi2(), without.chi2(), 1, 1.0);
                 ValveFinding {
-                    effect: c.effect.id(),
+                    effect: estimate.effect.id(),
+                    in_model: true,
+                    significant: true,
                     param: p.name,
                     unit: p.unit,
-                    value,
-                    ci95: c.ci95[p.name],
-                    compliance_scale: c.nuisance(1)[0],
-                    delta_bic: c.evidence.delta_bic,
-                    heldout_chi2_ratio: c.evidence.heldout_ratio,
-                    chi2_per_value: c.evidence.chi2_per_value,
-                    heldout_nrmse_before: baseline.nrmse[DP],
-                    heldout_nrmse_after: c.tested.nrmse[DP],
+                    value: estimate.params[p.name],
+                    ci95: estimate.ci95[p.name],
+                    compliance_scale: model.nuisance(1)[0],
+                    delta_bic: evidence.delta_bic,
+                    heldout_chi2_ratio: evidence.heldout_ratio,
+                    chi2_per_value: evidence.chi2_per_value,
+                    heldout_nrmse_before: without.nrmse[DP],
+                    heldout_nrmse_after: model.tested.nrmse[DP],
                 }
             })
             .collect();
-        let ambiguous_with = match outcome.verdict {
-            Verdict::Either(_, j) => Some(outcome.candidates[j].effect.id().to_string()),
-            _ => None,
-        };
+        findings.extend(outcome.candidates.iter().filter(|c| !model.effects.contains(&c.effect)).map(|c| {
+            let p = c.effect.param();
+            ValveFinding {
+                effect: c.effect.id(),
+                in_model: false,
+                significant: c.significant,
+                param: p.name,
+                unit: p.unit,
+                value: c.params[p.name],
+                ci95: c.ci95[p.name],
+                compliance_scale: c.nuisance(1)[0],
+                delta_bic: c.evidence.delta_bic,
+                heldout_chi2_ratio: c.evidence.heldout_ratio,
+                chi2_per_value: c.evidence.chi2_per_value,
+                heldout_nrmse_before: baseline.nrmse[DP],
+                heldout_nrmse_after: c.tested.nrmse[DP],
+            }
+        }));
+        let compliance = model.nuisance(1)[0];
+        let at_bound = COMPLIANCE_BOUNDS.iter().any(|b| (compliance - b).abs() <= 1e-6);
+        let warnings: Vec<String> = at_bound
+            .then(|| format!("the bench compliance scale x{compliance:.3} is at the end of its range [{}, {}]: is the dead volume (bench.V_dead) right?", COMPLIANCE_BOUNDS[0], COMPLIANCE_BOUNDS[1]))
+            .into_iter()
+            .collect();
+        let verdict = if at_bound { UNEXPLAINED.to_string() } else { outcome.verdict_id() };
         let n_train = baseline.train.n_residuals() as f64;
         let n_heldout = baseline.heldout.n_residuals() as f64;
         let mut diagnosis = ValveDiagnosis {
-            verdict: outcome.verdict_id(),
-            ambiguous_with,
+            alternatives: if verdict == UNEXPLAINED { vec![] } else { outcome.alternatives.clone() },
+            effects: outcome.effects.iter().map(|e| e.effect.id()).collect(),
+            remaining: outcome.remaining(&self.signals),
+            warnings,
+            verdict,
             findings,
             mismatch_windows,
             regimes: regimes(&self.current, &error, sigma_dp),
@@ -471,39 +509,48 @@ pub fn in_words(d: &ValveDiagnosis) -> String {
         s += &format!(" {} {:.1} ({} samples);", r.regime, r.rms_over_noise, r.samples);
     }
     s += "\n";
-    let best = d.findings.first();
+    for w in &d.warnings {
+        s += &format!("Warning: {w}\n");
+    }
+    let in_model: Vec<&ValveFinding> = d.findings.iter().filter(|f| f.in_model).collect();
     if d.verdict == UNEXPLAINED {
-        s += "Something is missing that no candidate explains";
-        match best.filter(|f| f.delta_bic < ValveBench::RULE.max_delta_bic) {
-            Some(f) => {
+        s += "Something is missing that no set of candidates explains";
+        match in_model.first() {
+            Some(_) => {
+                let f = in_model.last().expect("an effect");
+                let names: Vec<String> = in_model.iter().map(|f| format!("{} ({} = {:.4e} {})", f.effect, f.param, f.value, f.unit)).collect();
                 s += &format!(
-                    ": the best, {} ({} = {:.4e} {}), still leaves chi2 per value {:.2} fitted and {:.2} held out (noise alone: about 1). Do not read it as the cause.\n",
-                    f.effect, f.param, f.value, f.unit, f.chi2_per_value[0], f.chi2_per_value[1]
+                    ": the best model, with {}, still leaves chi2 per value {:.2} fitted and {:.2} held out (noise alone: about 1). Do not read it as the cause.\n",
+                    names.join(" and "),
+                    f.chi2_per_value[0],
+                    f.chi2_per_value[1]
                 )
             }
             None => s += ": no candidate improves on the baseline.\n",
         }
         return s;
     }
-    match best.filter(|_| d.verdict != "none") {
-        Some(f) => {
-            let e = ValveEffect::ALL.into_iter().find(|e| e.id() == f.effect).expect("known effect");
-            s += &format!("Missing physics: {} ({}).\n", f.effect, e.describe());
-            s += &format!(
-                "Size (95 % interval): {} = {:.4e} [{:.4e}, {:.4e}] {}; bench compliance x{:.3}.\n",
-                f.param, f.value, f.ci95[0], f.ci95[1], f.unit, f.compliance_scale
-            );
-            s += &format!(
-                "Evidence: delta BIC {:.1} on the fitted part; held-out chi2 x{:.3}, NRMSE of p_1 - p_2 {:.4} -> {:.4}; what is left is noise (chi2 per value {:.2} fitted, {:.2} held out).\n",
-                f.delta_bic, f.heldout_chi2_ratio, f.heldout_nrmse_before, f.heldout_nrmse_after, f.chi2_per_value[0], f.chi2_per_value[1]
-            );
-            if let Some(other) = &d.ambiguous_with {
-                s += &format!(
-                    "Ambiguous: {other} explains the data almost as well; this recording cannot tell them apart (their effects on a blocked-port gain curve are alike when small).\n"
-                );
-            }
-        }
-        None => s += "Nothing is missing: no candidate improves the fitted part and the held-out part beyond the noise.\n",
+    if in_model.is_empty() {
+        s += "Nothing is missing: no candidate improves the fitted part and the held-out part beyond the noise.\n";
+        return s;
+    }
+    for f in &in_model {
+        let e = ValveEffect::ALL.into_iter().find(|e| e.id() == f.effect).expect("known effect");
+        s += &format!("Missing physics: {} ({}).\n", f.effect, e.describe());
+        s += &format!(
+            "Size (95 % interval): {} = {:.4e} [{:.4e}, {:.4e}] {}; bench compliance x{:.3}.\n",
+            f.param, f.value, f.ci95[0], f.ci95[1], f.unit, f.compliance_scale
+        );
+        s += &format!(
+            "Evidence: delta BIC {:.1} on the fitted part; held-out chi2 x{:.3}, NRMSE of p_1 - p_2 {:.4} -> {:.4}; what is left is noise (chi2 per value {:.2} fitted, {:.2} held out).\n",
+            f.delta_bic, f.heldout_chi2_ratio, f.heldout_nrmse_before, f.heldout_nrmse_after, f.chi2_per_value[0], f.chi2_per_value[1]
+        );
+    }
+    for other in &d.alternatives {
+        s += &format!(
+            "Ambiguous: {other} explains the data almost as well as {}; this recording cannot tell them apart (their effects on a blocked-port gain curve are alike when small).\n",
+            d.verdict
+        );
     }
     s
 }
