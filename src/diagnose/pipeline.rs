@@ -93,6 +93,8 @@ pub trait Bench: Sync {
     fn effect_starts(&self, effect: Self::Effect) -> Vec<Vec<f64>>;
     /// Values of an effect's parameters that leave the model as it is ("no effect").
     fn neutral(&self, effect: Self::Effect) -> Vec<f64>;
+    /// Some nuisance value is at the end of its recalibration range.
+    fn nuisance_at_bound(&self, nuisance: &[f64]) -> bool;
     /// Initial guesses of each block's locals on `part`.
     fn guess_locals(&self, part: Part) -> Vec<Vec<f64>>;
     /// Predictions of every signal at every sample (NaN where the model does not predict).
@@ -136,6 +138,8 @@ fn chi2_per_signal(blocks: &[Vec<f64>], signals: usize) -> Vec<f64> {
 pub struct Fitted<E> {
     pub effects: Vec<E>,
     pub tested: Tested,
+    /// The fit stopped by converging, not by its iteration limit.
+    pub converged: bool,
 }
 
 /// One effect's parameters in a fitted model, with their 95 % intervals.
@@ -355,23 +359,25 @@ fn fit_from_starts<B: Bench>(bench: &B, effects: &[B::Effect], known: Option<&Fi
 }
 
 /// Each of `models` fitted from the known values of `known` (screened from each start, the
-/// most promising refined) and tested; `locals` start every fit.
-fn fit_all<B: Bench>(bench: &B, models: &[Vec<B::Effect>], known: Option<&Fitted<B::Effect>>, locals: &[Vec<f64>]) -> Result<Vec<Fitted<B::Effect>>, String> {
+/// `refined` most promising fitted to convergence) and tested; `locals` start every fit.
+fn fit_all<B: Bench>(bench: &B, models: &[Vec<B::Effect>], known: Option<&Fitted<B::Effect>>, locals: &[Vec<f64>], refined: usize) -> Result<Vec<Fitted<B::Effect>>, String> {
     let plan = bench.plan();
     let screening = Options { max_iterations: plan.screening_iterations, ..plan.lm };
     let mut screened: Vec<Solution> =
         par_map(models.len(), plan.threads, |i| fit_from_starts(bench, &models[i], known, locals, &screening)).into_iter().collect::<Result<_, _>>()?;
     let mut by_chi2: Vec<usize> = (0..screened.len()).collect();
     by_chi2.sort_by(|&a, &b| screened[a].chi2.total_cmp(&screened[b].chi2));
-    for &i in by_chi2.iter().take(plan.refined) {
+    let mut converged: Vec<bool> = screened.iter().map(|f| f.iterations < plan.screening_iterations).collect();
+    for &i in by_chi2.iter().take(refined) {
         let fit = &screened[i];
-        if fit.iterations >= plan.screening_iterations {
+        if !converged[i] {
             let model = bench.model(&models[i], Part::Train);
             screened[i] = minimise(&model, fit.globals.clone(), fit.locals.clone(), true, &plan.lm)?;
+            converged[i] = screened[i].iterations < plan.lm.max_iterations;
         }
     }
     let tested = par_map(models.len(), plan.threads, |i| test(bench, &models[i], screened[i].clone()));
-    models.iter().zip(tested).map(|(effects, t)| Ok(Fitted { effects: effects.clone(), tested: t? })).collect()
+    models.iter().zip(tested).zip(converged).map(|((effects, t), converged)| Ok(Fitted { effects: effects.clone(), tested: t?, converged })).collect()
 }
 
 /// The evidence that `bigger` (`smaller` and `added` more parameters) is needed: the rule's
@@ -389,7 +395,14 @@ fn judge<B: Bench>(bench: &B, bigger: &Fitted<B::Effect>, smaller: &Fitted<B::Ef
     let evidence = B::RULE.weigh(bigger.tested.chi2(), smaller.tested.chi2(), k, misfit);
     let worse = worse_signals(bench, &bigger.tested, &smaller.tested);
     let excludes = bigger.estimates(bench).iter().filter(|e| new.contains(&e.effect)).all(|e| e.excludes_neutral);
-    Judged { accepted: evidence.significant && worse.is_empty() && excludes, evidence, worse }
+    // A smaller model that fits only with a nuisance at its bound (a low beta standing in for
+    // entrained air) may predict the held-out part as well as the right one: there the new
+    // effect counts when it is significant on the fitted part and explains the recording with
+    // every nuisance inside its range (and, as always, no held-out signal is worse).
+    let n = bench.nuisance_names().len();
+    let frees_nuisance = bench.nuisance_at_bound(smaller.nuisance(n)) && !bench.nuisance_at_bound(bigger.nuisance(n)) && explains::<B>(&bigger.tested);
+    let significant = evidence.significant || (frees_nuisance && evidence.delta_bic < B::RULE.max_delta_bic);
+    Judged { accepted: significant && worse.is_empty() && excludes, evidence, worse }
 }
 
 /// The misfit factor over a set of models: the best fitted chi-square per value among them.
@@ -413,11 +426,12 @@ pub fn run<B: Bench>(bench: &B) -> Result<Outcome<B::Effect>, String> {
     let singles_models: Vec<Vec<B::Effect>> = effects.iter().map(|&e| vec![e]).collect();
     let (baseline, singles) = if plan.candidates_from_baseline {
         let fit = fit_from_starts(bench, &[], None, &guess, &plan.lm)?;
-        let baseline = Fitted { effects: vec![], tested: test(bench, &[], fit)? };
-        let singles = fit_all(bench, &singles_models, None, &baseline.tested.train.locals)?;
+        let converged = fit.iterations < plan.lm.max_iterations;
+        let baseline = Fitted { effects: vec![], tested: test(bench, &[], fit)?, converged };
+        let singles = fit_all(bench, &singles_models, None, &baseline.tested.train.locals, plan.refined)?;
         (baseline, singles)
     } else {
-        let mut all = fit_all(bench, &[vec![]].into_iter().chain(singles_models.iter().cloned()).collect::<Vec<_>>(), None, &guess)?;
+        let mut all = fit_all(bench, &[vec![]].into_iter().chain(singles_models.iter().cloned()).collect::<Vec<_>>(), None, &guess, plan.refined)?;
         (all.remove(0), all)
     };
 
@@ -448,15 +462,21 @@ pub fn run<B: Bench>(bench: &B) -> Result<Outcome<B::Effect>, String> {
     let pool: Vec<B::Effect> = candidates.iter().map(|c| c.effect).collect();
     let mut current = baseline.clone();
     let mut alternatives: Vec<String> = vec![];
+    // Every model fitted so far: the backward check reuses those that converged.
+    let mut history: Vec<Fitted<B::Effect>> = singles.clone();
     let mut tried = singles;
-    while current.effects.len() < MAX_EFFECTS && !explains::<B>(&current.tested) {
+    let settled = |m: &Fitted<B::Effect>| explains::<B>(&m.tested) && !bench.nuisance_at_bound(m.nuisance(bench.nuisance_names().len()));
+    while current.effects.len() < MAX_EFFECTS && !settled(&current) {
         if !current.effects.is_empty() {
             let extensions: Vec<Vec<B::Effect>> =
                 pool.iter().filter(|e| !current.effects.contains(e)).map(|&e| [current.effects.clone(), vec![e]].concat()).collect();
             if extensions.is_empty() {
                 break;
             }
-            tried = fit_all(bench, &extensions, Some(&current), &current.tested.train.locals)?;
+            // Only the most promising extension is fitted to convergence: the others need only
+            // show they are not better.
+            tried = fit_all(bench, &extensions, Some(&current), &current.tested.train.locals, 1)?;
+            history.extend(tried.iter().cloned());
         }
         let misfit = B::RULE.misfit(misfit_of(tried.iter().chain(std::iter::once(&current))));
         let mut accepted: Vec<(Fitted<B::Effect>, Judged)> = vec![];
@@ -501,7 +521,12 @@ pub fn run<B: Bench>(bench: &B) -> Result<Outcome<B::Effect>, String> {
             break;
         }
         let reduced: Vec<Vec<B::Effect>> = (0..current.effects.len()).map(|i| current.effects.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &e)| e).collect()).collect();
-        let fits = fit_all(bench, &reduced, Some(&current), &current.tested.train.locals)?;
+        let same_set = |a: &[B::Effect], b: &[B::Effect]| a.len() == b.len() && a.iter().all(|e| b.contains(e));
+        let known: Vec<Option<Fitted<B::Effect>>> = reduced.iter().map(|r| history.iter().find(|h| h.converged && same_set(&h.effects, r)).cloned()).collect();
+        let missing: Vec<Vec<B::Effect>> = reduced.iter().zip(&known).filter(|(_, k)| k.is_none()).map(|(r, _)| r.clone()).collect();
+        let mut fitted = fit_all(bench, &missing, Some(&current), &current.tested.train.locals, missing.len())?.into_iter();
+        history.extend(fitted.clone());
+        let fits: Vec<Fitted<B::Effect>> = known.into_iter().map(|k| k.unwrap_or_else(|| fitted.next().expect("one fit per missing model"))).collect();
         let misfit = B::RULE.misfit(misfit_of(fits.iter().chain(std::iter::once(&current))));
         let unneeded = fits.iter().position(|f| !judge(bench, &current, f, misfit).accepted);
         match unneeded {

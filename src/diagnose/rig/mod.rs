@@ -248,6 +248,10 @@ impl Bench for Rig<'_> {
         effect.neutral(&self.base)
     }
 
+    fn nuisance_at_bound(&self, nuisance: &[f64]) -> bool {
+        !self.nuisance_warnings(nuisance).is_empty()
+    }
+
     fn guess_locals(&self, part: Part) -> Vec<Vec<f64>> {
         self.model(&[], part).guess_locals()
     }

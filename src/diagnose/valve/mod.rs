@@ -280,6 +280,10 @@ impl Bench for ValveBench<'_> {
         vec![effect.neutral(&self.base)]
     }
 
+    fn nuisance_at_bound(&self, nuisance: &[f64]) -> bool {
+        COMPLIANCE_BOUNDS.iter().any(|b| (nuisance[0] - b).abs() <= 1e-6)
+    }
+
     fn guess_locals(&self, _: Part) -> Vec<Vec<f64>> {
         vec![vec![]]
     }
@@ -465,7 +469,7 @@ impl ValveBench<'_> {
             }
         }));
         let compliance = model.nuisance(1)[0];
-        let at_bound = COMPLIANCE_BOUNDS.iter().any(|b| (compliance - b).abs() <= 1e-6);
+        let at_bound = self.nuisance_at_bound(&[compliance]);
         let warnings: Vec<String> = at_bound
             .then(|| format!("the bench compliance scale x{compliance:.3} is at the end of its range [{}, {}]: is the dead volume (bench.V_dead) right?", COMPLIANCE_BOUNDS[0], COMPLIANCE_BOUNDS[1]))
             .into_iter()
