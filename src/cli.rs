@@ -75,27 +75,38 @@ enum Command {
         #[arg(long)]
         json: Option<PathBuf>,
     },
-    /// Write a test-rig-like recording with one concealed effect (or none).
+    /// Write a test-rig-like recording with concealed effects (or none), physics outside the library and set-up errors.
     Record {
-        /// Joint preset, or cea_pressure_valve for a blocked-port recording of the pressure servovalve.
+        /// Joint preset (the one the diagnosis will be told), or cea_pressure_valve for a blocked-port recording of the pressure servovalve.
         #[arg(long, default_value = "maestro_water")]
         preset: String,
-        /// Effect id (coulomb_friction, internal_leakage, valve_offset, valve_overlap, entrained_air, gravity_load;
-        /// for cea_pressure_valve: pilot_leakage, current_offset, torque_motor_gain) or none.
-        #[arg(long, default_value = "none")]
-        effect: String,
-        /// Effect parameter, NAME=VALUE (defaults: typical magnitudes).
+        /// Library effect id, repeatable for several at once (coulomb_friction, internal_leakage, valve_offset,
+        /// valve_overlap, entrained_air, gravity_load; for cea_pressure_valve one of pilot_leakage, current_offset,
+        /// torque_motor_gain) or none.
+        #[arg(long = "effect", value_name = "ID")]
+        effects: Vec<String>,
+        /// Physics outside the candidate library, repeatable (pressure_gain, pressure_offset, pressure_drift,
+        /// supply_resistance, gain_asymmetry, dead_time, position_friction, seal_friction).
+        #[arg(long = "physics", value_name = "ID")]
+        physics: Vec<String>,
+        /// A set-up error of the recording, repeatable (command_sign, theta_sign, swapped_chambers, other_rig).
+        #[arg(long = "setup", value_name = "ID")]
+        setup: Vec<String>,
+        /// Parameter of an effect or physics, NAME=VALUE (defaults: typical magnitudes; names are distinct across all).
         #[arg(long = "param", value_name = "NAME=VALUE")]
         params: Vec<String>,
         #[arg(long, default_value_t = 1)]
         seed: u64,
         #[arg(long)]
         out: PathBuf,
-        /// Also write what was concealed (effect, parameters, nuisance) to this JSON file.
+        /// Also write what was concealed (effects, parameters, note, nuisance) to this JSON file.
         #[arg(long)]
         truth: Option<PathBuf>,
-        #[arg(long, default_value_t = 12.0)]
+        #[arg(long, default_value_t = 12.0, allow_negative_numbers = true)]
         duration: f64,
+        /// The recorder's sample time in seconds (0.0005 to 0.01; the controller runs at 1 kHz).
+        #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
+        sample_time: f64,
     },
     /// The CEA pressure-control servovalve (seed 000 §4): gain curve, Bode plots, eq. 30 fit.
     PressureValve {
@@ -192,7 +203,7 @@ fn replaceable_dir(flag: &str, dir: &Path, inputs: &[(&str, &Path)], known: &[&s
 }
 
 /// Writes a generated recording and, if asked, what it conceals.
-fn write_recording(table: &Table, concealed: &crate::diagnose::sensors::Truth, out: &Path, truth: Option<&Path>) -> ExitCode {
+fn write_recording(table: &Table, concealed: &impl serde::Serialize, out: &Path, truth: Option<&Path>) -> ExitCode {
     if let Err(e) = table.write(out) {
         return cannot_write(out, e);
     }
@@ -251,44 +262,99 @@ fn record_valve(effect: &str, params: &[String], seed: u64, out: &Path, truth: O
     }
 }
 
-fn record(preset: &str, effect: &str, params: &[String], seed: u64, out: &Path, truth: Option<&Path>, duration: f64) -> ExitCode {
+/// What `waterjoint record` was asked for.
+struct RecordArgs {
+    preset: String,
+    effects: Vec<String>,
+    physics: Vec<String>,
+    setup: Vec<String>,
+    params: Vec<String>,
+    seed: u64,
+    out: PathBuf,
+    truth: Option<PathBuf>,
+    duration: f64,
+    sample_time: f64,
+}
+
+/// The rig scenario of `waterjoint record`: each effect and physics at its typical
+/// magnitudes, then every `--param` by its name, which is one effect's or physics' only.
+fn rig_scenario(a: &RecordArgs) -> Result<crate::diagnose::rig::generator::Scenario, String> {
     use crate::diagnose::pipeline::Effect as _;
     use crate::diagnose::rig::effects::Effect;
-    if let Some(Err(code)) = truth.map(|truth| distinct(("--truth", truth), ("--out", out))) {
-        return code;
+    use crate::diagnose::rig::generator::{Physics, Scenario, SetupError};
+    let mut effects = vec![];
+    for id in a.effects.iter().filter(|id| *id != "none") {
+        match effect_by_id(id, &Effect::ALL, |e| e.id()) {
+            Ok(Some(e)) => effects.push((e, e.typical())),
+            Ok(None) => unreachable!("none filtered out"),
+            Err(known) => return Err(format!("unknown effect '{id}'; known: {known}")),
+        }
     }
-    if !(duration.is_finite() && duration >= 1.0 && duration <= 3600.0) {
-        return bad_input(format!("--duration {duration}: must be between 1 and 3600 s"));
+    let mut physics = vec![];
+    for id in &a.physics {
+        let kind = Physics::from_id(id).ok_or_else(|| {
+            let ids: Vec<&str> = Physics::ALL.iter().map(|k| k.id()).collect();
+            format!("unknown physics '{id}'; known: {}", ids.join(", "))
+        })?;
+        physics.push((kind, kind.typical()));
     }
-    if preset == crate::diagnose::valve::VALVE_PRESET {
-        return record_valve(effect, params, seed, out, truth, duration);
+    let mut setup = vec![];
+    for id in &a.setup {
+        setup.push(SetupError::from_id(id).ok_or_else(|| {
+            let ids: Vec<&str> = SetupError::ALL.iter().map(|k| k.id()).collect();
+            format!("unknown set-up error '{id}'; known: {}", ids.join(", "))
+        })?);
     }
-    let Some((base, _)) = FlowRotary::preset(preset) else {
-        return bad_input(format!("unknown preset '{preset}'; known presets: {}, {}", PRESETS.join(", "), crate::diagnose::valve::VALVE_PRESET));
-    };
-    let effect = match effect_by_id(effect, &Effect::ALL, |e| e.id()) {
-        Ok(e) => e,
-        Err(known) => return bad_input(format!("unknown effect '{effect}'; known: {known}")),
-    };
-    let mut values = effect.map(|e| e.typical()).unwrap_or_default();
-    for setting in params {
-        let (name, value) = match effect_setting(setting) {
-            Ok(p) => p,
-            Err(e) => return bad_input(e),
-        };
-        let Some(e) = effect else {
-            return bad_input(format!("--param '{setting}': effect none takes no parameters"));
-        };
-        match e.params().iter().position(|p| p.name == name) {
-            Some(i) => values[i] = value,
+    for text in &a.params {
+        let (name, value) = effect_setting(text)?;
+        let slot = effects
+            .iter_mut()
+            .find_map(|(e, v)| e.params().iter().position(|p| p.name == name).map(|i| &mut v[i]))
+            .or_else(|| physics.iter_mut().find_map(|(k, v)| k.params().iter().position(|p| p.name == name).map(|i| &mut v[i])));
+        match slot {
+            Some(slot) => *slot = value,
             None => {
-                let names: Vec<&str> = e.params().iter().map(|p| p.name).collect();
-                return bad_input(format!("--param '{setting}': {} takes {}", e.id(), names.join(", ")));
+                let names: Vec<&str> = effects
+                    .iter()
+                    .flat_map(|(e, _)| e.params().iter().map(|p| p.name))
+                    .chain(physics.iter().flat_map(|(k, _)| k.params().iter().map(|p| p.name)))
+                    .collect();
+                let takes = if names.is_empty() { "nothing given takes parameters".to_string() } else { format!("the effects and physics given take {}", names.join(", ")) };
+                return Err(format!("--param '{text}': {takes}"));
             }
         }
     }
-    match crate::diagnose::rig::generator::record(&base, effect.map(|e| (e, values.as_slice())), seed, duration) {
-        Ok((table, concealed)) => write_recording(&table, &concealed, out, truth),
+    Ok(Scenario { effects, physics, setup, seed: a.seed, duration: a.duration, sample_time: a.sample_time })
+}
+
+fn record(a: &RecordArgs) -> ExitCode {
+    use crate::diagnose::rig::generator::{record_preset, SAMPLE_TIME_RANGE};
+    if let Some(Err(code)) = a.truth.as_deref().map(|truth| distinct(("--truth", truth), ("--out", &a.out))) {
+        return code;
+    }
+    if !(a.duration.is_finite() && a.duration >= 1.0 && a.duration <= 3600.0) {
+        return bad_input(format!("--duration {}: must be between 1 and 3600 s", show(a.duration)));
+    }
+    let [lo, hi] = SAMPLE_TIME_RANGE;
+    if !(a.sample_time >= lo && a.sample_time <= hi) {
+        return bad_input(format!("--sample-time {}: must be between {} and {} s", show(a.sample_time), show(lo), show(hi)));
+    }
+    if a.preset == crate::diagnose::valve::VALVE_PRESET {
+        if !a.physics.is_empty() || !a.setup.is_empty() || a.effects.len() > 1 || a.sample_time != 1e-3 {
+            return bad_input(format!("--preset {}: takes one --effect and its --param only", a.preset));
+        }
+        let effect = a.effects.first().map_or("none", String::as_str);
+        return record_valve(effect, &a.params, a.seed, &a.out, a.truth.as_deref(), a.duration);
+    }
+    if FlowRotary::preset(&a.preset).is_none() {
+        return bad_input(format!("unknown preset '{}'; known presets: {}, {}", a.preset, PRESETS.join(", "), crate::diagnose::valve::VALVE_PRESET));
+    }
+    let scenario = match rig_scenario(a) {
+        Ok(s) => s,
+        Err(e) => return bad_input(e),
+    };
+    match record_preset(&a.preset, &scenario) {
+        Ok((table, concealed)) => write_recording(&table, &concealed, &a.out, a.truth.as_deref()),
         Err(e) => bad_input(e),
     }
 }
@@ -579,8 +645,8 @@ pub fn run(cli: Cli) -> ExitCode {
             let options = ReadOptions { gauge, ambient, columns };
             diagnose(&recording, &options, preset.as_deref(), &settings, report.as_deref(), json.as_deref())
         }
-        Command::Record { preset, effect, params, seed, out, truth, duration } => {
-            record(&preset, &effect, &params, seed, &out, truth.as_deref(), duration)
+        Command::Record { preset, effects, physics, setup, params, seed, out, truth, duration, sample_time } => {
+            record(&RecordArgs { preset, effects, physics, setup, params, seed, out, truth, duration, sample_time })
         }
         Command::Package { out, library } => {
             let Some(library) = library.or_else(crate::package::default_library) else {

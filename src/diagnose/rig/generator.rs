@@ -1,26 +1,82 @@
-//! Test-rig-like recordings from the model with one concealed effect: the
-//! closed-loop position controller of the rig, random moves with holds,
-//! reversals and several speeds, sensor noise and quantisation, and nuisance
-//! deviations of J and beta. Nothing in the CSV names the effect.
+//! Test-rig-like recordings from the model with concealed effects: the closed-loop
+//! position controller of the rig at 1 kHz, random moves with holds, reversals and several
+//! speeds, sensor noise and quantisation, and nuisance deviations of J and beta. Besides
+//! library effects (one or several at once), a recording may hold physics outside the
+//! library and set-up errors (`faults`). Nothing in the CSV names any of them.
+
+mod faults;
+
+pub use faults::{Physics, PhysicsParam, SetupError};
 
 use super::effects::Effect;
 use super::model::{self, Simulation};
 use crate::diagnose::pipeline::Effect as _;
-use crate::diagnose::sensors::{quantise, Truth, PRESSURE_FULL_SCALE, PRESSURE_NOISE, PRESSURE_QUANTUM, SAMPLE_TIME};
-use crate::joints::flow_rotary::FlowJointParams as Params;
-use crate::joints::rotary::Supply;
+use crate::diagnose::sensors::{quantise, PRESSURE_FULL_SCALE, PRESSURE_NOISE, PRESSURE_QUANTUM, SAMPLE_TIME};
+use crate::joints::flow_rotary::{FlowJointParams as Params, FlowRotary};
+use crate::joints::rotary::{Supply, PRESETS};
 use crate::table::Table;
+use faults::RigPhysics;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
-use std::collections::BTreeMap;
+use serde::Serialize;
+use std::collections::{BTreeMap, VecDeque};
 
 const RESOLVER_QUANTUM: f64 = 2.0 * std::f64::consts::PI / 65536.0;
 const RESOLVER_NOISE: f64 = 2e-5;
 /// Integration tolerance of the "rig": tighter than the diagnosis uses.
 const RIG_TOLERANCE: f64 = 1e-8;
+/// The recorder's sample times [s]: the rates the diagnosis accepts that a logger beside a
+/// 1 kHz controller gives.
+pub const SAMPLE_TIME_RANGE: [f64; 2] = [5e-4, 1e-2];
 
-/// Position reference: holds, then ramps to random targets at random speeds.
+/// What a generated recording holds besides the rig's baseline.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// Library effects with their parameter values (in the order of `params()`).
+    pub effects: Vec<(Effect, Vec<f64>)>,
+    /// Physics outside the library, with values in the order of `Physics::params()`.
+    pub physics: Vec<(Physics, Vec<f64>)>,
+    /// Set-up errors of the recording (`OtherRig` is applied by `record_preset`).
+    pub setup: Vec<SetupError>,
+    pub seed: u64,
+    pub duration: f64,
+    /// The recorder's sample time [s]; the controller runs at 1 kHz regardless.
+    pub sample_time: f64,
+}
+
+impl Scenario {
+    /// No effect, 1 kHz.
+    pub fn clean(seed: u64, duration: f64) -> Scenario {
+        Scenario { effects: vec![], physics: vec![], setup: vec![], seed, duration, sample_time: SAMPLE_TIME }
+    }
+}
+
+/// What was recorded and what was concealed (written only to a separate truth file).
+#[derive(Debug, Clone, Serialize)]
+pub struct RigTruth {
+    /// The preset the user names for the diagnosis (set by `record_preset`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub preset: Option<String>,
+    /// The preset whose rig was actually recorded, where not `preset` (set-up error `other_rig`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub recorded_preset: Option<String>,
+    /// The right verdict: library effect ids joined by `+` in the order given, `none`, or
+    /// `unexplained` where physics outside the library or a set-up error is in the recording.
+    pub effect: String,
+    /// The library effects' parameters.
+    pub effect_params: BTreeMap<String, f64>,
+    /// The out-of-library physics' parameters.
+    pub physics_params: BTreeMap<String, f64>,
+    /// What besides library effects is in the recording, in words ("" if nothing).
+    pub note: String,
+    pub nuisance: BTreeMap<String, f64>,
+    pub seed: u64,
+    pub duration: f64,
+    pub sample_time: f64,
+}
+
+/// Position reference at the controller's rate: holds, then ramps to random targets at random speeds.
 fn reference(rng: &mut ChaCha8Rng, duration: f64, start: f64) -> Vec<f64> {
     let n = (duration / SAMPLE_TIME).round() as usize + 1;
     let mut out = Vec::with_capacity(n);
@@ -42,51 +98,148 @@ fn reference(rng: &mut ChaCha8Rng, duration: f64, start: f64) -> Vec<f64> {
     out
 }
 
-/// Simulates 12 s of the rig with `effect` (if any) at `values`, returns the recording.
-pub fn record(base: &Params, effect: Option<(Effect, &[f64])>, seed: u64, duration: f64) -> Result<(Table, Truth), String> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+/// Simulates `duration` s of the rig with one library effect (if any) at `values`, at 1 kHz.
+pub fn record(base: &Params, effect: Option<(Effect, &[f64])>, seed: u64, duration: f64) -> Result<(Table, RigTruth), String> {
+    let scenario = Scenario { effects: effect.map(|(e, v)| (e, v.to_vec())).into_iter().collect(), ..Scenario::clean(seed, duration) };
+    record_rig(base, &scenario)
+}
+
+/// The rig of `preset`, or of the other preset under set-up error `other_rig`; the truth
+/// names both.
+pub fn record_preset(preset: &str, scenario: &Scenario) -> Result<(Table, RigTruth), String> {
+    let recorded = if scenario.setup.contains(&SetupError::OtherRig) {
+        PRESETS.iter().copied().find(|&p| p != preset).expect("two rig presets")
+    } else {
+        preset
+    };
+    let (Some((_, _)), Some((base, _))) = (FlowRotary::preset(preset), FlowRotary::preset(recorded)) else {
+        return Err(format!("unknown preset '{preset}'; known presets: {}", PRESETS.join(", ")));
+    };
+    let (table, mut truth) = record_rig(&base, scenario)?;
+    truth.preset = Some(preset.to_string());
+    truth.recorded_preset = (recorded != preset).then(|| recorded.to_string());
+    Ok((table, truth))
+}
+
+fn check_scenario(s: &Scenario) -> Result<(), String> {
+    let [lo, hi] = SAMPLE_TIME_RANGE;
+    if !(s.sample_time >= lo && s.sample_time <= hi) {
+        return Err(format!("sample time {} s: must be between {lo} and {hi} s", s.sample_time));
+    }
+    let ids: Vec<&str> = s.effects.iter().map(|(e, _)| e.id()).chain(s.physics.iter().map(|(k, _)| k.id())).chain(s.setup.iter().map(|k| k.id())).collect();
+    if let Some(twice) = ids.iter().enumerate().find_map(|(i, id)| ids[..i].contains(id).then_some(id)) {
+        return Err(format!("{twice} is given twice"));
+    }
+    for (e, values) in &s.effects {
+        if values.len() != e.params().len() {
+            return Err(format!("effect {} takes {} parameters", e.id(), e.params().len()));
+        }
+    }
+    Ok(())
+}
+
+/// Simulates the rig `base` with everything `scenario` holds and returns the recording.
+/// The random draws do not depend on the scenario, so two scenarios with one seed share
+/// nuisance, supply, reference and sensor noise: a sensor fault or a set-up error changes
+/// nothing but the columns it claims to.
+pub fn record_rig(base: &Params, scenario: &Scenario) -> Result<(Table, RigTruth), String> {
+    check_scenario(scenario)?;
+    let physics = RigPhysics::new(&scenario.physics, SAMPLE_TIME)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(scenario.seed);
     let mut params = base.clone();
     let [j, beta] = model::nuisance(base);
     model::set_nuisance(&mut params, &[j * rng.random_range(0.98..1.02), beta * rng.random_range(0.97..1.03)]);
     let supply = Supply { p_s: rng.random_range(60e5..210e5), p_t: 1e5 };
-    let mut truth = Truth { effect: "none".into(), effect_params: BTreeMap::new(), nuisance: BTreeMap::new(), seed };
-    if let Some((e, values)) = effect {
-        if values.len() != e.params().len() {
-            return Err(format!("effect {} takes {} parameters", e.id(), e.params().len()));
-        }
-        let nominal = params.clone();
+    let nominal = params.clone();
+    let mut effect_params = BTreeMap::new();
+    for (e, values) in &scenario.effects {
         e.apply(&nominal, values, &mut params);
-        truth.effect = e.id().into();
-        for (p, v) in e.params().iter().zip(values) {
-            truth.effect_params.insert(p.name.into(), *v);
-        }
+        effect_params.extend(e.params().iter().zip(values).map(|(p, v)| (p.name.to_string(), *v)));
     }
     params.validate().map_err(|e| e.to_string())?;
+    let mut notes: Vec<String> = scenario.physics.iter().map(|(k, v)| k.note(v)).collect();
+    notes.extend(scenario.setup.iter().map(|s| s.note().to_string()));
+    let ids: Vec<&str> = scenario.effects.iter().map(|(e, _)| e.id()).collect();
+    let effect = match (notes.is_empty(), ids.is_empty()) {
+        (false, _) => "unexplained".to_string(),
+        (true, true) => "none".to_string(),
+        (true, false) => ids.join("+"),
+    };
+    let mut truth = RigTruth {
+        preset: None,
+        recorded_preset: None,
+        effect,
+        effect_params,
+        physics_params: scenario.physics.iter().flat_map(|(k, v)| k.params().iter().zip(v).map(|(p, v)| (p.name.to_string(), *v))).collect(),
+        note: notes.join("; "),
+        nuisance: BTreeMap::new(),
+        seed: scenario.seed,
+        duration: scenario.duration,
+        sample_time: scenario.sample_time,
+    };
     for (name, value) in model::NUISANCE.iter().zip(model::nuisance(&params)) {
         truth.nuisance.insert(name.to_string(), value);
     }
     truth.nuisance.insert("p_S".into(), supply.p_s);
 
     let theta_0 = rng.random_range(-0.5..0.5);
-    let reference = reference(&mut rng, duration, theta_0);
+    let reference = reference(&mut rng, scenario.duration, theta_0);
     let mut joint = Simulation::at_rest(params, supply, theta_0, RIG_TOLERANCE)?;
     let resolver = Normal::new(0.0, RESOLVER_NOISE).expect("valid sigma");
     let transducer = Normal::new(0.0, PRESSURE_NOISE).expect("valid sigma");
     let columns = ["time", "u", "theta", "p_A", "p_B", "p_S", "p_T"];
-    let mut table = Table { columns: columns.iter().map(|c| c.to_string()).collect(), rows: Vec::with_capacity(reference.len()) };
+    let setup = |s: SetupError| scenario.setup.contains(&s);
+    // Instants in whole nanoseconds, so controller ticks and samples meet exactly.
+    let tick_ns = (SAMPLE_TIME * 1e9).round() as u64;
+    let sample_ns = (scenario.sample_time * 1e9).round() as u64;
+    let end_ns = (reference.len() as u64 - 1) * tick_ns;
+    let mut table = Table { columns: columns.iter().map(|c| c.to_string()).collect(), rows: Vec::with_capacity((end_ns / sample_ns) as usize + 1) };
     let mut previous_theta: Option<f64> = None;
-    for (k, &r) in reference.iter().enumerate() {
-        let t = k as f64 * SAMPLE_TIME;
+    let mut pending: VecDeque<f64> = std::iter::repeat_n(0.0, physics.delay_ticks()).collect();
+    let (mut tick, mut sample) = (0u64, 0u64);
+    let mut u = 0.0;
+    let [theta_i, omega_i, p_a_i, p_b_i] = ["theta", "omega", "p_A", "p_B"].map(model::state_index);
+    while tick * tick_ns <= end_ns || sample * sample_ns <= end_ns {
+        let now_ns = (tick * tick_ns).min(sample * sample_ns);
+        let (is_tick, is_sample) = (tick * tick_ns == now_ns, sample * sample_ns == now_ns && now_ns <= end_ns);
+        // Times as k * step, the recorded column exactly as a logger of that rate writes it.
+        let t = if is_sample { sample as f64 * scenario.sample_time } else { tick as f64 * SAMPLE_TIME };
         joint.advance_to(t).map_err(|e| format!("rig simulation failed: {e}"))?;
-        let theta_m = quantise(joint.signal(model::state_index("theta")) + resolver.sample(&mut rng), RESOLVER_QUANTUM);
-        let mut pressure = |p: f64| quantise((p + transducer.sample(&mut rng)).min(PRESSURE_FULL_SCALE), PRESSURE_QUANTUM);
-        let (p_a, p_b) = (pressure(joint.signal(model::state_index("p_A"))), pressure(joint.signal(model::state_index("p_B"))));
-        let (p_s, p_t) = (pressure(supply.p_s), pressure(supply.p_t));
-        let rate = previous_theta.map_or(0.0, |prev| (theta_m - prev) / SAMPLE_TIME);
-        let u = (3.0 * (r - theta_m) - 0.08 * rate).clamp(-1.0, 1.0);
-        previous_theta = Some(theta_m);
-        joint.hold(u, 0.0);
-        table.rows.push(vec![t, u, theta_m, p_a, p_b, p_s, p_t]);
+        let theta_m = quantise(joint.signal(theta_i) + resolver.sample(&mut rng), RESOLVER_QUANTUM);
+        if is_sample {
+            let mut pressure = |p: f64| quantise((p + transducer.sample(&mut rng)).min(PRESSURE_FULL_SCALE), PRESSURE_QUANTUM);
+            let (sensed_a, sensed_b) = physics.sensed(joint.signal(p_a_i), joint.signal(p_b_i), t);
+            let (p_a, p_b) = (pressure(sensed_a), pressure(sensed_b));
+            let (p_s, p_t) = (pressure(supply.p_s), pressure(supply.p_t));
+            if is_tick {
+                u = controller(reference[tick as usize], theta_m, &mut previous_theta);
+            }
+            let (p_a, p_b) = if setup(SetupError::SwappedChambers) { (p_b, p_a) } else { (p_a, p_b) };
+            let u_column = if setup(SetupError::CommandSign) { -u } else { u };
+            let theta_column = if setup(SetupError::ThetaSign) { -theta_m } else { theta_m };
+            table.rows.push(vec![t, u_column, theta_column, p_a, p_b, p_s, p_t]);
+            sample += 1;
+        } else if is_tick {
+            u = controller(reference[tick as usize], theta_m, &mut previous_theta);
+        }
+        if is_tick {
+            pending.push_back(physics.amplified(u));
+            let applied = pending.pop_front().expect("one command per tick");
+            let (theta, omega, p_a, p_b) = (joint.signal(theta_i), joint.signal(omega_i), joint.signal(p_a_i), joint.signal(p_b_i));
+            joint.hold(applied, physics.torque(theta, omega, p_a, p_b));
+            if physics.has_supply_line() {
+                let port = physics.port_pressure(supply.p_s, supply.p_t, |p| joint.supply_flow(p));
+                joint.set_supply_pressure(port);
+            }
+            tick += 1;
+        }
     }
     Ok((table, truth))
+}
+
+/// The rig's position controller at 1 kHz on the measured angle.
+fn controller(reference: f64, theta_m: f64, previous_theta: &mut Option<f64>) -> f64 {
+    let rate = previous_theta.map_or(0.0, |prev| (theta_m - prev) / SAMPLE_TIME);
+    *previous_theta = Some(theta_m);
+    (3.0 * (reference - theta_m) - 0.08 * rate).clamp(-1.0, 1.0)
 }

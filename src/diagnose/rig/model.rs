@@ -7,6 +7,7 @@ use crate::joints::flow_rotary::{FlowJoint, FlowJointParams as Params, FlowRotar
 use crate::joints::rotary::{RotaryInitial, RotaryInputs, Supply};
 use crate::joints::Assembly;
 use crate::physics::chamber;
+use crate::physics::flow_valve::metered_flows;
 
 /// Names of the nuisance parameters: load inertia J and bulk modulus beta.
 pub const NUISANCE: &[&str] = &["J", "beta"];
@@ -66,6 +67,18 @@ impl Simulation {
     pub fn hold(&mut self, u: f64, tau_ext: f64) {
         self.0.inputs.u = u;
         self.0.inputs.tau_ext = tau_ext;
+    }
+
+    /// Flow the valve would draw from its P port at pressure `p_s` in the current state [m3/s].
+    pub fn supply_flow(&self, p_s: f64) -> f64 {
+        let y = &self.0.state.y;
+        let f = metered_flows(&self.0.params.valve, y[FlowRotary::X_V], p_s, self.0.inputs.p_t, y[FlowRotary::P_A], y[FlowRotary::P_B]);
+        f.q_pa + f.q_pb
+    }
+
+    /// Holds the pressure at the valve's P port (a generated rig's supply line).
+    pub fn set_supply_pressure(&mut self, p_s: f64) {
+        self.0.inputs.p_s = p_s;
     }
 }
 

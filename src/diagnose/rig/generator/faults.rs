@@ -1,0 +1,240 @@
+//! What a real rig adds to a generated recording beyond the candidate library: physics the
+//! library does not model (`Physics`, `waterjoint record --physics`) and errors in setting
+//! the recording up (`SetupError`, `--setup`). None of these is a candidate: the honest
+//! verdict on such a recording is "unexplained", and the library must not be grown to match.
+
+/// A parameter of an out-of-library physics: name (as `--param NAME=VALUE`), unit, admissible range.
+pub struct PhysicsParam {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub lower: f64,
+    pub upper: f64,
+}
+
+const fn p(name: &'static str, unit: &'static str, lower: f64, upper: f64) -> PhysicsParam {
+    PhysicsParam { name, unit, lower, upper }
+}
+
+/// Regularising speed of the generator's position-dependent friction: wide enough that the
+/// torque, held over each 1 ms controller tick, cannot chatter (J / (b_pos / OMEGA_C) >> 1 ms).
+const OMEGA_C: f64 = 0.02;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Physics {
+    PressureGain,
+    PressureOffset,
+    PressureDrift,
+    SupplyResistance,
+    GainAsymmetry,
+    DeadTime,
+    PositionFriction,
+    SealFriction,
+}
+
+impl Physics {
+    pub const ALL: [Physics; 8] = [
+        Physics::PressureGain,
+        Physics::PressureOffset,
+        Physics::PressureDrift,
+        Physics::SupplyResistance,
+        Physics::GainAsymmetry,
+        Physics::DeadTime,
+        Physics::PositionFriction,
+        Physics::SealFriction,
+    ];
+
+    pub fn id(self) -> &'static str {
+        match self {
+            Physics::PressureGain => "pressure_gain",
+            Physics::PressureOffset => "pressure_offset",
+            Physics::PressureDrift => "pressure_drift",
+            Physics::SupplyResistance => "supply_resistance",
+            Physics::GainAsymmetry => "gain_asymmetry",
+            Physics::DeadTime => "dead_time",
+            Physics::PositionFriction => "position_friction",
+            Physics::SealFriction => "seal_friction",
+        }
+    }
+
+    pub fn from_id(id: &str) -> Option<Physics> {
+        Physics::ALL.into_iter().find(|k| k.id() == id)
+    }
+
+    /// Parameter names are distinct from every library effect's, so one `--param` list serves all.
+    pub fn params(self) -> &'static [PhysicsParam] {
+        const GAIN: [PhysicsParam; 1] = [p("gain_A", "1", -0.5, 0.5)];
+        const OFFSET: [PhysicsParam; 1] = [p("offset_B", "Pa", -50e5, 50e5)];
+        const DRIFT: [PhysicsParam; 1] = [p("drift_A", "Pa/s", -5e5, 5e5)];
+        const SUPPLY: [PhysicsParam; 1] = [p("R_supply", "Pa.s2/m6", 0.0, 1e17)];
+        const ASYMMETRY: [PhysicsParam; 1] = [p("asym", "1", -0.9, 2.0)];
+        const DELAY: [PhysicsParam; 1] = [p("delay", "s", 0.0, 0.05)];
+        const POSITION: [PhysicsParam; 2] = [p("b_pos", "N.m", 0.0, 1e4), p("lambda", "rad", 0.01, 10.0)];
+        const SEAL: [PhysicsParam; 1] = [p("c_seal", "N.m.s/(rad.Pa)", 0.0, 1e-2)];
+        match self {
+            Physics::PressureGain => &GAIN,
+            Physics::PressureOffset => &OFFSET,
+            Physics::PressureDrift => &DRIFT,
+            Physics::SupplyResistance => &SUPPLY,
+            Physics::GainAsymmetry => &ASYMMETRY,
+            Physics::DeadTime => &DELAY,
+            Physics::PositionFriction => &POSITION,
+            Physics::SealFriction => &SEAL,
+        }
+    }
+
+    /// Magnitudes clearly visible above the sensor noise (0.15 bar, 2e-5 rad) on both presets.
+    pub fn typical(self) -> Vec<f64> {
+        match self {
+            Physics::PressureGain => vec![0.05],
+            Physics::PressureOffset => vec![3e5],
+            Physics::PressureDrift => vec![0.5e5],
+            // 20 bar lost in the supply line at 5e-5 m3/s (some 0.8 rad/s on maestro_water).
+            Physics::SupplyResistance => vec![8e14],
+            Physics::GainAsymmetry => vec![0.3],
+            Physics::DeadTime => vec![0.008],
+            Physics::PositionFriction => vec![40.0, 0.4],
+            // 200 N.m.s/rad of extra viscous friction at 50 bar across the vane.
+            Physics::SealFriction => vec![4e-5],
+        }
+    }
+
+    /// What the truth file says about it, with its magnitudes.
+    pub fn note(self, v: &[f64]) -> String {
+        match self {
+            Physics::PressureGain => format!("p_A transducer gain {:+.1} % (out of library)", 100.0 * v[0]),
+            Physics::PressureOffset => format!("p_B transducer offset {:+.2} bar (out of library)", v[0] / 1e5),
+            Physics::PressureDrift => format!("p_A transducer drift {:+.2} bar/s (out of library)", v[0] / 1e5),
+            Physics::SupplyResistance => format!("supply line resistance: the P port sees p_S - {:.3e}*Q_S^2 (out of library)", v[0]),
+            Physics::GainAsymmetry => format!("valve amplifier gain {:+.0} % for positive commands only (out of library)", 100.0 * v[0]),
+            Physics::DeadTime => format!("command dead time {:.1} ms (out of library)", 1e3 * v[0]),
+            Physics::PositionFriction => {
+                format!("position-dependent friction {:.1}*(1+sin(2 pi theta/{:.3}))*tanh(omega/{OMEGA_C}) N.m (out of library)", v[0], v[1])
+            }
+            Physics::SealFriction => format!("pressure-loaded seal friction {:.3e}*|p_A-p_B|*omega N.m (out of library)", v[0]),
+        }
+    }
+}
+
+/// Errors in setting up the recording: the rig ran as it should, the file says otherwise.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SetupError {
+    /// The recorded command has the wrong sign against what was applied.
+    CommandSign,
+    /// The angle column is reversed.
+    ThetaSign,
+    /// The p_A and p_B columns are swapped.
+    SwappedChambers,
+    /// Recorded on the other preset's rig than the one the user names.
+    OtherRig,
+}
+
+impl SetupError {
+    pub const ALL: [SetupError; 4] = [SetupError::CommandSign, SetupError::ThetaSign, SetupError::SwappedChambers, SetupError::OtherRig];
+
+    pub fn id(self) -> &'static str {
+        match self {
+            SetupError::CommandSign => "command_sign",
+            SetupError::ThetaSign => "theta_sign",
+            SetupError::SwappedChambers => "swapped_chambers",
+            SetupError::OtherRig => "other_rig",
+        }
+    }
+
+    pub fn from_id(id: &str) -> Option<SetupError> {
+        SetupError::ALL.into_iter().find(|k| k.id() == id)
+    }
+
+    pub fn note(self) -> &'static str {
+        match self {
+            SetupError::CommandSign => "valve command column sign reversed (set-up error)",
+            SetupError::ThetaSign => "theta column sign reversed (set-up error)",
+            SetupError::SwappedChambers => "p_A and p_B columns swapped (set-up error)",
+            SetupError::OtherRig => "recorded on another rig than the preset named (set-up error)",
+        }
+    }
+}
+
+/// Out-of-library physics merged into one set of magnitudes, neutral where not switched on.
+#[derive(Debug, Clone, Default)]
+pub struct RigPhysics {
+    gain_a: f64,
+    offset_b: f64,
+    drift_a: f64,
+    r_supply: f64,
+    asymmetry: f64,
+    delay_ticks: usize,
+    b_pos: f64,
+    lambda: f64,
+    c_seal: f64,
+}
+
+impl RigPhysics {
+    /// From `(kind, values)`, values in the order of `params()`; `tick` is the controller period [s].
+    pub fn new(physics: &[(Physics, Vec<f64>)], tick: f64) -> Result<RigPhysics, String> {
+        let mut r = RigPhysics { lambda: 1.0, ..RigPhysics::default() };
+        for (kind, v) in physics {
+            if v.len() != kind.params().len() {
+                return Err(format!("physics {} takes {} parameters", kind.id(), kind.params().len()));
+            }
+            for (param, value) in kind.params().iter().zip(v) {
+                if !(*value >= param.lower && *value <= param.upper) {
+                    return Err(format!("{} = {value}: must be within {} .. {} {}", param.name, param.lower, param.upper, param.unit));
+                }
+            }
+            match kind {
+                Physics::PressureGain => r.gain_a = v[0],
+                Physics::PressureOffset => r.offset_b = v[0],
+                Physics::PressureDrift => r.drift_a = v[0],
+                Physics::SupplyResistance => r.r_supply = v[0],
+                Physics::GainAsymmetry => r.asymmetry = v[0],
+                Physics::DeadTime => r.delay_ticks = (v[0] / tick).round() as usize,
+                Physics::PositionFriction => (r.b_pos, r.lambda) = (v[0], v[1]),
+                Physics::SealFriction => r.c_seal = v[0],
+            }
+        }
+        Ok(r)
+    }
+
+    /// Controller ticks between the command and the valve receiving it.
+    pub fn delay_ticks(&self) -> usize {
+        self.delay_ticks
+    }
+
+    /// What the valve receives for the command `u`.
+    pub fn amplified(&self, u: f64) -> f64 {
+        if u > 0.0 { (u * (1.0 + self.asymmetry)).min(1.0) } else { u }
+    }
+
+    /// Extra torque on the vane [N.m] at the true state: position-dependent and pressure-loaded friction.
+    pub fn torque(&self, theta: f64, omega: f64, p_a: f64, p_b: f64) -> f64 {
+        let position = self.b_pos * (1.0 + (2.0 * std::f64::consts::PI * theta / self.lambda).sin()) * (omega / OMEGA_C).tanh();
+        -position - self.c_seal * (p_a - p_b).abs() * omega
+    }
+
+    pub fn has_supply_line(&self) -> bool {
+        self.r_supply > 0.0
+    }
+
+    /// Pressure at the valve's P port: p = p_s - R*Q_S(p)*|Q_S(p)|, by bisection (the flow
+    /// rises with p, so the root is unique) between the tank and the pump.
+    pub fn port_pressure(&self, p_s: f64, p_t: f64, supply_flow: impl Fn(f64) -> f64) -> f64 {
+        let f = |p: f64| {
+            let q = supply_flow(p);
+            p - p_s + self.r_supply * q * q.abs()
+        };
+        let (mut lo, mut hi) = (p_t + 1e3, p_s);
+        if f(lo) >= 0.0 {
+            return lo;
+        }
+        for _ in 0..50 {
+            let mid = 0.5 * (lo + hi);
+            if f(mid) > 0.0 { hi = mid } else { lo = mid }
+        }
+        0.5 * (lo + hi)
+    }
+
+    /// What the chamber transducers see (before their noise) at time `t`.
+    pub fn sensed(&self, p_a: f64, p_b: f64, t: f64) -> (f64, f64) {
+        ((1.0 + self.gain_a) * p_a + self.drift_a * t, p_b + self.offset_b)
+    }
+}
