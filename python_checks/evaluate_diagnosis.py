@@ -4,6 +4,14 @@ table. Anyone can rerun it:
 
     .venv/bin/python python_checks/evaluate_diagnosis.py [--count N] [--seed S] [--out FILE]
 
+Without --family: the first version's evaluation (one library effect or none per recording,
+1 kHz, 12 s). With --family single|pair|outside|setup|none|all: the recording families of
+the "diagnosis for real rigs" issue (random magnitudes, pairs of library effects, physics
+outside the library, set-up errors, recordings without effect; both presets, several sample
+rates and durations), judged on the diagnosis JSON keys verdict, effects, closure, warnings
+and findings[].params/ci95; --quick runs a few cases per family (CI), --summary FILE writes
+the figures and each family's pass as JSON.
+
 Exit code 1 if an acceptance criterion of the diagnosis issue fails.
 """
 import argparse
@@ -13,6 +21,7 @@ import random
 import subprocess
 import sys
 import tempfile
+import time
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -122,12 +131,260 @@ def acceptance(summary):
             and s["covered"] >= 0.9 * s["detected"] and s["improved"] == s["detected"] - s["subtle"])
 
 
+# ---- Recording families of the "diagnosis for real rigs" issue (--family) ----
+
+FAMILIES = ["single", "pair", "outside", "setup", "none"]
+LIBRARY = EFFECTS[:-1]
+PRESETS = ["maestro_water", "iha_tapwater"]
+# Pairs of library effects left out because no recording can tell them apart. None is: each
+# of the six enters its own term (a torque against motion; a cross-vane flow driven by
+# p_A - p_B; a flow at null command; a dead band of the spool opening; a compliance that
+# depends on pressure; a torque in sin(theta)), so any two leave different signatures. A pair
+# enters this set only with the reason written beside it.
+EXCLUDED_PAIRS = set()
+PAIRS = [(a, b) for i, a in enumerate(LIBRARY) for b in LIBRARY[i + 1:] if frozenset((a, b)) not in EXCLUDED_PAIRS]
+OUTSIDE = ["pressure_gain", "pressure_offset", "pressure_drift", "supply_resistance", "gain_asymmetry", "dead_time",
+           "position_friction", "seal_friction"]
+SETUP = ["command_sign", "theta_sign", "swapped_chambers", "other_rig"]
+# (sample time [s], duration [s]): 1 kHz and 12 s most often, and what a data logger also gives;
+# every variant has at least 4000 samples and at most 12000 (the diagnosis time of 12 s at 1 kHz).
+VARIANTS = [(1e-3, 12.0), (1e-3, 12.0), (2e-3, 12.0), (5e-4, 6.0), (5e-3, 20.0)]
+# Families' acceptance figures of the issue.
+TARGETS = {"single": 0.95, "pair": 0.90, "outside": 0.90, "closure": 0.75, "setup": 1.0, "none": 1.0, "coverage": 0.90}
+# A closure term counts where the held-out chi-square it leaves is at most half the library's.
+CLOSURE_DROP = 0.5
+
+
+def outside_params(kind, rng):
+    """Magnitudes around `waterjoint record`'s defaults (clearly visible), names as --param."""
+    sign = rng.choice([-1.0, 1.0])
+    scale = rng.uniform(0.8, 1.6)
+    return {
+        "pressure_gain": {"gain_A": sign * 0.05 * scale},
+        "pressure_offset": {"offset_B": sign * 3e5 * scale},
+        "pressure_drift": {"drift_A": sign * 0.5e5 * scale},
+        "supply_resistance": {"R_supply": 8e14 * scale},
+        "gain_asymmetry": {"asym": sign * 0.3 * scale},
+        "dead_time": {"delay": round(0.008 * scale, 3)},
+        "position_friction": {"b_pos": 40.0 * scale, "lambda": rng.uniform(0.3, 0.6)},
+        "seal_friction": {"c_seal": 4e-5 * scale},
+    }[kind]
+
+
+def family_cases(family, seed, quick):
+    """The cases of one family, reproducible from `seed`."""
+    rng = random.Random(f"{family}-{seed}")
+    specs = []
+    if family == "single":
+        specs = [{"effects": [e]} for e in LIBRARY for _ in range(1 if quick else 3)]
+        if quick:
+            specs = rng.sample(specs, 3)
+    elif family == "pair":
+        specs = [{"effects": list(p)} for p in (rng.sample(PAIRS, 3) if quick else PAIRS)]
+    elif family == "outside":
+        kinds = rng.sample(OUTSIDE, 4) if quick else [k for k in OUTSIDE for _ in PRESETS]
+        specs = [{"physics": [k]} for k in kinds]
+    elif family == "setup":
+        specs = [{"setup": [k]} for k in (SETUP if quick else [k for k in SETUP for _ in PRESETS])]
+    elif family == "none":
+        specs = [{} for _ in range(2 if quick else 6)]
+    cases = []
+    for i, spec in enumerate(specs):
+        sample_time, duration = rng.choice(VARIANTS)
+        params = {}
+        for e in spec.get("effects", []):
+            params.update(random_params(e, rng))
+        for k in spec.get("physics", []):
+            params.update(outside_params(k, rng))
+        # Alternate the presets where a kind is run once per preset, else draw one.
+        preset = PRESETS[i % 2] if family in ("outside", "setup") and not quick else rng.choice(PRESETS)
+        cases.append({"family": family, "effects": spec.get("effects", []), "physics": spec.get("physics", []),
+                      "setup": spec.get("setup", []), "params": params, "preset": preset,
+                      "seed": seed * 1000 + FAMILIES.index(family) * 100 + i,
+                      "sample_time": sample_time, "duration": duration})
+    return cases
+
+
+def run_family_case(case, workdir):
+    """Records and diagnoses one case; a refused or failed diagnosis is kept as its error."""
+    stem = f"{case['family']}_{case['seed']}"
+    rec, truth_file, out = workdir / f"{stem}.csv", workdir / f"{stem}.truth.json", workdir / f"{stem}.json"
+    cmd = [BINARY, "record", "--preset", case["preset"], "--seed", str(case["seed"]), "--out", rec, "--truth", truth_file,
+           "--duration", repr(case["duration"]), "--sample-time", repr(case["sample_time"])]
+    for flag, ids in (("--effect", case["effects"]), ("--physics", case["physics"]), ("--setup", case["setup"])):
+        for i in ids:
+            cmd += [flag, i]
+    for k, v in case["params"].items():
+        cmd += ["--param", f"{k}={v!r}"]
+    subprocess.run(cmd, check=True, capture_output=True)
+    truth = json.loads(truth_file.read_text())
+    start = time.monotonic()
+    result = subprocess.run([BINARY, "diagnose", rec, "--preset", case["preset"], "--json", out], capture_output=True, text=True)
+    seconds = time.monotonic() - start
+    if result.returncode != 0:
+        return case, truth, {"error": f"exit {result.returncode}: {result.stderr.strip()[:160]}"}, {}, seconds
+    diagnosis = json.loads(out.read_text())
+    data = np.genfromtxt(rec, delimiter=",", names=True)
+    split = data["time"][0] + (data["time"][-1] - data["time"][0]) * 2.0 / 3.0
+    held = data[data["time"] >= split]
+    floor = {s: diagnosis["noise"][s] / np.std(held[s]) for s in diagnosis.get("noise", {}) if s in held.dtype.names}
+    return case, truth, diagnosis, floor, seconds
+
+
+def named(verdict):
+    """The library ids a verdict names, in any order ("a+b" and "b+a" alike)."""
+    return frozenset() if verdict in ("none", "unexplained") or not verdict else frozenset(verdict.split("+"))
+
+
+def finding_of(diagnosis, effect):
+    """The finding that carries `effect`'s parameters (its own, or a combination's that holds it)."""
+    for f in diagnosis.get("findings", []):
+        if f.get("effect") == effect:
+            return f
+    return next((f for f in diagnosis.get("findings", []) if effect in str(f.get("effect", "")).split("+")), None)
+
+
+def covered(case, truth, diagnosis):
+    """True parameters of each named, true effect inside its 95 % interval: (inside, total)."""
+    inside = total = 0
+    for effect in named(truth["effect"]) & named(diagnosis.get("verdict", "")):
+        f = finding_of(diagnosis, effect)
+        for name in random_params(effect, random.Random(0)):
+            total += 1
+            value = truth["effect_params"][name]
+            lo_hi = (f or {}).get("ci95", {}).get(name)
+            inside += bool(lo_hi and lo_hi[0] <= value <= lo_hi[1])
+    return inside, total
+
+
+def chi2_proxy(nrmse, floor):
+    """Held-out chi-square per value from the NRMSE of the signals: sum of (NRMSE / noise NRMSE)^2."""
+    return sum((v / floor[s]) ** 2 for s, v in nrmse.items() if s in floor and floor[s] > 0)
+
+
+def judge(case, truth, d, floor):
+    """What the family's acceptance asks of one case."""
+    verdict = d.get("verdict", "error")
+    family = case["family"]
+    r = {"verdict": verdict, "right": False, "warned": bool(d.get("warnings")), "closure": None, "inside": (0, 0)}
+    if "error" in d:
+        r["verdict"] = "error"
+        return r
+    if family in ("single", "pair"):
+        r["right"] = verdict not in ("none", "unexplained") and named(verdict) == named(truth["effect"])
+        r["inside"] = covered(case, truth, d)
+    elif family == "outside":
+        r["right"] = verdict == "unexplained"
+        c = d.get("closure")
+        if c:
+            before, after = chi2_proxy(c["heldout_nrmse_before"], floor), chi2_proxy(c["heldout_nrmse_after"], floor)
+            r["closure"] = before > 0 and after <= CLOSURE_DROP * before
+        else:
+            r["closure"] = False
+    elif family == "setup":
+        r["right"] = verdict == "unexplained" and r["warned"]
+    else:
+        r["right"] = verdict == "none"
+    return r
+
+
+def family_summary(results):
+    """Per family: cases, right, and the family's own figures."""
+    out = {}
+    for family in FAMILIES:
+        rs = [r for c, _, _, r, _ in results if c["family"] == family]
+        if not rs:
+            continue
+        n = len(rs)
+        s = {"cases": n, "right": sum(r["right"] for r in rs), "errors": sum(r["verdict"] == "error" for r in rs)}
+        if family in ("single", "pair"):
+            s["inside"] = sum(r["inside"][0] for r in rs)
+            s["params"] = sum(r["inside"][1] for r in rs)
+        if family == "outside":
+            s["misattributed"] = sum(bool(named(r["verdict"])) for r in rs)
+            s["closure"] = sum(bool(r["closure"]) for r in rs)
+        if family == "setup":
+            s["library_verdict"] = sum(bool(named(r["verdict"])) for r in rs)
+            s["warned"] = sum(r["warned"] for r in rs)
+        target = TARGETS[family]
+        passes = s["right"] >= target * n
+        if family == "outside":
+            passes = passes and s["closure"] >= TARGETS["closure"] * n
+        s["pass"] = passes
+        out[family] = s
+    named_params = sum(s.get("params", 0) for s in out.values())
+    if named_params:
+        inside = sum(s.get("inside", 0) for s in out.values())
+        out["coverage"] = {"inside": inside, "params": named_params, "pass": inside >= TARGETS["coverage"] * named_params}
+    return out
+
+
+def family_table(results, summary):
+    pct = lambda a, b: f"{100.0 * a / b:.0f} %" if b else "n/a"
+    lines = ["| family | seed | preset | sample time, duration | truth | verdict | warnings | closure chi2 <= 50 % | params in 95 % CI | diagnose [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for case, truth, d, r, seconds in results:
+        what = truth["effect"] + (f" ({truth['note']})" if truth["note"] else "")
+        if truth.get("recorded_preset"):
+            what += f" [recorded on {truth['recorded_preset']}]"
+        verdict = d.get("error", r["verdict"]) + ("" if r["right"] else " (WRONG)")
+        mark = lambda x: "n/a" if x is None else ("yes" if x else "NO")
+        inside = f"{r['inside'][0]}/{r['inside'][1]}" if r["inside"][1] else "-"
+        lines.append(f"| {case['family']} | {case['seed']} | {case['preset']} | {1e3 * case['sample_time']:g} ms, {case['duration']:g} s "
+                     f"| {what} | {verdict} | {len(d.get('warnings', []))} | {mark(r['closure'])} | {inside} | {seconds:.1f} |")
+    lines.append("")
+    lines.append("| family | cases | right | figures | target | pass |")
+    lines.append("|---|---|---|---|---|---|")
+    for family, s in summary.items():
+        if family == "coverage":
+            lines.append(f"| parameters (single, pair) | {s['params']} | {s['inside']} | {pct(s['inside'], s['params'])} inside the 95 % interval "
+                         f"| >= {TARGETS['coverage']:.0%} | {'yes' if s['pass'] else 'NO'} |")
+            continue
+        n = s["cases"]
+        figures = {"single": f"{pct(s['right'], n)} right",
+                   "pair": f"{pct(s['right'], n)} with both named (exactly)",
+                   "outside": f"{pct(s['right'], n)} unexplained, {s.get('misattributed', 0)} misattributed; "
+                              f"closure halves the held-out chi2 in {pct(s.get('closure', 0), n)}",
+                   "setup": f"{pct(s['right'], n)} caught (warning and unexplained), {s.get('library_verdict', 0)} library verdicts, "
+                            f"{s.get('warned', 0)} warned",
+                   "none": f"{pct(s['right'], n)} none"}[family]
+        target = f">= {TARGETS[family]:.0%}" + (f", closure >= {TARGETS['closure']:.0%}" if family == "outside" else "")
+        errors = f"; {s['errors']} refused or failed" if s["errors"] else ""
+        lines.append(f"| {family} | {n} | {s['right']} | {figures}{errors} | {target} | {'yes' if s['pass'] else 'NO'} |")
+    return "\n".join(lines)
+
+
+def families_main(chosen, seed, quick, out, summary_file):
+    cases = [c for f in chosen for c in family_cases(f, seed, quick)]
+    results = []
+    with tempfile.TemporaryDirectory() as tmp, ThreadPoolExecutor(max_workers=2) as pool:
+        for case, truth, d, floor, seconds in pool.map(lambda c: run_family_case(c, pathlib.Path(tmp)), cases):
+            results.append((case, truth, d, judge(case, truth, d, floor), seconds))
+    summary = family_summary(results)
+    slowest = max((r[4] for r in results), default=0.0)
+    text = family_table(results, summary) + f"\n\n- slowest diagnosis: {slowest:.1f} s (two cases at a time on this machine)"
+    print(text)
+    if out:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(text + "\n")
+    if summary_file:
+        summary_file.parent.mkdir(parents=True, exist_ok=True)
+        summary_file.write_text(json.dumps(summary, indent=1) + "\n")
+    return 0 if all(s["pass"] for s in summary.values()) else 1
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--count", type=int, default=42)
     parser.add_argument("--seed", type=int, default=7)
     parser.add_argument("--out", type=pathlib.Path)
+    parser.add_argument("--family", choices=list(FAMILIES) + ["all"])
+    parser.add_argument("--quick", action="store_true", help="a few cases per family (with --family)")
+    parser.add_argument("--summary", type=pathlib.Path, help="figures and pass of each family as JSON (with --family)")
     args = parser.parse_args()
+    if args.family:
+        chosen = list(FAMILIES) if args.family == "all" else [args.family]
+        return families_main(chosen, args.seed, args.quick, args.out, args.summary)
     rows, summary = evaluate(args.count, args.seed)
     text = table(rows, summary)
     print(text)

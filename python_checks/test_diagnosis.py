@@ -2,6 +2,7 @@
 acceptance run on generated recordings, and bad recordings."""
 import json
 import subprocess
+import warnings
 
 import pytest
 
@@ -40,6 +41,31 @@ def test_generated_recordings_meet_the_acceptance(tmp_path):
                              "--count", "42", "--seed", "7", "--out", out], capture_output=True, text=True)
     print(result.stdout)
     assert result.returncode == 0, result.stdout + result.stderr
+
+
+# Families of `evaluate_diagnosis.py --family` whose acceptance fails CI. The diagnosis that must
+# pass them is being rebuilt (issue "Diagnosis for real rigs"): until a family is listed here its
+# figures are printed and a failure is only a warning. Flip a family on by adding its name
+# ("single", "pair", "outside", "setup", "none", or "coverage" for the parameter intervals).
+FAMILIES_GATED = set()
+
+
+def test_recording_families_are_reported(tmp_path):
+    """A few cases of every family (--quick); the gated families must meet the issue's acceptance."""
+    summary_file = tmp_path / "families.json"
+    result = subprocess.run([ROOT / ".venv" / "bin" / "python", ROOT / "python_checks" / "evaluate_diagnosis.py",
+                             "--family", "all", "--quick", "--summary", summary_file,
+                             "--out", ROOT / "out" / "diagnosis_families_quick.md"], capture_output=True, text=True)
+    print(result.stdout)
+    assert summary_file.exists(), result.stdout + result.stderr
+    summary = json.loads(summary_file.read_text())
+    assert set(summary) >= {"single", "pair", "outside", "setup", "none"}, summary
+    failing = sorted(f for f, s in summary.items() if not s["pass"])
+    assert (result.returncode != 0) == bool(failing), (result.returncode, failing)
+    gated = [f for f in failing if f in FAMILIES_GATED]
+    assert not gated, f"gated families fail their acceptance: {gated}\n{result.stdout}"
+    if failing:
+        warnings.warn(f"recording families below the issue's acceptance (not gated yet): {', '.join(failing)}")
 
 
 @pytest.mark.parametrize("content,expected", [

@@ -238,3 +238,42 @@ impl RigPhysics {
         ((1.0 + self.gain_a) * p_a + self.drift_a * t, p_b + self.offset_b)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn with(kind: Physics, values: Vec<f64>) -> RigPhysics {
+        RigPhysics::new(&[(kind, values)], 1e-3).unwrap()
+    }
+
+    #[test]
+    fn neutral_without_physics() {
+        let r = RigPhysics::new(&[], 1e-3).unwrap();
+        assert_eq!((r.amplified(0.4), r.amplified(-0.4), r.delay_ticks()), (0.4, -0.4, 0));
+        assert_eq!(r.torque(0.3, 0.5, 100e5, 20e5), 0.0);
+        assert_eq!(r.sensed(80e5, 30e5, 5.0), (80e5, 30e5));
+        assert!(!r.has_supply_line());
+    }
+
+    #[test]
+    fn each_kind_acts_as_its_note_says() {
+        assert_eq!(with(Physics::GainAsymmetry, vec![0.3]).amplified(0.5), 0.65);
+        assert_eq!(with(Physics::GainAsymmetry, vec![0.3]).amplified(-0.5), -0.5);
+        assert_eq!(with(Physics::DeadTime, vec![0.008]).delay_ticks(), 8);
+        // Friction opposes motion; the seal's grows with |p_A - p_B|.
+        let seal = with(Physics::SealFriction, vec![4e-5]);
+        assert_eq!(seal.torque(0.0, 0.5, 60e5, 10e5), -4e-5 * 50e5 * 0.5);
+        assert_eq!(seal.torque(0.0, 0.5, 10e5, 60e5), seal.torque(0.0, 0.5, 60e5, 10e5));
+        let position = with(Physics::PositionFriction, vec![40.0, 0.4]);
+        assert!(position.torque(0.1, 0.5, 0.0, 0.0) < -70.0 && position.torque(0.1, -0.5, 0.0, 0.0) > 70.0);
+        assert!(position.torque(0.3, 0.5, 0.0, 0.0).abs() < 1e-9, "no friction at the ripple's trough");
+        // The port pressure solves p = p_s - R q(p) |q(p)|, here with q rising as sqrt(p - 50 bar).
+        let line = with(Physics::SupplyResistance, vec![8e14]);
+        let q = |p: f64| 2e-5 * ((p - 50e5).max(0.0) / 1e5).sqrt();
+        let port = line.port_pressure(150e5, 1e5, q);
+        assert!((port - (150e5 - 8e14 * q(port) * q(port))).abs() < 1.0, "{port}");
+        assert!(port < 140e5);
+        assert!(RigPhysics::new(&[(Physics::PositionFriction, vec![40.0])], 1e-3).is_err());
+    }
+}
