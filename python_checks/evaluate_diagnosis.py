@@ -297,6 +297,9 @@ def family_summary(results):
             continue
         n = len(rs)
         s = {"cases": n, "right": sum(r["right"] for r in rs), "errors": sum(r["verdict"] == "error" for r in rs)}
+        # A recorder slower than the 1 kHz controller misses commands between its samples: apart.
+        slow = [r for c, _, _, r, _ in results if c["family"] == family and c["sample_time"] > 1e-3]
+        s["slow_cases"], s["slow_right"] = len(slow), sum(r["right"] for r in slow)
         if family in ("single", "pair"):
             s["inside"] = sum(r["inside"][0] for r in rs)
             s["params"] = sum(r["inside"][1] for r in rs)
@@ -350,6 +353,8 @@ def family_table(results, summary):
                    "none": f"{pct(s['right'], n)} none"}[family]
         target = f">= {TARGETS[family]:.0%}" + (f", closure >= {TARGETS['closure']:.0%}" if family == "outside" else "")
         errors = f"; {s['errors']} refused or failed" if s["errors"] else ""
+        fast = n - s["slow_cases"]
+        errors += f"; sampled at 0.5-1 ms {s['right'] - s['slow_right']}/{fast}, at 2-5 ms {s['slow_right']}/{s['slow_cases']}"
         lines.append(f"| {family} | {n} | {s['right']} | {figures}{errors} | {target} | {'yes' if s['pass'] else 'NO'} |")
     return "\n".join(lines)
 

@@ -284,11 +284,8 @@ fn rig_scenario(a: &RecordArgs) -> Result<crate::diagnose::rig::generator::Scena
     use crate::diagnose::rig::generator::{Physics, Scenario, SetupError};
     let mut effects = vec![];
     for id in a.effects.iter().filter(|id| *id != "none") {
-        match effect_by_id(id, &Effect::ALL, |e| e.id()) {
-            Ok(Some(e)) => effects.push((e, e.typical())),
-            Ok(None) => unreachable!("none filtered out"),
-            Err(known) => return Err(format!("unknown effect '{id}'; known: {known}")),
-        }
+        let effect = effect_by_id(id, &Effect::ALL, |e| e.id()).map_err(|known| format!("unknown effect '{id}'; known: {known}"))?;
+        effects.extend(effect.map(|e| (e, e.typical())));
     }
     let mut physics = vec![];
     for id in &a.physics {

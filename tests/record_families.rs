@@ -187,3 +187,45 @@ fn bad_scenarios_are_refused_with_the_reason() {
     assert!(record_preset("maestro_water", &rate).unwrap_err().contains("sample time"));
     assert!(record_preset("no_rig", &Scenario::clean(SEED, DURATION)).unwrap_err().contains("unknown preset"));
 }
+
+fn waterjoint(args: &[&str]) -> (i32, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_waterjoint")).args(args).output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+/// The command line: every flag repeatable, `--param` found by name among all that is given,
+/// the truth file with the verdict a diagnosis should give; bad flags refused (exit 2) with the reason.
+#[test]
+fn the_command_line_records_families_and_refuses_what_it_cannot() {
+    let dir = tempfile::tempdir().unwrap();
+    let (out, truth) = (dir.path().join("r.csv"), dir.path().join("t.json"));
+    let (o, t) = (out.to_str().unwrap(), truth.to_str().unwrap());
+    let (code, text) = waterjoint(&[
+        "record", "--effect", "valve_offset", "--effect", "gravity_load", "--param", "dM_x=150", "--physics", "seal_friction",
+        "--param", "c_seal=2e-5", "--setup", "theta_sign", "--duration", "2", "--sample-time", "0.002", "--out", o, "--truth", t,
+    ]);
+    assert_eq!(code, 0, "{text}");
+    let written: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&truth).unwrap()).unwrap();
+    assert_eq!(written["effect"], "unexplained");
+    assert_eq!(written["effect_params"]["dM_x"], 150.0);
+    assert_eq!(written["effect_params"]["u0"], 0.03, "typical magnitude where no --param");
+    assert_eq!(written["physics_params"]["c_seal"], 2e-5);
+    assert!(written["note"].as_str().unwrap().contains("seal friction") && written["note"].as_str().unwrap().contains("theta column"));
+    assert_eq!(written["sample_time"], 0.002);
+    assert_eq!(std::fs::read_to_string(&out).unwrap().lines().count(), 1 + 1001);
+    for (args, expected) in [
+        (vec!["--physics", "magic"], "unknown physics 'magic'; known: pressure_gain"),
+        (vec!["--setup", "upside_down"], "unknown set-up error 'upside_down'; known: command_sign"),
+        (vec!["--effect", "valve_offset", "--param", "gain_A=0.1"], "--param 'gain_A=0.1': the effects and physics given take u0"),
+        (vec!["--param", "u0=0.1"], "nothing given takes parameters"),
+        (vec!["--sample-time", "0.0001"], "--sample-time 1e-4: must be between 5e-4 and 0.01 s"),
+        (vec!["--physics", "pressure_gain", "--physics", "pressure_gain"], "pressure_gain is given twice"),
+        (vec!["--preset", "cea_pressure_valve", "--setup", "theta_sign"], "takes one --effect"),
+    ] {
+        let mut full = vec!["record", "--duration", "1", "--out", o];
+        full.extend(args);
+        let (code, text) = waterjoint(&full);
+        assert_eq!(code, 2, "{full:?}: {text}");
+        assert!(text.contains(expected), "{full:?}: expected '{expected}' in {text}");
+    }
+}

@@ -112,9 +112,10 @@ pub fn record_preset(preset: &str, scenario: &Scenario) -> Result<(Table, RigTru
     } else {
         preset
     };
-    let (Some((_, _)), Some((base, _))) = (FlowRotary::preset(preset), FlowRotary::preset(recorded)) else {
+    if FlowRotary::preset(preset).is_none() {
         return Err(format!("unknown preset '{preset}'; known presets: {}", PRESETS.join(", ")));
-    };
+    }
+    let (base, _) = FlowRotary::preset(recorded).expect("a preset of PRESETS");
     let (table, mut truth) = record_rig(&base, scenario)?;
     truth.preset = Some(preset.to_string());
     truth.recorded_preset = (recorded != preset).then(|| recorded.to_string());
