@@ -266,12 +266,17 @@ def judge(case, truth, d, floor):
     """What the family's acceptance asks of one case."""
     verdict = d.get("verdict", "error")
     family = case["family"]
-    r = {"verdict": verdict, "right": False, "warned": bool(d.get("warnings")), "closure": None, "inside": (0, 0)}
+    r = {"verdict": verdict, "right": False, "warned": bool(d.get("warnings")), "closure": None, "inside": (0, 0), "remaining": None}
     if "error" in d:
         r["verdict"] = "error"
         return r
+    remaining = [v for v in (d.get("remaining") or {}).values() if isinstance(v, (int, float))]
+    r["remaining"] = max(remaining) if remaining else None
     if family in ("single", "pair"):
         r["right"] = verdict not in ("none", "unexplained") and named(verdict) == named(truth["effect"])
+        # Where the JSON lists the final model's effects, they are the verdict's.
+        if "effects" in d and frozenset(d["effects"] or []) != named(verdict):
+            r["right"], r["verdict"] = False, f"{verdict} (effects {'+'.join(d['effects'] or []) or '[]'})"
         r["inside"] = covered(case, truth, d)
     elif family == "outside":
         r["right"] = verdict == "unexplained"
@@ -324,8 +329,8 @@ def family_summary(results):
 
 def family_table(results, summary):
     pct = lambda a, b: f"{100.0 * a / b:.0f} %" if b else "n/a"
-    lines = ["| family | seed | preset | sample time, duration | truth | verdict | warnings | closure chi2 <= 50 % | params in 95 % CI | diagnose [s] |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| family | seed | preset | sample time, duration | truth | verdict | warnings | remaining chi2 (worst signal) | closure chi2 <= 50 % | params in 95 % CI | diagnose [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for case, truth, d, r, seconds in results:
         what = truth["effect"] + (f" ({truth['note']})" if truth["note"] else "")
         if truth.get("recorded_preset"):
@@ -333,8 +338,9 @@ def family_table(results, summary):
         verdict = d.get("error", r["verdict"]) + ("" if r["right"] else " (WRONG)")
         mark = lambda x: "n/a" if x is None else ("yes" if x else "NO")
         inside = f"{r['inside'][0]}/{r['inside'][1]}" if r["inside"][1] else "-"
+        remaining = "-" if r["remaining"] is None else f"{r['remaining']:.3g}"
         lines.append(f"| {case['family']} | {case['seed']} | {case['preset']} | {1e3 * case['sample_time']:g} ms, {case['duration']:g} s "
-                     f"| {what} | {verdict} | {len(d.get('warnings', []))} | {mark(r['closure'])} | {inside} | {seconds:.1f} |")
+                     f"| {what} | {verdict} | {len(d.get('warnings', []))} | {remaining} | {mark(r['closure'])} | {inside} | {seconds:.1f} |")
     lines.append("")
     lines.append("| family | cases | right | figures | target | pass |")
     lines.append("|---|---|---|---|---|---|")

@@ -68,6 +68,35 @@ def test_recording_families_are_reported(tmp_path):
         warnings.warn(f"recording families below the issue's acceptance (not gated yet): {', '.join(failing)}")
 
 
+def test_the_families_evaluation_judges_by_the_issue():
+    """The judging of evaluate_diagnosis.py on hand-made diagnoses: "a+b" in any order, the
+    final model's effects, parameters inside the interval, the closure's held-out drop."""
+    import evaluate_diagnosis as e
+    case = {"family": "pair", "sample_time": 1e-3}
+    truth = {"effect": "valve_offset+gravity_load", "effect_params": {"u0": 0.02, "dM_x": 200.0}}
+    found = [{"effect": "gravity_load", "params": {"dM_x": 201.0}, "ci95": {"dM_x": [190.0, 210.0]}},
+             {"effect": "valve_offset", "params": {"u0": 0.025}, "ci95": {"u0": [0.021, 0.03]}}]
+    d = {"verdict": "gravity_load+valve_offset", "effects": ["gravity_load", "valve_offset"], "findings": found}
+    assert e.judge(case, truth, d, {})["right"]
+    assert e.judge(case, truth, d, {})["inside"] == (1, 2)
+    assert not e.judge(case, truth, dict(d, effects=["gravity_load"]), {})["right"]
+    assert not e.judge(case, truth, dict(d, verdict="gravity_load"), {})["right"]
+    assert not e.judge(case, truth, dict(d, verdict="unexplained"), {})["right"]
+    outside = {"family": "outside", "sample_time": 1e-3}
+    closure = {"heldout_nrmse_before": {"p_A": 0.4, "theta": 0.1}, "heldout_nrmse_after": {"p_A": 0.1, "theta": 0.09}}
+    floor = {"p_A": 0.05, "theta": 0.05}
+    judged = e.judge(outside, {"effect": "unexplained"}, {"verdict": "unexplained", "closure": closure}, floor)
+    assert judged["right"] and judged["closure"]
+    weak = dict(closure, heldout_nrmse_after={"p_A": 0.35, "theta": 0.1})
+    assert not e.judge(outside, {"effect": "unexplained"}, {"verdict": "unexplained", "closure": weak}, floor)["closure"]
+    assert not e.judge(outside, {"effect": "unexplained"}, {"verdict": "coulomb_friction", "closure": None}, floor)["right"]
+    setup = {"family": "setup", "sample_time": 1e-3}
+    assert e.judge(setup, {}, {"verdict": "unexplained", "warnings": ["theta sign?"]}, {})["right"]
+    assert not e.judge(setup, {}, {"verdict": "unexplained", "warnings": []}, {})["right"]
+    assert not e.judge(setup, {}, {"verdict": "gravity_load", "warnings": ["J at its bound"]}, {})["right"]
+    assert not e.judge(setup, {}, {"error": "exit 2: refused"}, {})["right"]
+
+
 @pytest.mark.parametrize("content,expected", [
     ("time,u\n" + "".join(f"{k/1000},0\n" for k in range(2000)), "missing required column 'theta'"),
     ("time,u,theta,p_A\n" + "".join(f"{k/1000},0,0,106\n" for k in range(2000)), "looks like bar"),
