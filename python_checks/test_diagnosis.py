@@ -2,6 +2,7 @@
 acceptance run on generated recordings, and bad recordings."""
 import json
 import subprocess
+import warnings
 
 import pytest
 
@@ -69,6 +70,60 @@ def test_generated_recordings_meet_the_acceptance(tmp_path):
                              "--count", "42", "--seed", "7", "--out", out], capture_output=True, text=True)
     print(result.stdout)
     assert result.returncode == 0, result.stdout + result.stderr
+
+
+# Families of `evaluate_diagnosis.py --family` whose acceptance fails CI. The diagnosis that must
+# pass them is being rebuilt (issue "Diagnosis for real rigs"): until a family is listed here its
+# figures are printed and a failure is only a warning. Flip a family on by adding its name
+# ("single", "pair", "outside", "setup", "none", or "coverage" for the parameter intervals).
+FAMILIES_GATED = set()
+
+
+def test_recording_families_are_reported(tmp_path):
+    """A few cases of every family (--quick); the gated families must meet the issue's acceptance."""
+    summary_file = tmp_path / "families.json"
+    result = subprocess.run([ROOT / ".venv" / "bin" / "python", ROOT / "python_checks" / "evaluate_diagnosis.py",
+                             "--family", "all", "--quick", "--summary", summary_file,
+                             "--out", ROOT / "out" / "diagnosis_families_quick.md"], capture_output=True, text=True)
+    print(result.stdout)
+    assert summary_file.exists(), result.stdout + result.stderr
+    summary = json.loads(summary_file.read_text())
+    assert set(summary) >= {"single", "pair", "outside", "setup", "none"}, summary
+    failing = sorted(f for f, s in summary.items() if not s["pass"])
+    assert (result.returncode != 0) == bool(failing), (result.returncode, failing)
+    gated = [f for f in failing if f in FAMILIES_GATED]
+    assert not gated, f"gated families fail their acceptance: {gated}\n{result.stdout}"
+    if failing:
+        warnings.warn(f"recording families below the issue's acceptance (not gated yet): {', '.join(failing)}")
+
+
+def test_the_families_evaluation_judges_by_the_issue():
+    """The judging of evaluate_diagnosis.py on hand-made diagnoses: "a+b" in any order, the
+    final model's effects, parameters inside the interval, the closure's held-out drop."""
+    import evaluate_diagnosis as e
+    case = {"family": "pair", "sample_time": 1e-3}
+    truth = {"effect": "valve_offset+gravity_load", "effect_params": {"u0": 0.02, "dM_x": 200.0}}
+    found = [{"effect": "gravity_load", "params": {"dM_x": 201.0}, "ci95": {"dM_x": [190.0, 210.0]}},
+             {"effect": "valve_offset", "params": {"u0": 0.025}, "ci95": {"u0": [0.021, 0.03]}}]
+    d = {"verdict": "gravity_load+valve_offset", "effects": ["gravity_load", "valve_offset"], "findings": found}
+    assert e.judge(case, truth, d, {})["right"]
+    assert e.judge(case, truth, d, {})["inside"] == (1, 2)
+    assert not e.judge(case, truth, dict(d, effects=["gravity_load"]), {})["right"]
+    assert not e.judge(case, truth, dict(d, verdict="gravity_load"), {})["right"]
+    assert not e.judge(case, truth, dict(d, verdict="unexplained"), {})["right"]
+    outside = {"family": "outside", "sample_time": 1e-3}
+    closure = {"heldout_nrmse_before": {"p_A": 0.4, "theta": 0.1}, "heldout_nrmse_after": {"p_A": 0.1, "theta": 0.09}}
+    floor = {"p_A": 0.05, "theta": 0.05}
+    judged = e.judge(outside, {"effect": "unexplained"}, {"verdict": "unexplained", "closure": closure}, floor)
+    assert judged["right"] and judged["closure"]
+    weak = dict(closure, heldout_nrmse_after={"p_A": 0.35, "theta": 0.1})
+    assert not e.judge(outside, {"effect": "unexplained"}, {"verdict": "unexplained", "closure": weak}, floor)["closure"]
+    assert not e.judge(outside, {"effect": "unexplained"}, {"verdict": "coulomb_friction", "closure": None}, floor)["right"]
+    setup = {"family": "setup", "sample_time": 1e-3}
+    assert e.judge(setup, {}, {"verdict": "unexplained", "warnings": ["theta sign?"]}, {})["right"]
+    assert not e.judge(setup, {}, {"verdict": "unexplained", "warnings": []}, {})["right"]
+    assert not e.judge(setup, {}, {"verdict": "gravity_load", "warnings": ["J at its bound"]}, {})["right"]
+    assert not e.judge(setup, {}, {"error": "exit 2: refused"}, {})["right"]
 
 
 @pytest.mark.parametrize("content,expected", [
