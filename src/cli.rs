@@ -104,7 +104,7 @@ enum Command {
         truth: Option<PathBuf>,
         #[arg(long, default_value_t = 12.0, allow_negative_numbers = true)]
         duration: f64,
-        /// The recorder's sample time in seconds (0.0005 to 0.01; the controller runs at 1 kHz).
+        /// The recorder's sample time in seconds (0.0005 to 0.01; the controller runs at 1 kHz, or at the recorder's rate if slower).
         #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
         sample_time: f64,
     },

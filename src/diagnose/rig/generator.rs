@@ -41,7 +41,7 @@ pub struct Scenario {
     pub setup: Vec<SetupError>,
     pub seed: u64,
     pub duration: f64,
-    /// The recorder's sample time [s]; the controller runs at 1 kHz regardless.
+    /// The recorder's sample time [s]; the controller runs at 1 kHz, or at the recorder's rate if slower.
     pub sample_time: f64,
 }
 
@@ -145,7 +145,7 @@ fn check_scenario(s: &Scenario) -> Result<(), String> {
 /// nothing but the columns it claims to.
 pub fn record_rig(base: &Params, scenario: &Scenario) -> Result<(Table, RigTruth), String> {
     check_scenario(scenario)?;
-    let physics = RigPhysics::new(&scenario.physics, SAMPLE_TIME)?;
+    let physics = RigPhysics::new(&scenario.physics, SAMPLE_TIME.max(scenario.sample_time))?;
     let mut rng = ChaCha8Rng::seed_from_u64(scenario.seed);
     let mut params = base.clone();
     let [j, beta] = model::nuisance(base);
@@ -190,10 +190,14 @@ pub fn record_rig(base: &Params, scenario: &Scenario) -> Result<(Table, RigTruth
     let transducer = Normal::new(0.0, PRESSURE_NOISE).expect("valid sigma");
     let columns = ["time", "u", "theta", "p_A", "p_B", "p_S", "p_T"];
     let setup = |s: SetupError| scenario.setup.contains(&s);
-    // Instants in whole nanoseconds, so controller ticks and samples meet exactly.
-    let tick_ns = (SAMPLE_TIME * 1e9).round() as u64;
+    // Instants in whole nanoseconds, so controller ticks and samples meet exactly. A recorder
+    // slower than 1 kHz runs with a controller of its own rate: every command applied is then
+    // in the recording, as on a rig whose logger records the controller's output.
+    let reference_ns = (SAMPLE_TIME * 1e9).round() as u64;
     let sample_ns = (scenario.sample_time * 1e9).round() as u64;
-    let end_ns = (reference.len() as u64 - 1) * tick_ns;
+    let tick_ns = reference_ns.max(sample_ns);
+    let control_period = tick_ns as f64 * 1e-9;
+    let end_ns = (reference.len() as u64 - 1) * reference_ns;
     let mut table = Table { columns: columns.iter().map(|c| c.to_string()).collect(), rows: Vec::with_capacity((end_ns / sample_ns) as usize + 1) };
     let mut previous_theta: Option<f64> = None;
     let mut pending: VecDeque<f64> = std::iter::repeat_n(0.0, physics.delay_ticks()).collect();
@@ -204,7 +208,8 @@ pub fn record_rig(base: &Params, scenario: &Scenario) -> Result<(Table, RigTruth
         let now_ns = (tick * tick_ns).min(sample * sample_ns);
         let (is_tick, is_sample) = (tick * tick_ns == now_ns, sample * sample_ns == now_ns && now_ns <= end_ns);
         // Times as k * step, the recorded column exactly as a logger of that rate writes it.
-        let t = if is_sample { sample as f64 * scenario.sample_time } else { tick as f64 * SAMPLE_TIME };
+        let t = if is_sample { sample as f64 * scenario.sample_time } else { tick as f64 * control_period };
+        let target = reference[(now_ns / reference_ns) as usize];
         joint.advance_to(t).map_err(|e| format!("rig simulation failed: {e}"))?;
         let theta_m = quantise(joint.signal(theta_i) + resolver.sample(&mut rng), RESOLVER_QUANTUM);
         if is_sample {
@@ -213,7 +218,7 @@ pub fn record_rig(base: &Params, scenario: &Scenario) -> Result<(Table, RigTruth
             let (p_a, p_b) = (pressure(sensed_a), pressure(sensed_b));
             let (p_s, p_t) = (pressure(supply.p_s), pressure(supply.p_t));
             if is_tick {
-                u = controller(reference[tick as usize], theta_m, &mut previous_theta);
+                u = controller(target, theta_m, &mut previous_theta, control_period);
             }
             let (p_a, p_b) = if setup(SetupError::SwappedChambers) { (p_b, p_a) } else { (p_a, p_b) };
             let u_column = if setup(SetupError::CommandSign) { -u } else { u };
@@ -221,7 +226,7 @@ pub fn record_rig(base: &Params, scenario: &Scenario) -> Result<(Table, RigTruth
             table.rows.push(vec![t, u_column, theta_column, p_a, p_b, p_s, p_t]);
             sample += 1;
         } else if is_tick {
-            u = controller(reference[tick as usize], theta_m, &mut previous_theta);
+            u = controller(target, theta_m, &mut previous_theta, control_period);
         }
         if is_tick {
             pending.push_back(physics.amplified(u));
@@ -238,9 +243,9 @@ pub fn record_rig(base: &Params, scenario: &Scenario) -> Result<(Table, RigTruth
     Ok((table, truth))
 }
 
-/// The rig's position controller at 1 kHz on the measured angle.
-fn controller(reference: f64, theta_m: f64, previous_theta: &mut Option<f64>) -> f64 {
-    let rate = previous_theta.map_or(0.0, |prev| (theta_m - prev) / SAMPLE_TIME);
+/// The rig's position controller on the measured angle, run every `period` s (1 ms on the rig).
+fn controller(reference: f64, theta_m: f64, previous_theta: &mut Option<f64>, period: f64) -> f64 {
+    let rate = previous_theta.map_or(0.0, |prev| (theta_m - prev) / period);
     *previous_theta = Some(theta_m);
     (3.0 * (reference - theta_m) - 0.08 * rate).clamp(-1.0, 1.0)
 }
