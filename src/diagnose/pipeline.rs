@@ -386,6 +386,10 @@ fn fit_all<B: Bench>(bench: &B, models: &[Vec<B::Effect>], known: Option<&Fitted
 struct Judged {
     evidence: Evidence,
     worse: Vec<String>,
+    /// Significant and its interval leaves out "no effect": enough to join the model in the
+    /// forward search, where a signal may still get worse until the effect beside it joins.
+    promising: bool,
+    /// Promising and no signal worse: what each effect of the final model must be.
     accepted: bool,
 }
 
@@ -402,7 +406,8 @@ fn judge<B: Bench>(bench: &B, bigger: &Fitted<B::Effect>, smaller: &Fitted<B::Ef
     let n = bench.nuisance_names().len();
     let frees_nuisance = bench.nuisance_at_bound(smaller.nuisance(n)) && !bench.nuisance_at_bound(bigger.nuisance(n)) && explains::<B>(&bigger.tested);
     let significant = evidence.significant || (frees_nuisance && evidence.delta_bic < B::RULE.max_delta_bic);
-    Judged { accepted: significant && worse.is_empty() && excludes, evidence, worse }
+    let promising = significant && excludes;
+    Judged { accepted: promising && worse.is_empty(), promising, evidence, worse }
 }
 
 /// The misfit factor over a set of models: the best fitted chi-square per value among them.
@@ -456,8 +461,10 @@ pub fn run<B: Bench>(bench: &B) -> Result<Outcome<B::Effect>, String> {
     candidates.sort_by(|a, b| B::RULE.rank_key(&a.evidence).total_cmp(&B::RULE.rank_key(&b.evidence)));
 
     // Forward selection: at each step the extension that lowers the held-out chi-square most
-    // among those the evidence accepts. An effect that does harm alone may be needed next to
-    // another (a valve offset beside a leakage), so every candidate is tried at every step.
+    // among the promising ones. An effect that does harm alone may be needed next to another
+    // (a valve offset beside a leakage), so every candidate is tried at every step; a gravity
+    // load without the valve offset beside it may still worsen theta, so the forward steps
+    // do not ask that no signal gets worse: the backward check asks it of the final model.
     let mut steps = vec![Step { model: "baseline".into(), heldout_chi2_per_value: baseline.tested.chi2().per_value()[1], kept: true, note: String::new() }];
     let pool: Vec<B::Effect> = candidates.iter().map(|c| c.effect).collect();
     let mut current = baseline.clone();
@@ -480,21 +487,34 @@ pub fn run<B: Bench>(bench: &B) -> Result<Outcome<B::Effect>, String> {
         }
         let misfit = B::RULE.misfit(misfit_of(tried.iter().chain(std::iter::once(&current))));
         let mut accepted: Vec<(Fitted<B::Effect>, Judged)> = vec![];
-        for f in tried.drain(..) {
+        // Two effects may each worsen the held-out fit alone and remove the mismatch together
+        // (a gravity load and a valve offset): when no extension is promising, the two that
+        // fit the training part best are each extended once more and judged as a pair.
+        let mut by_train: Vec<&Fitted<B::Effect>> = tried.iter().collect();
+        by_train.sort_by(|a, b| a.tested.train.chi2.total_cmp(&b.tested.train.chi2));
+        let seeds: Vec<Fitted<B::Effect>> = by_train.into_iter().take(2).filter(|f| f.tested.train.chi2 < current.tested.train.chi2).cloned().collect();
+        let mut pairs: Vec<Fitted<B::Effect>> = vec![];
+        if current.effects.len() + 2 <= MAX_EFFECTS && !tried.iter().any(|f| judge(bench, f, &current, misfit).promising) {
+            for seed in &seeds {
+                let extensions: Vec<Vec<B::Effect>> =
+                    pool.iter().filter(|e| !seed.effects.contains(e)).map(|&e| [seed.effects.clone(), vec![e]].concat()).filter(|x| !pairs.iter().any(|p| p.effects.len() == x.len() && x.iter().all(|e| p.effects.contains(e)))).collect();
+                pairs.extend(fit_all(bench, &extensions, Some(seed), &seed.tested.train.locals, 1)?);
+            }
+            history.extend(pairs.iter().cloned());
+        }
+        for f in tried.drain(..).chain(pairs) {
             let judged = judge(bench, &f, &current, misfit);
             steps.push(Step {
                 model: f.ids(),
                 heldout_chi2_per_value: f.tested.chi2().per_value()[1],
                 kept: false,
-                note: if judged.accepted {
-                    String::new()
-                } else if !judged.worse.is_empty() {
-                    format!("makes {} worse on held-out data", judged.worse.join(", "))
-                } else {
-                    "not significant on held-out data".into()
+                note: match (judged.promising, judged.worse.is_empty()) {
+                    (true, true) => String::new(),
+                    (true, false) => format!("makes {} worse on held-out data (on its own)", judged.worse.join(", ")),
+                    (false, _) => "not significant, or its interval holds no effect".into(),
                 },
             });
-            if judged.accepted {
+            if judged.promising {
                 accepted.push((f, judged));
             }
         }
@@ -502,7 +522,7 @@ pub fn run<B: Bench>(bench: &B) -> Result<Outcome<B::Effect>, String> {
         let Some((best, best_judged)) = accepted.first() else { break };
         alternatives = accepted[1..]
             .iter()
-            .filter(|(f, j)| explains::<B>(&f.tested) && B::RULE.ambiguous_within.is_none_or(|m| j.evidence.delta_bic - best_judged.evidence.delta_bic < m))
+            .filter(|(f, j)| j.accepted && explains::<B>(&f.tested) && B::RULE.ambiguous_within.is_none_or(|m| j.evidence.delta_bic - best_judged.evidence.delta_bic < m))
             .map(|(f, _)| f.ids())
             .collect();
         if let Some(s) = steps.iter_mut().rev().find(|s| s.model == best.ids()) {
@@ -511,18 +531,19 @@ pub fn run<B: Bench>(bench: &B) -> Result<Outcome<B::Effect>, String> {
         current = best.clone();
     }
 
-    // Backward check: each retained effect must still be needed next to the others; the
-    // model without it also says what it explains and where.
+    // Backward check: each retained effect must still be needed next to the others, with no
+    // held-out signal worse for it; the model without it also says what it explains and where.
     let mut without: Vec<Tested>;
+    history.push(baseline.clone());
     loop {
         without = vec![];
-        if current.effects.len() < 2 {
-            without.extend((current.effects.len() == 1).then(|| baseline.tested.clone()));
+        if current.effects.is_empty() {
             break;
         }
         let reduced: Vec<Vec<B::Effect>> = (0..current.effects.len()).map(|i| current.effects.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &e)| e).collect()).collect();
         let same_set = |a: &[B::Effect], b: &[B::Effect]| a.len() == b.len() && a.iter().all(|e| b.contains(e));
-        let known: Vec<Option<Fitted<B::Effect>>> = reduced.iter().map(|r| history.iter().find(|h| h.converged && same_set(&h.effects, r)).cloned()).collect();
+        let known: Vec<Option<Fitted<B::Effect>>> =
+            reduced.iter().map(|r| history.iter().find(|h| (h.converged || h.effects.is_empty()) && same_set(&h.effects, r)).cloned()).collect();
         let missing: Vec<Vec<B::Effect>> = reduced.iter().zip(&known).filter(|(_, k)| k.is_none()).map(|(r, _)| r.clone()).collect();
         let mut fitted = fit_all(bench, &missing, Some(&current), &current.tested.train.locals, missing.len())?.into_iter();
         history.extend(fitted.clone());
