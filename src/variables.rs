@@ -170,6 +170,12 @@ pub const UNITS: &[UnitDef] = &[
     UnitDef { name: "m", kg: 0, m: 1, s: 0, a: 0, rad: 0, factor: 1.0, display: &[("um", 1e6)] },
     UnitDef { name: "N/A", kg: 1, m: 1, s: -2, a: -1, rad: 0, factor: 1.0, display: &[] },
     UnitDef { name: "N.m/rad", kg: 1, m: 2, s: -2, a: 0, rad: -1, factor: 1.0, display: &[] },
+    UnitDef { name: "m2", kg: 0, m: 2, s: 0, a: 0, rad: 0, factor: 1.0, display: &[("cm2", 1e4)] },
+    UnitDef { name: "m/s", kg: 0, m: 1, s: -1, a: 0, rad: 0, factor: 1.0, display: &[("mm/s", 1e3)] },
+    UnitDef { name: "N", kg: 1, m: 1, s: -2, a: 0, rad: 0, factor: 1.0, display: &[("kN", 1e-3)] },
+    UnitDef { name: "N.s/m", kg: 1, m: 0, s: -1, a: 0, rad: 0, factor: 1.0, display: &[] },
+    UnitDef { name: "N/m", kg: 1, m: 0, s: -2, a: 0, rad: 0, factor: 1.0, display: &[] },
+    UnitDef { name: "kg", kg: 1, m: 0, s: 0, a: 0, rad: 0, factor: 1.0, display: &[] },
 ];
 
 /// Units that are dimensionless and carry no unit attribute.

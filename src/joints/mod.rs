@@ -3,6 +3,7 @@
 //! assembly. The FMI layer, the CLI and the diagnosis drive joints through this type.
 
 pub mod flow_rotary;
+pub mod linear;
 pub mod pressure_rotary;
 pub mod rotary;
 pub mod rotary_model;
@@ -14,6 +15,7 @@ use serde::{Deserialize, Serialize};
 use std::fmt::Debug;
 
 pub use flow_rotary::{FlowJoint, FlowRotary};
+pub use linear::{LinearAssembly, LinearJoint};
 pub use pressure_rotary::{PressureJoint, PressureRotary};
 
 pub const DEFAULT_TOLERANCE: f64 = 1e-6;

@@ -50,6 +50,21 @@ pub fn continuity(f: &FluidParams, pressure: f64, volume: f64, net_inflow: f64) 
     Continuity { rate, d_inflow: beta / volume, d_pressure: dbeta / volume * net_inflow, d_volume: -rate / volume }
 }
 
+/// Continuity of a node whose walls also store fluid (an accumulator's gas): dp/dt =
+/// q_net / (V / beta_eff(p) + C(p)), with `store` = (C, dC/dp) [m3/Pa, m3/Pa2]. With C = 0 it
+/// is [`continuity`]; the same cavitation floor.
+#[inline(always)]
+pub fn continuity_with_store(f: &FluidParams, pressure: f64, volume: f64, net_inflow: f64, store: (f64, f64)) -> Continuity {
+    let (beta, dbeta) = bulk_modulus(f, pressure);
+    let capacity = volume / beta + store.0;
+    let rate = net_inflow / capacity;
+    if pressure <= f.p_vap && rate < 0.0 {
+        return Continuity { rate: 0.0, d_inflow: 0.0, d_pressure: 0.0, d_volume: 0.0 };
+    }
+    let d_capacity = -volume * dbeta / (beta * beta) + store.1;
+    Continuity { rate, d_inflow: 1.0 / capacity, d_pressure: -rate / capacity * d_capacity, d_volume: -rate / (capacity * beta) }
+}
+
 /// Continuity as a residual from measured signals: the flow [m3/s] that the measured
 /// pressure rate asks for beyond the model's rate, V / beta_eff * (dp/dt measured - model).
 pub fn flow_residual(f: &FluidParams, pressure: f64, volume: f64, measured_rate: f64, model_rate: f64) -> f64 {

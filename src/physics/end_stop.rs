@@ -1,4 +1,5 @@
-//! The end stops: a stiff spring-damper beyond either end of the stroke.
+//! The end stops: a stiff spring-damper beyond either end of the stroke, for a rotary
+//! joint (`stop.*` in N.m/rad) or a linear one (`stop.*` in N/m).
 
 crate::element_params! {
     /// The end stops' parameters (`stop.*`).
@@ -9,17 +10,38 @@ crate::element_params! {
     }
 }
 
+crate::element_params! {
+    /// A linear joint's end stops (`stop.*`): the cylinder's heads.
+    pub struct LinearEndStopParams = "stop" {
+        k: "k", "N/m", 1e8, [0.0, 1e13], fixed, "End-stop stiffness (steel head on a 50 mm rod)";
+        d: "d", "N.s/m", 1e5, [0.0, 1e10], fixed, "End-stop damping";
+    }
+}
+
 impl EndStopParams {
     /// Torque of the stops for angle `theta` inside [min, max], with d/dtheta and d/domega.
     #[inline(always)]
     pub fn torque(&self, theta: f64, omega: f64, min: f64, max: f64) -> (f64, [f64; 2]) {
-        let (min, max) = (min + self.cushion, max - self.cushion);
-        if theta > max {
-            (-self.k * (theta - max) - self.d * omega, [-self.k, -self.d])
-        } else if theta < min {
-            (-self.k * (theta - min) - self.d * omega, [-self.k, -self.d])
-        } else {
-            (0.0, [0.0, 0.0])
-        }
+        spring_damper(self.k, self.d, theta, omega, min + self.cushion, max - self.cushion)
+    }
+}
+
+impl LinearEndStopParams {
+    /// Force of the stops for extension `x` inside [0, stroke], with d/dx and d/dv.
+    #[inline(always)]
+    pub fn force(&self, x: f64, v: f64, stroke: f64) -> (f64, [f64; 2]) {
+        spring_damper(self.k, self.d, x, v, 0.0, stroke)
+    }
+}
+
+/// A spring-damper acting beyond [min, max], with its derivatives d/d(position, speed).
+#[inline(always)]
+fn spring_damper(k: f64, d: f64, position: f64, speed: f64, min: f64, max: f64) -> (f64, [f64; 2]) {
+    if position > max {
+        (-k * (position - max) - d * speed, [-k, -d])
+    } else if position < min {
+        (-k * (position - min) - d * speed, [-k, -d])
+    } else {
+        (0.0, [0.0, 0.0])
     }
 }

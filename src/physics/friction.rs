@@ -13,21 +13,28 @@ crate::element_params! {
 }
 
 impl FrictionParams {
-    /// Friction torque against omega and d(torque)/d(omega). The exponential and the tanh
-    /// are evaluated only where they act (Stribeck peak above Coulomb; any dry friction).
+    /// Friction torque against omega and d(torque)/d(omega).
     #[inline(always)]
     pub fn torque(&self, omega: f64) -> (f64, f64) {
-        if self.b_c == 0.0 && self.b_s == 0.0 {
-            return (self.b_v * omega, self.b_v);
-        }
-        let s = (omega / self.omega_reg).tanh();
-        let ds = (1.0 - s * s) / self.omega_reg;
-        if self.b_s == self.b_c {
-            return (self.b_v * omega + s * self.b_c, self.b_v + ds * self.b_c);
-        }
-        let e = (-omega.abs() / self.omega_s).exp();
-        let de = -omega.signum() / self.omega_s * e;
-        let coulomb = self.b_c + (self.b_s - self.b_c) * e;
-        (self.b_v * omega + s * coulomb, self.b_v + ds * coulomb + s * (self.b_s - self.b_c) * de)
+        dry_viscous(self.b_v, self.b_c, self.b_s, self.omega_s, self.omega_reg, omega)
     }
+}
+
+/// Viscous, Coulomb and Stribeck friction against `speed` (rotary or linear: the units are
+/// the caller's), with its derivative d/d(speed). The exponential and the tanh are
+/// evaluated only where they act (Stribeck peak above Coulomb; any dry friction).
+#[inline(always)]
+pub fn dry_viscous(viscous: f64, coulomb: f64, stribeck_peak: f64, stribeck_speed: f64, regularisation: f64, speed: f64) -> (f64, f64) {
+    if coulomb == 0.0 && stribeck_peak == 0.0 {
+        return (viscous * speed, viscous);
+    }
+    let s = (speed / regularisation).tanh();
+    let ds = (1.0 - s * s) / regularisation;
+    if stribeck_peak == coulomb {
+        return (viscous * speed + s * coulomb, viscous + ds * coulomb);
+    }
+    let e = (-speed.abs() / stribeck_speed).exp();
+    let de = -speed.signum() / stribeck_speed * e;
+    let dry = coulomb + (stribeck_peak - coulomb) * e;
+    (viscous * speed + s * dry, viscous + ds * dry + s * (stribeck_peak - coulomb) * de)
 }

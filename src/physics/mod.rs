@@ -7,12 +7,17 @@
 pub mod param;
 
 pub mod chamber;
+pub mod cylinder;
 pub mod end_stop;
 pub mod flow_valve;
 pub mod friction;
+pub mod linear_friction;
+pub mod linear_load;
 pub mod load;
 pub mod orifice;
+pub mod passive_jack;
 pub mod pressure_valve;
 pub mod rotary_vane;
+pub mod supply_line;
 
 pub use param::{BoundRow, ParamError, ParamGroup, ParamRow, Parameters};
