@@ -102,10 +102,13 @@ enum Command {
         #[arg(long, default_value = "out/pressure_valve")]
         out: PathBuf,
     },
-    /// Package the FMI 2.0 Co-Simulation FMU (after cargo build --release).
+    /// Package the FMI 2.0 Co-Simulation FMUs, the rotary and the linear joint (after cargo build --release).
     Package {
         #[arg(long, default_value = "fmu/WaterJoint.fmu")]
         out: PathBuf,
+        /// The linear joint's FMU; default: WaterLinearJoint.fmu next to --out.
+        #[arg(long)]
+        linear_out: Option<PathBuf>,
         /// The shared library to ship; default: libwaterjoint.so next to this executable.
         #[arg(long)]
         library: Option<PathBuf>,
@@ -582,16 +585,25 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Record { preset, effect, params, seed, out, truth, duration } => {
             record(&preset, &effect, &params, seed, &out, truth.as_deref(), duration)
         }
-        Command::Package { out, library } => {
+        Command::Package { out, linear_out, library } => {
             let Some(library) = library.or_else(crate::package::default_library) else {
                 return bad_input("cannot locate libwaterjoint.so; pass --library");
             };
-            if let Err(code) = distinct(("--out", &out), ("--library", &library)) {
-                return code;
+            let linear_out = linear_out.unwrap_or_else(|| out.with_file_name("WaterLinearJoint.fmu"));
+            let (out_p, linear_p, library_p) = (out.as_path(), linear_out.as_path(), library.as_path());
+            for pair in [(("--out", out_p), ("--library", library_p)), (("--linear-out", linear_p), ("--library", library_p)), (("--out", out_p), ("--linear-out", linear_p))] {
+                if let Err(code) = distinct(pair.0, pair.1) {
+                    return code;
+                }
             }
-            match crate::package::write_fmu(&library, &out) {
-                Ok(size) => {
-                    eprintln!("wrote {} ({size} bytes)", out.display());
+            let written = crate::package::write_fmu(&library, &out)
+                .map(|size| (out.as_path(), size))
+                .and_then(|rotary| crate::package::write_linear_fmu(&library, &linear_out).map(|size| [rotary, (linear_out.as_path(), size)]));
+            match written {
+                Ok(fmus) => {
+                    for (path, size) in fmus {
+                        eprintln!("wrote {} ({size} bytes)", path.display());
+                    }
                     ExitCode::SUCCESS
                 }
                 Err(e) => {

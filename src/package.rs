@@ -2,7 +2,9 @@
 //! documentation and preset parameter files).
 
 use crate::fmi::model_description;
-use crate::fmi::variables::VARIABLES;
+use crate::fmi::FmuModel;
+use crate::joints::linear::LINEAR_PRESETS;
+use crate::joints::linear_model::LinearModel;
 use crate::joints::rotary::PRESETS;
 use crate::joints::rotary_model::RotaryModel;
 use crate::variables::{Causality, Kind, Variability};
@@ -19,9 +21,21 @@ fn escape(text: &str) -> String {
     text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
-/// A preset as an SSP parameter set (.ssv), which OMSimulator and other SSP tools read.
+/// A preset of the rotary joint as an SSP parameter set (.ssv), which OMSimulator and
+/// other SSP tools read: the supply and every element parameter of the flow joint.
 pub fn preset_ssv(name: &str) -> Option<String> {
     let model = RotaryModel::preset(name).ok()?;
+    Some(ssv::<RotaryModel>(name, &model, |v| v.contains('.') && !v.starts_with("pvalve.")))
+}
+
+/// A preset of the linear joint as an SSP parameter set: the supply and every element parameter.
+pub fn linear_preset_ssv(name: &str) -> Option<String> {
+    let model = LinearModel::preset(name).ok()?;
+    Some(ssv::<LinearModel>(name, &model, |v| v.contains('.')))
+}
+
+/// The supply and the parameters `element` picks, by FMU name.
+fn ssv<M: FmuModel>(name: &str, model: &M, element: impl Fn(&str) -> bool) -> String {
     let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     s += &format!(
         "<ssv:ParameterSet xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" version=\"1.0\" name=\"{name}\">\n  <ssv:Parameters>\n"
@@ -30,18 +44,17 @@ pub fn preset_ssv(name: &str) -> Option<String> {
         let unit = if unit.is_empty() || unit == "1" { String::new() } else { format!(" unit=\"{}\"", escape(unit)) };
         s += &format!("    <ssv:Parameter name=\"{pname}\"><ssv:Real value=\"{value:e}\"{unit}/></ssv:Parameter>\n");
     };
-    // the supply and every element parameter of the flow joint
-    for v in VARIABLES.iter().filter(|v| v.name == "p_S" || v.name == "p_T" || v.name.contains('.') && !v.name.starts_with("pvalve.")) {
-        entry(&v.name, v.number(&model).expect("a Real parameter or input"), v.unit);
+    for v in M::table().iter().filter(|v| v.name == "p_S" || v.name == "p_T" || element(&v.name)) {
+        entry(&v.name, v.number(model).expect("a Real parameter or input"), v.unit);
     }
     s += "  </ssv:Parameters>\n</ssv:ParameterSet>\n";
-    Some(s)
+    s
 }
 
-/// documentation/index.html: what the model is, its equations, variables and presets, and fmpy usage.
-pub fn documentation() -> String {
+/// The variables as HTML table rows.
+fn variable_rows<M: FmuModel>() -> String {
     let mut rows = String::new();
-    for v in VARIABLES.iter() {
+    for v in M::table().iter() {
         let causality = match v.causality {
             Causality::Input => "input",
             Causality::Output => "output",
@@ -66,12 +79,17 @@ pub fn documentation() -> String {
             escape(&v.description)
         );
     }
+    rows
+}
+
+/// The presets as HTML list items: what each changes from the first.
+fn preset_items<M: FmuModel>(names: &[&str], preset: impl Fn(&str) -> Result<M, String>) -> String {
     let mut presets = String::new();
-    for name in PRESETS {
-        let model = RotaryModel::preset(name).expect("listed preset");
-        let base = RotaryModel::preset(PRESETS[0]).expect("default preset");
+    let base = preset(names[0]).expect("default preset");
+    for name in names {
+        let model = preset(name).expect("listed preset");
         let mut diffs = vec![];
-        for v in VARIABLES.iter() {
+        for v in M::table().iter() {
             if let (Some(a), Some(b)) = (v.number(&model), v.number(&base)) {
                 if a != b {
                     diffs.push(format!("{} = {a:e}", v.name));
@@ -81,6 +99,13 @@ pub fn documentation() -> String {
         let what = if diffs.is_empty() { "the defaults".to_string() } else { diffs.join(", ") };
         presets += &format!("<li><code>{name}</code> (<code>resources/{name}.ssv</code>): {}</li>\n", escape(&what));
     }
+    presets
+}
+
+/// documentation/index.html: what the model is, its equations, variables and presets, and fmpy usage.
+pub fn documentation() -> String {
+    let rows = variable_rows::<RotaryModel>();
+    let presets = preset_items(PRESETS, RotaryModel::preset);
     format!(
         r#"<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>WaterJoint FMU</title>
@@ -186,8 +211,69 @@ print(result["theta"][-1])
     )
 }
 
-/// Writes the FMU to `out` from the shared library at `library`.
+/// WaterLinearJoint.fmu's documentation/index.html.
+pub fn linear_documentation() -> String {
+    let rows = variable_rows::<LinearModel>();
+    let presets = preset_items(LINEAR_PRESETS, LinearModel::preset);
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>WaterLinearJoint FMU</title>
+<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}td,th{{border-bottom:1px solid #ccc;padding:2px 6px;text-align:left}}pre{{background:#f4f4f4;padding:8px}}</style></head>
+<body>
+<h1>WaterLinearJoint</h1>
+<p>The water-hydraulic linear joint of CEA LIST (seed 000 §5) as an FMI 2.0 Co-Simulation FMU: a flow servovalve,
+fed from the power pack through the supply passive jack, drives a single-rod primary jack that moves the joint's
+section; two passive jacks carry supply and return through the joint and move with it. x = 0 at full retraction;
+positive u extends. Seven states (spool x_v, v_v; chambers p_A, p_B; supply node p_Sv; section x, v), integrated by
+the project's Rosenbrock methods to each communication point, inputs held over the step.</p>
+<h2>Equations</h2>
+<pre>
+Spool, metering: as the rotary joint's flow servovalve, supplied at p_Sv (not p_S)
+Primary jack:    V_A = V_0A + A_A x,  V_B = V_0B + A_B (stroke - x),  Q_L = C_L (p_A - p_B)
+                 p_A' = beta/V_A (Q_A - A_A v - Q_L),  p_B' = beta/V_B (Q_B + A_B v + Q_L)
+Supply node:     V_S = V_line + V_0 + A_S x  (line and supply passive jack)
+                 Q_S = K r(dp) g(dp), dp = p_S - p_Sv > 0 (check valve: no flow back; r rises 0..1 over p_crack)
+                 p_Sv' = (Q_S - Q_P - Q_relief - A_S v) / (V_S/beta + C_acc(p_Sv)),  C_acc = V_acc p_acc / p_Sv^2 above p_acc
+                 Q_relief = G_relief (p_Sv - p_relief)^2 / (2 dp_relief) over the opening, then linear
+Section:         m v' = A_A p_A - A_B p_B + A_S p_Sv + A_R p_T - F_f(v) - F_pf(v) - m g sin(incline) - F_offset + F_ext + F_stop
+                 F_f = b_v v + tanh(v/v_reg) (F_c + (F_s - F_c) exp(-|v|/v_s)),  F_pf = passive.b_v v + tanh(v/v_reg) passive.F_c
+</pre>
+<h2>Couplings</h2>
+<p><code>coupling = 0</code> (force, default): the FMU integrates the section's motion; an arm model supplies
+<code>F_ext</code> and reads <code>x</code>, <code>v</code>. <code>coupling = 1</code> (motion): each step starts
+from <code>x_in</code> and holds <code>v_in</code>; the arm reads <code>F_hyd</code>.</p>
+<h2>Presets</h2>
+<ul>
+{presets}</ul>
+<p>Apply one by setting its values as start values (the .ssv files are SSP parameter sets). Sources of every value:
+docs/linear-joint.md in the project.</p>
+<h2>Variables</h2>
+<table><tr><th>name</th><th>value reference</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>
+{rows}</table>
+<h2>Use from fmpy</h2>
+<pre>
+from fmpy import simulate_fmu
+result = simulate_fmu("WaterLinearJoint.fmu", stop_time=1.0, output_interval=1e-3, start_values={{"u": 0.5}})
+print(result["x"][-1])
+</pre>
+</body></html>
+"#
+    )
+}
+
+/// Writes WaterJoint.fmu to `out` from the shared library at `library`.
 pub fn write_fmu(library: &Path, out: &Path) -> Result<u64, String> {
+    let presets = PRESETS.iter().map(|name| (*name, preset_ssv(name).expect("listed preset"))).collect();
+    write_archive::<RotaryModel>(library, out, documentation(), presets)
+}
+
+/// Writes WaterLinearJoint.fmu to `out` from the same shared library.
+pub fn write_linear_fmu(library: &Path, out: &Path) -> Result<u64, String> {
+    let presets = LINEAR_PRESETS.iter().map(|name| (*name, linear_preset_ssv(name).expect("listed preset"))).collect();
+    write_archive::<LinearModel>(library, out, linear_documentation(), presets)
+}
+
+fn write_archive<M: FmuModel>(library: &Path, out: &Path, documentation: String, presets: Vec<(&str, String)>) -> Result<u64, String> {
     let binary = std::fs::read(library).map_err(|e| format!("cannot read {}: {e} (run cargo build --release first)", library.display()))?;
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
@@ -196,12 +282,12 @@ pub fn write_fmu(library: &Path, out: &Path) -> Result<u64, String> {
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     let mut entries: Vec<(String, Vec<u8>)> = vec![
-        ("modelDescription.xml".into(), model_description::xml().into_bytes()),
-        ("binaries/linux64/WaterJoint.so".into(), binary),
-        ("documentation/index.html".into(), documentation().into_bytes()),
+        ("modelDescription.xml".into(), model_description::xml_of::<M>().into_bytes()),
+        (format!("binaries/linux64/{}.so", M::IDENTIFIER), binary),
+        ("documentation/index.html".into(), documentation.into_bytes()),
     ];
-    for name in PRESETS {
-        entries.push((format!("resources/{name}.ssv"), preset_ssv(name).expect("listed preset").into_bytes()));
+    for (name, ssv) in presets {
+        entries.push((format!("resources/{name}.ssv"), ssv.into_bytes()));
     }
     for (name, data) in entries {
         zip.start_file(name.as_str(), options).map_err(|e| format!("zip {name}: {e}"))?;

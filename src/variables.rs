@@ -182,3 +182,87 @@ pub const UNITS: &[UnitDef] = &[
 pub fn has_unit(unit: &str) -> bool {
     !unit.is_empty() && unit != "1"
 }
+
+/// Row constructors shared by the models' tables.
+impl<M: 'static, O> Variable<M, O> {
+    /// A bare Real with its accessors; the other fields filled by the caller.
+    pub fn real(name: &str, vr: u32, causality: Causality, variability: Variability, get: fn(&M) -> f64, set: fn(&mut M, f64)) -> Self {
+        Variable {
+            name: name.to_string(),
+            vr,
+            causality,
+            variability,
+            access: Access::Real { get: Box::new(get), set: Box::new(set) },
+            start: None,
+            unit: "",
+            min: None,
+            max: None,
+            nominal: None,
+            description: String::new(),
+            step_deps: vec![],
+            init_deps: vec![],
+        }
+    }
+
+    /// An input (continuous) or a start value (fixed parameter):
+    /// (name, vr, unit, start, [min, max], nominal, description).
+    pub fn value(
+        (name, vr, unit, start, [min, max], nominal, description): (&str, u32, &'static str, f64, [f64; 2], f64, &str),
+        causality: Causality,
+        get: fn(&M) -> f64,
+        set: fn(&mut M, f64),
+    ) -> Self {
+        let variability = if causality == Causality::Input { Variability::Continuous } else { Variability::Fixed };
+        Variable {
+            unit,
+            start: Some(start),
+            min: Some(min),
+            max: Some(max),
+            nominal: Some(nominal),
+            description: description.to_string(),
+            ..Self::real(name, vr, causality, variability, get, set)
+        }
+    }
+
+    /// An Integer switch: a fixed parameter, its first value the start.
+    pub fn switch(name: &str, vr: u32, [first, last]: [i32; 2], get: fn(&M) -> i32, set: fn(&mut M, i32), description: &str) -> Self {
+        Variable {
+            access: Access::Integer { get, set },
+            start: Some(first as f64),
+            min: Some(first as f64),
+            max: Some(last as f64),
+            description: description.to_string(),
+            ..Self::real(name, vr, Causality::Parameter, Variability::Fixed, |_| 0.0, |_, _| {})
+        }
+    }
+
+    /// A Boolean fixed parameter, false at the start.
+    pub fn flag(name: &str, vr: u32, get: fn(&M) -> bool, set: fn(&mut M, bool), description: &str) -> Self {
+        Variable {
+            access: Access::Boolean { get, set },
+            start: Some(0.0),
+            description: description.to_string(),
+            ..Self::real(name, vr, Causality::Parameter, Variability::Fixed, |_| 0.0, |_, _| {})
+        }
+    }
+
+    /// An output with its direct (step) and initial dependencies.
+    #[allow(clippy::too_many_arguments)]
+    pub fn output(name: &str, vr: u32, unit: &'static str, nominal: f64, description: &str, get: fn(&O) -> f64, step_deps: Vec<&'static str>, init_deps: Vec<&'static str>) -> Self {
+        Variable {
+            name: name.to_string(),
+            vr,
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            access: Access::Output { get },
+            start: None,
+            unit,
+            min: None,
+            max: None,
+            nominal: Some(nominal),
+            description: description.to_string(),
+            step_deps,
+            init_deps,
+        }
+    }
+}

@@ -10,7 +10,6 @@ use fmi_support::*;
 use std::ffi::{c_char, CString};
 use waterjoint::fmi::exports::*;
 use waterjoint::fmi::types::*;
-use waterjoint::fmi::guid;
 
 const CYCLES: usize = 10_000;
 /// Allowed RSS growth over 10,000 cycles: a leak of even 100 bytes per cycle is 1 MB.
@@ -54,8 +53,15 @@ fn full_cycle() {
     let _ = fmi2SerializeFMUstate(f.c, std::ptr::null_mut(), std::ptr::null_mut::<c_char>(), 0);
 }
 
+/// Both FMUs, one after the other (RSS is the process's: the runs must not overlap).
 #[test]
 fn instantiate_free_cycles_do_not_grow_memory() {
+    cycles_do_not_grow_memory(Model::Rotary);
+    cycles_do_not_grow_memory(Model::Linear);
+}
+
+fn cycles_do_not_grow_memory(model: Model) {
+    use_model(model);
     let sink = Sink::default();
     let name = CString::new("cycle").unwrap();
     let guid = CString::new(guid()).unwrap();
@@ -75,9 +81,9 @@ fn instantiate_free_cycles_do_not_grow_memory() {
         full_cycle();
     }
     let after_full = rss_kb();
-    println!("instantiate/free: {CYCLES} cycles, VmRSS {before} kB before, {after_bare} kB after ({:+} kB)", after_bare - before);
+    println!("{model:?}: instantiate/free: {CYCLES} cycles, VmRSS {before} kB before, {after_bare} kB after ({:+} kB)", after_bare - before);
     println!(
-        "full life cycle (init, step, FMU state get/serialize/deserialize/set/free, error, reset, free): {CYCLES} cycles, VmRSS {after_bare} kB before, {after_full} kB after ({:+} kB)",
+        "{model:?}: full life cycle (init, step, FMU state get/serialize/deserialize/set/free, error, reset, free): {CYCLES} cycles, VmRSS {after_bare} kB before, {after_full} kB after ({:+} kB)",
         after_full - after_bare
     );
     assert!(after_bare - before <= MAX_GROWTH_KB, "instantiate/free grew RSS by {} kB", after_bare - before);

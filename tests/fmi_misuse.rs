@@ -3,6 +3,10 @@
 //! log and the state it must leave the instance in. The calls go through the
 //! exported `extern "C"` functions of the rlib, exactly as an importer makes them.
 //!
+//! The table runs on both FMUs (WaterJoint and WaterLinearJoint, one library): rows of
+//! the rotary joint's own physics or switches are marked `rotary()`, the linear joint's
+//! `linear()`; names and logged messages of the others follow `fmi_support::name`.
+//!
 //! `cargo test --release --test fmi_misuse -- --nocapture` prints the table.
 
 mod fmi_support;
@@ -13,9 +17,10 @@ use std::ptr::{null, null_mut};
 use waterjoint::fmi::exports::*;
 use waterjoint::fmi::saved_state::{Snapshot, STATE_FORMAT_VERSION};
 use waterjoint::fmi::state_machine::{Call, Phase};
-use waterjoint::joints::rotary_model::RunningJoint;
+use waterjoint::joints::linear::LinearAssembly;
+use waterjoint::joints::linear_model::LinearModel;
+use waterjoint::joints::rotary_model::{RotaryModel, RunningJoint};
 use waterjoint::fmi::types::*;
-use waterjoint::fmi::guid;
 
 /// The state a row starts from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,6 +59,11 @@ impl St {
 const T1: f64 = 1e-3;
 /// A step long enough for tau_ext at the end of its range to drive the vane through its stop.
 const SLAM: f64 = 0.2;
+
+/// The end of the external force's range: it drives the joint through its stop.
+fn slam_force() -> f64 {
+    if model() == Model::Linear { 1e7 } else { 1e6 }
+}
 /// The command every fixture sets before initialisation.
 const U0: f64 = 0.2;
 
@@ -93,7 +103,7 @@ fn fixture(st: St) -> Fmu {
         St::StepFailed => {
             // An absurd but admissible torque (at the end of tau_ext's range) drives the vane
             // through its stop until a chamber vanishes: the step cannot be completed.
-            assert_eq!(f.set("tau_ext", 1e6), Status::Ok);
+            assert_eq!(f.set("tau_ext", slam_force()), Status::Ok);
             assert_eq!(f.step(T1, SLAM), Status::Discard, "{:?}", f.logs());
         }
         St::Terminated => assert_eq!(fmi2Terminate(f.c), Status::Ok),
@@ -130,10 +140,12 @@ struct Case {
     after: Option<Phase>,
     run: fn(&mut Fmu) -> Outcome,
     check: Option<fn(&mut Fmu)>,
+    /// The one model the row is about; None: both.
+    only: Option<Model>,
 }
 
 fn case(state: St, call: &'static str, what: &'static str, expect: Outcome, log: &[&str], run: fn(&mut Fmu) -> Outcome) -> Case {
-    Case { state, call, what, expect, log: log.iter().map(|s| s.to_string()).collect(), after: None, run, check: None }
+    Case { state, call, what, expect, log: log.iter().map(|s| s.to_string()).collect(), after: None, run, check: None, only: None }
 }
 
 /// A call not allowed in `state`: fmi2Error (fmi2Fatal in Fatal), logging
@@ -153,6 +165,16 @@ impl Case {
     }
     fn check(mut self, check: fn(&mut Fmu)) -> Self {
         self.check = Some(check);
+        self
+    }
+    /// A row about the rotary joint's own physics or switches.
+    fn rotary(mut self) -> Self {
+        self.only = Some(Model::Rotary);
+        self
+    }
+    /// A row about the linear joint's own physics.
+    fn linear(mut self) -> Self {
+        self.only = Some(Model::Linear);
         self
     }
 }
@@ -215,6 +237,15 @@ fn valid_state_bytes() -> Vec<u8> {
     let state = g.get_state();
     let bytes = g.serialize(state);
     g.free_state(state);
+    bytes
+}
+
+/// Valid serialized bytes of the other FMU's model.
+fn other_model_state_bytes() -> Vec<u8> {
+    let this = model();
+    use_model(if this == Model::Rotary { Model::Linear } else { Model::Rotary });
+    let bytes = valid_state_bytes();
+    use_model(this);
     bytes
 }
 
@@ -388,7 +419,7 @@ fn cases() -> Vec<Case> {
         }),
         case(Instantiated, "fmi2SetInteger", "valve_type = -1 out of range", s(Error), &["valve_type = -1", "in [0, 1]"], |f| {
             s(fmi2SetInteger(f.c, &1, 1, &-1))
-        }),
+        }).rotary(),
         case(Instantiated, "fmi2SetInteger", "both Integers, one bad: none set", s(Error), &["valve_type = 7"], |f| {
             s(fmi2SetInteger(f.c, [0, 1].as_ptr(), 2, [1, 7].as_ptr()))
         })
@@ -396,7 +427,7 @@ fn cases() -> Vec<Case> {
             let mut values = [9, 9];
             assert_eq!(fmi2GetInteger(f.c, [0, 1].as_ptr(), 2, values.as_mut_ptr()), OK);
             assert_eq!(values, [0, 0], "a refused fmi2SetInteger changed a value");
-        }),
+        }).rotary(),
         case(StepComplete, "fmi2SetString", "no String variables", s(Error), &["value reference 11 is not a String variable", "Real 'omega'"], |f| {
             let v = [c"x".as_ptr()];
             s(fmi2SetString(f.c, &11, 1, v.as_ptr()))
@@ -414,7 +445,7 @@ fn cases() -> Vec<Case> {
         case(StepComplete, "fmi2SetReal", "fixed parameter after init", s(Error), &["valve.f_n", "fixed parameter"], |f| {
             s(set1(f, vr("valve.f_n"), 60.0))
         })
-        .check(|f| assert_eq!(f.get("valve.f_n"), 80.0)),
+        .check(|f| assert_eq!(f.get("valve.f_n"), start("valve.f_n"))),
         case(StepComplete, "fmi2SetReal", "fixed start value after init", s(Error), &["theta_0", "fixed parameter"], |f| {
             s(set1(f, vr("theta_0"), 0.5))
         }),
@@ -445,11 +476,11 @@ fn cases() -> Vec<Case> {
         case(StepComplete, "fmi2SetReal", "tunable load.M_x = NaN", s(Error), &["load.M_x", "not finite"], |f| {
             s(set1(f, vr("load.M_x"), f64::NAN))
         })
-        .check(|f| assert_eq!(f.get("load.M_x"), 260.0)),
+        .check(|f| assert_eq!(f.get("load.M_x"), start("load.M_x"))),
         case(Instantiated, "fmi2SetReal", "parameter valve.f_n = NaN", s(Error), &["valve.f_n", "not finite"], |f| {
             s(set1(f, vr("valve.f_n"), f64::NAN))
         })
-        .check(|f| assert_eq!(f.get("valve.f_n"), 80.0)),
+        .check(|f| assert_eq!(f.get("valve.f_n"), start("valve.f_n"))),
         case(Init, "fmi2SetReal", "input p_S = +Inf", s(Error), &["p_S", "not finite"], |f| s(set1(f, vr("p_S"), f64::INFINITY)))
             .check(|f| assert_eq!(f.get("p_S"), 211e5)),
         case(StepComplete, "fmi2SetReal", "u = 0.5 with tau_ext = NaN: all or nothing", s(Error), &["tau_ext"], |f| {
@@ -469,29 +500,54 @@ fn cases() -> Vec<Case> {
         }),
         case(Init, "fmi2ExitInitializationMode", "theta_min >= theta_max", s(Error), &["actuator.theta_min", "< actuator.theta_max"], |f| {
             s(exit_with(f, &[("actuator.theta_min", 0.0), ("actuator.theta_max", 0.0)]))
-        }),
+        }).rotary(),
         case(Init, "fmi2ExitInitializationMode", "p_T below fluid.p_vap", s(Error), &["p_T = 1000", "fluid.p_vap"], |f| s(exit_with(f, &[("p_T", 1000.0)]))),
         case(Init, "fmi2ExitInitializationMode", "theta_0 = 10 rad, beyond the end stops", s(Error), &["theta_0 = 10", "end stops [-2.35619449, 2.35619449]"], |f| {
             s(exit_with(f, &[("theta_0", 10.0)]))
-        }),
+        }).rotary(),
         case(Init, "fmi2ExitInitializationMode", "p_S not above p_T", s(Error), &["p_S", "> p_T"], |f| s(exit_with(f, &[("p_S", 1e5)]))),
         case(Init, "fmi2ExitInitializationMode", "p_A_0 below fluid.p_vap (explicit)", s(Error), &["p_A_0 = 100", "fluid.p_vap"], |f| {
             assert_eq!(set_bool(f, 0, 1), OK);
             s(exit_with(f, &[("p_A_0", 100.0)]))
         }),
+        case(Init, "fmi2ExitInitializationMode", "x_0 = 2 m, beyond the stroke", s(Error), &["x_0 = 2", "inside the stroke [0, 1.2] m"], |f| {
+            s(exit_with(f, &[("x_0", 2.0)]))
+        }).linear(),
+        case(Init, "fmi2ExitInitializationMode", "rod-side area above the piston's", s(Error), &["cylinder.A_B", "<= cylinder.A_A"], |f| {
+            s(exit_with(f, &[("cylinder.A_B", 3e-3)]))
+        }).linear(),
+        case(Init, "fmi2ExitInitializationMode", "load.m = 0", s(Error), &["load.m = 0", "in [0.000001, "], |f| s(exit_with(f, &[("load.m", 0.0)]))).linear(),
+        case(Init, "fmi2ExitInitializationMode", "p_Sv_0 below fluid.p_vap (explicit)", s(Error), &["p_Sv_0 = 100", "fluid.p_vap"], |f| {
+            assert_eq!(set_bool(f, 0, 1), OK);
+            s(exit_with(f, &[("p_Sv_0", 100.0)]))
+        }).linear(),
+        case(Init, "fmi2DoStep", "motion coupling: x_in leaves the stroke within the step", s(Error), &["x_in = 1.29", "chamber volume would vanish"], |f| {
+            assert_eq!(fmi2SetInteger(f.c, &0, 1, &1), OK);
+            assert_eq!(f.exit(), OK);
+            assert_eq!(f.set("theta_in", 1.29), OK);
+            assert_eq!(f.set("omega_in", 1.0), OK);
+            s(f.step(0.0, 1e-3))
+        }).linear(),
         case(Init, "fmi2ExitInitializationMode", "pvalve.c_fb = -1e-6 (pressure valve)", s(Error), &["c_fb = -0.000001", "in [0, 0.001] m"], |f| {
             assert_eq!(fmi2SetInteger(f.c, &1, 1, &1), OK);
             s(exit_with(f, &[("pvalve.c_fb", -1e-6)]))
-        }),
+        }).rotary(),
         case(Init, "fmi2ExitInitializationMode", "pvalve.k_g = 0 (flow valve: checked too)", s(Error), &["k_g = 0", "in [0.001, "], |f| {
             s(exit_with(f, &[("pvalve.k_g", 0.0)]))
-        }),
+        }).rotary(),
         case(Init, "fmi2ExitInitializationMode", "p_B_0 below its min 0", s(Error), &["p_B_0 = -1", "in [0, "], |f| s(exit_with(f, &[("p_B_0", -1.0)]))),
         case(Init, "fmi2ExitInitializationMode", "admissible values", s(OK), &[], |f| {
             s(exit_with(f, &[("valve.f_n", 60.0), ("theta_0", -0.3), ("load.J", 2.0)]))
         })
         .after(Phase::StepComplete)
-        .check(|f| assert_eq!(f.get("theta"), -0.3)),
+        .check(|f| assert_eq!(f.get("theta"), -0.3))
+        .rotary(),
+        case(Init, "fmi2ExitInitializationMode", "admissible values", s(OK), &[], |f| {
+            s(exit_with(f, &[("valve.f_n", 60.0), ("x_0", 0.3), ("load.m", 20.0)]))
+        })
+        .after(Phase::StepComplete)
+        .check(|f| assert_eq!(f.get("theta"), 0.3))
+        .linear(),
         // ---- fmi2SetupExperiment -----------------------------------------------------
         case(Instantiated, "fmi2SetupExperiment", "tolerance 0", s(Error), &["tolerance 0"], |f| s(f.setup(Some(0.0), 0.0))),
         case(Instantiated, "fmi2SetupExperiment", "tolerance 1.5", s(Error), &["tolerance 1.5"], |f| s(f.setup(Some(1.5), 0.0))),
@@ -519,7 +575,7 @@ fn cases() -> Vec<Case> {
         case(StepComplete, "fmi2DoStep", "a regular step", s(OK), &[], |f| s(f.step(T1, 1e-3)))
             .check(|f| assert_eq!(f.last_successful_time(), (OK, 2e-3))),
         case(StepComplete, "fmi2DoStep", "integrator failure: discard", s(Discard), &["cannot reach t = 0.201", "last good point", "likely cause: tau_ext"], |f| {
-            assert_eq!(f.set("tau_ext", 1e6), OK);
+            assert_eq!(f.set("tau_ext", slam_force()), OK);
             s(f.step(T1, SLAM))
         })
         .after(Phase::StepFailed)
@@ -626,29 +682,63 @@ fn cases() -> Vec<Case> {
             deserialize_expect(f, &bytes)
         }),
         case(StepComplete, "fmi2DeSerializeFMUstate", "well-formed but invalid content", s(Error), &["valve.f_n", "out of range"], |f| {
-            let mut snap = Snapshot::from_bytes(&valid_state_bytes()).unwrap();
+            let mut snap = Snapshot::<RotaryModel>::from_bytes(&valid_state_bytes()).unwrap();
             let Some(RunningJoint::Flow(joint)) = snap.model.joint.as_mut() else { panic!("a flow joint") };
             joint.params.valve.f_n = -1.0;
             deserialize_expect(f, &snap.to_bytes())
-        }),
+        }).rotary(),
         case(StepComplete, "fmi2DeSerializeFMUstate", "forged: theta 10 rad, beyond the stops", s(Error), &["theta = 10", "chamber volume"], |f| {
-            let mut snap = Snapshot::from_bytes(&valid_state_bytes()).unwrap();
+            let mut snap = Snapshot::<RotaryModel>::from_bytes(&valid_state_bytes()).unwrap();
             let Some(RunningJoint::Flow(joint)) = snap.model.joint.as_mut() else { panic!("a flow joint") };
             joint.state.y[4] = 10.0;
             deserialize_expect(f, &snap.to_bytes())
-        }),
+        }).rotary(),
         case(StepComplete, "fmi2DeSerializeFMUstate", "forged: p_A 1e12 Pa", s(Error), &["p_A = 1000000000000", "outside"], |f| {
-            let mut snap = Snapshot::from_bytes(&valid_state_bytes()).unwrap();
+            let mut snap = Snapshot::<RotaryModel>::from_bytes(&valid_state_bytes()).unwrap();
             let Some(RunningJoint::Flow(joint)) = snap.model.joint.as_mut() else { panic!("a flow joint") };
             joint.state.y[2] = 1e12;
             deserialize_expect(f, &snap.to_bytes())
-        }),
+        }).rotary(),
         case(StepComplete, "fmi2DeSerializeFMUstate", "forged: p_S below p_T", s(Error), &["p_S = 50000", "> p_T"], |f| {
-            let mut snap = Snapshot::from_bytes(&valid_state_bytes()).unwrap();
+            let mut snap = Snapshot::<RotaryModel>::from_bytes(&valid_state_bytes()).unwrap();
             snap.model.model.inputs.p_s = 5e4;
             let Some(RunningJoint::Flow(joint)) = snap.model.joint.as_mut() else { panic!("a flow joint") };
             joint.inputs.p_s = 5e4;
             deserialize_expect(f, &snap.to_bytes())
+        }).rotary(),
+        case(StepComplete, "fmi2DeSerializeFMUstate", "well-formed but invalid content", s(Error), &["valve.f_n", "out of range"], |f| {
+            let mut snap = Snapshot::<LinearModel>::from_bytes(&valid_state_bytes()).unwrap();
+            snap.model.joint.as_mut().expect("a running joint").params.valve.f_n = -1.0;
+            deserialize_expect(f, &snap.to_bytes())
+        }).linear(),
+        case(StepComplete, "fmi2DeSerializeFMUstate", "forged: x 10 m, beyond the stroke", s(Error), &["x = 10", "chamber volume"], |f| {
+            let mut snap = Snapshot::<LinearModel>::from_bytes(&valid_state_bytes()).unwrap();
+            snap.model.joint.as_mut().expect("a running joint").state.y[LinearAssembly::X] = 10.0;
+            deserialize_expect(f, &snap.to_bytes())
+        }).linear(),
+        case(StepComplete, "fmi2DeSerializeFMUstate", "forged: p_Sv 1e12 Pa", s(Error), &["p_Sv = 1000000000000", "outside"], |f| {
+            let mut snap = Snapshot::<LinearModel>::from_bytes(&valid_state_bytes()).unwrap();
+            snap.model.joint.as_mut().expect("a running joint").state.y[LinearAssembly::P_SV] = 1e12;
+            deserialize_expect(f, &snap.to_bytes())
+        }).linear(),
+        case(StepComplete, "fmi2DeSerializeFMUstate", "forged: p_S below p_T", s(Error), &["p_S = 50000", "> p_T"], |f| {
+            let mut snap = Snapshot::<LinearModel>::from_bytes(&valid_state_bytes()).unwrap();
+            snap.model.model.inputs.p_s = 5e4;
+            snap.model.joint.as_mut().expect("a running joint").inputs.p_s = 5e4;
+            deserialize_expect(f, &snap.to_bytes())
+        }).linear(),
+        case(StepComplete, "fmi2DeSerializeFMUstate", "a state of the other FMU's model", s(Error), &["unreadable"], |f| {
+            deserialize_expect(f, &other_model_state_bytes())
+        }),
+        case(StepComplete, "fmi2SetFMUstate", "an FMU state of the other FMU's instance", s(Error), &["not a state of this FMU"], |f| {
+            let other = model();
+            use_model(if other == Model::Rotary { Model::Linear } else { Model::Rotary });
+            let mut g = fixture(St::StepComplete);
+            let mut state = g.get_state();
+            use_model(other);
+            let status = fmi2SetFMUstate(f.c, state);
+            assert_eq!(fmi2FreeFMUstate(g.c, &mut state), OK);
+            s(status)
         }),
         case(StepComplete, "fmi2DeSerializeFMUstate", "checksummed garbage payload", s(Error), &["unreadable"], |f| {
             deserialize_expect(f, &waterjoint::fmi::saved_state::frame_state(STATE_FORMAT_VERSION, b"{\"phase\": 17, \"model\": [}"))
@@ -750,8 +840,9 @@ fn run_case(c: &Case) -> Result<(), String> {
     if got != c.expect {
         problems.push(format!("returned {} instead of {}", status_name(got), status_name(c.expect)));
     }
-    if !c.log.is_empty() && !logs.iter().any(|m| c.log.iter().all(|p| m.text.contains(p.as_str()))) {
-        problems.push(format!("no logged message contains all of {:?}", c.log));
+    let log: Vec<String> = c.log.iter().map(|p| localize(p)).collect();
+    if !log.is_empty() && !logs.iter().any(|m| log.iter().all(|p| m.text.contains(p.as_str()))) {
+        problems.push(format!("no logged message contains all of {log:?}"));
     }
     // Every non-OK status of a live instance comes with a message of that status.
     if let (S(st), Some(_)) = (c.expect, c.state.phase()) {
@@ -785,11 +876,12 @@ fn run_case(c: &Case) -> Result<(), String> {
     }
 }
 
-#[test]
-fn misuse_table() {
-    let cases = cases();
+/// The table on one model: its rows and those of both.
+fn run_table(m: Model) {
+    use_model(m);
+    let cases: Vec<Case> = cases().into_iter().filter(|c| c.only.is_none_or(|only| only == m)).collect();
     let mut failures = Vec::new();
-    println!("| # | call | state | case | expected |");
+    println!("| # | call | state | case | expected | ({m:?})");
     println!("|---|---|---|---|---|");
     for (i, c) in cases.iter().enumerate() {
         println!("| {} | {} | {:?} | {} | {} |", i + 1, c.call, c.state, c.what, status_name(c.expect));
@@ -798,15 +890,32 @@ fn misuse_table() {
         }
     }
     let illegal = cases.iter().filter(|c| c.what == "illegal call sequence").count();
-    println!("misuse table: {} cases ({illegal} illegal call sequences), {} failed", cases.len(), failures.len());
+    println!("misuse table ({m:?}): {} cases ({illegal} illegal call sequences), {} failed", cases.len(), failures.len());
     assert!(cases.len() >= 60);
-    assert!(failures.is_empty(), "{} of {} cases failed:\n{}", failures.len(), cases.len(), failures.join("\n"));
+    assert!(failures.is_empty(), "{m:?}: {} of {} cases failed:\n{}", failures.len(), cases.len(), failures.join("\n"));
+}
+
+#[test]
+fn misuse_table() {
+    run_table(Model::Rotary);
+}
+
+#[test]
+fn misuse_table_of_the_linear_joint() {
+    run_table(Model::Linear);
 }
 
 /// Every exported function, in every state of the state machine: never a crash,
 /// and an allowed/illegal answer that matches the masks. (Complements the table.)
 #[test]
 fn every_call_in_every_state_is_answered() {
+    for m in [Model::Rotary, Model::Linear] {
+        use_model(m);
+        every_call_in_every_state(m);
+    }
+}
+
+fn every_call_in_every_state(m: Model) {
     quiet_injected_panics();
     let states = [St::Instantiated, St::Init, St::StepComplete, St::StepFailed, St::Terminated, St::InError, St::InFatal];
     let mut answered = 0;
@@ -824,7 +933,7 @@ fn every_call_in_every_state_is_answered() {
             answered += 1;
         }
     }
-    println!("{answered} (call, state) pairs answered without a crash");
+    println!("{m:?}: {answered} (call, state) pairs answered without a crash");
 }
 
 /// One call of each exported function with harmless arguments.

@@ -9,6 +9,7 @@ use fmi_support::*;
 use std::path::PathBuf;
 use waterjoint::fmi::exports::*;
 use waterjoint::fmi::saved_state::Snapshot;
+use waterjoint::joints::rotary_model::RotaryModel;
 use waterjoint::fmi::state_machine::Phase;
 use waterjoint::joints::rotary_model::RunningJoint;
 use waterjoint::fmi::types::*;
@@ -211,7 +212,7 @@ fn integrator_failure_discards_at_the_last_good_point() {
     assert_ne!(bits(&outputs), bits(&before));
     // The state is the integrator's at lst.
     let now = f.get_state();
-    let snap = Snapshot::from_bytes(&f.serialize(now)).unwrap();
+    let snap = Snapshot::<RotaryModel>::from_bytes(&f.serialize(now)).unwrap();
     f.free_state(now);
     let Some(RunningJoint::Flow(joint)) = snap.model.joint.as_ref() else { panic!("a flow-valve joint") };
     assert_eq!(joint.state.t, lst);

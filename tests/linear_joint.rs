@@ -309,3 +309,17 @@ fn restart_from_saved_state_is_bit_identical() {
     assert_eq!(a.state.y, b.state.y);
     assert_eq!(a.state.h, b.state.h);
 }
+
+#[test]
+fn the_models_start_values_are_the_default_preset() {
+    use waterjoint::joints::linear_model::LinearModel;
+    let model = LinearModel::default();
+    assert_eq!(model, LinearModel::preset(LINEAR_PRESETS[0]).unwrap());
+    assert_eq!(model.params, L::preset(LINEAR_PRESETS[0]).unwrap().0);
+    assert_eq!(model.start.x_0, 0.5 * model.params.cylinder.stroke, "the default start is mid-stroke");
+    for v in LinearModel::variables() {
+        if let (Some(start), Some(value)) = (v.start, v.number(&model)) {
+            assert_eq!(start, value, "{}", v.name);
+        }
+    }
+}

@@ -18,11 +18,61 @@
 use std::ffi::{c_char, c_int, c_void, CStr};
 use std::ptr::{null, null_mut};
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
+use std::sync::OnceLock;
 use waterjoint::fmi::exports::*;
 use waterjoint::fmi::saved_state::{Snapshot, STATE_FORMAT_VERSION};
 use waterjoint::fmi::state_machine::Phase;
-use waterjoint::fmi::variables::VARIABLES;
 use waterjoint::fmi::types::*;
+use waterjoint::fmi::{guid_of, FmuModel};
+use waterjoint::joints::linear_model::LinearModel;
+use waterjoint::joints::rotary_model::RotaryModel;
+use waterjoint::variables::{Causality, Variability};
+
+thread_local! {
+    /// The model of this execution: false WaterJoint, true WaterLinearJoint (the input picks it).
+    static LINEAR: Cell<bool> = const { Cell::new(false) };
+}
+
+fn linear() -> bool {
+    LINEAR.with(Cell::get)
+}
+
+fn select_model(linear: bool) {
+    LINEAR.with(|m| m.set(linear));
+}
+
+/// What the harness needs of a variable, for either model.
+pub struct VarInfo {
+    vr: u32,
+    start: Option<f64>,
+    nominal: Option<f64>,
+    has_min: bool,
+    /// An input or a tunable parameter: usually legal while stepping.
+    plausible: bool,
+    output: bool,
+}
+
+fn summary<M: FmuModel>() -> Vec<VarInfo> {
+    M::table()
+        .iter()
+        .map(|v| VarInfo {
+            vr: v.vr,
+            start: v.start,
+            nominal: v.nominal,
+            has_min: v.min.is_some(),
+            plausible: v.causality == Causality::Input || v.variability == Variability::Tunable,
+            output: v.causality == Causality::Output,
+        })
+        .collect()
+}
+
+/// The current model's variables.
+fn variables() -> &'static [VarInfo] {
+    static ROTARY: OnceLock<Vec<VarInfo>> = OnceLock::new();
+    static LINEAR_VARS: OnceLock<Vec<VarInfo>> = OnceLock::new();
+    if linear() { LINEAR_VARS.get_or_init(summary::<LinearModel>) } else { ROTARY.get_or_init(summary::<RotaryModel>) }
+}
 
 /// Reads values from the fuzz input; past its end everything is zero.
 pub struct Input<'a> {
@@ -72,7 +122,8 @@ impl<'a> Input<'a> {
             2 => (self.u32() as i32) as f64 / 1000.0,
             _ => {
                 // A variable's start value, scaled a little.
-                let v = &VARIABLES[self.u8() as usize % VARIABLES.len()];
+                let vars = variables();
+                let v = &vars[self.u8() as usize % vars.len()];
                 v.start.unwrap_or(0.0) * [1.0, 0.5, 2.0, -1.0][self.u8() as usize % 4]
             }
         }
@@ -80,22 +131,19 @@ impl<'a> Input<'a> {
 
     /// A value reference: mostly a real one, sometimes anything.
     pub fn vr(&mut self) -> u32 {
-        if self.u8() % 8 == 0 { self.u32() } else { VARIABLES[self.u8() as usize % VARIABLES.len()].vr }
+        let vars = variables();
+        if self.u8() % 8 == 0 { self.u32() } else { vars[self.u8() as usize % vars.len()].vr }
     }
 
     /// A (vr, value) that is usually legal while stepping: an input or a tunable
     /// parameter, near its start value.
     pub fn plausible(&mut self) -> (u32, f64) {
-        use waterjoint::variables::{Causality, Variability};
-        let candidates: Vec<_> = VARIABLES
-            .iter()
-            .filter(|v| v.causality == Causality::Input || v.variability == Variability::Tunable)
-            .collect();
+        let candidates: Vec<_> = variables().iter().filter(|v| v.plausible).collect();
         let v = candidates[self.u8() as usize % candidates.len()];
         let start = v.start.unwrap_or(0.0);
         let scale = if start == 0.0 { v.nominal.unwrap_or(1.0) } else { start };
         let factor = (self.u8() as f64 - 128.0) / 64.0; // -2 .. 2
-        (v.vr, if v.min.is_some() { start * (1.0 + factor.abs() / 4.0) } else { scale * factor })
+        (v.vr, if v.has_min { start * (1.0 + factor.abs() / 4.0) } else { scale * factor })
     }
 
     /// A step size: mostly small and positive, sometimes invalid.
@@ -145,7 +193,7 @@ fn instantiate(messages: &AtomicUsize, logging_on: bool) -> Fmi2Component {
         step_finished: None,
         component_environment: messages as *const AtomicUsize as *mut c_void,
     };
-    let guid = std::ffi::CString::new(waterjoint::fmi::guid()).unwrap();
+    let guid = std::ffi::CString::new(if linear() { guid_of::<LinearModel>() } else { guid_of::<RotaryModel>() }).unwrap();
     let c = fmi2Instantiate(c"fuzz".as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), c"file:///tmp/fuzz".as_ptr(), &functions, 0, logging_on as i32);
     assert!(!c.is_null(), "instantiate with valid arguments");
     c
@@ -166,8 +214,7 @@ fn after_call(c: Fmi2Component, call: &str, status: Status) {
 }
 
 fn output_vrs() -> Vec<u32> {
-    use waterjoint::variables::Causality;
-    VARIABLES.iter().filter(|v| v.causality == Causality::Output).map(|v| v.vr).collect()
+    variables().iter().filter(|v| v.output).map(|v| v.vr).collect()
 }
 
 /// Whether a call is allowed now, so that the harness's own checks do not move the
@@ -205,8 +252,11 @@ fn check_round_trip(c: Fmi2Component, state: Fmi2FmuState) -> Option<Vec<u8>> {
     }
     let mut bytes = vec![0u8; size];
     assert_eq!(fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr() as *mut c_char, size), Status::Ok);
-    let snapshot = Snapshot::from_bytes(&bytes).unwrap_or_else(|e| panic!("a state this FMU serialized does not deserialize: {e}"));
-    assert_eq!(snapshot.to_bytes(), bytes, "round trip changes the bytes");
+    fn again<M: FmuModel>(bytes: &[u8]) -> Vec<u8> {
+        Snapshot::<M>::from_bytes(bytes).unwrap_or_else(|e| panic!("a state this FMU serialized does not deserialize: {e}")).to_bytes()
+    }
+    let again = if linear() { again::<LinearModel>(&bytes) } else { again::<RotaryModel>(&bytes) };
+    assert_eq!(again, bytes, "round trip changes the bytes");
     Some(bytes)
 }
 
@@ -260,11 +310,12 @@ fn advance(c: Fmi2Component, input: &mut Input) -> Status {
 }
 const MAX_STATES: usize = 3;
 
-/// (1) Random FMI call sequences with random values.
+/// (1) Random FMI call sequences with random values, on either FMU's model.
 pub fn fmi_calls(data: &[u8]) {
     let mut input = Input::new(data);
     let messages = AtomicUsize::new(0);
     let mode = input.u8();
+    select_model(mode & 4 != 0);
     let c = instantiate(&messages, mode % 2 == 0);
     if mode % 4 >= 2 {
         // Start from StepComplete half of the time, so that sequences get somewhere.
@@ -419,10 +470,13 @@ pub fn fmi_calls(data: &[u8]) {
     fmi2FreeInstance(c);
 }
 
-/// A valid serialized state, made once: the base that state-byte inputs mutate.
+/// A valid serialized state of the current model, made once: the base that state-byte
+/// inputs mutate.
 pub fn valid_state() -> &'static [u8] {
-    static BYTES: std::sync::OnceLock<Vec<u8>> = std::sync::OnceLock::new();
-    BYTES.get_or_init(|| {
+    static ROTARY: OnceLock<Vec<u8>> = OnceLock::new();
+    static LINEAR_STATE: OnceLock<Vec<u8>> = OnceLock::new();
+    let cell = if linear() { &LINEAR_STATE } else { &ROTARY };
+    cell.get_or_init(|| {
         let messages = AtomicUsize::new(0);
         let c = instantiate(&messages, false);
         let u = 0.4;
@@ -464,6 +518,7 @@ fn number_spans(text: &str) -> Vec<(usize, usize)> {
 /// Returns whether the state was accepted (for the test driver's statistics).
 pub fn state_bytes(data: &[u8]) -> bool {
     let mut input = Input::new(data);
+    select_model(data.len() % 2 == 1);
     let bytes: Vec<u8> = match input.u8() % 5 {
         0 => input.rest().to_vec(),
         1 => waterjoint::fmi::saved_state::frame_state(STATE_FORMAT_VERSION, input.rest()),

@@ -7,12 +7,13 @@
 // pointers (NULL, magic) before it dereferences them, as far as a C ABI allows.
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
-use super::instance::Instance;
+use super::instance::FmuInstance;
 use super::logging::log_raw;
-use super::saved_state::{Snapshot, STATE_FORMAT_VERSION};
+use super::model::{instantiate, resolve, served};
+use super::saved_state::STATE_FORMAT_VERSION;
 use super::state_machine::{Call, Phase};
 use super::types::*;
-use super::variables::guid;
+use std::any::Any;
 use std::ffi::{c_char, c_int, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -23,15 +24,11 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 /// is caught and turned into fmi2Fatal with a log message, so that it never
 /// unwinds into the importer. Public (hidden) only so that tests can inject a panic.
 #[doc(hidden)]
-pub fn with_instance(c: Fmi2Component, call: Call, body: impl FnOnce(&mut Instance) -> Status) -> Status {
-    if c.is_null() {
-        return Status::Error;
-    }
-    let instance = c as *mut Instance;
+pub fn with_instance(c: Fmi2Component, call: Call, body: impl FnOnce(&mut dyn FmuInstance) -> Status) -> Status {
     // SAFETY: a non-NULL component is one returned by fmi2Instantiate and not yet freed (FMI contract).
-    if !unsafe { &*instance }.is_valid() {
+    let Some(instance) = (unsafe { resolve(c) }) else {
         return Status::Error;
-    }
+    };
     let result = catch_unwind(AssertUnwindSafe(|| {
         let instance = unsafe { &mut *instance };
         match instance.allowed(call) {
@@ -51,7 +48,7 @@ pub fn with_instance(c: Fmi2Component, call: Call, body: impl FnOnce(&mut Instan
             instance.fatal(call, format!("internal error (panic: {what}); the instance must be freed"))
         }));
         if reported.is_err() {
-            instance.phase = Phase::Fatal;
+            instance.force_fatal();
         }
         Status::Fatal
     })
@@ -131,14 +128,13 @@ pub extern "C" fn fmi2Instantiate(
             let kind = if fmu_type == FMI2_MODEL_EXCHANGE { "ModelExchange".to_string() } else { format!("type {fmu_type}") };
             return refuse(format!("{kind} is not supported; WaterJoint is a Co-Simulation FMU"));
         }
-        match unsafe { string(fmu_guid) } {
-            Some(g) if g == guid() => {}
-            Some(g) => return refuse(format!("GUID {g:?} does not match this FMU's {}", guid())),
-            None => return refuse(format!("fmuGUID is NULL; this FMU's GUID is {}", guid())),
-        }
+        // the GUID names the model: one library serves both FMUs
+        let Some(guid) = (unsafe { string(fmu_guid) }) else {
+            return refuse(format!("fmuGUID is NULL; this library's models have the GUIDs {}", served()));
+        };
         // fmuResourceLocation is not needed: the presets in resources/ are for the importer.
-        let instance = Instance::new(name.clone(), logger, env, logging_on != FMI2_FALSE);
-        Box::into_raw(Box::new(instance)) as Fmi2Component
+        instantiate(&guid, name.clone(), logger, env, logging_on != FMI2_FALSE)
+            .unwrap_or_else(|| refuse(format!("GUID {guid:?} does not match this FMU's (this library's models: {})", served())))
     });
     result.unwrap_or_else(|_| {
         let _ = catch_unwind(|| log_raw(logger, env, "", Status::Fatal, "logStatusFatal", &format!("{CALL}: internal error (panic)")));
@@ -148,14 +144,11 @@ pub extern "C" fn fmi2Instantiate(
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
-    if c.is_null() {
+    // SAFETY: as for with_instance.
+    let Some(instance) = (unsafe { resolve(c) }) else {
         return;
-    }
-    let instance = c as *mut Instance;
-    if !unsafe { &*instance }.is_valid() {
-        return;
-    }
-    // SAFETY: created by Box::into_raw in fmi2Instantiate; the importer frees it once.
+    };
+    // SAFETY: created by Box::into_raw in fmi2Instantiate as this model's type; the importer frees it once.
     // The magic is cleared first so that a stale pointer is not taken for a live instance
     // while the memory has not been reused.
     let _ = catch_unwind(AssertUnwindSafe(|| {
@@ -202,22 +195,22 @@ pub extern "C" fn fmi2SetupExperiment(
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Status {
-    with_instance(c, Call::EnterInitializationMode, Instance::enter_initialization_mode)
+    with_instance(c, Call::EnterInitializationMode, |inst| inst.enter_initialization_mode())
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Status {
-    with_instance(c, Call::ExitInitializationMode, Instance::exit_initialization_mode)
+    with_instance(c, Call::ExitInitializationMode, |inst| inst.exit_initialization_mode())
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2Terminate(c: Fmi2Component) -> Status {
-    with_instance(c, Call::Terminate, Instance::terminate)
+    with_instance(c, Call::Terminate, |inst| inst.terminate())
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2Reset(c: Fmi2Component) -> Status {
-    with_instance(c, Call::Reset, Instance::reset)
+    with_instance(c, Call::Reset, |inst| inst.reset())
 }
 
 /// Shared shape of the typed get/set calls: check both arrays, then run.
@@ -227,7 +220,7 @@ fn values_call<T>(
     vr: *const Fmi2ValueReference,
     n: usize,
     values: *mut T,
-    body: impl FnOnce(&mut Instance, &[u32], &mut [T]) -> Status,
+    body: impl FnOnce(&mut dyn FmuInstance, &[u32], &mut [T]) -> Status,
 ) -> Status {
     with_instance(c, call, |inst| match unsafe { (slice(vr, n), slice_mut(values, n)) } {
         (Some(vrs), Some(vals)) => body(inst, vrs, vals),
@@ -277,12 +270,13 @@ pub extern "C" fn fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueReference,
     })
 }
 
-/// An FMU state as handed to the importer: a checked box around a snapshot
-/// (repr(C): the magic is the first 8 bytes, all that is read of a foreign pointer).
+/// An FMU state as handed to the importer: a checked box around a snapshot of the
+/// instance's model (repr(C): the magic is the first 8 bytes, all that is read of a
+/// foreign pointer).
 #[repr(C)]
 struct StateBox {
     magic: u64,
-    snapshot: Snapshot,
+    snapshot: Box<dyn Any>,
 }
 
 const STATE_BOX_MAGIC: u64 = 0x574a_5354_4154_4531; // "WJSTATE1"
@@ -296,7 +290,7 @@ unsafe fn state_ref<'a>(state: Fmi2FmuState) -> Option<&'a mut StateBox> {
     (boxed.magic == STATE_BOX_MAGIC).then_some(boxed)
 }
 
-fn new_state(snapshot: Snapshot) -> Fmi2FmuState {
+fn new_state(snapshot: Box<dyn Any>) -> Fmi2FmuState {
     Box::into_raw(Box::new(StateBox { magic: STATE_BOX_MAGIC, snapshot })) as Fmi2FmuState
 }
 
@@ -322,8 +316,8 @@ pub extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) ->
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Status {
-    with_instance(c, Call::SetFmuState, |inst| match unsafe { state_ref(state) } {
-        Some(boxed) => inst.restore(&boxed.snapshot),
+    with_instance(c, Call::SetFmuState, |inst| match unsafe { state_ref(state) }.and_then(|boxed| inst.restore(&*boxed.snapshot)) {
+        Some(status) => status,
         None => inst.fail(Call::SetFmuState, "FMUstate is NULL or not a state of this FMU"),
     })
 }
@@ -348,10 +342,10 @@ pub extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Status {
-    with_instance(c, Call::SerializedFmuStateSize, |inst| match unsafe { state_ref(state) } {
+    with_instance(c, Call::SerializedFmuStateSize, |inst| match unsafe { state_ref(state) }.and_then(|boxed| inst.state_bytes(&*boxed.snapshot)) {
         Some(_) if size.is_null() => inst.fail(Call::SerializedFmuStateSize, "size pointer is NULL"),
-        Some(boxed) => {
-            unsafe { *size = boxed.snapshot.to_bytes().len() };
+        Some(data) => {
+            unsafe { *size = data.len() };
             Status::Ok
         }
         None => inst.fail(Call::SerializedFmuStateSize, "FMUstate is NULL or not a state of this FMU"),
@@ -362,10 +356,9 @@ pub extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuSta
 pub extern "C" fn fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuState, bytes: *mut Fmi2Byte, size: usize) -> Status {
     const CALL: Call = Call::SerializeFmuState;
     with_instance(c, CALL, |inst| {
-        let Some(boxed) = (unsafe { state_ref(state) }) else {
+        let Some(data) = unsafe { state_ref(state) }.and_then(|boxed| inst.state_bytes(&*boxed.snapshot)) else {
             return inst.fail(CALL, "FMUstate is NULL or not a state of this FMU");
         };
-        let data = boxed.snapshot.to_bytes();
         if size < data.len() {
             return inst.fail(CALL, format!("buffer of {size} bytes is smaller than the state's {} bytes", data.len()));
         }
@@ -389,7 +382,7 @@ pub extern "C" fn fmi2DeSerializeFMUstate(c: Fmi2Component, bytes: *const Fmi2By
         let Some(data) = (unsafe { slice(bytes as *const u8, size) }) else {
             return inst.fail(CALL, "serializedState is NULL");
         };
-        match Snapshot::from_bytes(data) {
+        match inst.state_from_bytes(data) {
             Ok(snapshot) => {
                 // Like fmi2GetFMUstate, a non-NULL *FMUstate that is one of ours is reused (fmpy
                 // passes one for re-use); anything else is replaced by a new allocation.
@@ -458,7 +451,7 @@ pub extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Status {
 /// Shared shape of the status queries: check the output pointer, then answer.
 /// A status this FMU cannot give returns fmi2Discard (FMI 2.0, fmi2GetStatus) and
 /// leaves the instance's state alone.
-fn status_call<T>(c: Fmi2Component, call: Call, kind: c_int, out: *mut T, answer: impl FnOnce(&Instance, c_int) -> Option<T>) -> Status {
+fn status_call<T>(c: Fmi2Component, call: Call, kind: c_int, out: *mut T, answer: impl FnOnce(&dyn FmuInstance, c_int) -> Option<T>) -> Status {
     with_instance(c, call, |inst| {
         if out.is_null() {
             return inst.fail(call, "value pointer is NULL");
@@ -503,18 +496,19 @@ pub extern "C" fn fmi2GetStringStatus(c: Fmi2Component, kind: c_int, value: *mut
 
 /// Phase names, for tests and messages outside this module.
 pub fn phase_of(c: Fmi2Component) -> Option<Phase> {
-    let instance = c as *const Instance;
-    (!instance.is_null() && unsafe { &*instance }.is_valid()).then(|| unsafe { &*instance }.phase)
+    unsafe { resolve(c) }.map(|instance| unsafe { &*instance }.phase())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fmi::instance::Instance;
+    use crate::joints::rotary_model::RotaryModel;
 
     #[test]
     fn a_panic_inside_an_entry_point_becomes_fatal() {
         // Without a logger fmi2Instantiate refuses, so the instance is built directly.
-        let instance = Box::into_raw(Box::new(Instance::new("unit".into(), None, std::ptr::null_mut(), false)));
+        let instance = Box::into_raw(Box::new(Instance::<RotaryModel>::new("unit".into(), None, std::ptr::null_mut(), false)));
         let c = instance as Fmi2Component;
         let status = with_instance(c, Call::FreeFmuState, |_| panic!("injected"));
         assert_eq!(status, Status::Fatal);

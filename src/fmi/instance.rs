@@ -3,30 +3,28 @@
 //! machine, then call these.
 
 use super::logging::{Logger, CAT_ALL, CAT_EVENTS};
+use super::model::FmuModel;
 use super::saved_state::{ModelData, Snapshot};
 use super::state_machine::{Call, Phase};
 use super::types::*;
 use super::variables::{find, unknown_vr};
-use crate::joints::rotary_model::{first_non_finite, RotaryModel, RotaryVariable};
-use crate::joints::rotary::RotaryOutputs;
-use crate::joints::DEFAULT_TOLERANCE;
-use crate::variables::{Access, Causality, Kind, Variability};
+use crate::joints::{Running, DEFAULT_TOLERANCE};
+use crate::variables::{Access, Causality, Kind, Variability, Variable};
+use std::any::Any;
 
-const INSTANCE_MAGIC: u64 = 0x5741_5445_524a_4f49; // "WATERJOI"
-
-/// repr(C): the magic is the first 8 bytes, all that the entry points read of a pointer
-/// before they trust it.
+/// An instance of model `M`. repr(C): the magic (the model's) is the first 8 bytes, all
+/// that the entry points read of a pointer before they trust it.
 #[repr(C)]
-pub struct Instance {
+pub struct Instance<M: FmuModel> {
     magic: u64,
     pub logger: Logger,
     pub phase: Phase,
-    pub model: ModelData,
+    pub model: ModelData<M>,
 }
 
-fn start_values() -> ModelData {
+fn start_values<M: FmuModel>() -> ModelData<M> {
     ModelData {
-        model: RotaryModel::default(),
+        model: M::default(),
         tolerance: DEFAULT_TOLERANCE,
         start_time: 0.0,
         joint: None,
@@ -35,13 +33,13 @@ fn start_values() -> ModelData {
     }
 }
 
-impl Instance {
+impl<M: FmuModel> Instance<M> {
     pub fn new(name: String, logger: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment, logging_on: bool) -> Self {
-        Instance { magic: INSTANCE_MAGIC, logger: Logger::new(name, logger, environment, logging_on), phase: Phase::Instantiated, model: start_values() }
+        Instance { magic: M::INSTANCE_MAGIC, logger: Logger::new(name, logger, environment, logging_on), phase: Phase::Instantiated, model: start_values() }
     }
 
     pub fn is_valid(&self) -> bool {
-        self.magic == INSTANCE_MAGIC
+        self.magic == M::INSTANCE_MAGIC
     }
 
     /// Makes the instance unrecognisable to the entry points (before it is freed).
@@ -132,7 +130,7 @@ impl Instance {
         let m = &self.model;
         match m.model.build(m.tolerance, m.start_time) {
             Ok(joint) => {
-                if !joint.get().outputs_finite() {
+                if !M::outputs_finite(&joint) {
                     return self.fail(CALL, format!("the start values and parameters give a non-finite output at t = {} s", m.start_time));
                 }
                 self.model.joint = Some(joint);
@@ -150,7 +148,7 @@ impl Instance {
         self.phase = Phase::Terminated;
         // The work counters, for benches/fmu_step_bench.c (a master sees no other way to them).
         if let Some(joint) = &self.model.joint {
-            let s = joint.get().stats();
+            let s = joint.stats();
             let message = format!(
                 "integrator statistics: accepted={} rejected={} rhs={} jacobians={} factorizations={} solves={}",
                 s.accepted, s.rejected, s.rhs_evals, s.jac_evals, s.factorizations, s.solves
@@ -171,12 +169,12 @@ impl Instance {
     /// Outputs now: of the running joint, or, during initialisation, of the initial state.
     /// Never non-finite: an output that overflows (absurd but finite start values or
     /// parameters) is an error naming it, not a value handed to the importer.
-    fn outputs(&self) -> Result<RotaryOutputs, String> {
+    fn outputs(&self) -> Result<M::Outputs, String> {
         let outputs = match &self.model.joint {
-            Some(joint) => joint.get().outputs(),
-            None => self.model.model.build(self.model.tolerance, self.model.start_time).map_err(|e| e.to_string())?.get().outputs(),
+            Some(joint) => joint.outputs(),
+            None => self.model.model.build(self.model.tolerance, self.model.start_time).map_err(|e| e.to_string())?.outputs(),
         };
-        if let Some((name, value)) = first_non_finite(&outputs) {
+        if let Some((name, value)) = M::first_non_finite(&outputs) {
             return Err(format!("output {name} = {value} is not finite"));
         }
         Ok(outputs)
@@ -186,8 +184,8 @@ impl Instance {
         const CALL: Call = Call::GetReal;
         let mut outputs = None;
         for (k, &vr) in vrs.iter().enumerate() {
-            let Some(v) = find(Kind::Real, vr) else {
-                return self.fail(CALL, unknown_vr("Real", vr));
+            let Some(v) = find::<M>(Kind::Real, vr) else {
+                return self.fail(CALL, unknown_vr::<M>("Real", vr));
             };
             values[k] = match &v.access {
                 Access::Real { get, .. } => get(&self.model.model),
@@ -209,7 +207,7 @@ impl Instance {
     /// Checks that `v` may be set now to `value`: a fixed parameter only before
     /// initialisation; a value that takes effect at once (input, tunable parameter) only
     /// inside its declared range. Ranges of the others are checked at initialisation.
-    fn settable(&self, v: &RotaryVariable, value: f64) -> Result<(), String> {
+    fn settable(&self, v: &Variable<M, M::Outputs>, value: f64) -> Result<(), String> {
         if v.causality == Causality::Output {
             return Err(format!("{} is an output and cannot be set", v.name));
         }
@@ -229,8 +227,8 @@ impl Instance {
     /// Sets all values or none: every value is checked before any is written.
     fn set_values(&mut self, call: Call, kind: Kind, type_name: &str, vrs: &[u32], values: &[f64]) -> Status {
         for (&vr, &value) in vrs.iter().zip(values) {
-            let Some(v) = find(kind, vr) else {
-                return self.fail(call, unknown_vr(type_name, vr));
+            let Some(v) = find::<M>(kind, vr) else {
+                return self.fail(call, unknown_vr::<M>(type_name, vr));
             };
             if let Err(e) = self.settable(v, value) {
                 return self.fail(call, e);
@@ -241,7 +239,7 @@ impl Instance {
         }
         let mut parameters = false;
         for (&vr, &value) in vrs.iter().zip(values) {
-            let v = find(kind, vr).expect("checked above");
+            let v = find::<M>(kind, vr).expect("checked above");
             parameters |= v.causality == Causality::Parameter;
             match &v.access {
                 Access::Real { set, .. } => set(&mut self.model.model, value),
@@ -251,7 +249,7 @@ impl Instance {
             }
         }
         if let Some(joint) = &mut self.model.joint {
-            joint.get_mut().hold(&self.model.model, parameters);
+            joint.hold(&self.model.model, parameters);
         }
         Status::Ok
     }
@@ -272,9 +270,9 @@ impl Instance {
 
     pub fn get_integer(&mut self, vrs: &[u32], values: &mut [Fmi2Integer]) -> Status {
         for (k, &vr) in vrs.iter().enumerate() {
-            match find(Kind::Integer, vr).map(|v| &v.access) {
+            match find::<M>(Kind::Integer, vr).map(|v| &v.access) {
                 Some(Access::Integer { get, .. }) => values[k] = get(&self.model.model),
-                _ => return self.fail(Call::GetInteger, unknown_vr("Integer", vr)),
+                _ => return self.fail(Call::GetInteger, unknown_vr::<M>("Integer", vr)),
             }
         }
         Status::Ok
@@ -282,9 +280,9 @@ impl Instance {
 
     pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [Fmi2Boolean]) -> Status {
         for (k, &vr) in vrs.iter().enumerate() {
-            match find(Kind::Boolean, vr).map(|v| &v.access) {
+            match find::<M>(Kind::Boolean, vr).map(|v| &v.access) {
                 Some(Access::Boolean { get, .. }) => values[k] = if get(&self.model.model) { FMI2_TRUE } else { FMI2_FALSE },
-                _ => return self.fail(Call::GetBoolean, unknown_vr("Boolean", vr)),
+                _ => return self.fail(Call::GetBoolean, unknown_vr::<M>("Boolean", vr)),
             }
         }
         Status::Ok
@@ -293,7 +291,7 @@ impl Instance {
     /// The model has no String variables: every reference is unknown.
     pub fn no_such_variables(&mut self, call: Call, vrs: &[u32]) -> Status {
         match vrs.first() {
-            Some(&vr) => self.fail(call, format!("{} (the model has no String variables)", unknown_vr("String", vr))),
+            Some(&vr) => self.fail(call, format!("{} (the model has no String variables)", unknown_vr::<M>("String", vr))),
             None => Status::Ok,
         }
     }
@@ -317,7 +315,6 @@ impl Instance {
         let Some(joint) = joint.as_mut() else {
             return self.fatal(CALL, "internal error: no integrator state in StepComplete; the instance must be freed");
         };
-        let joint = joint.get_mut();
         let before = joint.checkpoint();
         let failure = match joint.advance_to(current + h) {
             Ok(()) if joint.checkpoint().states().iter().all(|v| v.is_finite()) => None,
@@ -328,8 +325,8 @@ impl Instance {
             self.model.last_successful_time = joint.time();
             return Status::Ok;
         };
-        let context = model.explain_failure(joint, model.start.theta_0);
-        if !joint.checkpoint().states().iter().all(|v| v.is_finite()) || !joint.outputs_finite() {
+        let context = model.explain_failure(joint);
+        if !joint.checkpoint().states().iter().all(|v| v.is_finite()) || !M::outputs_finite(joint) {
             // Never leave a non-finite state behind: go back to the start of this step.
             joint.rollback(&before);
         }
@@ -349,11 +346,11 @@ impl Instance {
         self.model.last_successful_time
     }
 
-    pub fn snapshot(&self) -> Snapshot {
+    pub fn snapshot(&self) -> Snapshot<M> {
         Snapshot { phase: self.phase, model: self.model.clone() }
     }
 
-    pub fn restore(&mut self, snapshot: &Snapshot) -> Status {
+    pub fn restore(&mut self, snapshot: &Snapshot<M>) -> Status {
         let mut status = Status::Ok;
         if let Some(limit) = self.model.no_restore_before {
             if snapshot.model.time() < limit {
@@ -368,5 +365,138 @@ impl Instance {
         self.phase = snapshot.phase;
         self.logger.log(Status::Ok, CAT_EVENTS, &format!("FMU state restored at t = {} s", self.model.time()));
         status
+    }
+}
+
+/// An instance of any model, as the C entry points see it (`model::resolve`). Saved states
+/// travel as `dyn Any`: a state of another model is refused, never misread.
+pub trait FmuInstance {
+    fn phase(&self) -> Phase;
+    /// Marks the instance Fatal without logging (when reporting itself failed).
+    fn force_fatal(&mut self);
+    fn is_valid(&self) -> bool;
+    fn invalidate(&mut self);
+    fn fail_with(&mut self, call: Call, message: &str) -> Status;
+    fn fatal_with(&mut self, call: Call, message: &str) -> Status;
+    fn allowed(&mut self, call: Call) -> Result<(), Status>;
+    fn status_unavailable(&self, call: Call, message: &str) -> Status;
+    fn unsupported(&mut self, call: Call, why: &str) -> Status;
+    fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Status;
+    fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>) -> Status;
+    fn enter_initialization_mode(&mut self) -> Status;
+    fn exit_initialization_mode(&mut self) -> Status;
+    fn terminate(&mut self) -> Status;
+    fn reset(&mut self) -> Status;
+    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Status;
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status;
+    fn get_integer(&mut self, vrs: &[u32], values: &mut [Fmi2Integer]) -> Status;
+    fn set_integer(&mut self, vrs: &[u32], values: &[Fmi2Integer]) -> Status;
+    fn get_boolean(&mut self, vrs: &[u32], values: &mut [Fmi2Boolean]) -> Status;
+    fn set_boolean(&mut self, vrs: &[u32], values: &[Fmi2Boolean]) -> Status;
+    fn no_such_variables(&mut self, call: Call, vrs: &[u32]) -> Status;
+    fn do_step(&mut self, current: f64, h: f64, no_set_prior: bool) -> Status;
+    fn last_successful_time(&self) -> f64;
+    fn snapshot(&self) -> Box<dyn Any>;
+    /// None: `snapshot` is a state of another model.
+    fn restore(&mut self, snapshot: &dyn Any) -> Option<Status>;
+    /// None: `snapshot` is a state of another model.
+    fn state_bytes(&self, snapshot: &dyn Any) -> Option<Vec<u8>>;
+    fn state_from_bytes(&self, bytes: &[u8]) -> Result<Box<dyn Any>, String>;
+}
+
+impl dyn FmuInstance + '_ {
+    pub fn fail(&mut self, call: Call, message: impl AsRef<str>) -> Status {
+        self.fail_with(call, message.as_ref())
+    }
+
+    pub fn fatal(&mut self, call: Call, message: impl AsRef<str>) -> Status {
+        self.fatal_with(call, message.as_ref())
+    }
+}
+
+impl<M: FmuModel> FmuInstance for Instance<M> {
+    fn phase(&self) -> Phase {
+        self.phase
+    }
+    fn force_fatal(&mut self) {
+        self.phase = Phase::Fatal;
+    }
+    fn is_valid(&self) -> bool {
+        Instance::is_valid(self)
+    }
+    fn invalidate(&mut self) {
+        Instance::invalidate(self)
+    }
+    fn fail_with(&mut self, call: Call, message: &str) -> Status {
+        self.fail(call, message)
+    }
+    fn fatal_with(&mut self, call: Call, message: &str) -> Status {
+        self.fatal(call, message)
+    }
+    fn allowed(&mut self, call: Call) -> Result<(), Status> {
+        Instance::allowed(self, call)
+    }
+    fn status_unavailable(&self, call: Call, message: &str) -> Status {
+        Instance::status_unavailable(self, call, message)
+    }
+    fn unsupported(&mut self, call: Call, why: &str) -> Status {
+        Instance::unsupported(self, call, why)
+    }
+    fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Status {
+        Instance::set_debug_logging(self, on, categories)
+    }
+    fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>) -> Status {
+        Instance::setup_experiment(self, tolerance, start_time, stop_time)
+    }
+    fn enter_initialization_mode(&mut self) -> Status {
+        Instance::enter_initialization_mode(self)
+    }
+    fn exit_initialization_mode(&mut self) -> Status {
+        Instance::exit_initialization_mode(self)
+    }
+    fn terminate(&mut self) -> Status {
+        Instance::terminate(self)
+    }
+    fn reset(&mut self) -> Status {
+        Instance::reset(self)
+    }
+    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Status {
+        Instance::get_real(self, vrs, values)
+    }
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+        Instance::set_real(self, vrs, values)
+    }
+    fn get_integer(&mut self, vrs: &[u32], values: &mut [Fmi2Integer]) -> Status {
+        Instance::get_integer(self, vrs, values)
+    }
+    fn set_integer(&mut self, vrs: &[u32], values: &[Fmi2Integer]) -> Status {
+        Instance::set_integer(self, vrs, values)
+    }
+    fn get_boolean(&mut self, vrs: &[u32], values: &mut [Fmi2Boolean]) -> Status {
+        Instance::get_boolean(self, vrs, values)
+    }
+    fn set_boolean(&mut self, vrs: &[u32], values: &[Fmi2Boolean]) -> Status {
+        Instance::set_boolean(self, vrs, values)
+    }
+    fn no_such_variables(&mut self, call: Call, vrs: &[u32]) -> Status {
+        Instance::no_such_variables(self, call, vrs)
+    }
+    fn do_step(&mut self, current: f64, h: f64, no_set_prior: bool) -> Status {
+        Instance::do_step(self, current, h, no_set_prior)
+    }
+    fn last_successful_time(&self) -> f64 {
+        Instance::last_successful_time(self)
+    }
+    fn snapshot(&self) -> Box<dyn Any> {
+        Box::new(Instance::snapshot(self))
+    }
+    fn restore(&mut self, snapshot: &dyn Any) -> Option<Status> {
+        snapshot.downcast_ref::<Snapshot<M>>().map(|s| Instance::restore(self, s))
+    }
+    fn state_bytes(&self, snapshot: &dyn Any) -> Option<Vec<u8>> {
+        snapshot.downcast_ref::<Snapshot<M>>().map(Snapshot::to_bytes)
+    }
+    fn state_from_bytes(&self, bytes: &[u8]) -> Result<Box<dyn Any>, String> {
+        Snapshot::<M>::from_bytes(bytes).map(|s| Box::new(s) as Box<dyn Any>)
     }
 }

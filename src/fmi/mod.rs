@@ -1,5 +1,6 @@
-//! FMI 2.0 Co-Simulation layer, split by concern; it knows no physics, only the model's
-//! variables table and its running joint:
+//! FMI 2.0 Co-Simulation layer, split by concern; it knows no physics, only each model's
+//! variables table and its running joint ([`model::FmuModel`]; one library serves both
+//! FMUs, the model chosen by the GUID given to fmi2Instantiate):
 //! - [`state_machine`]: the states and each call's allowed-state mask;
 //! - [`variables`]: the table, looked up by value reference; [`model_description`]: its XML and GUID;
 //! - [`instance`]: the calls' semantics; [`saved_state`]: FMU states and their serialized form;
@@ -8,10 +9,12 @@
 pub mod exports;
 pub mod instance;
 pub mod logging;
+pub mod model;
 pub mod model_description;
 pub mod saved_state;
 pub mod state_machine;
 pub mod types;
 pub mod variables;
 
-pub use variables::guid;
+pub use model::FmuModel;
+pub use variables::{guid, guid_of};

@@ -2,23 +2,29 @@
 //! derived from it (so a change of any variable changes the GUID).
 
 use super::logging::LOG_CATEGORIES;
-use super::variables::VARIABLES;
-use crate::joints::rotary_model::RotaryVariable;
-use crate::variables::{has_unit, Causality, Kind, Variability, UNITS};
+use super::model::FmuModel;
+use crate::joints::rotary_model::RotaryModel;
+use crate::variables::{has_unit, Causality, Kind, Variability, Variable, UNITS};
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 use std::io::Cursor;
 
 const GUID_PLACEHOLDER: &str = "{00000000-0000-0000-0000-000000000000}";
 
-/// The model description with its GUID.
+/// WaterJoint.fmu's model description with its GUID.
 pub fn xml() -> String {
-    write_description(&VARIABLES, &VARIABLES.guid)
+    xml_of::<RotaryModel>()
+}
+
+/// Model `M`'s description with its GUID.
+pub fn xml_of<M: FmuModel>() -> String {
+    let table = M::table();
+    write_description::<M>(table, &table.guid)
 }
 
 /// The GUID of a variables table: a hash of its description.
-pub fn guid_for(vars: &[RotaryVariable]) -> String {
-    guid_of(&write_description(vars, GUID_PLACEHOLDER))
+pub fn guid_for<M: FmuModel>(vars: &[Variable<M, M::Outputs>]) -> String {
+    guid_of(&write_description::<M>(vars, GUID_PLACEHOLDER))
 }
 
 fn number(v: f64) -> String {
@@ -33,7 +39,7 @@ fn element(name: &str, attrs: &[(&str, String)]) -> BytesStart<'static> {
     e
 }
 
-fn write_description(vars: &[RotaryVariable], guid: &str) -> String {
+fn write_description<M: FmuModel>(vars: &[Variable<M, M::Outputs>], guid: &str) -> String {
     let mut w = Writer::new_with_indent(Cursor::new(Vec::new()), b' ', 2);
     let mut put = |ev: Event| w.write_event(ev).expect("writing to memory");
     put(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
@@ -41,9 +47,9 @@ fn write_description(vars: &[RotaryVariable], guid: &str) -> String {
         "fmiModelDescription",
         &[
             ("fmiVersion", "2.0".into()),
-            ("modelName", "WaterJoint".into()),
+            ("modelName", M::IDENTIFIER.into()),
             ("guid", guid.into()),
-            ("description", "Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load".into()),
+            ("description", M::DESCRIPTION.into()),
             ("author", "WaterJoint".into()),
             ("version", env!("CARGO_PKG_VERSION").into()),
             ("generationTool", "WaterJoint".into()),
@@ -54,7 +60,7 @@ fn write_description(vars: &[RotaryVariable], guid: &str) -> String {
     put(Event::Empty(element(
         "CoSimulation",
         &[
-            ("modelIdentifier", "WaterJoint".into()),
+            ("modelIdentifier", M::IDENTIFIER.into()),
             ("canHandleVariableCommunicationStepSize", "true".into()),
             ("canInterpolateInputs", "false".into()),
             ("maxOutputDerivativeOrder", "0".into()),

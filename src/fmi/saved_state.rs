@@ -2,35 +2,39 @@
 //! document (magic, format version, payload length, JSON payload, checksum), so that
 //! tools can read and check it and a state of another format is refused, never misread.
 
+use super::model::FmuModel;
 use super::state_machine::Phase;
-use crate::joints::rotary_model::{RotaryModel, RunningJoint};
+use crate::joints::rotary_model::RotaryModel;
+use crate::joints::Running;
 use serde::{Deserialize, Serialize};
 
 /// The part of an instance that an FMU state saves and restores.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ModelData {
+#[serde(bound = "")]
+pub struct ModelData<M: FmuModel = RotaryModel> {
     /// Every variable's value: parameters, inputs, start values, switches.
-    pub model: RotaryModel,
+    pub model: M,
     pub tolerance: f64,
     pub start_time: f64,
     /// The running joint, from fmi2ExitInitializationMode on.
-    pub joint: Option<RunningJoint>,
+    pub joint: Option<M::Joint>,
     pub last_successful_time: f64,
     /// Set by doStep's noSetFMUStatePriorToCurrentPoint: the master promised not to go back before it.
     pub no_restore_before: Option<f64>,
 }
 
-impl ModelData {
+impl<M: FmuModel> ModelData<M> {
     pub fn time(&self) -> f64 {
-        self.joint.as_ref().map_or(self.start_time, |j| j.get().time())
+        self.joint.as_ref().map_or(self.start_time, |j| j.time())
     }
 }
 
 /// A saved FMU state (fmi2FMUstate points to one of these).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Snapshot {
+#[serde(bound = "")]
+pub struct Snapshot<M: FmuModel = RotaryModel> {
     pub phase: Phase,
-    pub model: ModelData,
+    pub model: ModelData<M>,
 }
 
 const STATE_MAGIC: &[u8; 8] = b"WJFMUST\0";
@@ -79,13 +83,14 @@ fn unframe(bytes: &[u8]) -> Result<&[u8], String> {
     Ok(payload)
 }
 
-impl Snapshot {
+impl<M: FmuModel> Snapshot<M> {
     pub fn to_bytes(&self) -> Vec<u8> {
         frame_state(STATE_FORMAT_VERSION, &serde_json::to_vec(self).expect("a snapshot always serializes"))
     }
 
-    pub fn from_bytes(bytes: &[u8]) -> Result<Snapshot, String> {
-        let snapshot: Snapshot = serde_json::from_slice(unframe(bytes)?).map_err(|e| format!("serialized state unreadable: {e}"))?;
+    /// A state of this model; a state of another model is unreadable as this one.
+    pub fn from_bytes(bytes: &[u8]) -> Result<Snapshot<M>, String> {
+        let snapshot: Snapshot<M> = serde_json::from_slice(unframe(bytes)?).map_err(|e| format!("serialized state unreadable: {e}"))?;
         snapshot.check()?;
         Ok(snapshot)
     }
@@ -102,18 +107,15 @@ impl Snapshot {
         }
         // Before initialisation each value need only be finite (SetReal's rule); after it,
         // the whole model was validated when the joint was built.
-        for v in RotaryModel::variables() {
+        for v in M::variables() {
             if let Some(value) = v.number(&m.model).filter(|v| !v.is_finite()) {
                 return Err(format!("serialized state has a non-finite {} = {value}", v.name));
             }
         }
         if let Some(joint) = &m.joint {
             m.model.validate().map_err(|e| format!("serialized state: {e}"))?;
-            if joint.valve_type() != m.model.valve_type {
-                return Err("serialized state is inconsistent (valve_type and running joint disagree)".into());
-            }
-            joint.get().check(&m.model).map_err(|e| format!("serialized state: {e}"))?;
-            if !joint.get().outputs_finite() {
+            joint.check(&m.model).map_err(|e| format!("serialized state: {e}"))?;
+            if !M::outputs_finite(joint) {
                 return Err("serialized integrator state gives non-finite outputs".into());
             }
         }

@@ -1,14 +1,16 @@
-//! The FMU's variables: the model's table, built once, looked up by value reference.
+//! The FMUs' variables: each model's table, built once, looked up by value reference.
 
+use super::model::FmuModel;
 use super::model_description::guid_for;
-use crate::joints::rotary_model::{RotaryModel, RotaryVariable};
-use crate::variables::Kind;
+use crate::joints::linear_model::LinearModel;
+use crate::joints::rotary_model::RotaryModel;
+use crate::variables::{Kind, Variable};
 use std::sync::atomic::{AtomicPtr, Ordering};
 
-/// The table, its GUID, and per kind the position of each value reference (a lookup per
-/// value of every fmi2Get/Set call: no scan).
-pub struct Table {
-    pub vars: Vec<RotaryVariable>,
+/// A model's table, its GUID, and per kind the position of each value reference (a
+/// lookup per value of every fmi2Get/Set call: no scan).
+pub struct Table<M: FmuModel> {
+    pub vars: Vec<Variable<M, M::Outputs>>,
     pub guid: String,
     by_vr: [Vec<Option<usize>>; 3],
 }
@@ -21,9 +23,9 @@ fn kind_slot(kind: Kind) -> usize {
     }
 }
 
-impl Table {
-    fn new(vars: Vec<RotaryVariable>) -> Table {
-        let guid = guid_for(&vars);
+impl<M: FmuModel> Table<M> {
+    fn new(vars: Vec<Variable<M, M::Outputs>>) -> Table<M> {
+        let guid = guid_for::<M>(&vars);
         let mut by_vr: [Vec<Option<usize>>; 3] = Default::default();
         for (k, v) in vars.iter().enumerate() {
             let slots = &mut by_vr[kind_slot(v.kind())];
@@ -36,35 +38,56 @@ impl Table {
         }
         Table { vars, guid, by_vr }
     }
+
+    pub fn find(&self, kind: Kind, vr: u32) -> Option<&Variable<M, M::Outputs>> {
+        let k = (*self.by_vr[kind_slot(kind)].get(vr as usize)?)?;
+        Some(&self.vars[k])
+    }
 }
 
-impl std::ops::Deref for Table {
-    type Target = [RotaryVariable];
-    fn deref(&self) -> &[RotaryVariable] {
+impl<M: FmuModel> std::ops::Deref for Table<M> {
+    type Target = [Variable<M, M::Outputs>];
+    fn deref(&self) -> &[Variable<M, M::Outputs>] {
         &self.vars
     }
 }
 
-/// Every variable, built once (immutable, shared by all instances).
-pub static VARIABLES: Variables = Variables { table: AtomicPtr::new(std::ptr::null_mut()) };
+/// The rotary joint's variables (WaterJoint.fmu), built once and shared by all instances.
+pub static VARIABLES: Variables<RotaryModel> = Variables::new();
+/// The linear joint's variables (WaterLinearJoint.fmu).
+pub static LINEAR_VARIABLES: Variables<LinearModel> = Variables::new();
 
-/// The lazily built variables table. Unlike a `LazyLock`, it is freed when the shared
+/// A lazily built variables table. Unlike a `LazyLock`, it is freed when the shared
 /// library is unloaded (`dlclose`, as fmpy does after fmi2FreeInstance) or the process
 /// ends, so that loading and unloading the FMU repeatedly leaks nothing.
-pub struct Variables {
-    table: AtomicPtr<Table>,
+pub struct Variables<M: FmuModel> {
+    table: AtomicPtr<Table<M>>,
 }
 
-impl std::ops::Deref for Variables {
-    type Target = Table;
+impl<M: FmuModel> Variables<M> {
+    const fn new() -> Self {
+        Variables { table: AtomicPtr::new(std::ptr::null_mut()) }
+    }
 
-    fn deref(&self) -> &Table {
+    /// Frees the table (see [`free_variables_tables`]).
+    fn free(&self) {
+        let table = self.table.swap(std::ptr::null_mut(), Ordering::AcqRel);
+        if !table.is_null() {
+            drop(unsafe { Box::from_raw(table) });
+        }
+    }
+}
+
+impl<M: FmuModel> std::ops::Deref for Variables<M> {
+    type Target = Table<M>;
+
+    fn deref(&self) -> &Table<M> {
         let current = self.table.load(Ordering::Acquire);
         if !current.is_null() {
             // SAFETY: set below from Box::into_raw, freed only when the library is unloaded.
             return unsafe { &*current };
         }
-        let built = Box::into_raw(Box::new(Table::new(RotaryModel::variables())));
+        let built = Box::into_raw(Box::new(Table::new(M::variables())));
         match self.table.compare_exchange(std::ptr::null_mut(), built, Ordering::AcqRel, Ordering::Acquire) {
             Ok(_) => unsafe { &*built },
             Err(other) => {
@@ -76,36 +99,37 @@ impl std::ops::Deref for Variables {
     }
 }
 
-/// Frees the variables table; the ELF loader runs it at dlclose and at exit. No FMI call
+/// Frees the variables tables; the ELF loader runs it at dlclose and at exit. No FMI call
 /// can be in progress then (the importer has freed its instances before unloading).
 #[cfg(target_os = "linux")]
-extern "C" fn free_variables_table() {
-    let table = VARIABLES.table.swap(std::ptr::null_mut(), Ordering::AcqRel);
-    if !table.is_null() {
-        drop(unsafe { Box::from_raw(table) });
-    }
+extern "C" fn free_variables_tables() {
+    VARIABLES.free();
+    LINEAR_VARIABLES.free();
 }
 
 #[cfg(target_os = "linux")]
 #[used]
 #[unsafe(link_section = ".fini_array")]
-static FREE_VARIABLES_TABLE: extern "C" fn() = free_variables_table;
+static FREE_VARIABLES_TABLES: extern "C" fn() = free_variables_tables;
 
-pub fn find(kind: Kind, vr: u32) -> Option<&'static RotaryVariable> {
-    let table: &'static Table = &VARIABLES;
-    let k = (*table.by_vr[kind_slot(kind)].get(vr as usize)?)?;
-    Some(&table.vars[k])
+pub fn find<M: FmuModel>(kind: Kind, vr: u32) -> Option<&'static Variable<M, M::Outputs>> {
+    M::table().find(kind, vr)
 }
 
-/// The FMU's GUID.
+/// WaterJoint.fmu's GUID.
 pub fn guid() -> &'static str {
     &VARIABLES.guid
 }
 
+/// The GUID of model `M`'s FMU.
+pub fn guid_of<M: FmuModel>() -> &'static str {
+    &M::table().guid
+}
+
 /// Why `vr` is not a variable of type `type_name`: unknown, or the variable(s) of
 /// other types that have this value reference, named.
-pub fn unknown_vr(type_name: &str, vr: u32) -> String {
-    let others: Vec<String> = VARIABLES
+pub fn unknown_vr<M: FmuModel>(type_name: &str, vr: u32) -> String {
+    let others: Vec<String> = M::table()
         .iter()
         .filter(|v| v.vr == vr)
         .map(|v| {

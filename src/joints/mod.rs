@@ -4,6 +4,7 @@
 
 pub mod flow_rotary;
 pub mod linear;
+pub mod linear_model;
 pub mod pressure_rotary;
 pub mod rotary;
 pub mod rotary_model;
@@ -44,6 +45,69 @@ pub trait Assembly<const N: usize>: 'static {
     /// Maps an accepted state back onto the admissible set (cavitation floors).
     fn project(params: &Self::Params, y: &mut [f64; N]);
     fn outputs(params: &Self::Params, inputs: &Self::Inputs, y: &[f64; N]) -> Self::Outputs;
+}
+
+/// What the FMU and the CLI need of a running joint of model `M` with outputs `O`,
+/// whatever its assembly.
+pub trait Running<M, O> {
+    fn time(&self) -> f64;
+    fn advance_to(&mut self, t_end: f64) -> Result<(), IntegrationError>;
+    fn outputs(&self) -> O;
+    /// Holds the inputs and imposed motion of `model`, and its (tunable) parameters
+    /// when `parameters` says they changed.
+    fn hold(&mut self, model: &M, parameters: bool);
+    /// The integrator's time, step and states: a rollback point, without allocation.
+    fn checkpoint(&self) -> Checkpoint;
+    fn rollback(&mut self, point: &Checkpoint);
+    fn stats(&self) -> Stats;
+    /// A restored joint is one the model could have built: valid, finite, inside its ranges.
+    fn check(&self, model: &M) -> Result<(), String>;
+    fn state_names(&self) -> &'static [&'static str];
+}
+
+/// (t, h, y) of the integrator, for up to [`Checkpoint::CAPACITY`] states.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Checkpoint {
+    pub t: f64,
+    pub h: f64,
+    pub y: [f64; Checkpoint::CAPACITY],
+    pub n: usize,
+}
+
+impl Checkpoint {
+    pub const CAPACITY: usize = 10;
+
+    pub fn states(&self) -> &[f64] {
+        &self.y[..self.n]
+    }
+}
+
+impl<A: Assembly<N>, const N: usize> Joint<A, N> {
+    /// The integrator's (t, h, y) as a checkpoint.
+    pub fn checkpoint(&self) -> Checkpoint {
+        let mut y = [0.0; Checkpoint::CAPACITY];
+        y[..N].copy_from_slice(&self.state.y);
+        Checkpoint { t: self.state.t, h: self.state.h, y, n: N }
+    }
+
+    pub fn rollback(&mut self, point: &Checkpoint) {
+        let y = point.y[..N].try_into().expect("a checkpoint of this joint");
+        self.state = IntegratorState { t: point.t, y, h: point.h };
+    }
+
+    /// Time, step and states valid and finite (part of a restored state's check).
+    pub fn check_integrator_state(&self) -> Result<(), String> {
+        let s = &self.state;
+        if !(s.h > 0.0 && s.t.is_finite() && s.h.is_finite()) {
+            return Err(format!("integrator time {} or step {} is not valid", s.t, s.h));
+        }
+        for (name, value) in A::STATE_NAMES.iter().zip(s.y) {
+            if !value.is_finite() {
+                return Err(format!("state {name} = {value} is not finite"));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Motion coupling: the position and speed imposed from outside (an arm model integrates

@@ -6,7 +6,7 @@ use super::flow_rotary::{FlowJoint, FlowJointParams, FlowRotary};
 use super::pressure_rotary::{PressureJoint, PressureJointParams, PressureRotary};
 use super::rotary::{RotaryInitial, RotaryInputs, RotaryOutputs, RotaryParams, Supply, PRESETS};
 use super::{Assembly, Joint, Motion};
-use crate::integrator::{IntegrationError, IntegratorState, Stats};
+use crate::integrator::{IntegrationError, Stats};
 use crate::physics::flow_valve::FlowValveParams;
 use crate::physics::param::{BoundRow, ParamError, ParamGroup, Parameters};
 use crate::physics::pressure_valve::PvParams;
@@ -56,48 +56,21 @@ pub enum RunningJoint {
     Pressure(PressureJoint),
 }
 
-/// What the FMU needs of a running joint, whatever its assembly.
-pub trait Running {
-    fn time(&self) -> f64;
-    fn advance_to(&mut self, t_end: f64) -> Result<(), IntegrationError>;
-    fn outputs(&self) -> RotaryOutputs;
-    /// Holds the inputs and imposed motion of `model`, and its (tunable) parameters
-    /// when `parameters` says they changed.
-    fn hold(&mut self, model: &RotaryModel, parameters: bool);
-    /// The integrator's time, step and states: a rollback point, without allocation.
-    fn checkpoint(&self) -> Checkpoint;
-    fn rollback(&mut self, point: &Checkpoint);
-    fn stats(&self) -> Stats;
-    /// A restored joint is one the model could have built: valid, finite, inside its ranges.
-    fn check(&self, model: &RotaryModel) -> Result<(), String>;
-    fn state_names(&self) -> &'static [&'static str];
-
+/// What the FMU and the CLI need of a running rotary joint.
+pub trait Running: super::Running<RotaryModel, RotaryOutputs> {
     fn outputs_finite(&self) -> bool {
         first_non_finite(&self.outputs()).is_none()
     }
 }
+
+impl<T: super::Running<RotaryModel, RotaryOutputs> + ?Sized> Running for T {}
 
 /// The first output that is not finite, with its value.
 pub fn first_non_finite(outputs: &RotaryOutputs) -> Option<(&'static str, f64)> {
     OUTPUTS.iter().map(|o| (o.0, (o.4)(outputs))).find(|(_, v)| !v.is_finite())
 }
 
-/// (t, h, y) of the integrator, for up to [`Checkpoint::CAPACITY`] states.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Checkpoint {
-    pub t: f64,
-    pub h: f64,
-    pub y: [f64; Checkpoint::CAPACITY],
-    pub n: usize,
-}
-
-impl Checkpoint {
-    pub const CAPACITY: usize = 10;
-
-    pub fn states(&self) -> &[f64] {
-        &self.y[..self.n]
-    }
-}
+pub use super::Checkpoint;
 
 /// A rotary assembly: builds its parameters from the model.
 pub trait RotaryAssembly<const N: usize>:
@@ -129,7 +102,7 @@ impl RotaryAssembly<{ PressureRotary::N }> for PressureRotary {
     }
 }
 
-impl<A: RotaryAssembly<N>, const N: usize> Running for Joint<A, N> {
+impl<A: RotaryAssembly<N>, const N: usize> super::Running<RotaryModel, RotaryOutputs> for Joint<A, N> {
     fn time(&self) -> f64 {
         self.state.t
     }
@@ -147,13 +120,10 @@ impl<A: RotaryAssembly<N>, const N: usize> Running for Joint<A, N> {
         }
     }
     fn checkpoint(&self) -> Checkpoint {
-        let mut y = [0.0; Checkpoint::CAPACITY];
-        y[..N].copy_from_slice(&self.state.y);
-        Checkpoint { t: self.state.t, h: self.state.h, y, n: N }
+        Joint::checkpoint(self)
     }
     fn rollback(&mut self, point: &Checkpoint) {
-        let y = point.y[..N].try_into().expect("a checkpoint of this joint");
-        self.state = IntegratorState { t: point.t, y, h: point.h };
+        Joint::rollback(self, point)
     }
     fn stats(&self) -> Stats {
         self.stats
@@ -164,16 +134,8 @@ impl<A: RotaryAssembly<N>, const N: usize> Running for Joint<A, N> {
         if self.params != A::params_of(model) || self.inputs != model.inputs || self.motion != model.motion() {
             return Err("the running joint's parameters, inputs or motion differ from the model's".into());
         }
-        let s = &self.state;
-        if !(s.h > 0.0 && s.t.is_finite() && s.h.is_finite()) {
-            return Err(format!("integrator time {} or step {} is not valid", s.t, s.h));
-        }
-        for (name, value) in A::STATE_NAMES.iter().zip(s.y) {
-            if !value.is_finite() {
-                return Err(format!("state {name} = {value} is not finite"));
-            }
-        }
-        check_physical(&self.params, &A::STATE_NAMES, &s.y)
+        self.check_integrator_state()?;
+        check_physical(&self.params, &A::STATE_NAMES, &self.state.y)
     }
     fn state_names(&self) -> &'static [&'static str] {
         &A::STATE_NAMES
@@ -196,6 +158,40 @@ fn check_physical<V>(params: &RotaryParams<V>, names: &[&str], y: &[f64]) -> Res
         }
     }
     Ok(())
+}
+
+/// The running joint of either valve type is itself a running rotary joint.
+impl super::Running<RotaryModel, RotaryOutputs> for RunningJoint {
+    fn time(&self) -> f64 {
+        self.get().time()
+    }
+    fn advance_to(&mut self, t_end: f64) -> Result<(), IntegrationError> {
+        self.get_mut().advance_to(t_end)
+    }
+    fn outputs(&self) -> RotaryOutputs {
+        self.get().outputs()
+    }
+    fn hold(&mut self, model: &RotaryModel, parameters: bool) {
+        self.get_mut().hold(model, parameters)
+    }
+    fn checkpoint(&self) -> Checkpoint {
+        self.get().checkpoint()
+    }
+    fn rollback(&mut self, point: &Checkpoint) {
+        self.get_mut().rollback(point)
+    }
+    fn stats(&self) -> Stats {
+        self.get().stats()
+    }
+    fn check(&self, model: &RotaryModel) -> Result<(), String> {
+        if self.valve_type() != model.valve_type {
+            return Err("inconsistent (valve_type and running joint disagree)".into());
+        }
+        self.get().check(model)
+    }
+    fn state_names(&self) -> &'static [&'static str] {
+        self.get().state_names()
+    }
 }
 
 impl RunningJoint {
@@ -438,70 +434,20 @@ type Getter = fn(&RotaryModel) -> f64;
 type Setter = fn(&mut RotaryModel, f64);
 
 fn real(name: &str, vr: u32, causality: Causality, variability: Variability, get: Getter, set: Setter) -> RotaryVariable {
-    Variable {
-        name: name.to_string(),
-        vr,
-        causality,
-        variability,
-        access: Access::Real { get: Box::new(get), set: Box::new(set) },
-        start: None,
-        unit: "",
-        min: None,
-        max: None,
-        nominal: None,
-        description: String::new(),
-        step_deps: vec![],
-        init_deps: vec![],
-    }
+    Variable::real(name, vr, causality, variability, get, set)
 }
 
 /// An input or start value: (name, vr, unit, start, [min, max], nominal, description, field).
-fn value(
-    (name, vr, unit, start, [min, max], nominal, description): (&str, u32, &'static str, f64, [f64; 2], f64, &str),
-    causality: Causality,
-    get: Getter,
-    set: Setter,
-) -> RotaryVariable {
-    let variability = if causality == Causality::Input { Variability::Continuous } else { Variability::Fixed };
-    RotaryVariable {
-        unit,
-        start: Some(start),
-        min: Some(min),
-        max: Some(max),
-        nominal: Some(nominal),
-        description: description.to_string(),
-        ..real(name, vr, causality, variability, get, set)
-    }
+fn value(spec: (&str, u32, &'static str, f64, [f64; 2], f64, &str), causality: Causality, get: Getter, set: Setter) -> RotaryVariable {
+    Variable::value(spec, causality, get, set)
 }
 
-/// An Integer switch: a fixed parameter, its first value the start.
-fn switch(name: &str, vr: u32, [first, last]: [i32; 2], get: fn(&RotaryModel) -> i32, set: fn(&mut RotaryModel, i32), description: &str) -> RotaryVariable {
-    Variable {
-        access: Access::Integer { get, set },
-        start: Some(first as f64),
-        min: Some(first as f64),
-        max: Some(last as f64),
-        description: description.to_string(),
-        ..real(name, vr, Causality::Parameter, Variability::Fixed, |_| 0.0, |_, _| {})
-    }
+fn switch(name: &str, vr: u32, range: [i32; 2], get: fn(&RotaryModel) -> i32, set: fn(&mut RotaryModel, i32), description: &str) -> RotaryVariable {
+    Variable::switch(name, vr, range, get, set, description)
 }
 
 fn output(name: &str, vr: u32, unit: &'static str, nominal: f64, description: &str, get: fn(&RotaryOutputs) -> f64) -> RotaryVariable {
-    Variable {
-        name: name.to_string(),
-        vr,
-        causality: Causality::Output,
-        variability: Variability::Continuous,
-        access: Access::Output { get },
-        start: None,
-        unit,
-        min: None,
-        max: None,
-        nominal: Some(nominal),
-        description: description.to_string(),
-        step_deps: output_step_deps(name),
-        init_deps: output_init_deps(name),
-    }
+    Variable::output(name, vr, unit, nominal, description, get, output_step_deps(name), output_init_deps(name))
 }
 
 const START_P_A: [&str; 4] = ["p_S", "p_T", "p_A_0", "explicit_start_pressures"];

@@ -7,9 +7,103 @@ use std::ffi::{c_char, c_int, c_void, CStr};
 use std::sync::Mutex;
 use waterjoint::fmi::exports::*;
 use waterjoint::fmi::state_machine::Phase;
-use waterjoint::fmi::variables::VARIABLES;
+use std::cell::Cell;
 use waterjoint::fmi::types::*;
-use waterjoint::fmi::guid;
+use waterjoint::fmi::{guid_of, FmuModel};
+use waterjoint::joints::linear_model::LinearModel;
+use waterjoint::joints::rotary_model::RotaryModel;
+use waterjoint::variables::Causality;
+
+/// The FMU a test thread drives: WaterJoint (rotary) unless it selects WaterLinearJoint.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Model {
+    Rotary,
+    Linear,
+}
+
+thread_local! {
+    static MODEL: Cell<Model> = const { Cell::new(Model::Rotary) };
+}
+
+/// Selects the model this thread's `Fmu::new`, `vr` and `guid` use.
+pub fn use_model(model: Model) {
+    MODEL.with(|m| m.set(model));
+}
+
+pub fn model() -> Model {
+    MODEL.with(Cell::get)
+}
+
+/// The current model's GUID.
+pub fn guid() -> &'static str {
+    match model() {
+        Model::Rotary => guid_of::<RotaryModel>(),
+        Model::Linear => guid_of::<LinearModel>(),
+    }
+}
+
+/// A rotary variable's name in the current model: the linear joint's counterpart where
+/// the physics is the same (position, speed, external force, a tunable load force).
+pub fn name(rotary: &str) -> &str {
+    if model() == Model::Rotary {
+        return rotary;
+    }
+    match rotary {
+        "theta" => "x",
+        "omega" => "v",
+        "theta_0" => "x_0",
+        "omega_0" => "v_0",
+        "theta_in" => "x_in",
+        "omega_in" => "v_in",
+        "tau_ext" => "F_ext",
+        "tau_hyd" => "F_hyd",
+        "tau_fric" => "F_fric",
+        "load.M_x" => "load.F_offset",
+        other => other,
+    }
+}
+
+/// A text with the rotary names replaced by the current model's (whole names only).
+pub fn localize(text: &str) -> String {
+    let is_name = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '.';
+    let mut out = String::new();
+    let mut word = String::new();
+    for c in text.chars().chain(std::iter::once('\0')) {
+        if is_name(c) {
+            word.push(c);
+            continue;
+        }
+        out.push_str(name(&word));
+        word.clear();
+        if c != '\0' {
+            out.push(c);
+        }
+    }
+    out
+}
+
+fn start_of<M: FmuModel>(name: &str) -> f64 {
+    M::table().iter().find(|v| v.name == name).and_then(|v| v.start).unwrap_or_else(|| panic!("no start value of {name}"))
+}
+
+/// The start value of a variable of the current model, by its rotary name.
+pub fn start(rotary: &str) -> f64 {
+    match model() {
+        Model::Rotary => start_of::<RotaryModel>(rotary),
+        Model::Linear => start_of::<LinearModel>(name(rotary)),
+    }
+}
+
+fn names_and_vrs<M: FmuModel>(outputs_only: bool) -> Vec<(String, u32)> {
+    M::table().iter().filter(|v| !outputs_only || v.causality == Causality::Output).map(|v| (v.name.clone(), v.vr)).collect()
+}
+
+fn table(outputs_only: bool) -> Vec<(String, u32)> {
+    match model() {
+        Model::Rotary => names_and_vrs::<RotaryModel>(outputs_only),
+        Model::Linear => names_and_vrs::<LinearModel>(outputs_only),
+    }
+}
 
 /// One message the FMU sent to the logger.
 #[derive(Debug, Clone)]
@@ -86,14 +180,15 @@ pub fn callbacks(sink: &Sink) -> CallbackFunctions {
     }
 }
 
-pub fn vr(name: &str) -> u32 {
-    VARIABLES.iter().find(|v| v.name == name).unwrap_or_else(|| panic!("no variable {name}")).vr
+/// The value reference of a variable of the current model, by its rotary name ([`name`]).
+pub fn vr(rotary: &str) -> u32 {
+    let wanted = name(rotary);
+    table(false).into_iter().find(|v| v.0 == wanted).unwrap_or_else(|| panic!("no variable {wanted} in {:?}", model())).1
 }
 
 /// Real value references of all outputs.
 pub fn output_vrs() -> Vec<u32> {
-    use waterjoint::variables::Causality;
-    VARIABLES.iter().filter(|v| v.causality == Causality::Output).map(|v| v.vr).collect()
+    table(true).into_iter().map(|v| v.1).collect()
 }
 
 pub const RESOURCES: &std::ffi::CStr = c"file:///tmp/waterjoint-test/resources";

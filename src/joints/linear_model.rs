@@ -1,0 +1,385 @@
+//! The linear joint as a configurable model: every parameter, input, start value and
+//! switch that its FMU and the CLI expose, one row each in [`LinearModel::variables`], and
+//! the running joint it builds.
+
+use super::linear::{LinearAssembly, LinearInitial, LinearInputs, LinearJoint, LinearOutputs, LinearParams, LINEAR_PRESETS};
+use super::rotary::Supply;
+use super::{Assembly, Checkpoint, Joint, Motion, Running};
+use crate::integrator::{IntegrationError, Stats};
+use crate::physics::param::{ParamError, Parameters};
+use crate::variables::{Causality, Variable};
+use serde::{Deserialize, Serialize};
+
+/// Values of `coupling`, as for the rotary joint.
+pub const COUPLING_FORCE: i32 = 0;
+pub const COUPLING_MOTION: i32 = 1;
+
+/// Start values as the FMU and `--set` name them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LinearStart {
+    pub x_v_0: f64,
+    pub p_a_0: f64,
+    pub p_b_0: f64,
+    pub p_sv_0: f64,
+    pub x_0: f64,
+    pub v_0: f64,
+}
+
+/// A configured linear joint, before and while it runs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LinearModel {
+    pub params: LinearParams,
+    pub inputs: LinearInputs,
+    /// x_in, v_in: the imposed motion of motion coupling.
+    pub motion_in: Motion,
+    pub start: LinearStart,
+    /// false: p_Sv at p_S, p_B at (p_S + p_T)/2, p_A holding the section at rest; true: p_A_0, p_B_0, p_Sv_0.
+    pub explicit_start_pressures: bool,
+    pub coupling: i32,
+}
+
+pub type LinearVariable = Variable<LinearModel, LinearOutputs>;
+
+/// Upper bound of a pressure state in a saved state (as for the rotary joint).
+const MAX_PRESSURE: f64 = super::rotary_model::MAX_PRESSURE;
+
+impl Running<LinearModel, LinearOutputs> for LinearJoint {
+    fn time(&self) -> f64 {
+        self.state.t
+    }
+    fn advance_to(&mut self, t_end: f64) -> Result<(), IntegrationError> {
+        Joint::advance_to(self, t_end)
+    }
+    fn outputs(&self) -> LinearOutputs {
+        Joint::outputs(self)
+    }
+    fn hold(&mut self, model: &LinearModel, parameters: bool) {
+        self.inputs = model.inputs;
+        self.motion = model.motion();
+        if parameters {
+            self.params = model.params.clone();
+        }
+    }
+    fn checkpoint(&self) -> Checkpoint {
+        Joint::checkpoint(self)
+    }
+    fn rollback(&mut self, point: &Checkpoint) {
+        Joint::rollback(self, point)
+    }
+    fn stats(&self) -> Stats {
+        self.stats
+    }
+    fn check(&self, model: &LinearModel) -> Result<(), String> {
+        super::check_tolerance(self.rtol).map_err(|e| e.to_string())?;
+        LinearAssembly::validate(&self.params, &self.inputs).map_err(|e| e.to_string())?;
+        if self.params != model.params || self.inputs != model.inputs || self.motion != model.motion() {
+            return Err("the running joint's parameters, inputs or motion differ from the model's".into());
+        }
+        self.check_integrator_state()?;
+        let y = &self.state.y;
+        let p_vap = self.params.fluid.p_vap;
+        for k in [LinearAssembly::P_A, LinearAssembly::P_B, LinearAssembly::P_SV] {
+            if !(y[k] >= p_vap * (1.0 - 1e-12) && y[k] <= MAX_PRESSURE) {
+                return Err(format!("state {} = {} Pa is outside [{p_vap}, {MAX_PRESSURE:e}] Pa", LinearAssembly::STATE_NAMES[k], y[k]));
+            }
+        }
+        let (lo, hi) = self.params.cylinder.volume_limits();
+        let x = y[LinearAssembly::X];
+        if !(x > lo && x < hi) {
+            return Err(format!("state x = {x} m is outside ({lo}, {hi}) m, where a chamber volume vanishes"));
+        }
+        Ok(())
+    }
+    fn state_names(&self) -> &'static [&'static str] {
+        &LinearAssembly::STATE_NAMES
+    }
+}
+
+/// The first output that is not finite, with its value.
+pub fn first_non_finite(outputs: &LinearOutputs) -> Option<(&'static str, f64)> {
+    OUTPUTS.iter().map(|o| (o.0, (o.4)(outputs))).find(|(_, v)| !v.is_finite())
+}
+
+impl Default for LinearModel {
+    fn default() -> Self {
+        let (params, supply) = LinearAssembly::preset(LINEAR_PRESETS[0]).expect("the default preset");
+        let mut model = LinearModel {
+            params,
+            inputs: LinearInputs { u: 0.0, f_ext: 0.0, p_s: supply.p_s, p_t: supply.p_t },
+            motion_in: Motion { position: 0.0, velocity: 0.0 },
+            start: LinearStart { x_v_0: 0.0, p_a_0: 0.0, p_b_0: 0.0, p_sv_0: 0.0, x_0: 0.0, v_0: 0.0 },
+            explicit_start_pressures: false,
+            coupling: COUPLING_FORCE,
+        };
+        // the rows' start values are the defaults: one source
+        for v in LinearModel::variables() {
+            if let Some(start) = v.start {
+                v.set_number(&mut model, start).expect("start values are inside their ranges");
+            }
+        }
+        model
+    }
+}
+
+impl LinearModel {
+    /// A preset (supply included); the start is mid-stroke at rest (x_0's default).
+    pub fn preset(name: &str) -> Result<Self, String> {
+        let (params, supply) =
+            LinearAssembly::preset(name).ok_or_else(|| format!("unknown preset '{name}'; known presets: {}", LINEAR_PRESETS.join(", ")))?;
+        let mut model = LinearModel { params, ..LinearModel::default() };
+        model.inputs.p_s = supply.p_s;
+        model.inputs.p_t = supply.p_t;
+        Ok(model)
+    }
+
+    pub fn supply(&self) -> Supply {
+        self.inputs.supply()
+    }
+
+    /// The imposed motion the next step starts from: `Some` in motion coupling.
+    pub fn motion(&self) -> Option<Motion> {
+        (self.coupling == COUPLING_MOTION).then_some(self.motion_in)
+    }
+
+    pub fn initial(&self) -> LinearInitial {
+        let s = &self.start;
+        let explicit = |v: f64| self.explicit_start_pressures.then_some(v);
+        LinearInitial { x_v: s.x_v_0, p_a: explicit(s.p_a_0), p_b: explicit(s.p_b_0), p_sv: explicit(s.p_sv_0), x: s.x_0, v: s.v_0 }
+    }
+
+    /// Sets a variable by name from a number (`--set NAME=VALUE`), range-checked.
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
+        let variables = LinearModel::variables();
+        let v = variables.iter().find(|v| v.name == name).ok_or_else(|| ParamError::Unknown(name.to_string()))?;
+        v.set_number(self, value)
+    }
+
+    /// Every check of a model before it runs, shared by the FMU and the CLI.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        for v in LinearModel::variables() {
+            if let Some(value) = v.number(self) {
+                if !v.admits(value) {
+                    return Err(v.out_of_range(value));
+                }
+            }
+        }
+        self.params.check_geometry()?;
+        self.supply().validate(self.params.fluid.p_vap)?;
+        let stroke = self.params.cylinder.stroke;
+        if !(self.start.x_0 >= 0.0 && self.start.x_0 <= stroke) {
+            return Err(ParamError::OutOfRange { name: "x_0".into(), value: self.start.x_0, allowed: format!("inside the stroke [0, {stroke}] m") });
+        }
+        if self.explicit_start_pressures {
+            for (name, value) in [("p_A_0", self.start.p_a_0), ("p_B_0", self.start.p_b_0), ("p_Sv_0", self.start.p_sv_0)] {
+                if value < self.params.fluid.p_vap {
+                    return Err(ParamError::OutOfRange {
+                        name: name.into(),
+                        value,
+                        allowed: format!(">= fluid.p_vap = {} Pa (explicit_start_pressures is true)", self.params.fluid.p_vap),
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// What a step of length `h` needs of the inputs held now: a supply above the tank, and
+    /// in motion coupling an imposed extension that keeps both chamber volumes positive.
+    pub fn check_step(&self, h: f64) -> Result<(), ParamError> {
+        self.supply().validate(self.params.fluid.p_vap)?;
+        if let Some(motion) = self.motion() {
+            let (lo, hi) = self.params.cylinder.volume_limits();
+            let end = motion.position + h * motion.velocity;
+            if !(motion.position > lo && motion.position < hi && end > lo && end < hi) {
+                return Err(ParamError::Invalid(format!(
+                    "motion coupling: x_in = {} m with v_in = {} m/s leaves ({lo}, {hi}) m within the step, where a chamber volume would vanish",
+                    motion.position, motion.velocity
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// The running joint in its initial state at `t0`.
+    pub fn build(&self, rtol: f64, t0: f64) -> Result<LinearJoint, ParamError> {
+        self.validate()?;
+        let mut joint = Joint::new(self.params.clone(), self.inputs, &self.initial(), rtol, t0)?;
+        joint.hold(self, true);
+        Ok(joint)
+    }
+
+    /// Where a failed integration stopped and what most likely made the model unsolvable.
+    pub fn explain_failure(&self, joint: &LinearJoint) -> String {
+        let show = crate::table::show;
+        let (p, i) = (&self.params, &self.inputs);
+        let y = &joint.state.y;
+        let states: Vec<String> = LinearAssembly::STATE_NAMES.iter().zip(y).map(|(n, v)| format!("{n} = {}", show(*v))).collect();
+        let mut causes = vec![];
+        if y.iter().any(|v| !v.is_finite()) {
+            causes.push("a state is no longer finite: check the parameters".to_string());
+        }
+        let largest = p.cylinder.a_a * (i.p_s - i.p_t);
+        if i.f_ext.abs() > 10.0 * largest {
+            causes.push(format!(
+                "F_ext = {} N is {:.0} times the largest force the primary jack pushes, A_A (p_S - p_T) = {} N: it slams the joint into an end stop",
+                show(i.f_ext),
+                i.f_ext.abs() / largest,
+                show(largest)
+            ));
+        }
+        let x = y[LinearAssembly::X];
+        let stroke = p.cylinder.stroke;
+        if x > stroke + 0.01 || x < -0.01 {
+            causes.push(format!(
+                "x = {} m is beyond the stroke [0, {}] m (the run started at x = {} m): check x_0, F_ext and stop.k = {} N/m",
+                show(x),
+                show(stroke),
+                show(self.start.x_0),
+                show(p.stop.k)
+            ));
+        }
+        if causes.is_empty() {
+            causes.push("none found in the states and inputs: try a tighter tolerance, or check the parameters".to_string());
+        }
+        format!(
+            "  states: {}\n  inputs: u = {}, F_ext = {} N, p_S = {} Pa, p_T = {} Pa\n  likely cause: {}",
+            states.join(", "),
+            show(i.u),
+            show(i.f_ext),
+            show(i.p_s),
+            show(i.p_t),
+            causes.join("; ")
+        )
+    }
+}
+
+// ---- the variables table ----
+
+/// The outputs: (name, unit, nominal, description, field).
+pub const OUTPUTS: [(&str, &str, f64, &str, fn(&LinearOutputs) -> f64); 15] = [
+    ("x", "m", 0.1, "Extension, 0 at full retraction", |o| o.x),
+    ("v", "m/s", 0.1, "Velocity, positive extending", |o| o.v),
+    ("p_A", "Pa", 1e7, "Pressure in the primary jack's cap chamber A (absolute)", |o| o.p_a),
+    ("p_B", "Pa", 1e7, "Pressure in the primary jack's rod chamber B (absolute)", |o| o.p_b),
+    ("p_Sv", "Pa", 1e7, "Supply pressure after the passive jack, at the servovalve (absolute)", |o| o.p_sv),
+    ("x_v", "1", 1.0, "Spool position seen by the metering edges, clamped to +-1", |o| o.x_v),
+    ("F_hyd", "N", 1e4, "Primary jack's force A_A p_A - A_B p_B, extending", |o| o.f_hyd),
+    ("F_fric", "N", 1e3, "Friction of primary and passive jacks, resisting motion", |o| o.f_fric),
+    ("Q_A", "m3/s", 1e-3, "Net valve flow into chamber A", |o| o.q_a),
+    ("Q_B", "m3/s", 1e-3, "Net valve flow into chamber B", |o| o.q_b),
+    ("Q_S", "m3/s", 1e-3, "Flow from the power pack into the supply line", |o| o.q_s),
+    ("Q_P", "m3/s", 1e-3, "Flow the servovalve draws from the supply line", |o| o.q_p),
+    ("Q_T", "m3/s", 1e-3, "Flow into the tank: valve return and relief, less the return jack's draw", |o| o.q_t),
+    ("Q_L", "m3/s", 1e-5, "Cross-piston leakage flow from A to B", |o| o.q_l),
+    ("Q_relief", "m3/s", 1e-4, "Relief flow from the supply line to the tank", |o| o.q_relief),
+];
+
+const INPUT_VR_BASE: u32 = 0;
+const OUTPUT_VR_BASE: u32 = 10;
+const INITIAL_VR_BASE: u32 = 30;
+const MOTION_INPUT_VR_BASE: u32 = 50;
+const PARAM_VR_BASE: u32 = 100;
+pub const COUPLING_VR: u32 = 0;
+pub const EXPLICIT_START_PRESSURES_VR: u32 = 0;
+
+const EXPLICIT: &str = "explicit_start_pressures";
+const START_P_SV: [&str; 3] = ["p_S", "p_Sv_0", EXPLICIT];
+const START_P_B: [&str; 4] = ["p_S", "p_T", "p_B_0", EXPLICIT];
+/// p_A holds the section at rest against gravity, offset, the passive jacks' pressure force and F_ext.
+const START_P_A: [&str; 12] =
+    ["p_S", "p_T", "p_A_0", EXPLICIT, "F_ext", "cylinder.A_A", "cylinder.A_B", "load.m", "load.incline", "load.F_offset", "passive.A_S", "passive.A_R"];
+const VALVE: [&str; 6] = ["x_v_0", "valve.Q_rated", "valve.dp_rated", "valve.x_leak", "valve.p_tr", "valve.x_d"];
+const FRICTION: [&str; 8] = ["v_0", "friction.b_v", "friction.F_c", "friction.F_s", "friction.v_s", "friction.v_reg", "passive.b_v", "passive.F_c"];
+const RELIEF: [&str; 3] = ["supply.p_relief", "supply.dp_relief", "supply.G_relief"];
+
+/// Knowns each output depends on at initialisation (inputs, parameters, start values).
+fn output_init_deps(name: &str) -> Vec<&'static str> {
+    let cat = |parts: &[&[&'static str]]| parts.iter().flat_map(|p| p.iter().copied()).collect::<Vec<_>>();
+    match name {
+        "x" => vec!["x_0"],
+        "v" => vec!["v_0"],
+        "p_A" => START_P_A.to_vec(),
+        "p_B" => START_P_B.to_vec(),
+        "p_Sv" => START_P_SV.to_vec(),
+        "x_v" => vec!["x_v_0"],
+        "F_hyd" => cat(&[&START_P_A, &START_P_B]),
+        "F_fric" => FRICTION.to_vec(),
+        "Q_A" => cat(&[&START_P_A, &START_P_SV, &VALVE]),
+        "Q_B" => cat(&[&START_P_B, &START_P_SV, &VALVE]),
+        "Q_P" => cat(&[&START_P_A, &START_P_B, &START_P_SV, &VALVE]),
+        "Q_S" => cat(&[&START_P_SV, &["supply.Q_nom", "supply.dp_nom", "supply.p_crack"]]),
+        "Q_T" => cat(&[&START_P_A, &START_P_B, &START_P_SV, &VALVE, &RELIEF, &["passive.A_R", "v_0"]]),
+        "Q_L" => cat(&[&START_P_A, &START_P_B, &["cylinder.C_L"]]),
+        "Q_relief" => cat(&[&START_P_SV, &RELIEF]),
+        _ => unreachable!("no such output {name}"),
+    }
+}
+
+/// Inputs each output depends on directly at communication points.
+fn output_step_deps(name: &str) -> Vec<&'static str> {
+    match name {
+        "Q_A" | "Q_B" | "Q_T" => vec!["p_T"],
+        "Q_S" => vec!["p_S"],
+        _ => vec![],
+    }
+}
+
+impl LinearModel {
+    /// Every variable, in modelDescription order: one row each, bound to its field.
+    pub fn variables() -> Vec<LinearVariable> {
+        use Causality::{Input, Parameter};
+        const P_MAX: f64 = 1e9;
+        let mut vars = vec![
+            Variable::value(("u", INPUT_VR_BASE, "1", 0.0, [-10.0, 10.0], 1.0, "Servovalve command, normalised; saturates at +-1; positive extends"),
+                Input, |m: &LinearModel| m.inputs.u, |m, v| m.inputs.u = v),
+            Variable::value(("F_ext", INPUT_VR_BASE + 1, "N", 0.0, [-1e7, 1e7], 1e3, "External force on the moving section, positive extending (1e7 N is some 240 times what the primary jack pushes)"),
+                Input, |m| m.inputs.f_ext, |m, v| m.inputs.f_ext = v),
+            Variable::value(("p_S", INPUT_VR_BASE + 2, "Pa", 211e5, [1e3, P_MAX], 1e7, "Supply pressure of the power pack (absolute); must exceed p_T"),
+                Input, |m| m.inputs.p_s, |m, v| m.inputs.p_s = v),
+            Variable::value(("p_T", INPUT_VR_BASE + 3, "Pa", 1e5, [1.0, P_MAX / 2.0], 1e5, "Tank pressure (absolute); at least fluid.p_vap, below p_S"),
+                Input, |m| m.inputs.p_t, |m, v| m.inputs.p_t = v),
+            Variable::value(("x_in", MOTION_INPUT_VR_BASE, "m", 0.0, [-100.0, 100.0], 0.1, "Imposed extension at the start of each step; used only when coupling = 1 (motion)"),
+                Input, |m| m.motion_in.position, |m, v| m.motion_in.position = v),
+            Variable::value(("v_in", MOTION_INPUT_VR_BASE + 1, "m/s", 0.0, [-1e3, 1e3], 0.1, "Imposed velocity, held over each step; used only when coupling = 1 (motion)"),
+                Input, |m| m.motion_in.velocity, |m, v| m.motion_in.velocity = v),
+        ];
+        for (k, &(name, unit, nominal, description, get)) in OUTPUTS.iter().enumerate() {
+            vars.push(Variable::output(name, OUTPUT_VR_BASE + k as u32, unit, nominal, description, get, output_step_deps(name), output_init_deps(name)));
+        }
+        vars.push(Variable::flag(EXPLICIT, EXPLICIT_START_PRESSURES_VR, |m| m.explicit_start_pressures, |m, v| m.explicit_start_pressures = v,
+            "false: p_Sv starts at p_S, p_B at (p_S+p_T)/2 and p_A where it holds the section at rest; true: at p_A_0, p_B_0, p_Sv_0"));
+        vars.push(Variable::switch("coupling", COUPLING_VR, [COUPLING_FORCE, COUPLING_MOTION], |m| m.coupling, |m, v| m.coupling = v,
+            "0 = force coupling (the FMU integrates the section's motion; the arm supplies F_ext); \
+             1 = motion coupling (the arm integrates the motion and supplies x_in, v_in; the FMU returns F_hyd)"));
+        vars.extend([
+            Variable::value(("x_v_0", INITIAL_VR_BASE, "1", 0.0, [-1.0, 1.0], 1.0, "Initial spool position"),
+                Parameter, |m: &LinearModel| m.start.x_v_0, |m, v| m.start.x_v_0 = v),
+            Variable::value(("p_A_0", INITIAL_VR_BASE + 1, "Pa", 106e5, [0.0, P_MAX], 1e7, "Initial pressure in chamber A, used when explicit_start_pressures is true"),
+                Parameter, |m| m.start.p_a_0, |m, v| m.start.p_a_0 = v),
+            Variable::value(("p_B_0", INITIAL_VR_BASE + 2, "Pa", 106e5, [0.0, P_MAX], 1e7, "Initial pressure in chamber B, used when explicit_start_pressures is true"),
+                Parameter, |m| m.start.p_b_0, |m, v| m.start.p_b_0 = v),
+            Variable::value(("p_Sv_0", INITIAL_VR_BASE + 3, "Pa", 211e5, [0.0, P_MAX], 1e7, "Initial supply pressure after the passive jack, used when explicit_start_pressures is true"),
+                Parameter, |m| m.start.p_sv_0, |m, v| m.start.p_sv_0 = v),
+            Variable::value(("x_0", INITIAL_VR_BASE + 4, "m", 0.6, [-100.0, 100.0], 0.1, "Initial extension; must lie inside the stroke"),
+                Parameter, |m| m.start.x_0, |m, v| m.start.x_0 = v),
+            Variable::value(("v_0", INITIAL_VR_BASE + 5, "m/s", 0.0, [-1e3, 1e3], 0.1, "Initial velocity"),
+                Parameter, |m| m.start.v_0, |m, v| m.start.v_0 = v),
+        ]);
+        // start values are the default preset's, which differs from the element defaults
+        // where the linear joint has its own (the servovalve)
+        let defaults = LinearParams::default();
+        for (k, row) in LinearParams::rows().into_iter().enumerate() {
+            let start = row.get(&defaults);
+            let mut v = Variable::parameter(row.lift(|m: &LinearModel| &m.params, |m| &mut m.params), PARAM_VR_BASE + k as u32);
+            v.start = Some(start);
+            vars.push(v);
+        }
+        vars
+    }
+
+    /// The variables of these names, in this order (each must exist).
+    pub fn variables_named(names: &[&str]) -> Vec<LinearVariable> {
+        let mut all = LinearModel::variables();
+        names.iter().map(|name| all.iter().position(|v| v.name == *name).map(|i| all.swap_remove(i)).expect("a variable of the model")).collect()
+    }
+}
