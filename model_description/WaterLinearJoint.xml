@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WaterLinearJoint" guid="{bdff7f87-690a-8261-b784-6f3733537658}" description="Water-hydraulic linear joint (seed 000 §5): a flow servovalve fed through a passive jack drives a single-rod primary jack moving the joint&apos;s section" author="WaterJoint" version="0.1.0" generationTool="WaterJoint" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WaterLinearJoint" guid="{6a1f23a1-89ee-f067-aa21-b485bf9879a9}" description="Water-hydraulic linear joint (seed 000 §5): a flow servovalve fed through a passive jack drives a single-rod primary jack moving the joint&apos;s section" author="WaterJoint" version="0.1.0" generationTool="WaterJoint" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WaterLinearJoint" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -305,7 +305,7 @@
       <Unknown index="18" dependencies="2 3 4 22 24 25 26 27 30 31 34 35 37 38 39 44 45 61 62 63"/>
       <Unknown index="19" dependencies="2 3 4 22 24 25 26 27 29 30 31 34 35 37 38 39 44 45 55 56 57 61 62 63"/>
       <Unknown index="20" dependencies="2 3 4 22 25 26 38 39 43 44 45 61 62 63"/>
-      <Unknown index="21" dependencies="3 22 27 55 56 57"/>
+      <Unknown index="21" dependencies="22 27 55 56 57"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -11,6 +11,7 @@ FMU panic from outside.
 import ctypes
 import json
 import os
+import re
 import shutil
 import signal
 import tempfile
@@ -34,13 +35,30 @@ LAST_SUCCESSFUL_TIME = 2
 NAN, INF = float("nan"), float("inf")
 
 
-@pytest.fixture(scope="module")
-def unpacked():
-    if not FMU.exists():
-        pytest.fail(f"{FMU} missing: run cargo build --release && ./target/release/waterjoint package")
+# Both FMUs (one library): the table runs on each; the linear joint's names follow ALIAS.
+FMUS = [FMU, FMU.with_name("WaterLinearJoint.fmu")]
+
+# Rotary names and their linear-joint counterparts where the physics is the same.
+ALIAS = {"theta": "x", "omega": "v", "theta_0": "x_0", "omega_0": "v_0", "tau_ext": "F_ext", "load.M_x": "load.F_offset", "load.J": "load.m"}
+# Rows about the rotary joint's own geometry (the linear joint's are in tests/fmi_misuse.rs).
+ROTARY_ONLY = {"theta_min >= theta_max", "theta_0 = 10 rad, beyond the end stops", "admissible values"}
+
+
+def localize(text, linear):
+    """A message part with the rotary names replaced by the linear joint's (whole names only)."""
+    if not linear:
+        return text
+    return re.sub(r"[A-Za-z0-9_.]+", lambda m: ALIAS.get(m.group(0), m.group(0)), text)
+
+
+@pytest.fixture(scope="module", params=FMUS, ids=lambda p: p.stem)
+def unpacked(request):
+    path = request.param
+    if not path.exists():
+        pytest.fail(f"{path} missing: run cargo build --release && ./target/release/waterjoint package")
     tmp = tempfile.mkdtemp(prefix="wj-misuse-")
-    unzipdir = extract(str(FMU), tmp)
-    md = read_model_description(str(FMU))
+    unzipdir = extract(str(path), tmp)
+    md = read_model_description(str(path))
     yield unzipdir, md
     shutil.rmtree(tmp, ignore_errors=True)
 
@@ -64,7 +82,11 @@ class Ctx:
 
     def __init__(self, unzipdir, md):
         self.md = md
+        self.linear = md.coSimulation.modelIdentifier == "WaterLinearJoint"
+        # the end of the external load's range: drives the joint through its stop
+        self.slam = 1e7 if self.linear else 1e6
         self.vrs = {v.name: v.valueReference for v in md.modelVariables}
+        self.starts = {v.name: v.start for v in md.modelVariables}
         self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.coSimulation.modelIdentifier, instanceName="misuse")
         # One logger per process: fmpy's native proxy (which formats the variadic message
         # before it reaches Python) keeps the Python logger in a global.
@@ -94,8 +116,14 @@ class Ctx:
         return self.fmu.fmi2Instantiate(name, kind, guid, resources, cb, 0, 0)
 
     # helpers
+    def name(self, rotary):
+        return ALIAS.get(rotary, rotary) if self.linear else rotary
+
     def vr(self, name):
-        return self.vrs[name]
+        return self.vrs[self.name(name)]
+
+    def start(self, name):
+        return float(self.starts[self.name(name)])
 
     def set(self, name, value):
         return self.call("fmi2SetReal", self.c, (c_uint * 1)(self.vr(name)), 1, (c_double * 1)(value))
@@ -181,7 +209,7 @@ def fixture(ctx, state):
         return
     assert ctx.exit() == OK and ctx.step(0.0, T1) == OK
     if state == "StepFailed":
-        assert ctx.set("tau_ext", 1e6) == OK  # the end of its range: the vane goes through its stop
+        assert ctx.set("tau_ext", ctx.slam) == OK  # the end of its range: the joint goes through its stop
         assert ctx.step(T1, SLAM) == DISCARD
     elif state == "Terminated":
         assert ctx.call("fmi2Terminate", ctx.c) == OK
@@ -317,7 +345,7 @@ CASES = [
     ("StepComplete", "fmi2SetDebugLogging", "known category", OK, [], lambda x: x.call("fmi2SetDebugLogging", x.c, 1, 2, (c_char_p * 2)(b"logEvents", b"logAll")), None),
     # ---- what may be set when
     ("StepComplete", "fmi2SetReal", "an output", ERROR, ["theta", "output"], lambda x: x.set("theta", 0.0), None),
-    ("StepComplete", "fmi2SetReal", "fixed parameter after init", ERROR, ["valve.f_n", "fixed parameter"], lambda x: x.set("valve.f_n", 60.0), lambda x: x.get("valve.f_n") == 80.0 or pytest.fail("changed")),
+    ("StepComplete", "fmi2SetReal", "fixed parameter after init", ERROR, ["valve.f_n", "fixed parameter"], lambda x: x.set("valve.f_n", 60.0), lambda x: x.get("valve.f_n") == x.start("valve.f_n") or pytest.fail("changed")),
     ("StepComplete", "fmi2SetReal", "fixed start value after init", ERROR, ["theta_0", "fixed parameter"], lambda x: x.set("theta_0", 0.5), None),
     ("StepComplete", "fmi2SetBoolean", "fixed Boolean after init", ERROR, ["explicit_start_pressures", "fixed parameter"], lambda x: x.set_bool(0, 1), None),
     ("StepComplete", "fmi2SetReal", "tunable parameter after init", OK, [], lambda x: x.set("load.M_x", 100.0), lambda x: x.get("load.M_x") == 100.0 or pytest.fail("not set")),
@@ -331,8 +359,8 @@ CASES = [
     ("StepComplete", "fmi2SetReal", "input u = NaN", ERROR, ["u = NaN", "not finite"], lambda x: x.set("u", NAN), check_u),
     ("StepComplete", "fmi2SetReal", "input u = +Inf", ERROR, ["u = inf", "not finite"], lambda x: x.set("u", INF), check_u),
     ("StepComplete", "fmi2SetReal", "input tau_ext = -Inf", ERROR, ["tau_ext", "not finite"], lambda x: x.set("tau_ext", -INF), lambda x: x.get("tau_ext") == 0.0 or pytest.fail("changed")),
-    ("StepComplete", "fmi2SetReal", "tunable load.M_x = NaN", ERROR, ["load.M_x", "not finite"], lambda x: x.set("load.M_x", NAN), lambda x: x.get("load.M_x") == 260.0 or pytest.fail("changed")),
-    ("Instantiated", "fmi2SetReal", "parameter valve.f_n = NaN", ERROR, ["valve.f_n", "not finite"], lambda x: x.set("valve.f_n", NAN), lambda x: x.get("valve.f_n") == 80.0 or pytest.fail("changed")),
+    ("StepComplete", "fmi2SetReal", "tunable load.M_x = NaN", ERROR, ["load.M_x", "not finite"], lambda x: x.set("load.M_x", NAN), lambda x: x.get("load.M_x") == x.start("load.M_x") or pytest.fail("changed")),
+    ("Instantiated", "fmi2SetReal", "parameter valve.f_n = NaN", ERROR, ["valve.f_n", "not finite"], lambda x: x.set("valve.f_n", NAN), lambda x: x.get("valve.f_n") == x.start("valve.f_n") or pytest.fail("changed")),
     ("Init", "fmi2SetReal", "input p_S = +Inf", ERROR, ["p_S", "not finite"], lambda x: x.set("p_S", INF), lambda x: x.get("p_S") == 211e5 or pytest.fail("changed")),
     ("StepComplete", "fmi2SetReal", "u = 0.5 with tau_ext = NaN: all or nothing", ERROR, ["tau_ext"], lambda x: x.call("fmi2SetReal", x.c, (c_uint * 2)(x.vr("u"), x.vr("tau_ext")), 2, (c_double * 2)(0.5, NAN)), check_u),
     ("StepComplete", "fmi2SetReal", "input p_S = -1 below its min 0", ERROR, ["p_S = -1", "in [1000, 1000000000] Pa"], lambda x: x.set("p_S", -1.0), lambda x: x.get("p_S") == 211e5 or pytest.fail("changed")),
@@ -365,7 +393,7 @@ CASES = [
     ("StepComplete", "fmi2DoStep", "current NaN", ERROR, ["currentCommunicationPoint NaN"], lambda x: x.step(NAN, 1e-3), None),
     ("StepComplete", "fmi2DoStep", "p_T set below fluid.p_vap", ERROR, ["p_T", "fluid.p_vap"], lambda x: x.set("p_T", 1000.0) or x.step(T1, 1e-3), None),
     ("StepComplete", "fmi2DoStep", "a regular step", OK, [], lambda x: x.step(T1, 1e-3), lambda x: x.lst() == (OK, 2e-3) or pytest.fail(str(x.lst()))),
-    ("StepComplete", "fmi2DoStep", "integrator failure: discard", DISCARD, ["cannot reach t = 0.201", "last good point"], lambda x: x.set("tau_ext", 1e6) or x.step(T1, SLAM), lambda x: (x.lst()[0] == OK and T1 <= x.lst()[1] < T1 + SLAM or pytest.fail(str(x.lst()))) and check_finite(x)),
+    ("StepComplete", "fmi2DoStep", "integrator failure: discard", DISCARD, ["cannot reach t = 0.201", "last good point"], lambda x: x.set("tau_ext", x.slam) or x.step(T1, SLAM), lambda x: (x.lst()[0] == OK and T1 <= x.lst()[1] < T1 + SLAM or pytest.fail(str(x.lst()))) and check_finite(x)),
     # ---- status inquiries
     ("StepComplete", "fmi2GetRealStatus", "fmi2LastSuccessfulTime", OK, [], lambda x: x.lst()[0], lambda x: x.lst() == (OK, T1) or pytest.fail("lst")),
     ("StepFailed", "fmi2GetRealStatus", "fmi2LastSuccessfulTime after discard", OK, [], lambda x: x.lst()[0], lambda x: T1 <= x.lst()[1] < T1 + SLAM or pytest.fail("lst")),
@@ -512,6 +540,10 @@ def test_table_has_the_rust_rows():
 def test_misuse(unpacked, case):
     unzipdir, md = unpacked
     state, call, what, expect, log, run, check = case
+    linear = md.coSimulation.modelIdentifier == "WaterLinearJoint"
+    if linear and what in ROTARY_ONLY:
+        pytest.skip("a row of the rotary joint's geometry")
+    log = [localize(p, linear) for p in log]
     result, ended = in_subprocess(run_case_in_child, unzipdir, md, case)
     assert result is not None and "exception" not in (result or {}), f"{call} in {state} ({what}): child {ended}: {result}"
     assert ended == "exit 0", ended

@@ -310,7 +310,8 @@ fn output_init_deps(name: &str) -> Vec<&'static str> {
         "Q_S" => cat(&[&START_P_SV, &["supply.Q_nom", "supply.dp_nom", "supply.p_crack"]]),
         "Q_T" => cat(&[&START_P_A, &START_P_B, &START_P_SV, &VALVE, &RELIEF, &["passive.A_R", "v_0"]]),
         "Q_L" => cat(&[&START_P_A, &START_P_B, &["cylinder.C_L"]]),
-        "Q_relief" => cat(&[&START_P_SV, &RELIEF]),
+        // p_Sv starts at p_S, below the relief, unless explicit: p_S never opens it at the start
+        "Q_relief" => cat(&[&["p_Sv_0", EXPLICIT], &RELIEF]),
         _ => unreachable!("no such output {name}"),
     }
 }
