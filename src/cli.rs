@@ -6,10 +6,12 @@ use crate::diagnose::recording_units::DEFAULT_AMBIENT;
 use crate::joints::flow_rotary::FlowRotary;
 use crate::joints::rotary::PRESETS;
 use crate::joints::rotary_model::{RotaryModel, VALVE_PRESSURE};
-use crate::joints::DEFAULT_TOLERANCE;
+use crate::joints::linear::LINEAR_PRESETS;
+use crate::joints::linear_model::LinearModel;
+use crate::joints::{Running, DEFAULT_TOLERANCE};
 use crate::physics::pressure_valve::PvParams;
 use crate::physics::{BoundRow, ParamError};
-use crate::simulate::{self as sim, INPUT_OPTIONAL, INPUT_REQUIRED};
+use crate::simulate::{self as sim, INPUT_REQUIRED};
 use crate::table::{show, InputError, Table, TableReader, TableWriter};
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -24,8 +26,9 @@ pub struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Simulate an input CSV (time,u[,i][,tau_ext][,p_S][,p_T]) with zero-order hold.
+    /// Simulate an input CSV (time,u[,i][,tau_ext][,p_S][,p_T]; the linear joint's presets: time,u[,F_ext][,p_S][,p_T]) with zero-order hold.
     Simulate {
+        /// maestro_water, iha_tapwater, or the linear joint's cea_linear_with_passive, cea_linear_without_passive.
         #[arg(long, default_value = "maestro_water")]
         preset: String,
         #[arg(long)]
@@ -470,7 +473,7 @@ fn final_file_names(summary: &Path, built: &Path, out: &Path) -> Result<(), Stri
 
 /// The input table of `simulate`, readable twice: a pipe or FIFO is copied into an
 /// unnamed temporary file first.
-fn open_input(path: &Path) -> Result<TableReader, InputError> {
+fn open_input(path: &Path, optional: &[&str]) -> Result<TableReader, InputError> {
     let cannot = |e: std::io::Error| InputError { file: path.to_path_buf(), line: 0, column: 0, message: format!("cannot open: {e}") };
     let mut file = std::fs::File::open(path).map_err(cannot)?;
     let source: Box<dyn crate::table::Rewind> = if file.metadata().map_err(cannot)?.is_file() {
@@ -481,7 +484,7 @@ fn open_input(path: &Path) -> Result<TableReader, InputError> {
         std::io::Seek::rewind(&mut spool).map_err(cannot)?;
         Box::new(spool)
     };
-    TableReader::from_source(path, source, INPUT_REQUIRED, INPUT_OPTIONAL)
+    TableReader::from_source(path, source, INPUT_REQUIRED, optional)
 }
 
 /// The command-line limits of `simulate`, checked before anything is read (written as
@@ -519,20 +522,50 @@ fn simulate(a: SimulateArgs) -> ExitCode {
     if let Err(e) = check_simulate_flags(a.tolerance, a.step, a.max_rows, a.max_time) {
         return bad_input(e);
     }
-    let mut model = match configure(&a.preset, &a.settings) {
-        Ok(c) => c,
-        Err(e) => return bad_input(e),
-    };
+    if LINEAR_PRESETS.contains(&a.preset.as_str()) {
+        return match configure_linear(&a.preset, &a.settings) {
+            Ok(model) => simulate_model(&a, model, "u", String::new(), |m, rtol, t0| m.build(rtol, t0)),
+            Err(e) => bad_input(e),
+        };
+    }
+    match configure(&a.preset, &a.settings) {
+        Ok(model) => {
+            let command = if model.valve_type == VALVE_PRESSURE { "i" } else { "u" };
+            let why = format!(" (the valve command of valve_type = {})", model.valve_type);
+            simulate_model(&a, model, command, why, |m, rtol, t0| m.build(rtol, t0))
+        }
+        Err(e) => bad_input(e),
+    }
+}
+
+/// The linear joint's preset with `--set NAME=VALUE` applied, as [`configure`] does.
+fn configure_linear(preset: &str, settings: &[String]) -> Result<LinearModel, String> {
+    let mut model = LinearModel::preset(preset)?;
+    for text in settings {
+        let (name, value) = setting(text)?;
+        model.set(name, value).map_err(|e: ParamError| format!("--set '{text}': {e}"))?;
+    }
+    model.validate().map_err(|e| e.to_string())?;
+    Ok(model)
+}
+
+/// `simulate` on a configured model; `command` is the required command column, `why` says why.
+fn simulate_model<M: sim::Simulated, J: Running<M, M::Outputs>>(
+    a: &SimulateArgs,
+    mut model: M,
+    command: &str,
+    why: String,
+    build: impl FnOnce(&M, f64, f64) -> Result<J, ParamError>,
+) -> ExitCode {
     if let Err(code) = distinct(("--out", &a.out), ("--input", &a.input)) {
         return code;
     }
-    let mut reader = match open_input(&a.input) {
+    let mut reader = match open_input(&a.input, M::INPUT_COLUMNS) {
         Ok(r) => r,
         Err(e) => return bad_input(e),
     };
-    let command = if model.valve_type == VALVE_PRESSURE { "i" } else { "u" };
     if reader.column_index(command).is_none() {
-        return bad_input(format!("{}:1: missing required column '{command}' (the valve command of valve_type = {})", a.input.display(), model.valve_type));
+        return bad_input(format!("{}:1: missing required column '{command}'{why}", a.input.display()));
     }
     let span = match sim::check_inputs(&mut reader, &model) {
         Ok(s) => s,
@@ -542,16 +575,15 @@ fn simulate(a: SimulateArgs) -> ExitCode {
         Ok(r) => r,
         Err(e) => return bad_input(format!("{}: {e}", a.input.display())),
     };
-    let mut running = match model.build(a.tolerance, span.t0) {
+    let mut joint = match build(&model, a.tolerance, span.t0) {
         Ok(j) => j,
         Err(e) => return bad_input(e),
     };
-    let joint = running.get_mut();
-    let mut writer = match TableWriter::create(&a.out, &sim::output_columns()) {
+    let mut writer = match TableWriter::create(&a.out, &sim::output_columns::<M>()) {
         Ok(w) => w,
         Err(e) => return cannot_write(&a.out, e),
     };
-    match sim::simulate_stream(&mut model, joint, &mut reader, &span, a.step, rows, &mut writer) {
+    match sim::simulate_stream(&mut model, &mut joint, &mut reader, &span, a.step, rows, &mut writer) {
         Ok(()) => {}
         Err(sim::SimError::Input(e)) => return bad_input(e),
         Err(sim::SimError::Write(e)) => return cannot_write(&a.out, e),

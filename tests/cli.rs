@@ -83,3 +83,49 @@ fn malformed_inputs_are_located_and_exit_2() {
         assert!(stderr.contains(expected), "{stderr}");
     }
 }
+
+/// `simulate --preset cea_linear_*`: the linear joint's columns in and out, the same run
+/// as through `Joint` directly, and its own columns' checks.
+#[test]
+fn simulate_runs_the_linear_joint() {
+    use waterjoint::joints::linear::{LinearAssembly, LinearInitial, LinearInputs, LinearJoint};
+    use waterjoint::joints::Joint;
+    let dir = temp_dir("linear");
+    let (input, output) = (dir.join("in.csv"), dir.join("out.csv"));
+    std::fs::write(&input, "time,u,F_ext\n0,0,0\n0.1,1,0\n0.5,-0.5,2000\n0.8,0,0\n").unwrap();
+    for preset in ["cea_linear_with_passive", "cea_linear_without_passive"] {
+        let (code, stderr) = waterjoint(&["simulate", "--preset", preset, "--input", input.to_str().unwrap(), "--out", output.to_str().unwrap()]);
+        assert_eq!(code, 0, "{stderr}");
+        let names: Vec<&str> = waterjoint::joints::linear_model::OUTPUTS.iter().map(|o| o.0).collect();
+        let result = Table::read(&output, &["time"], &names).unwrap();
+        assert_eq!(result.rows.len(), 801);
+        // the same inputs held through the joint itself, stopping at the same output times
+        let (p, s) = LinearAssembly::preset(preset).unwrap();
+        let inputs = LinearInputs { u: 0.0, f_ext: 0.0, p_s: s.p_s, p_t: s.p_t };
+        let mut joint: LinearJoint = Joint::new(p, inputs, &LinearInitial { x: 0.6, ..Default::default() }, 1e-6, 0.0).unwrap();
+        for k in 1..=800 {
+            let t = k as f64 * 1e-3;
+            joint.advance_to(t).unwrap();
+            match k {
+                100 => (joint.inputs.u, joint.inputs.f_ext) = (1.0, 0.0),
+                500 => (joint.inputs.u, joint.inputs.f_ext) = (-0.5, 2000.0),
+                800 => (joint.inputs.u, joint.inputs.f_ext) = (0.0, 0.0),
+                _ => {}
+            }
+        }
+        let last = result.rows.last().unwrap();
+        assert_eq!(last[1], joint.state.y[LinearAssembly::X], "{preset}: x at 0.8 s");
+        assert!(result.rows.iter().any(|r| r[2] > 0.7), "{preset}: the full command moves the joint at its saturated speed");
+    }
+    std::fs::write(&input, "time,u,tau_ext\n0,0,0\n").unwrap();
+    let (code, stderr) = waterjoint(&["simulate", "--preset", "cea_linear_with_passive", "--input", input.to_str().unwrap(), "--out", output.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("unknown column 'tau_ext'") && stderr.contains("time,u,F_ext,p_S,p_T"), "{stderr}");
+    std::fs::write(&input, "time,u,F_ext\n0,0,1e8\n").unwrap();
+    let (code, stderr) = waterjoint(&["simulate", "--preset", "cea_linear_with_passive", "--input", input.to_str().unwrap(), "--out", output.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("F_ext = 1e8 N is outside its range"), "{stderr}");
+    let (code, stderr) = waterjoint(&["simulate", "--preset", "cea_linear_with_passive", "--set", "x_0=5", "--input", input.to_str().unwrap(), "--out", output.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("x_0 = 5"), "{stderr}");
+}

@@ -209,11 +209,12 @@ impl LinearModel {
     }
 
     /// Where a failed integration stopped and what most likely made the model unsolvable.
-    pub fn explain_failure(&self, joint: &LinearJoint) -> String {
+    pub fn explain_failure(&self, joint: &dyn Running<LinearModel, LinearOutputs>) -> String {
         let show = crate::table::show;
         let (p, i) = (&self.params, &self.inputs);
-        let y = &joint.state.y;
-        let states: Vec<String> = LinearAssembly::STATE_NAMES.iter().zip(y).map(|(n, v)| format!("{n} = {}", show(*v))).collect();
+        let point = joint.checkpoint();
+        let y = point.states();
+        let states: Vec<String> = joint.state_names().iter().zip(y).map(|(n, v)| format!("{n} = {}", show(*v))).collect();
         let mut causes = vec![];
         if y.iter().any(|v| !v.is_finite()) {
             causes.push("a state is no longer finite: check the parameters".to_string());

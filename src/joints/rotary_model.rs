@@ -329,7 +329,7 @@ impl RotaryModel {
     /// Where a failed integration stopped and what most likely made the model unsolvable:
     /// the states, the inputs and the causes found in them (`theta_start`: the angle the run
     /// started from). The CLI and the FMU's fmi2Discard give the same context.
-    pub fn explain_failure(&self, joint: &dyn Running, theta_start: f64) -> String {
+    pub fn explain_failure(&self, joint: &dyn super::Running<RotaryModel, RotaryOutputs>, theta_start: f64) -> String {
         let show = crate::table::show;
         let (p, i) = (&self.params, &self.inputs);
         let point = joint.checkpoint();
