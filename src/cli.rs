@@ -1,16 +1,12 @@
 //! The `waterjoint` command line, kept thin: parse, call the library, report.
 
+use crate::api;
 use crate::atomic_file::{self, is_within, same_file, AtomicDir};
 use crate::diagnose::recording_reader::ReadOptions;
 use crate::diagnose::recording_units::DEFAULT_AMBIENT;
-use crate::joints::flow_rotary::FlowRotary;
-use crate::joints::rotary::PRESETS;
-use crate::joints::rotary_model::{RotaryModel, VALVE_PRESSURE};
 use crate::joints::DEFAULT_TOLERANCE;
-use crate::physics::pressure_valve::PvParams;
-use crate::physics::{BoundRow, ParamError};
-use crate::simulate::{self as sim, INPUT_OPTIONAL, INPUT_REQUIRED};
-use crate::table::{show, InputError, Table, TableReader, TableWriter};
+use crate::simulate as sim;
+use crate::table::Table;
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -121,25 +117,6 @@ fn bad_input(message: impl std::fmt::Display) -> ExitCode {
     ExitCode::from(EXIT_BAD_INPUT)
 }
 
-/// Splits `--set NAME=VALUE`.
-fn setting(setting: &str) -> Result<(&str, f64), String> {
-    let (name, value) = setting.split_once('=').ok_or_else(|| format!("--set '{setting}': expected NAME=VALUE"))?;
-    let value: f64 = value.trim().parse().map_err(|_| format!("--set '{setting}': '{value}' is not a number"))?;
-    Ok((name.trim(), value))
-}
-
-/// A preset with `--set NAME=VALUE` applied: any variable of the FMU but an output, by
-/// its FMU name, through the same rows and ranges.
-pub fn configure(preset: &str, settings: &[String]) -> Result<RotaryModel, String> {
-    let mut model = RotaryModel::preset(preset)?;
-    for text in settings {
-        let (name, value) = setting(text)?;
-        model.set(name, value).map_err(|e: ParamError| format!("--set '{text}': {e}"))?;
-    }
-    model.validate().map_err(|e| e.to_string())?;
-    Ok(model)
-}
-
 fn write_file(path: &Path, content: &str) -> Result<(), ExitCode> {
     atomic_file::write(path, content).map_err(|e| cannot_write(path, e))
 }
@@ -191,6 +168,17 @@ fn replaceable_dir(flag: &str, dir: &Path, inputs: &[(&str, &Path)], known: &[&s
     }
 }
 
+/// Reports a command's error with its exit code.
+fn failed(e: api::ApiError) -> ExitCode {
+    match e {
+        api::ApiError::BadInput(m) => bad_input(m),
+        api::ApiError::Failed(m) => {
+            eprintln!("error: {m}");
+            ExitCode::from(EXIT_FAILED)
+        }
+    }
+}
+
 /// Writes a generated recording and, if asked, what it conceals.
 fn write_recording(table: &Table, concealed: &crate::diagnose::sensors::Truth, out: &Path, truth: Option<&Path>) -> ExitCode {
     if let Err(e) = table.write(out) {
@@ -205,91 +193,13 @@ fn write_recording(table: &Table, concealed: &crate::diagnose::sensors::Truth, o
     ExitCode::SUCCESS
 }
 
-/// `NAME=VALUE` of an effect parameter.
-fn effect_setting(setting: &str) -> Result<(&str, f64), String> {
-    let (name, value) = setting.split_once('=').ok_or_else(|| format!("--param '{setting}': expected NAME=VALUE"))?;
-    match value.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok((name.trim(), v)),
-        Ok(_) => Err(format!("--param '{setting}': not finite")),
-        Err(_) => Err(format!("--param '{setting}': '{value}' is not a number")),
-    }
-}
-
-/// The effect named `id` among `all`, or None for "none"; Err lists the known ids.
-fn effect_by_id<E: Copy>(id: &str, all: &[E], id_of: impl Fn(E) -> &'static str) -> Result<Option<E>, String> {
-    if id == "none" {
-        return Ok(None);
-    }
-    all.iter().copied().find(|&e| id_of(e) == id).map(Some).ok_or_else(|| {
-        let ids: Vec<&str> = all.iter().map(|&e| id_of(e)).collect();
-        format!("none, {}", ids.join(", "))
-    })
-}
-
-fn record_valve(effect: &str, params: &[String], seed: u64, out: &Path, truth: Option<&Path>, duration: f64) -> ExitCode {
-    use crate::diagnose::pipeline::Effect as _;
-    use crate::diagnose::valve::{effects::ValveEffect, generator::record_valve};
-    let effect = match effect_by_id(effect, &ValveEffect::ALL, |e| e.id()) {
-        Ok(e) => e,
-        Err(known) => return bad_input(format!("unknown effect '{effect}' for cea_pressure_valve; known: {known}")),
-    };
-    let mut value = effect.map(|e| e.typical());
-    for setting in params {
-        let (name, v) = match effect_setting(setting) {
-            Ok(p) => p,
-            Err(e) => return bad_input(e),
-        };
-        match effect.map(|e| (e, e.param())) {
-            Some((_, p)) if p.name == name => value = Some(v),
-            Some((e, p)) => return bad_input(format!("--param '{setting}': {} takes {}", e.id(), p.name)),
-            None => return bad_input(format!("--param '{setting}': effect none takes no parameters")),
-        }
-    }
-    match record_valve(effect.zip(value), seed, duration) {
-        Ok((table, concealed)) => write_recording(&table, &concealed, out, truth),
-        Err(e) => bad_input(e),
-    }
-}
-
 fn record(preset: &str, effect: &str, params: &[String], seed: u64, out: &Path, truth: Option<&Path>, duration: f64) -> ExitCode {
-    use crate::diagnose::pipeline::Effect as _;
-    use crate::diagnose::rig::effects::Effect;
     if let Some(Err(code)) = truth.map(|truth| distinct(("--truth", truth), ("--out", out))) {
         return code;
     }
-    if !(duration.is_finite() && duration >= 1.0 && duration <= 3600.0) {
-        return bad_input(format!("--duration {duration}: must be between 1 and 3600 s"));
-    }
-    if preset == crate::diagnose::valve::VALVE_PRESET {
-        return record_valve(effect, params, seed, out, truth, duration);
-    }
-    let Some((base, _)) = FlowRotary::preset(preset) else {
-        return bad_input(format!("unknown preset '{preset}'; known presets: {}, {}", PRESETS.join(", "), crate::diagnose::valve::VALVE_PRESET));
-    };
-    let effect = match effect_by_id(effect, &Effect::ALL, |e| e.id()) {
-        Ok(e) => e,
-        Err(known) => return bad_input(format!("unknown effect '{effect}'; known: {known}")),
-    };
-    let mut values = effect.map(|e| e.typical()).unwrap_or_default();
-    for setting in params {
-        let (name, value) = match effect_setting(setting) {
-            Ok(p) => p,
-            Err(e) => return bad_input(e),
-        };
-        let Some(e) = effect else {
-            return bad_input(format!("--param '{setting}': effect none takes no parameters"));
-        };
-        match e.params().iter().position(|p| p.name == name) {
-            Some(i) => values[i] = value,
-            None => {
-                let names: Vec<&str> = e.params().iter().map(|p| p.name).collect();
-                return bad_input(format!("--param '{setting}': {} takes {}", e.id(), names.join(", ")));
-            }
-        }
-    }
-    match crate::diagnose::rig::generator::record(&base, effect.map(|e| (e, values.as_slice())), seed, duration) {
+    match api::record_table(preset, &[], effect, params, seed, duration) {
         Ok((table, concealed)) => write_recording(&table, &concealed, out, truth),
-        Err(e) => bad_input(e),
+        Err(e) => failed(e),
     }
 }
 
@@ -325,52 +235,6 @@ fn write_outputs(
     ExitCode::SUCCESS
 }
 
-/// The bench valve with `--set pvalve.NAME=VALUE` (the FMU's names) or `bench.V_dead=VALUE` [m3].
-fn configure_valve(settings: &[String]) -> Result<PvParams, String> {
-    let mut valve = crate::diagnose::valve::bench_valve();
-    let rows: Vec<BoundRow<PvParams>> = BoundRow::of_group(|p: &PvParams| p, |p| p).collect();
-    for text in settings {
-        let (name, value) = setting(text)?;
-        match name {
-            "bench.V_dead" => valve.v_dead = value,
-            name => {
-                let row = rows.iter().find(|r| r.name == name).ok_or_else(|| {
-                    let names: Vec<&str> = rows.iter().map(|r| r.name.as_str()).collect();
-                    format!("--set '{text}': unknown for a pressure valve; known: bench.V_dead, {}", names.join(", "))
-                })?;
-                row.set(&mut valve, value).map_err(|e| format!("--set '{text}': {e}"))?;
-            }
-        }
-    }
-    valve.validate()?;
-    Ok(valve)
-}
-
-fn diagnose_valve(recording: &Path, options: &ReadOptions, preset: Option<&str>, settings: &[String], report: Option<&Path>, json: Option<&Path>) -> ExitCode {
-    use crate::diagnose::recording_reader::GainRecording;
-    use crate::diagnose::valve::{diagnose_valve, report::write_valve_report, VALVE_PRESET};
-    if let Some(other) = preset.filter(|p| *p != VALVE_PRESET) {
-        return bad_input(format!("{}: a blocked-port recording (columns i, p_1, p_2) is diagnosed against --preset {VALVE_PRESET}, not {other}", recording.display()));
-    }
-    let valve = match configure_valve(settings) {
-        Ok(v) => v,
-        Err(e) => return bad_input(e),
-    };
-    let rec = match GainRecording::read_with(recording, options) {
-        Ok(r) => r,
-        Err(e) => return bad_input(e),
-    };
-    let result = match diagnose_valve(&rec, &valve) {
-        Ok(r) => r,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(EXIT_FAILED);
-        }
-    };
-    println!("verdict: {}\n{}", result.verdict, result.summary);
-    write_outputs(recording, &result, json, report, |dir, name| write_valve_report(dir, &result, name))
-}
-
 /// Refuses outputs that would overwrite the recording or each other, before any work.
 fn check_diagnose_outputs(recording: &Path, report: Option<&Path>, json: Option<&Path>) -> Result<(), ExitCode> {
     if let Some(json) = json {
@@ -384,37 +248,16 @@ fn check_diagnose_outputs(recording: &Path, report: Option<&Path>, json: Option<
     Ok(())
 }
 
-/// Ambient pressures `--ambient` takes [Pa]: sea level to some 10 km altitude, and a
-/// value in bar refused.
-const AMBIENT_RANGE: [f64; 2] = [2e4, 1.2e5];
-
 fn diagnose(recording: &Path, options: &ReadOptions, preset: Option<&str>, settings: &[String], report: Option<&Path>, json: Option<&Path>) -> ExitCode {
-    use crate::diagnose::recording_reader::{Kind, RigRecording};
-    use crate::diagnose::rig::{diagnose, report::write_report, Settings};
     if let Err(code) = check_diagnose_outputs(recording, report, json) {
         return code;
     }
-    let [lo, hi] = AMBIENT_RANGE;
-    if !(options.ambient >= lo && options.ambient <= hi) {
-        return bad_input(format!("--ambient {}: must be between {} and {} Pa", show(options.ambient), show(lo), show(hi)));
-    }
-    match Kind::of_file(recording, options) {
-        Ok(Kind::ValveBench) => return diagnose_valve(recording, options, preset, settings, report, json),
-        Ok(Kind::Joint) => {}
-        Err(e) => return bad_input(e),
-    }
-    let model = match configure(preset.unwrap_or("maestro_water"), settings) {
-        Ok(c) => c,
-        Err(e) => return bad_input(e),
-    };
-    let (params, supply) = (model.params.clone(), model.supply());
-    let rec = match RigRecording::read_with(recording, options) {
+    let result = match api::diagnose(recording, options, preset, settings) {
         Ok(r) => r,
-        Err(e) => return bad_input(e),
+        Err(e) => return failed(e),
     };
-    let result = diagnose(&rec, &params, supply, &Settings::default());
-    println!("verdict: {}\n{}", result.verdict, result.details.summary);
-    write_outputs(recording, &result, json, report, |dir, name| write_report(dir, &result, name))
+    println!("verdict: {}\n{}", result.verdict(), result.summary());
+    write_outputs(recording, &result, json, report, |dir, name| result.write_report(dir, name))
 }
 
 /// The pressure servovalve's figures, built beside `out` and swapped in.
@@ -465,110 +308,22 @@ fn final_file_names(summary: &Path, built: &Path, out: &Path) -> Result<(), Stri
     std::fs::write(summary, text.replace(&json_text(built), &json_text(out))).map_err(|e| e.to_string())
 }
 
-/// The input table of `simulate`, readable twice: a pipe or FIFO is copied into an
-/// unnamed temporary file first.
-fn open_input(path: &Path) -> Result<TableReader, InputError> {
-    let cannot = |e: std::io::Error| InputError { file: path.to_path_buf(), line: 0, column: 0, message: format!("cannot open: {e}") };
-    let mut file = std::fs::File::open(path).map_err(cannot)?;
-    let source: Box<dyn crate::table::Rewind> = if file.metadata().map_err(cannot)?.is_file() {
-        Box::new(file)
-    } else {
-        let mut spool = tempfile::tempfile().map_err(cannot)?;
-        std::io::copy(&mut file, &mut spool).map_err(cannot)?;
-        std::io::Seek::rewind(&mut spool).map_err(cannot)?;
-        Box::new(spool)
-    };
-    TableReader::from_source(path, source, INPUT_REQUIRED, INPUT_OPTIONAL)
-}
-
-/// The command-line limits of `simulate`, checked before anything is read (written as
-/// negated ranges so that NaN fails them too).
-fn check_simulate_flags(tolerance: f64, step: f64, max_rows: f64, max_time: f64) -> Result<(), String> {
-    let [step_lo, step_hi] = sim::STEP_RANGE;
-    if !(step >= step_lo && step <= step_hi) {
-        return Err(format!("--step {}: must be between {} and {} s", show(step), show(step_lo), show(step_hi)));
-    }
-    let [tol_lo, tol_hi] = sim::TOLERANCE_RANGE;
-    if !(tolerance >= tol_lo && tolerance <= tol_hi) {
-        return Err(format!("--tolerance {}: must be between {} and {}", show(tolerance), show(tol_lo), show(tol_hi)));
-    }
-    if !(max_rows >= 1.0) {
-        return Err(format!("--max-rows {}: must be at least 1", show(max_rows)));
-    }
-    if !(max_time > 0.0) {
-        return Err(format!("--max-time {}: must be > 0 s", show(max_time)));
-    }
-    Ok(())
-}
-
-struct SimulateArgs {
-    preset: String,
-    input: PathBuf,
-    out: PathBuf,
-    settings: Vec<String>,
-    tolerance: f64,
-    step: f64,
-    max_rows: f64,
-    max_time: f64,
-}
-
-fn simulate(a: SimulateArgs) -> ExitCode {
-    if let Err(e) = check_simulate_flags(a.tolerance, a.step, a.max_rows, a.max_time) {
-        return bad_input(e);
-    }
-    let mut model = match configure(&a.preset, &a.settings) {
-        Ok(c) => c,
-        Err(e) => return bad_input(e),
-    };
-    if let Err(code) = distinct(("--out", &a.out), ("--input", &a.input)) {
-        return code;
-    }
-    let mut reader = match open_input(&a.input) {
-        Ok(r) => r,
-        Err(e) => return bad_input(e),
-    };
-    let command = if model.valve_type == VALVE_PRESSURE { "i" } else { "u" };
-    if reader.column_index(command).is_none() {
-        return bad_input(format!("{}:1: missing required column '{command}' (the valve command of valve_type = {})", a.input.display(), model.valve_type));
-    }
-    let span = match sim::check_inputs(&mut reader, &model) {
-        Ok(s) => s,
-        Err(e) => return bad_input(e),
-    };
-    let rows = match span.check_work(a.step, a.max_rows, a.max_time) {
-        Ok(r) => r,
-        Err(e) => return bad_input(format!("{}: {e}", a.input.display())),
-    };
-    let mut running = match model.build(a.tolerance, span.t0) {
-        Ok(j) => j,
-        Err(e) => return bad_input(e),
-    };
-    let joint = running.get_mut();
-    let mut writer = match TableWriter::create(&a.out, &sim::output_columns()) {
-        Ok(w) => w,
-        Err(e) => return cannot_write(&a.out, e),
-    };
-    match sim::simulate_stream(&mut model, joint, &mut reader, &span, a.step, rows, &mut writer) {
-        Ok(()) => {}
-        Err(sim::SimError::Input(e)) => return bad_input(e),
-        Err(sim::SimError::Write(e)) => return cannot_write(&a.out, e),
-        Err(sim::SimError::Integration(m)) => {
-            eprintln!("error: simulation failed: {m}\n({} is left as it was)", a.out.display());
-            return ExitCode::from(EXIT_FAILED);
+fn simulate(options: &api::SimulateOptions, input: &Path, out: &Path) -> ExitCode {
+    match api::simulate(options, input, out) {
+        Ok(done) => {
+            eprintln!(
+                "simulated {:.3} s: {} rows -> {} ({} steps, {} rejected, {} RHS evaluations)",
+                done.seconds,
+                done.rows,
+                out.display(),
+                done.accepted,
+                done.rejected,
+                done.rhs_evals
+            );
+            ExitCode::SUCCESS
         }
+        Err(e) => failed(e),
     }
-    if let Err(e) = writer.commit() {
-        return cannot_write(&a.out, e);
-    }
-    eprintln!(
-        "simulated {:.3} s: {rows} rows -> {} ({} steps, {} rejected, {} RHS evaluations)",
-        joint.time() - span.t0,
-        a.out.display(),
-        joint.stats().accepted,
-        joint.stats().rejected,
-        joint.stats().rhs_evals
-    );
-    ExitCode::SUCCESS
 }
 
 pub fn run(cli: Cli) -> ExitCode {
@@ -601,7 +356,7 @@ pub fn run(cli: Cli) -> ExitCode {
             }
         }
         Command::Simulate { preset, input, out, settings, tolerance, step, max_rows, max_time } => {
-            simulate(SimulateArgs { preset, input, out, settings, tolerance, step, max_rows, max_time })
+            simulate(&api::SimulateOptions { preset, settings, tolerance, step, max_rows, max_time }, &input, &out)
         }
     }
 }

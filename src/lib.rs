@@ -3,6 +3,7 @@
 //! (docs/architecture.md): `physics` (elements) -> `joints` (assemblies, the one joint
 //! type) -> `integrator` -> `fmi` and `diagnose` -> `cli`.
 
+pub mod api;
 pub mod atomic_file;
 pub mod cli;
 pub mod diagnose;

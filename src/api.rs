@@ -1,0 +1,314 @@
+//! The library-level commands that the CLI and the Python binding (python/) both call:
+//! one code path, so both give the same results and the same error messages.
+
+use crate::diagnose::pipeline::Effect as _;
+use crate::diagnose::recording_reader::{GainRecording, Kind, ReadOptions, RigRecording};
+use crate::diagnose::rig::effects::Effect;
+use crate::diagnose::sensors::Truth;
+use crate::diagnose::valve::{self, effects::ValveEffect, ValveDiagnosis, VALVE_PRESET};
+use crate::joints::rotary::PRESETS;
+use crate::joints::rotary_model::{RotaryModel, VALVE_PRESSURE};
+use crate::physics::pressure_valve::PvParams;
+use crate::physics::{BoundRow, ParamError};
+use crate::simulate::{self as sim, INPUT_OPTIONAL, INPUT_REQUIRED};
+use crate::table::{show, InputError, Table, TableReader, TableWriter};
+use std::path::Path;
+
+/// Why a command did not complete: bad input (the caller's to fix; exit code 2) or a
+/// failure of the work itself (exit code 1).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum ApiError {
+    BadInput(String),
+    Failed(String),
+}
+
+impl std::fmt::Display for ApiError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ApiError::BadInput(m) | ApiError::Failed(m) => f.write_str(m),
+        }
+    }
+}
+
+fn bad(message: impl std::fmt::Display) -> ApiError {
+    ApiError::BadInput(message.to_string())
+}
+
+/// Splits `--set NAME=VALUE`.
+fn setting(setting: &str) -> Result<(&str, f64), String> {
+    let (name, value) = setting.split_once('=').ok_or_else(|| format!("--set '{setting}': expected NAME=VALUE"))?;
+    let value: f64 = value.trim().parse().map_err(|_| format!("--set '{setting}': '{value}' is not a number"))?;
+    Ok((name.trim(), value))
+}
+
+/// A preset with `--set NAME=VALUE` applied: any variable of the FMU but an output, by
+/// its FMU name, through the same rows and ranges.
+pub fn configure(preset: &str, settings: &[String]) -> Result<RotaryModel, String> {
+    let mut model = RotaryModel::preset(preset)?;
+    for text in settings {
+        let (name, value) = setting(text)?;
+        model.set(name, value).map_err(|e: ParamError| format!("--set '{text}': {e}"))?;
+    }
+    model.validate().map_err(|e| e.to_string())?;
+    Ok(model)
+}
+
+/// `NAME=VALUE` of an effect parameter.
+fn effect_setting(setting: &str) -> Result<(&str, f64), String> {
+    let (name, value) = setting.split_once('=').ok_or_else(|| format!("--param '{setting}': expected NAME=VALUE"))?;
+    match value.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok((name.trim(), v)),
+        Ok(_) => Err(format!("--param '{setting}': not finite")),
+        Err(_) => Err(format!("--param '{setting}': '{value}' is not a number")),
+    }
+}
+
+/// The effect named `id` among `all`, or None for "none"; Err lists the known ids.
+fn effect_by_id<E: Copy>(id: &str, all: &[E], id_of: impl Fn(E) -> &'static str) -> Result<Option<E>, String> {
+    if id == "none" {
+        return Ok(None);
+    }
+    all.iter().copied().find(|&e| id_of(e) == id).map(Some).ok_or_else(|| {
+        let ids: Vec<&str> = all.iter().map(|&e| id_of(e)).collect();
+        format!("none, {}", ids.join(", "))
+    })
+}
+
+fn record_valve_table(effect: &str, params: &[String], seed: u64, duration: f64) -> Result<(Table, Truth), ApiError> {
+    let effect = effect_by_id(effect, &ValveEffect::ALL, |e| e.id())
+        .map_err(|known| bad(format!("unknown effect '{effect}' for cea_pressure_valve; known: {known}")))?;
+    let mut value = effect.map(|e| e.typical());
+    for text in params {
+        let (name, v) = effect_setting(text).map_err(bad)?;
+        match effect.map(|e| (e, e.param())) {
+            Some((_, p)) if p.name == name => value = Some(v),
+            Some((e, p)) => return Err(bad(format!("--param '{text}': {} takes {}", e.id(), p.name))),
+            None => return Err(bad(format!("--param '{text}': effect none takes no parameters"))),
+        }
+    }
+    valve::generator::record_valve(effect.zip(value), seed, duration).map_err(bad)
+}
+
+/// A test-rig-like recording (`waterjoint record`) with `effect` at `params`
+/// (`NAME=VALUE`), the preset with `settings` (`--set NAME=VALUE`) as the rig's nominal
+/// joint, and what it conceals.
+pub fn record_table(preset: &str, settings: &[String], effect: &str, params: &[String], seed: u64, duration: f64) -> Result<(Table, Truth), ApiError> {
+    if !(duration.is_finite() && duration >= 1.0 && duration <= 3600.0) {
+        return Err(bad(format!("--duration {duration}: must be between 1 and 3600 s")));
+    }
+    if preset == VALVE_PRESET {
+        if let Some(s) = settings.first() {
+            return Err(bad(format!("--set '{s}': a blocked-port recording of {VALVE_PRESET} takes no settings")));
+        }
+        return record_valve_table(effect, params, seed, duration);
+    }
+    if !PRESETS.contains(&preset) {
+        return Err(bad(format!("unknown preset '{preset}'; known presets: {}, {VALVE_PRESET}", PRESETS.join(", "))));
+    }
+    let base = configure(preset, settings).map_err(bad)?.params;
+    let effect = effect_by_id(effect, &Effect::ALL, |e| e.id()).map_err(|known| bad(format!("unknown effect '{effect}'; known: {known}")))?;
+    let mut values = effect.map(|e| e.typical()).unwrap_or_default();
+    for text in params {
+        let (name, value) = effect_setting(text).map_err(bad)?;
+        let Some(e) = effect else {
+            return Err(bad(format!("--param '{text}': effect none takes no parameters")));
+        };
+        match e.params().iter().position(|p| p.name == name) {
+            Some(i) => values[i] = value,
+            None => {
+                let names: Vec<&str> = e.params().iter().map(|p| p.name).collect();
+                return Err(bad(format!("--param '{text}': {} takes {}", e.id(), names.join(", "))));
+            }
+        }
+    }
+    crate::diagnose::rig::generator::record(&base, effect.map(|e| (e, values.as_slice())), seed, duration).map_err(bad)
+}
+
+/// The bench valve with `--set pvalve.NAME=VALUE` (the FMU's names) or `bench.V_dead=VALUE` [m3].
+fn configure_valve(settings: &[String]) -> Result<PvParams, String> {
+    let mut valve = valve::bench_valve();
+    let rows: Vec<BoundRow<PvParams>> = BoundRow::of_group(|p: &PvParams| p, |p| p).collect();
+    for text in settings {
+        let (name, value) = setting(text)?;
+        match name {
+            "bench.V_dead" => valve.v_dead = value,
+            name => {
+                let row = rows.iter().find(|r| r.name == name).ok_or_else(|| {
+                    let names: Vec<&str> = rows.iter().map(|r| r.name.as_str()).collect();
+                    format!("--set '{text}': unknown for a pressure valve; known: bench.V_dead, {}", names.join(", "))
+                })?;
+                row.set(&mut valve, value).map_err(|e| format!("--set '{text}': {e}"))?;
+            }
+        }
+    }
+    valve.validate()?;
+    Ok(valve)
+}
+
+/// A diagnosis of either kind of recording; serialized, the machine-readable result
+/// (`waterjoint diagnose --json`).
+#[derive(serde::Serialize)]
+#[serde(untagged)]
+pub enum Diagnosed {
+    Rig(crate::diagnose::rig::Diagnosis),
+    Valve(ValveDiagnosis),
+}
+
+impl Diagnosed {
+    pub fn verdict(&self) -> &str {
+        match self {
+            Diagnosed::Rig(d) => &d.verdict,
+            Diagnosed::Valve(d) => &d.verdict,
+        }
+    }
+
+    pub fn summary(&self) -> &str {
+        match self {
+            Diagnosed::Rig(d) => &d.details.summary,
+            Diagnosed::Valve(d) => &d.summary,
+        }
+    }
+
+    /// Writes the report (index.html, report.md, SVG plots) into `dir`.
+    pub fn write_report(&self, dir: &Path, recording_name: &str) -> Result<(), String> {
+        match self {
+            Diagnosed::Rig(d) => crate::diagnose::rig::report::write_report(dir, d, recording_name),
+            Diagnosed::Valve(d) => valve::report::write_valve_report(dir, d, recording_name),
+        }
+    }
+}
+
+/// Ambient pressures `--ambient` takes [Pa]: sea level to some 10 km altitude, and a
+/// value in bar refused.
+const AMBIENT_RANGE: [f64; 2] = [2e4, 1.2e5];
+
+fn diagnose_valve(recording: &Path, options: &ReadOptions, preset: Option<&str>, settings: &[String]) -> Result<Diagnosed, ApiError> {
+    if let Some(other) = preset.filter(|p| *p != VALVE_PRESET) {
+        return Err(bad(format!(
+            "{}: a blocked-port recording (columns i, p_1, p_2) is diagnosed against --preset {VALVE_PRESET}, not {other}",
+            recording.display()
+        )));
+    }
+    let valve = configure_valve(settings).map_err(bad)?;
+    let rec = GainRecording::read_with(recording, options).map_err(bad)?;
+    valve::diagnose_valve(&rec, &valve).map(Diagnosed::Valve).map_err(ApiError::Failed)
+}
+
+/// Diagnoses the recording at `recording` (`waterjoint diagnose`): a joint rig recording
+/// against `preset` (default maestro_water) with `settings`, or a blocked-port recording
+/// of the pressure servovalve.
+pub fn diagnose(recording: &Path, options: &ReadOptions, preset: Option<&str>, settings: &[String]) -> Result<Diagnosed, ApiError> {
+    use crate::diagnose::rig::{diagnose, Settings};
+    let [lo, hi] = AMBIENT_RANGE;
+    if !(options.ambient >= lo && options.ambient <= hi) {
+        return Err(bad(format!("--ambient {}: must be between {} and {} Pa", show(options.ambient), show(lo), show(hi))));
+    }
+    match Kind::of_file(recording, options).map_err(bad)? {
+        Kind::ValveBench => return diagnose_valve(recording, options, preset, settings),
+        Kind::Joint => {}
+    }
+    let model = configure(preset.unwrap_or("maestro_water"), settings).map_err(bad)?;
+    let rec = RigRecording::read_with(recording, options).map_err(bad)?;
+    Ok(Diagnosed::Rig(diagnose(&rec, &model.params, model.supply(), &Settings::default())))
+}
+
+/// [`diagnose`]'s machine-readable result, as JSON text.
+pub fn diagnose_json(recording: &Path, options: &ReadOptions, preset: Option<&str>, settings: &[String]) -> Result<String, ApiError> {
+    diagnose(recording, options, preset, settings).map(|d| serde_json::to_string(&d).expect("serializable"))
+}
+
+/// Options of `waterjoint simulate` besides its files.
+#[derive(Debug, Clone)]
+pub struct SimulateOptions {
+    pub preset: String,
+    pub settings: Vec<String>,
+    pub tolerance: f64,
+    pub step: f64,
+    pub max_rows: f64,
+    pub max_time: f64,
+}
+
+/// What a completed simulation did.
+#[derive(Debug, Clone, Copy)]
+pub struct Simulated {
+    pub seconds: f64,
+    pub rows: usize,
+    pub accepted: u64,
+    pub rejected: u64,
+    pub rhs_evals: u64,
+}
+
+/// The command-line limits of `simulate`, checked before anything is read (written as
+/// negated ranges so that NaN fails them too).
+fn check_simulate_flags(o: &SimulateOptions) -> Result<(), String> {
+    let [step_lo, step_hi] = sim::STEP_RANGE;
+    if !(o.step >= step_lo && o.step <= step_hi) {
+        return Err(format!("--step {}: must be between {} and {} s", show(o.step), show(step_lo), show(step_hi)));
+    }
+    let [tol_lo, tol_hi] = sim::TOLERANCE_RANGE;
+    if !(o.tolerance >= tol_lo && o.tolerance <= tol_hi) {
+        return Err(format!("--tolerance {}: must be between {} and {}", show(o.tolerance), show(tol_lo), show(tol_hi)));
+    }
+    if !(o.max_rows >= 1.0) {
+        return Err(format!("--max-rows {}: must be at least 1", show(o.max_rows)));
+    }
+    if !(o.max_time > 0.0) {
+        return Err(format!("--max-time {}: must be > 0 s", show(o.max_time)));
+    }
+    Ok(())
+}
+
+/// The input table of `simulate`, readable twice: a pipe or FIFO is copied into an
+/// unnamed temporary file first.
+fn open_input(path: &Path) -> Result<TableReader, InputError> {
+    let cannot = |e: std::io::Error| InputError { file: path.to_path_buf(), line: 0, column: 0, message: format!("cannot open: {e}") };
+    let mut file = std::fs::File::open(path).map_err(cannot)?;
+    let source: Box<dyn crate::table::Rewind> = if file.metadata().map_err(cannot)?.is_file() {
+        Box::new(file)
+    } else {
+        let mut spool = tempfile::tempfile().map_err(cannot)?;
+        std::io::copy(&mut file, &mut spool).map_err(cannot)?;
+        std::io::Seek::rewind(&mut spool).map_err(cannot)?;
+        Box::new(spool)
+    };
+    TableReader::from_source(path, source, INPUT_REQUIRED, INPUT_OPTIONAL)
+}
+
+fn cannot_write(path: &Path, e: impl std::fmt::Display) -> ApiError {
+    ApiError::Failed(format!("cannot write {}: {e} ({} is left as it was)", path.display(), path.display()))
+}
+
+/// Simulates the input CSV at `input` with zero-order hold into the CSV `out`
+/// (`waterjoint simulate`); `out` is replaced only by a complete result.
+pub fn simulate(options: &SimulateOptions, input: &Path, out: &Path) -> Result<Simulated, ApiError> {
+    check_simulate_flags(options).map_err(bad)?;
+    let mut model = configure(&options.preset, &options.settings).map_err(bad)?;
+    if crate::atomic_file::same_file(out, input) {
+        return Err(bad(format!(
+            "--out {} and --input {} are the same file: refusing to overwrite it; choose another --out",
+            out.display(),
+            input.display()
+        )));
+    }
+    let mut reader = open_input(input).map_err(bad)?;
+    let command = if model.valve_type == VALVE_PRESSURE { "i" } else { "u" };
+    if reader.column_index(command).is_none() {
+        return Err(bad(format!("{}:1: missing required column '{command}' (the valve command of valve_type = {})", input.display(), model.valve_type)));
+    }
+    let span = sim::check_inputs(&mut reader, &model).map_err(bad)?;
+    let rows = span.check_work(options.step, options.max_rows, options.max_time).map_err(|e| bad(format!("{}: {e}", input.display())))?;
+    let mut running = model.build(options.tolerance, span.t0).map_err(bad)?;
+    let joint = running.get_mut();
+    let mut writer = TableWriter::create(out, &sim::output_columns()).map_err(|e| cannot_write(out, e))?;
+    match sim::simulate_stream(&mut model, joint, &mut reader, &span, options.step, rows, &mut writer) {
+        Ok(()) => {}
+        Err(sim::SimError::Input(e)) => return Err(bad(e)),
+        Err(sim::SimError::Write(e)) => return Err(cannot_write(out, e)),
+        Err(sim::SimError::Integration(m)) => {
+            return Err(ApiError::Failed(format!("simulation failed: {m}\n({} is left as it was)", out.display())));
+        }
+    }
+    writer.commit().map_err(|e| cannot_write(out, e))?;
+    let stats = joint.stats();
+    Ok(Simulated { seconds: joint.time() - span.t0, rows, accepted: stats.accepted, rejected: stats.rejected, rhs_evals: stats.rhs_evals })
+}
