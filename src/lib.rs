@@ -1,7 +1,8 @@
 //! WaterJoint: a water-hydraulic robot joint (a servovalve driving a rotary vane
 //! actuator with its load) as a simulation component. Layers, from the bottom
 //! (docs/architecture.md): `physics` (elements) -> `joints` (assemblies, the one joint
-//! type) -> `integrator` -> `fmi` and `diagnose` -> `cli`.
+//! type) -> `integrator` -> `fmi` and `diagnose` -> `api` -> `cli` (and the Python
+//! binding, python/).
 
 pub mod api;
 pub mod atomic_file;
