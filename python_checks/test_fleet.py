@@ -116,7 +116,13 @@ def test_binding_gives_the_cli_json_and_errors(camp, tmp_path):
     assert (tmp_path / "b.csv").read_bytes() == (tmp_path / "c.csv").read_bytes()
     assert truth["effect_params"] == {"u0": 0.02} and list(frame.columns) == ["time", "u", "theta", "p_A", "p_B", "p_S", "p_T"]
     out = waterjoint.simulate(frame[["time", "u"]], step=1e-2)
-    assert len(out) == 200 and {"theta", "p_A"} <= set(out.columns)
+    frame[["time", "u"]].to_csv(tmp_path / "in.csv", index=False, float_format="%.17g")
+    subprocess.run([BINARY, "simulate", "--input", tmp_path / "in.csv", "--out", tmp_path / "sim.csv", "--step", "0.01"],
+                   check=True, capture_output=True)
+    assert len(out) == 201 and {"theta", "p_A"} <= set(out.columns)
+    pd.testing.assert_frame_equal(out, pd.read_csv(tmp_path / "sim.csv"))
+    with pytest.raises(waterjoint.InputError, match="--step -1: must be between"):
+        waterjoint.simulate(frame[["time", "u"]], step=-1)
 
 
 def _start(cmd, **kw):
@@ -185,7 +191,9 @@ def test_interrupted_run_resumes_without_redoing_finished_recordings(camp, local
     resumed = pd.read_parquet(out)
     expected = local[0].iloc[12:22]
     assert resumed["file"].tolist() == expected["file"].tolist()
-    pd.testing.assert_frame_equal(comparable(resumed).drop(columns="meta_row"), comparable(expected).drop(columns="meta_row"))
+    # values equal; a column's dtype may differ (int here, float where the error rows add NaN)
+    pd.testing.assert_frame_equal(comparable(resumed).drop(columns="meta_row"), comparable(expected).drop(columns="meta_row"),
+                                  check_dtype=False)
 
 
 def test_meta_errors_stop_before_any_work(tmp_path):
