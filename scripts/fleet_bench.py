@@ -7,6 +7,7 @@ overhead per task (empty tasks). Variants interleaved, repeated; median and spre
 """
 import argparse
 import json
+import os
 import statistics
 import tempfile
 import time
@@ -37,10 +38,11 @@ def through_dask(client, paths):
 
 
 def direct(paths):
-    start = time.perf_counter()
+    """Wall time and this process' CPU time of the diagnoses in a loop."""
+    start, cpu = time.perf_counter(), time.process_time()
     for p in paths:
         waterjoint.diagnose(p, preset=campaign.PRESET)
-    return time.perf_counter() - start
+    return time.perf_counter() - start, time.process_time() - cpu
 
 
 def per_task_overhead(client, n=2000):
@@ -68,13 +70,18 @@ def main():
             client.run(warm)
         times = {"direct": [], "dask_1_worker": [], "dask_2_workers": []}
         overhead = {1: [], 2: []}
+        cpu = []
         for _ in range(a.repeats):
-            times["direct"].append(direct(paths))
+            wall, used = direct(paths)
+            times["direct"].append(wall)
+            cpu.append(used / len(paths))
             times["dask_1_worker"].append(through_dask(clusters[1][1], paths))
             times["dask_2_workers"].append(through_dask(clusters[2][1], paths))
             for n in (1, 2):
                 overhead[n].append(per_task_overhead(clusters[n][1]))
-        result = {"recordings": len(paths), "recording_s": a.duration, "repeats": a.repeats}
+        # CPU seconds per diagnosis: what the machine's cores bound the throughput by, whatever else runs
+        result = {"recordings": len(paths), "recording_s": a.duration, "repeats": a.repeats,
+                  "cpu_s_per_recording_median": statistics.median(cpu), "cores": os.cpu_count()}
         for name, ts in times.items():
             per_min = [60 * len(paths) / t for t in ts]
             result[name] = {"recordings_per_min_median": statistics.median(per_min), "min": min(per_min), "max": max(per_min)}

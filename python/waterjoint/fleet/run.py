@@ -231,7 +231,11 @@ def diagnose_campaign(
         client, cluster = _make_client(scheduler, workers)
         try:
             log(f"dashboard: {client.dashboard_link}")
-            futures = {client.submit(diagnose_one, r.path, r.preset, key=f"waterjoint-diagnose-{r.key}", retries=2): r for r in todo}
+            # Keys name the file too: two campaigns on one shared cluster never share a result.
+            futures = {
+                client.submit(diagnose_one, r.path, r.preset, key=f"waterjoint-diagnose-{r.key}-{hashlib.sha1(r.path.encode()).hexdigest()[:8]}"): r
+                for r in todo
+            }
             bar = tqdm(total=len(futures), unit="rec", disable=not progress, file=sys.stderr)
             for future in as_completed(futures):
                 row = futures[future]

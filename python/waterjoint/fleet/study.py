@@ -199,6 +199,7 @@ def _plots(runs: pd.DataFrame, dists: list[Distribution], out: Path) -> None:
 
 
 def run_study(out_dir, runs, fmu_path, param_texts, seed, scheduler, workers, compare_loop, log=print) -> Path:
+    from dask.base import tokenize
     from dask.distributed import Client, LocalCluster, as_completed
     from tqdm import tqdm
 
@@ -221,7 +222,9 @@ def run_study(out_dir, runs, fmu_path, param_texts, seed, scheduler, workers, co
         log(f"dashboard: {client.dashboard_link}")
         fmu_future = client.scatter(fmu_bytes, broadcast=True)
         start = time.perf_counter()
-        futures = {client.submit(position_step, fmu_future, row, key=f"waterjoint-study-{seed}-{i}", retries=2): i
+        # Keys name the FMU and the values: two studies on one shared cluster never share a result.
+        token = hashlib.sha1(fmu_bytes).hexdigest()[:8]
+        futures = {client.submit(position_step, fmu_future, row, key=f"waterjoint-study-{token}-{tokenize(row)}-{i}"): i
                    for i, row in enumerate(table.to_dict("records"))}
         results: dict[int, dict] = {}
         for future in tqdm(as_completed(futures), total=len(futures), unit="run"):
