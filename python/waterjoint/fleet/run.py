@@ -166,10 +166,19 @@ def result_row(row: Row, outcome: dict) -> dict:
 
 
 def _write_atomically(frame: pd.DataFrame, path: Path) -> None:
+    """The old file or the new one, also after a crash (as src/atomic_file.rs): a
+    temporary beside the target, flushed to disk, renamed over it, the directory flushed."""
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
         frame.to_parquet(tmp, index=False)
+        with open(tmp, "rb") as f:
+            os.fsync(f.fileno())
         os.replace(tmp, path)
+        directory = os.open(path.parent, os.O_RDONLY)
+        try:
+            os.fsync(directory)
+        finally:
+            os.close(directory)
     finally:
         if tmp.exists():
             tmp.unlink()
@@ -192,7 +201,7 @@ def _make_client(scheduler: str | None, workers: int | None):
 def gather(rows: list[Row], parts: Path, out: Path) -> pd.DataFrame:
     """The part files of META's rows, in META's order, as one table written atomically."""
     frames = [pd.read_parquet(parts / f"{r.key}.parquet") for r in rows if (parts / f"{r.key}.parquet").exists()]
-    table = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=COLUMNS)
+    table = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=COLUMNS + ["json", "meta_row"])
     rest = sorted(c for c in table.columns if c not in COLUMNS and c not in ("json", "meta_row"))
     table = table[COLUMNS + rest + ["json", "meta_row"]]
     _write_atomically(table, out)
