@@ -2,6 +2,7 @@
 acceptance run on generated recordings, and bad recordings."""
 import json
 import subprocess
+import warnings
 
 import pytest
 
@@ -9,6 +10,15 @@ from conftest import BINARY, ROOT, SHARED
 
 PRACTICE = SHARED / "recordings" / "practice"
 TRUTH = json.loads((PRACTICE / "truth.json").read_text())
+PRACTICE2 = SHARED / "recordings" / "practice2"
+TRUTH2 = json.loads((PRACTICE2 / "truth.json").read_text())
+# The keys the diagnosis issues added to the first version's.
+ADDED_KEYS = {"warnings", "effects", "remaining", "closure", "alternatives", "remaining_windows"}
+
+
+def same_verdict(a, b):
+    """Verdicts compared as sets of effect ids ("a+b" is "b+a")."""
+    return set(a.split("+")) == set(b.split("+"))
 
 
 @pytest.mark.parametrize("case", sorted(TRUTH))
@@ -21,7 +31,7 @@ def test_practice_recording_gets_the_right_verdict(case, tmp_path):
     assert d["verdict"] == truth["effect"], d["findings"][:2]
     # the first version's keys stay; later keys come only from the documented additions
     assert {"verdict", "findings", "mismatch_windows", "noise"} <= set(d), set(d)
-    assert set(d) - {"verdict", "findings", "mismatch_windows", "noise"} <= {"warnings"}, set(d)
+    assert set(d) - {"verdict", "findings", "mismatch_windows", "noise"} <= ADDED_KEYS, set(d)
     assert all(isinstance(w, str) for w in d["warnings"])
     if truth["effect"] == "none":
         # Nothing missing: no window where an equation exceeds the sensor noise.
@@ -33,6 +43,26 @@ def test_practice_recording_gets_the_right_verdict(case, tmp_path):
         assert any(w["t_end"] > w["t_start"] for w in d["mismatch_windows"])
 
 
+@pytest.mark.parametrize("case", sorted(TRUTH2))
+def test_practice2_recording_gets_the_right_verdict(case, tmp_path):
+    """Two effects at once, physics outside the library, a set-up error."""
+    truth = TRUTH2[case]
+    out = tmp_path / "d.json"
+    subprocess.run([BINARY, "diagnose", PRACTICE2 / f"{case}.csv", "--preset", truth["preset"], "--json", out],
+                   check=True, capture_output=True)
+    d = json.loads(out.read_text())
+    assert same_verdict(d["verdict"], truth["effect"]), (d["verdict"], d["effects"], d["remaining"], d["warnings"])
+    if truth["effect"] != "unexplained":
+        assert set(d["effects"]) == set(truth["effect"].split("+"))
+        named = {f["effect"]: f for f in d["findings"] if f["in_model"]}
+        for name, value in truth["effect_params"].items():
+            lo, hi = next(f["ci95"][name] for f in named.values() if name in f["ci95"])
+            assert lo <= value <= hi, (name, value, lo, hi)
+        assert all(v < 2.0 for v in d["remaining"].values()), d["remaining"]
+    else:
+        assert not any(f["in_model"] for f in d["findings"]) or max(d["remaining"].values()) >= 2.0 or d["warnings"]
+
+
 def test_generated_recordings_meet_the_acceptance(tmp_path):
     """42 recordings (6 per effect and 6 without) with random magnitudes and seeds (python_checks/evaluate_diagnosis.py)."""
     out = ROOT / "out" / "diagnosis_evaluation.md"
@@ -40,6 +70,60 @@ def test_generated_recordings_meet_the_acceptance(tmp_path):
                              "--count", "42", "--seed", "7", "--out", out], capture_output=True, text=True)
     print(result.stdout)
     assert result.returncode == 0, result.stdout + result.stderr
+
+
+# Families of `evaluate_diagnosis.py --family` whose acceptance fails CI. The diagnosis that must
+# pass them is being rebuilt (issue "Diagnosis for real rigs"): until a family is listed here its
+# figures are printed and a failure is only a warning. Flip a family on by adding its name
+# ("single", "pair", "outside", "setup", "none", or "coverage" for the parameter intervals).
+FAMILIES_GATED = set()
+
+
+def test_recording_families_are_reported(tmp_path):
+    """A few cases of every family (--quick); the gated families must meet the issue's acceptance."""
+    summary_file = tmp_path / "families.json"
+    result = subprocess.run([ROOT / ".venv" / "bin" / "python", ROOT / "python_checks" / "evaluate_diagnosis.py",
+                             "--family", "all", "--quick", "--summary", summary_file,
+                             "--out", ROOT / "out" / "diagnosis_families_quick.md"], capture_output=True, text=True)
+    print(result.stdout)
+    assert summary_file.exists(), result.stdout + result.stderr
+    summary = json.loads(summary_file.read_text())
+    assert set(summary) >= {"single", "pair", "outside", "setup", "none"}, summary
+    failing = sorted(f for f, s in summary.items() if not s["pass"])
+    assert (result.returncode != 0) == bool(failing), (result.returncode, failing)
+    gated = [f for f in failing if f in FAMILIES_GATED]
+    assert not gated, f"gated families fail their acceptance: {gated}\n{result.stdout}"
+    if failing:
+        warnings.warn(f"recording families below the issue's acceptance (not gated yet): {', '.join(failing)}")
+
+
+def test_the_families_evaluation_judges_by_the_issue():
+    """The judging of evaluate_diagnosis.py on hand-made diagnoses: "a+b" in any order, the
+    final model's effects, parameters inside the interval, the closure's held-out drop."""
+    import evaluate_diagnosis as e
+    case = {"family": "pair", "sample_time": 1e-3}
+    truth = {"effect": "valve_offset+gravity_load", "effect_params": {"u0": 0.02, "dM_x": 200.0}}
+    found = [{"effect": "gravity_load", "params": {"dM_x": 201.0}, "ci95": {"dM_x": [190.0, 210.0]}},
+             {"effect": "valve_offset", "params": {"u0": 0.025}, "ci95": {"u0": [0.021, 0.03]}}]
+    d = {"verdict": "gravity_load+valve_offset", "effects": ["gravity_load", "valve_offset"], "findings": found}
+    assert e.judge(case, truth, d, {})["right"]
+    assert e.judge(case, truth, d, {})["inside"] == (1, 2)
+    assert not e.judge(case, truth, dict(d, effects=["gravity_load"]), {})["right"]
+    assert not e.judge(case, truth, dict(d, verdict="gravity_load"), {})["right"]
+    assert not e.judge(case, truth, dict(d, verdict="unexplained"), {})["right"]
+    outside = {"family": "outside", "sample_time": 1e-3}
+    closure = {"heldout_nrmse_before": {"p_A": 0.4, "theta": 0.1}, "heldout_nrmse_after": {"p_A": 0.1, "theta": 0.09}}
+    floor = {"p_A": 0.05, "theta": 0.05}
+    judged = e.judge(outside, {"effect": "unexplained"}, {"verdict": "unexplained", "closure": closure}, floor)
+    assert judged["right"] and judged["closure"]
+    weak = dict(closure, heldout_nrmse_after={"p_A": 0.35, "theta": 0.1})
+    assert not e.judge(outside, {"effect": "unexplained"}, {"verdict": "unexplained", "closure": weak}, floor)["closure"]
+    assert not e.judge(outside, {"effect": "unexplained"}, {"verdict": "coulomb_friction", "closure": None}, floor)["right"]
+    setup = {"family": "setup", "sample_time": 1e-3}
+    assert e.judge(setup, {}, {"verdict": "unexplained", "warnings": ["theta sign?"]}, {})["right"]
+    assert not e.judge(setup, {}, {"verdict": "unexplained", "warnings": []}, {})["right"]
+    assert not e.judge(setup, {}, {"verdict": "gravity_load", "warnings": ["J at its bound"]}, {})["right"]
+    assert not e.judge(setup, {}, {"error": "exit 2: refused"}, {})["right"]
 
 
 @pytest.mark.parametrize("content,expected", [

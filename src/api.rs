@@ -4,7 +4,9 @@
 use crate::diagnose::pipeline::Effect as _;
 use crate::diagnose::recording_reader::{GainRecording, Kind, ReadOptions, RigRecording};
 use crate::diagnose::rig::effects::Effect;
+use crate::diagnose::rig::generator::{record_preset, record_rig, Physics, RigTruth, Scenario, SetupError, SAMPLE_TIME_RANGE};
 use crate::diagnose::sensors::Truth;
+use crate::joints::flow_rotary::FlowRotary;
 use crate::diagnose::valve::{self, effects::ValveEffect, ValveDiagnosis, VALVE_PRESET};
 use crate::joints::rotary::PRESETS;
 use crate::joints::rotary_model::{RotaryModel, VALVE_PRESSURE};
@@ -74,7 +76,7 @@ fn effect_by_id<E: Copy>(id: &str, all: &[E], id_of: impl Fn(E) -> &'static str)
     })
 }
 
-fn record_valve_table(effect: &str, params: &[String], seed: u64, duration: f64) -> Result<(Table, Truth), ApiError> {
+fn record_valve_table(effect: &str, params: &[String], seed: u64, duration: f64) -> Result<(Table, Concealed), ApiError> {
     let effect = effect_by_id(effect, &ValveEffect::ALL, |e| e.id())
         .map_err(|known| bad(format!("unknown effect '{effect}' for cea_pressure_valve; known: {known}")))?;
     let mut value = effect.map(|e| e.typical());
@@ -86,42 +88,110 @@ fn record_valve_table(effect: &str, params: &[String], seed: u64, duration: f64)
             None => return Err(bad(format!("--param '{text}': effect none takes no parameters"))),
         }
     }
-    valve::generator::record_valve(effect.zip(value), seed, duration).map_err(bad)
+    let (table, truth) = valve::generator::record_valve(effect.zip(value), seed, duration).map_err(bad)?;
+    Ok((table, Concealed::Valve(truth)))
 }
 
-/// A test-rig-like recording (`waterjoint record`) with `effect` at `params`
-/// (`NAME=VALUE`), the preset with `settings` (`--set NAME=VALUE`) as the rig's nominal
-/// joint, and what it conceals.
-pub fn record_table(preset: &str, settings: &[String], effect: &str, params: &[String], seed: u64, duration: f64) -> Result<(Table, Truth), ApiError> {
-    if !(duration.is_finite() && duration >= 1.0 && duration <= 3600.0) {
-        return Err(bad(format!("--duration {duration}: must be between 1 and 3600 s")));
+/// What `waterjoint record` is asked for.
+#[derive(Debug, Clone)]
+pub struct RecordRequest {
+    /// The preset the diagnosis will be told (or cea_pressure_valve).
+    pub preset: String,
+    /// `--set NAME=VALUE` of the rig's nominal joint (the preset's values otherwise).
+    pub settings: Vec<String>,
+    pub effects: Vec<String>,
+    pub physics: Vec<String>,
+    pub setup: Vec<String>,
+    /// `NAME=VALUE` of an effect's or physics' parameter.
+    pub params: Vec<String>,
+    pub seed: u64,
+    pub duration: f64,
+    pub sample_time: f64,
+}
+
+/// What a generated recording conceals (`--truth`).
+#[derive(serde::Serialize)]
+#[serde(untagged)]
+pub enum Concealed {
+    Rig(RigTruth),
+    Valve(Truth),
+}
+
+/// The rig scenario of `waterjoint record`: each effect and physics at its typical
+/// magnitudes, then every `--param` by its name, which is one effect's or physics' only.
+fn rig_scenario(a: &RecordRequest) -> Result<Scenario, String> {
+    let mut effects = vec![];
+    for id in a.effects.iter().filter(|id| *id != "none") {
+        let effect = effect_by_id(id, &Effect::ALL, |e| e.id()).map_err(|known| format!("unknown effect '{id}'; known: {known}"))?;
+        effects.extend(effect.map(|e| (e, e.typical())));
     }
-    if preset == VALVE_PRESET {
-        if let Some(s) = settings.first() {
-            return Err(bad(format!("--set '{s}': a blocked-port recording of {VALVE_PRESET} takes no settings")));
-        }
-        return record_valve_table(effect, params, seed, duration);
+    let mut physics = vec![];
+    for id in &a.physics {
+        let kind = Physics::from_id(id).ok_or_else(|| {
+            let ids: Vec<&str> = Physics::ALL.iter().map(|k| k.id()).collect();
+            format!("unknown physics '{id}'; known: {}", ids.join(", "))
+        })?;
+        physics.push((kind, kind.typical()));
     }
-    if !PRESETS.contains(&preset) {
-        return Err(bad(format!("unknown preset '{preset}'; known presets: {}, {VALVE_PRESET}", PRESETS.join(", "))));
+    let mut setup = vec![];
+    for id in &a.setup {
+        setup.push(SetupError::from_id(id).ok_or_else(|| {
+            let ids: Vec<&str> = SetupError::ALL.iter().map(|k| k.id()).collect();
+            format!("unknown set-up error '{id}'; known: {}", ids.join(", "))
+        })?);
     }
-    let base = configure(preset, settings).map_err(bad)?.params;
-    let effect = effect_by_id(effect, &Effect::ALL, |e| e.id()).map_err(|known| bad(format!("unknown effect '{effect}'; known: {known}")))?;
-    let mut values = effect.map(|e| e.typical()).unwrap_or_default();
-    for text in params {
-        let (name, value) = effect_setting(text).map_err(bad)?;
-        let Some(e) = effect else {
-            return Err(bad(format!("--param '{text}': effect none takes no parameters")));
-        };
-        match e.params().iter().position(|p| p.name == name) {
-            Some(i) => values[i] = value,
+    for text in &a.params {
+        let (name, value) = effect_setting(text)?;
+        let slot = effects
+            .iter_mut()
+            .find_map(|(e, v)| e.params().iter().position(|p| p.name == name).map(|i| &mut v[i]))
+            .or_else(|| physics.iter_mut().find_map(|(k, v)| k.params().iter().position(|p| p.name == name).map(|i| &mut v[i])));
+        match slot {
+            Some(slot) => *slot = value,
             None => {
-                let names: Vec<&str> = e.params().iter().map(|p| p.name).collect();
-                return Err(bad(format!("--param '{text}': {} takes {}", e.id(), names.join(", "))));
+                let names: Vec<&str> = effects
+                    .iter()
+                    .flat_map(|(e, _)| e.params().iter().map(|p| p.name))
+                    .chain(physics.iter().flat_map(|(k, _)| k.params().iter().map(|p| p.name)))
+                    .collect();
+                let takes = if names.is_empty() { "nothing given takes parameters".to_string() } else { format!("the effects and physics given take {}", names.join(", ")) };
+                return Err(format!("--param '{text}': {takes}"));
             }
         }
     }
-    crate::diagnose::rig::generator::record(&base, effect.map(|e| (e, values.as_slice())), seed, duration).map_err(bad)
+    Ok(Scenario { effects, physics, setup, seed: a.seed, duration: a.duration, sample_time: a.sample_time })
+}
+
+/// A test-rig-like recording (`waterjoint record`) and what it conceals.
+pub fn record_table(a: &RecordRequest) -> Result<(Table, Concealed), ApiError> {
+    if !(a.duration.is_finite() && a.duration >= 1.0 && a.duration <= 3600.0) {
+        return Err(bad(format!("--duration {}: must be between 1 and 3600 s", show(a.duration))));
+    }
+    let [lo, hi] = SAMPLE_TIME_RANGE;
+    if !(a.sample_time >= lo && a.sample_time <= hi) {
+        return Err(bad(format!("--sample-time {}: must be between {} and {} s", show(a.sample_time), show(lo), show(hi))));
+    }
+    if a.preset == VALVE_PRESET {
+        if !a.physics.is_empty() || !a.setup.is_empty() || a.effects.len() > 1 || a.sample_time != 1e-3 || !a.settings.is_empty() {
+            return Err(bad(format!("--preset {}: takes one --effect and its --param only", a.preset)));
+        }
+        let effect = a.effects.first().map_or("none", String::as_str);
+        return record_valve_table(effect, &a.params, a.seed, a.duration);
+    }
+    if FlowRotary::preset(&a.preset).is_none() {
+        return Err(bad(format!("unknown preset '{}'; known presets: {}, {VALVE_PRESET}", a.preset, PRESETS.join(", "))));
+    }
+    let scenario = rig_scenario(a).map_err(bad)?;
+    let recorded = if a.settings.is_empty() {
+        record_preset(&a.preset, &scenario)
+    } else if scenario.setup.contains(&SetupError::OtherRig) {
+        return Err(bad("--set changes the preset's rig; set-up error other_rig records another rig's: give one of them"));
+    } else {
+        let base = configure(&a.preset, &a.settings).map_err(bad)?.params;
+        record_rig(&base, &scenario).map(|(table, truth)| (table, RigTruth { preset: Some(a.preset.clone()), ..truth }))
+    };
+    let (table, truth) = recorded.map_err(bad)?;
+    Ok((table, Concealed::Rig(truth)))
 }
 
 /// The bench valve with `--set pvalve.NAME=VALUE` (the FMU's names) or `bench.V_dead=VALUE` [m3].

@@ -71,27 +71,38 @@ enum Command {
         #[arg(long)]
         json: Option<PathBuf>,
     },
-    /// Write a test-rig-like recording with one concealed effect (or none).
+    /// Write a test-rig-like recording with concealed effects (or none), physics outside the library and set-up errors.
     Record {
-        /// Joint preset, or cea_pressure_valve for a blocked-port recording of the pressure servovalve.
+        /// Joint preset (the one the diagnosis will be told), or cea_pressure_valve for a blocked-port recording of the pressure servovalve.
         #[arg(long, default_value = "maestro_water")]
         preset: String,
-        /// Effect id (coulomb_friction, internal_leakage, valve_offset, valve_overlap, entrained_air, gravity_load;
-        /// for cea_pressure_valve: pilot_leakage, current_offset, torque_motor_gain) or none.
-        #[arg(long, default_value = "none")]
-        effect: String,
-        /// Effect parameter, NAME=VALUE (defaults: typical magnitudes).
+        /// Library effect id, repeatable for several at once (coulomb_friction, internal_leakage, valve_offset,
+        /// valve_overlap, entrained_air, gravity_load; for cea_pressure_valve one of pilot_leakage, current_offset,
+        /// torque_motor_gain) or none.
+        #[arg(long = "effect", value_name = "ID")]
+        effects: Vec<String>,
+        /// Physics outside the candidate library, repeatable (pressure_gain, pressure_offset, pressure_drift,
+        /// supply_resistance, gain_asymmetry, dead_time, position_friction, seal_friction).
+        #[arg(long = "physics", value_name = "ID")]
+        physics: Vec<String>,
+        /// A set-up error of the recording, repeatable (command_sign, theta_sign, swapped_chambers, other_rig).
+        #[arg(long = "setup", value_name = "ID")]
+        setup: Vec<String>,
+        /// Parameter of an effect or physics, NAME=VALUE (defaults: typical magnitudes; names are distinct across all).
         #[arg(long = "param", value_name = "NAME=VALUE")]
         params: Vec<String>,
         #[arg(long, default_value_t = 1)]
         seed: u64,
         #[arg(long)]
         out: PathBuf,
-        /// Also write what was concealed (effect, parameters, nuisance) to this JSON file.
+        /// Also write what was concealed (effects, parameters, note, nuisance) to this JSON file.
         #[arg(long)]
         truth: Option<PathBuf>,
-        #[arg(long, default_value_t = 12.0)]
+        #[arg(long, default_value_t = 12.0, allow_negative_numbers = true)]
         duration: f64,
+        /// The recorder's sample time in seconds (0.0005 to 0.01; the controller runs at 1 kHz).
+        #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
+        sample_time: f64,
     },
     /// The CEA pressure-control servovalve (seed 000 §4): gain curve, Bode plots, eq. 30 fit.
     PressureValve {
@@ -180,7 +191,7 @@ fn failed(e: api::ApiError) -> ExitCode {
 }
 
 /// Writes a generated recording and, if asked, what it conceals.
-fn write_recording(table: &Table, concealed: &crate::diagnose::sensors::Truth, out: &Path, truth: Option<&Path>) -> ExitCode {
+fn write_recording(table: &Table, concealed: &impl serde::Serialize, out: &Path, truth: Option<&Path>) -> ExitCode {
     if let Err(e) = table.write(out) {
         return cannot_write(out, e);
     }
@@ -193,11 +204,11 @@ fn write_recording(table: &Table, concealed: &crate::diagnose::sensors::Truth, o
     ExitCode::SUCCESS
 }
 
-fn record(preset: &str, effect: &str, params: &[String], seed: u64, out: &Path, truth: Option<&Path>, duration: f64) -> ExitCode {
+fn record(request: &api::RecordRequest, out: &Path, truth: Option<&Path>) -> ExitCode {
     if let Some(Err(code)) = truth.map(|truth| distinct(("--truth", truth), ("--out", out))) {
         return code;
     }
-    match api::record_table(preset, &[], effect, params, seed, duration) {
+    match api::record_table(request) {
         Ok((table, concealed)) => write_recording(&table, &concealed, out, truth),
         Err(e) => failed(e),
     }
@@ -334,8 +345,9 @@ pub fn run(cli: Cli) -> ExitCode {
             let options = ReadOptions { gauge, ambient, columns };
             diagnose(&recording, &options, preset.as_deref(), &settings, report.as_deref(), json.as_deref())
         }
-        Command::Record { preset, effect, params, seed, out, truth, duration } => {
-            record(&preset, &effect, &params, seed, &out, truth.as_deref(), duration)
+        Command::Record { preset, effects, physics, setup, params, seed, out, truth, duration, sample_time } => {
+            let request = api::RecordRequest { preset, settings: vec![], effects, physics, setup, params, seed, duration, sample_time };
+            record(&request, &out, truth.as_deref())
         }
         Command::Package { out, library } => {
             let Some(library) = library.or_else(crate::package::default_library) else {

@@ -7,7 +7,7 @@ use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use std::path::PathBuf;
-use waterjoint::api::{self, ApiError, SimulateOptions};
+use waterjoint::api::{self, ApiError, RecordRequest, SimulateOptions};
 use waterjoint::diagnose::recording_reader::ReadOptions;
 use waterjoint::diagnose::recording_units::DEFAULT_AMBIENT;
 
@@ -40,20 +40,24 @@ fn diagnose_json(
 /// A test-rig-like recording (`waterjoint record`): its column names, its columns, and the
 /// JSON of what it conceals. With `out`, also written there as `waterjoint record --out` does.
 #[pyfunction]
-#[pyo3(signature = (preset="maestro_water".to_string(), effect="none".to_string(), params=vec![], seed=1, duration=12.0, settings=vec![], out=None))]
+#[pyo3(signature = (preset="maestro_water".to_string(), effects=vec![], params=vec![], seed=1, duration=12.0, settings=vec![], physics=vec![], setup=vec![], sample_time=1e-3, out=None))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn record(
     py: Python<'_>,
     preset: String,
-    effect: String,
+    effects: Vec<String>,
     params: Vec<String>,
     seed: u64,
     duration: f64,
     settings: Vec<String>,
+    physics: Vec<String>,
+    setup: Vec<String>,
+    sample_time: f64,
     out: Option<PathBuf>,
 ) -> PyResult<(Vec<String>, Vec<Vec<f64>>, String)> {
+    let request = RecordRequest { preset, settings, effects, physics, setup, params, seed, duration, sample_time };
     py.detach(|| {
-        let (table, truth) = api::record_table(&preset, &settings, &effect, &params, seed, duration)?;
+        let (table, truth) = api::record_table(&request)?;
         if let Some(path) = &out {
             table.write(path).map_err(|e| ApiError::Failed(format!("cannot write {}: {e} ({} is left as it was)", path.display(), path.display())))?;
         }

@@ -73,17 +73,23 @@ def diagnose(
 
 def record(
     preset: str = "maestro_water",
-    effect: str = "none",
+    effect: Union[str, Sequence[str]] = "none",
     params: Union[Mapping[str, float], Sequence[str], None] = None,
     seed: int = 1,
     duration: float = 12.0,
     settings: Union[Mapping[str, float], Sequence[str], None] = None,
     out: PathLike | None = None,
+    physics: Sequence[str] = (),
+    setup: Sequence[str] = (),
+    sample_time: float = 1e-3,
 ) -> tuple[pd.DataFrame, dict]:
-    """A test-rig-like recording (``waterjoint record``) and what it conceals; ``settings``
-    change the rig's nominal joint (``--set`` names); ``out`` also writes the CSV."""
+    """A test-rig-like recording (``waterjoint record``) and what it conceals: ``effect``
+    one library effect id or several, ``physics`` and ``setup`` as ``--physics``/``--setup``;
+    ``settings`` change the rig's nominal joint (``--set`` names); ``out`` also writes the CSV."""
+    effects = [effect] if isinstance(effect, str) else list(effect)
     names, columns, truth = _native.record(
-        preset, effect, _pairs(params), int(seed), float(duration), _pairs(settings), None if out is None else os.fspath(out)
+        preset, effects, _pairs(params), int(seed), float(duration), _pairs(settings), list(physics), list(setup),
+        float(sample_time), None if out is None else os.fspath(out),
     )
     return pd.DataFrame(dict(zip(names, columns)), columns=names), json.loads(truth)
 

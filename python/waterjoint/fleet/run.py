@@ -129,7 +129,8 @@ def _put_params(out: dict, prefix: str, entry: dict) -> None:
 def flatten(diagnosis: dict) -> dict:
     """The result columns of one diagnosis JSON: every candidate's fitted parameters with
     their 95 % intervals (`<effect>.<param>`, `.lo`, `.hi`), the held-out NRMSE of the
-    baseline and of the named effect, the warnings; the JSON itself in `json`, unchanged."""
+    baseline and of the named effect, the chi2 the final model leaves, the warnings; the
+    JSON itself in `json`, unchanged."""
     verdict = str(diagnosis.get("verdict", ""))
     out: dict = {"verdict": verdict, "warnings": "; ".join(map(str, diagnosis.get("warnings") or []))}
     findings = [f for f in diagnosis.get("findings") or [] if isinstance(f, dict)]
@@ -150,6 +151,11 @@ def flatten(diagnosis: dict) -> dict:
     best = next((f for f in findings if named and f.get("effect") == named[0]), None)
     for signal, value in ((best or {}).get("heldout_nrmse_after") or {}).items():
         out[f"heldout_nrmse.named.{signal}"] = value
+    # chi2 per value the final model leaves on each signal (noise alone: 1)
+    remaining = diagnosis.get("remaining")
+    if isinstance(remaining, dict):
+        for signal, value in remaining.items():
+            out[f"remaining_chi2.{signal}"] = value
     out["mismatch_windows"] = len(diagnosis.get("mismatch_windows") or [])
     return out
 
