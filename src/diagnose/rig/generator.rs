@@ -4,7 +4,8 @@
 //! deviations of J and beta. Nothing in the CSV names the effect.
 
 use super::effects::Effect;
-use super::model::{self, Simulation};
+use super::closure::{Held, Term};
+use super::model::{self, ClosedParams, Simulation};
 use crate::diagnose::pipeline::Effect as _;
 use crate::diagnose::sensors::{quantise, Truth, PRESSURE_FULL_SCALE, PRESSURE_NOISE, PRESSURE_QUANTUM, SAMPLE_TIME};
 use crate::joints::flow_rotary::FlowJointParams as Params;
@@ -44,6 +45,12 @@ fn reference(rng: &mut ChaCha8Rng, duration: f64, start: f64) -> Vec<f64> {
 
 /// Simulates 12 s of the rig with `effect` (if any) at `values`, returns the recording.
 pub fn record(base: &Params, effect: Option<(Effect, &[f64])>, seed: u64, duration: f64) -> Result<(Table, Truth), String> {
+    record_with(base, effect, None, seed, duration)
+}
+
+/// `record` with physics beyond the library besides: a closure term in one of the model's
+/// equations (for tests of the closure, `closure.rs`).
+pub fn record_with(base: &Params, effect: Option<(Effect, &[f64])>, beyond: Option<Term>, seed: u64, duration: f64) -> Result<(Table, Truth), String> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut params = base.clone();
     let [j, beta] = model::nuisance(base);
@@ -69,7 +76,7 @@ pub fn record(base: &Params, effect: Option<(Effect, &[f64])>, seed: u64, durati
 
     let theta_0 = rng.random_range(-0.5..0.5);
     let reference = reference(&mut rng, duration, theta_0);
-    let mut joint = Simulation::at_rest(params, supply, theta_0, RIG_TOLERANCE)?;
+    let mut joint = Simulation::at_rest(ClosedParams { joint: params, term: beyond }, supply, theta_0, RIG_TOLERANCE)?;
     let resolver = Normal::new(0.0, RESOLVER_NOISE).expect("valid sigma");
     let transducer = Normal::new(0.0, PRESSURE_NOISE).expect("valid sigma");
     let columns = ["time", "u", "theta", "p_A", "p_B", "p_S", "p_T"];
@@ -86,6 +93,7 @@ pub fn record(base: &Params, effect: Option<(Effect, &[f64])>, seed: u64, durati
         let u = (3.0 * (r - theta_m) - 0.08 * rate).clamp(-1.0, 1.0);
         previous_theta = Some(theta_m);
         joint.hold(u, 0.0);
+        joint.hold_context(Held { t, du: [0.0; 2] });
         table.rows.push(vec![t, u, theta_m, p_a, p_b, p_s, p_t]);
     }
     Ok((table, truth))

@@ -3,6 +3,7 @@
 //! windows, nuisance J and beta, six candidate effects, and mismatch windows attributed to
 //! an equation and an operating regime.
 
+pub mod closure;
 pub mod effects;
 pub mod equations;
 pub mod generator;
@@ -88,6 +89,9 @@ pub struct Diagnosis {
     pub effects: Vec<&'static str>,
     /// Per signal, the held-out chi-square per value left after the final model (noise: 1).
     pub remaining: BTreeMap<String, f64>,
+    /// When the verdict is "unexplained" (and the set-up is sound): a data-driven term fitted
+    /// inside the model that closes the mismatch on held-out data; null otherwise.
+    pub closure: Option<closure::Closure>,
     /// What the user should check: set-up errors, a nuisance at the end of its range.
     pub warnings: Vec<String>,
     /// Other sets of effects that explain the recording as well as the verdict's.
@@ -233,7 +237,7 @@ impl Bench for Rig<'_> {
     }
 
     fn model(&self, effects: &[Effect], part: Part) -> Shooting<'_> {
-        Shooting { rig: self, effects: effects.to_vec(), windows: self.windows(part) }
+        Shooting { rig: self, effects: effects.to_vec(), windows: self.windows(part), closure: None }
     }
 
     fn nominal(&self) -> Vec<f64> {
@@ -400,10 +404,12 @@ impl Rig<'_> {
             .enumerate()
             .map(|(i, name)| (name.to_string(), [baseline.train.globals[i], 1.96 * covariance[(i, i)].sqrt()]))
             .collect();
+        let closure = (verdict == Verdict::Unexplained && setup_warnings.is_empty()).then(|| closure::close(self, final_model)).flatten();
         let mut diagnosis = Diagnosis {
             verdict: verdict_id,
             effects: outcome.effects.iter().map(|e| e.effect.id()).collect(),
             remaining: outcome.remaining(&self.signals),
+            closure,
             warnings: [setup_warnings, nuisance_warnings].concat(),
             alternatives: if verdict == Verdict::Named { outcome.alternatives.clone() } else { vec![] },
             findings,

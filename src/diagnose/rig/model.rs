@@ -3,10 +3,12 @@
 //! through these functions (and the candidate effects' `apply`), so a change of the model
 //! layer is met here.
 
-use crate::joints::flow_rotary::{FlowJoint, FlowJointParams as Params, FlowRotary};
-use crate::joints::rotary::{RotaryInitial, RotaryInputs, Supply};
-use crate::joints::Assembly;
-use crate::physics::chamber;
+use super::closure::{Equation, Held, Term};
+use crate::joints::flow_rotary::{FlowJointParams as Params, FlowRotary};
+use crate::joints::rotary::{RotaryInitial, RotaryInputs, RotaryOutputs, Supply};
+use crate::joints::{Assembly, Joint};
+use crate::physics::{chamber, ParamError};
+use serde::{Deserialize, Serialize};
 
 /// Names of the nuisance parameters: load inertia J and bulk modulus beta.
 pub const NUISANCE: &[&str] = &["J", "beta"];
@@ -36,22 +38,121 @@ pub fn spool_dynamics(p: &Params) -> [f64; 3] {
     [p.valve.f_n, p.valve.zeta, p.valve.u_0]
 }
 
+/// The flow joint with a closure term (physics beyond the library, `closure.rs`) added to
+/// its right-hand side: a torque on the vane, a flow into a chamber or the valve's metered
+/// flow. Without a term it is the flow joint itself. `src/joints/` stays untouched: the term
+/// wraps the assembly's rhs and Jacobian.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Closed;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ClosedParams {
+    pub joint: Params,
+    pub term: Option<Term>,
+}
+
+/// The joint's inputs and what a term reads besides the state (time, delayed command).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ClosedInputs {
+    pub joint: RotaryInputs,
+    pub held: Held,
+}
+
+type State = [f64; FlowRotary::N];
+
+/// What a dynamic term adds to the rates at state `y`.
+fn added_rates(p: &ClosedParams, held: &Held, y: &State) -> State {
+    let mut f = [0.0; FlowRotary::N];
+    let Some(term) = &p.term else { return f };
+    let (v_a, v_b) = p.joint.actuator.volumes(y[FlowRotary::THETA]);
+    let into = |pressure: f64, volume: f64, q: f64| chamber::continuity(&p.joint.fluid, pressure, volume, q).rate;
+    match term.equation {
+        Equation::Torque => f[FlowRotary::OMEGA] = term.value(y, held) / p.joint.load.j,
+        Equation::ChamberA => f[FlowRotary::P_A] = into(y[FlowRotary::P_A], v_a, term.value(y, held)),
+        Equation::ChamberB => f[FlowRotary::P_B] = into(y[FlowRotary::P_B], v_b, term.value(y, held)),
+        Equation::Valve => {
+            let q = term.value(y, held);
+            f[FlowRotary::P_A] = into(y[FlowRotary::P_A], v_a, q);
+            f[FlowRotary::P_B] = into(y[FlowRotary::P_B], v_b, -q);
+        }
+        Equation::Sensor(_) => {}
+    }
+    f
+}
+
+/// Central-difference steps of the states a term reads (spool velocity: none).
+const TERM_STEPS: [(usize, f64); 5] = [(FlowRotary::X_V, 1e-7), (FlowRotary::P_A, 10.0), (FlowRotary::P_B, 10.0), (FlowRotary::THETA, 1e-7), (FlowRotary::OMEGA, 1e-7)];
+
+impl Assembly<{ FlowRotary::N }> for Closed {
+    type Params = ClosedParams;
+    type Inputs = ClosedInputs;
+    type Initial = RotaryInitial;
+    type Outputs = RotaryOutputs;
+    const STATE_NAMES: [&'static str; FlowRotary::N] = FlowRotary::STATE_NAMES;
+    const POSITION: usize = FlowRotary::POSITION;
+    const VELOCITY: usize = FlowRotary::VELOCITY;
+    const INITIAL_STEP: f64 = FlowRotary::INITIAL_STEP;
+
+    fn validate(p: &ClosedParams, inputs: &ClosedInputs) -> Result<(), ParamError> {
+        FlowRotary::validate(&p.joint, &inputs.joint)
+    }
+    fn initial_state(p: &ClosedParams, inputs: &ClosedInputs, init: &RotaryInitial) -> Result<State, ParamError> {
+        FlowRotary::initial_state(&p.joint, &inputs.joint, init)
+    }
+    fn scales(p: &ClosedParams, inputs: &ClosedInputs) -> State {
+        FlowRotary::scales(&p.joint, &inputs.joint)
+    }
+    fn rhs(p: &ClosedParams, inputs: &ClosedInputs, y: &State) -> State {
+        let mut f = FlowRotary::rhs(&p.joint, &inputs.joint, y);
+        if p.term.is_some() {
+            f.iter_mut().zip(added_rates(p, &inputs.held, y)).for_each(|(a, b)| *a += b);
+        }
+        f
+    }
+    /// The term's derivative by central differences: its features are products of smooth
+    /// functions, cheap beside the assembly's own evaluation.
+    fn rhs_and_jacobian(p: &ClosedParams, inputs: &ClosedInputs, y: &State) -> (State, [State; FlowRotary::N]) {
+        let (mut f, mut jac) = FlowRotary::rhs_and_jacobian(&p.joint, &inputs.joint, y);
+        if p.term.is_some() {
+            f.iter_mut().zip(added_rates(p, &inputs.held, y)).for_each(|(a, b)| *a += b);
+            for (j, h) in TERM_STEPS {
+                let (mut up, mut down) = (*y, *y);
+                up[j] += h;
+                down[j] -= h;
+                let (fu, fd) = (added_rates(p, &inputs.held, &up), added_rates(p, &inputs.held, &down));
+                for i in 0..FlowRotary::N {
+                    jac[i][j] += (fu[i] - fd[i]) / (2.0 * h);
+                }
+            }
+        }
+        (f, jac)
+    }
+    fn project(p: &ClosedParams, y: &mut State) {
+        FlowRotary::project(&p.joint, y)
+    }
+    fn outputs(p: &ClosedParams, inputs: &ClosedInputs, y: &State) -> RotaryOutputs {
+        FlowRotary::outputs(&p.joint, &inputs.joint, y)
+    }
+}
+
 /// The joint simulated from a given state, with the recorded command held between samples.
-pub struct Simulation(FlowJoint);
+pub struct Simulation(Joint<Closed, { FlowRotary::N }>);
 
 impl Simulation {
     /// From spool position and velocity `spool` and `[theta, omega, p_A, p_B]`.
-    pub fn from_state(params: &Params, supply: Supply, spool: [f64; 2], local: &[f64], rtol: f64, t0: f64) -> Option<Simulation> {
+    pub fn from_state(params: &ClosedParams, supply: Supply, spool: [f64; 2], local: &[f64], rtol: f64, t0: f64) -> Option<Simulation> {
         let init = RotaryInitial { x_v: spool[0], p_a: Some(local[2]), p_b: Some(local[3]), theta: local[0], omega: local[1] };
-        let mut joint = FlowJoint::new(params.clone(), RotaryInputs::new(0.0, 0.0, supply), &init, rtol, t0).ok()?;
+        let inputs = ClosedInputs { joint: RotaryInputs::new(0.0, 0.0, supply), held: Held::default() };
+        let mut joint = Joint::new(params.clone(), inputs, &init, rtol, t0).ok()?;
         joint.state.y[FlowRotary::V_V] = spool[1];
         Some(Simulation(joint))
     }
 
     /// At rest at `theta`, the spool centred and the chambers balanced.
-    pub fn at_rest(params: Params, supply: Supply, theta: f64, rtol: f64) -> Result<Simulation, String> {
+    pub fn at_rest(params: ClosedParams, supply: Supply, theta: f64, rtol: f64) -> Result<Simulation, String> {
         let init = RotaryInitial { theta, ..Default::default() };
-        FlowJoint::new(params, RotaryInputs::new(0.0, 0.0, supply), &init, rtol, 0.0).map(Simulation).map_err(|e| e.to_string())
+        let inputs = ClosedInputs { joint: RotaryInputs::new(0.0, 0.0, supply), held: Held::default() };
+        Joint::new(params, inputs, &init, rtol, 0.0).map(Simulation).map_err(|e| e.to_string())
     }
 
     pub fn advance_to(&mut self, t: f64) -> Result<(), String> {
@@ -63,9 +164,25 @@ impl Simulation {
         self.0.state.y[index]
     }
 
+    /// The signal `index` as its sensor reads it: with a sensor term on it, the term added.
+    pub fn measured(&self, index: usize) -> f64 {
+        let y = &self.0.state.y;
+        match &self.0.params.term {
+            Some(term) if term.equation == Equation::Sensor(index) => {
+                y[index] + term.value(y, &Held { t: self.0.state.t, ..self.0.inputs.held })
+            }
+            _ => y[index],
+        }
+    }
+
     pub fn hold(&mut self, u: f64, tau_ext: f64) {
-        self.0.inputs.u = u;
-        self.0.inputs.tau_ext = tau_ext;
+        self.0.inputs.joint.u = u;
+        self.0.inputs.joint.tau_ext = tau_ext;
+    }
+
+    /// What a closure term reads besides the state, held until the next sample.
+    pub fn hold_context(&mut self, held: Held) {
+        self.0.inputs.held = held;
     }
 }
 

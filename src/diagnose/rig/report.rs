@@ -129,6 +129,10 @@ pub fn in_words(d: &Diagnosis) -> String {
         s += &format!("What remains after the final model: held-out chi2 per value {}", per_signal(&d.remaining));
         s += &if d.verdict == UNEXPLAINED { format!("; where: {}.\n", located(&d.remaining_windows, duration)) } else { " (noise).\n".to_string() };
     }
+    if let Some(c) = &d.closure {
+        let change = c.heldout_chi2_before.iter().map(|(k, b)| format!("{k} {b:.2} -> {:.2}", c.heldout_chi2_after[k])).collect::<Vec<_>>().join(", ");
+        s += &format!("Closure (physics beyond the library, fitted inside the model): {}; {}; held-out chi2 per value {change}.\n", c.reading, c.equation);
+    }
     if let Some(h) = &d.details.hint {
         s += &format!("Data-driven hint for the engineer: {h}.\n");
     }

@@ -6,7 +6,8 @@
 
 use super::effects::Effect;
 use crate::diagnose::pipeline::Effect as _;
-use super::model::{self, Simulation};
+use super::closure::{self, Term};
+use super::model::{self, ClosedParams, Simulation};
 use super::Rig;
 use crate::diagnose::recording_reader::RigRecording;
 use crate::integrator::{integrate_to, IntegratorState, OdeSystem, Stats, Tolerances};
@@ -28,6 +29,8 @@ pub struct Shooting<'a> {
     pub rig: &'a Rig<'a>,
     pub effects: Vec<Effect>,
     pub windows: &'a [(usize, usize)],
+    /// A closure term whose coefficients are the last globals (`closure.rs`).
+    pub closure: Option<Term>,
 }
 
 struct Spool {
@@ -69,6 +72,9 @@ impl Shooting<'_> {
     fn global_steps(&self, g: &[f64]) -> Vec<f64> {
         let mut steps = vec![1e-5 * g[0].abs().max(1e-3), 1e-5 * g[1].abs().max(1e6)];
         steps.extend(self.effects.iter().flat_map(|e| e.params().iter().map(|p| p.step)));
+        if let Some(term) = &self.closure {
+            steps.extend(term.coefs.iter().map(|_| term.step));
+        }
         steps
     }
 
@@ -90,6 +96,12 @@ impl Shooting<'_> {
             e.apply(&self.rig.base, values, &mut p);
         }
         p
+    }
+
+    /// The model of the globals `g`: parameters and the closure term with its coefficients.
+    pub fn closed_of(&self, g: &[f64]) -> ClosedParams {
+        let term = self.closure.as_ref().map(|t| Term { coefs: g[g.len() - t.coefs.len()..].to_vec(), ..t.clone() });
+        ClosedParams { joint: self.params_of(g), term }
     }
 
     fn window_len(&self, w: usize) -> usize {
@@ -126,7 +138,7 @@ impl Shooting<'_> {
 
     /// Simulates window `w` from `local`, handing each sample's index and simulation to `visit`.
     /// Returns false if the integrator failed.
-    fn simulate_window(&self, params: &Params, spool: &[[f64; 2]], w: usize, local: &[f64], mut visit: impl FnMut(usize, &Simulation)) -> bool {
+    fn simulate_window(&self, params: &ClosedParams, spool: &[[f64; 2]], w: usize, local: &[f64], mut visit: impl FnMut(usize, &Simulation)) -> bool {
         let (a, b) = self.windows[w];
         let rec = self.rig.rec;
         let Some(mut sim) = Simulation::from_state(params, self.rig.supply, spool[a], local, self.rig.settings.rtol, rec.time[a]) else {
@@ -138,32 +150,35 @@ impl Shooting<'_> {
             }
             visit(k, &sim);
             sim.hold(rec.u[k], rec.tau_ext.as_ref().map_or(0.0, |t| t[k]));
+            if params.term.is_some() {
+                sim.hold_context(closure::held_at(rec, k));
+            }
         }
         true
     }
 
     /// Writes (prediction - measurement)/sigma of window `w`; false if the integrator failed.
-    fn window_residuals(&self, params: &Params, spool: &[[f64; 2]], w: usize, local: &[f64], out: &mut [f64]) -> bool {
+    fn window_residuals(&self, params: &ClosedParams, spool: &[[f64; 2]], w: usize, local: &[f64], out: &mut [f64]) -> bool {
         let a = self.windows[w].0;
         let signals = &self.rig.signals;
         let states = &self.rig.states;
         let ns = signals.len();
         self.simulate_window(params, spool, w, local, |k, sim| {
             for (s, signal) in signals.iter().enumerate() {
-                out[(k - a) * ns + s] = (sim.signal(states[s]) - signal.values[k]) / signal.sigma;
+                out[(k - a) * ns + s] = (sim.measured(states[s]) - signal.values[k]) / signal.sigma;
             }
         })
     }
 
     /// Predicted signals at every sample of the windows (NaN elsewhere and after a failure).
     pub fn predictions(&self, g: &[f64], locals: &[Vec<f64>]) -> Vec<Vec<f64>> {
-        let params = self.params_of(g);
-        let spool = self.rig.spool(&params);
+        let params = self.closed_of(g);
+        let spool = self.rig.spool(&params.joint);
         let mut out = vec![vec![f64::NAN; self.rig.rec.len()]; self.rig.signals.len()];
         for (w, local) in locals.iter().enumerate() {
             self.simulate_window(&params, &spool, w, local, |k, sim| {
                 for (s, o) in out.iter_mut().enumerate() {
-                    o[k] = sim.signal(self.rig.states[s]);
+                    o[k] = sim.measured(self.rig.states[s]);
                 }
             });
         }
@@ -176,8 +191,8 @@ const FAILED: f64 = 1e6;
 
 impl LeastSquares for Shooting<'_> {
     fn residuals(&self, g: &[f64], locals: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, String> {
-        let params = self.params_of(g);
-        let spool = self.rig.spool(&params);
+        let params = self.closed_of(g);
+        let spool = self.rig.spool(&params.joint);
         Ok(par_map(self.windows.len(), cores(), |w| {
             let mut r = vec![0.0; self.window_len(w)];
             if !self.window_residuals(&params, &spool, w, &locals[w], &mut r) {
@@ -190,16 +205,16 @@ impl LeastSquares for Shooting<'_> {
     /// Forward differences, window by window on all cores; the spool is simulated once per
     /// perturbed parameter set, not per window.
     fn linearise(&self, g: &[f64], locals: &[Vec<f64>], r: &[Vec<f64>], free_globals: bool) -> Result<Vec<Block>, String> {
-        let params = self.params_of(g);
-        let spool = self.rig.spool(&params);
+        let params = self.closed_of(g);
+        let spool = self.rig.spool(&params.joint);
         let steps = self.global_steps(g);
-        let perturbed: Vec<(Params, Arc<Vec<[f64; 2]>>, f64)> = if free_globals {
+        let perturbed: Vec<(ClosedParams, Arc<Vec<[f64; 2]>>, f64)> = if free_globals {
             (0..g.len())
                 .map(|i| {
                     let mut gi = g.to_vec();
                     gi[i] += steps[i];
-                    let pi = self.params_of(&gi);
-                    let si = self.rig.spool(&pi);
+                    let pi = self.closed_of(&gi);
+                    let si = self.rig.spool(&pi.joint);
                     (pi, si, steps[i])
                 })
                 .collect()
