@@ -15,7 +15,7 @@ use crate::diagnose::pipeline::{self, Bench, Fitted, Part};
 use crate::diagnose::recording_reader::RigRecording;
 use crate::joints::flow_rotary::FlowRotary;
 use crate::joints::Assembly;
-use crate::least_squares::{minimise, Solution};
+use crate::least_squares::{minimise, Options, Solution};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -273,8 +273,6 @@ const MAX_TERMS: usize = 3;
 const MIN_GAIN: f64 = 0.05;
 /// Every this many samples enter the regression (neighbouring samples add little).
 const ROW_STRIDE: usize = 4;
-/// Dropping terms whose interval contains 0 and refitting: at most this many rounds.
-const PRUNE_ROUNDS: usize = MAX_TERMS - 1;
 
 /// A sparse term proposed on the residuals, before its fit inside the model.
 struct Proposal {
@@ -363,11 +361,10 @@ fn per_signal(blocks: &[Vec<f64>], signals: usize) -> Vec<f64> {
     sum.iter().zip(&count).map(|(s, &c)| s / c.max(1) as f64).collect()
 }
 
-/// A closure fitted on the training part and evaluated on the held-out part.
-struct Tried {
+/// A closure term fitted on the training part.
+struct Trained {
     term: Term,
     train: Solution,
-    heldout: Solution,
 }
 
 impl Rig<'_> {
@@ -376,25 +373,27 @@ impl Rig<'_> {
     }
 }
 
-/// Fits `term` (its coefficients the last globals) with the nuisance and the effects of
-/// `start` from there, and tests it on the held-out part (globals frozen, locals fitted).
-fn fit(rig: &Rig, effects: &[Effect], term: &Term, globals: &[f64], locals: &[Vec<f64>]) -> Option<Tried> {
-    let plan = rig.plan();
-    let train_model = rig.closed_model(effects, Part::Train, term);
+/// Fits `term` (its coefficients the last globals) together with the nuisance and `effects`,
+/// from `globals` (theirs) and the term's coefficients.
+fn train(rig: &Rig, effects: &[Effect], term: &Term, globals: &[f64], locals: &[Vec<f64>], options: &Options) -> Option<Trained> {
     let start = [globals, &term.coefs].concat();
-    let train = minimise(&train_model, start, locals.to_vec(), true, &plan.lm).ok()?;
-    let heldout = minimise(&rig.closed_model(effects, Part::Heldout, term), train.globals.clone(), rig.guess_locals(Part::Heldout), false, &plan.lm).ok()?;
+    let train = minimise(&rig.closed_model(effects, Part::Train, term), start, locals.to_vec(), true, options).ok()?;
     let n = term.coefs.len();
-    let term = Term { coefs: train.globals[train.globals.len() - n..].to_vec(), ..term.clone() };
-    Some(Tried { term, train, heldout })
+    Some(Trained { term: Term { coefs: train.globals[train.globals.len() - n..].to_vec(), ..term.clone() }, train })
+}
+
+/// The held-out test, as the pipeline's: globals frozen, the windows' states fitted.
+fn test(rig: &Rig, effects: &[Effect], trained: &Trained) -> Option<Solution> {
+    let model = rig.closed_model(effects, Part::Heldout, &trained.term);
+    minimise(&model, trained.train.globals.clone(), rig.guess_locals(Part::Heldout), false, &rig.plan().lm).ok()
 }
 
 /// The 95 % intervals of the term's coefficients, as the effects' (`Fitted::estimates`).
-fn intervals(rig: &Rig, tried: &Tried) -> Vec<[f64; 2]> {
-    let train = &tried.train;
+fn intervals(rig: &Rig, trained: &Trained) -> Vec<[f64; 2]> {
+    let train = &trained.train;
     let (covariance, robust) = (train.information.covariance(), train.information.robust_covariance());
     let inflation = Whiteness::of(&train.residuals, rig.signals.len()).inflation();
-    let first = train.globals.len() - tried.term.coefs.len();
+    let first = train.globals.len() - trained.term.coefs.len();
     (first..train.globals.len()).map(|g| interval(train.globals[g], covariance[(g, g)], robust[(g, g)], inflation)).collect()
 }
 
@@ -442,45 +441,48 @@ fn proposals(rig: &Rig, final_model: &Fitted<Effect>) -> Vec<Proposal> {
 /// kept only if it lowers the held-out chi-square (by the rig rule's least drop).
 pub fn close(rig: &Rig, final_model: &Fitted<Effect>) -> Option<Closure> {
     let before = &final_model.tested;
-    let (globals, locals) = (&before.train.globals, &before.train.locals);
-    let mut best: Option<Tried> = None;
+    let effects = &final_model.effects;
+    let plan = rig.plan();
     let all = proposals(rig, final_model);
     // The shares explained are not comparable between a smoothed equation residual and a
-    // prediction error, so the best of each kind is fitted and the held-out fit decides.
+    // prediction error, so the best of each kind is screened inside the model (as the
+    // pipeline screens candidates) and the lower chi-square goes on.
     let sensor = |p: &Proposal| matches!(p.term.equation, Equation::Sensor(_));
-    let fitted = all.iter().filter(|p| !sensor(p)).take(1).chain(all.iter().filter(|p| sensor(p)).take(1));
-    for proposal in fitted {
-        let Some(mut tried) = fit(rig, &final_model.effects, &proposal.term, globals, locals) else { continue };
-        for _ in 0..PRUNE_ROUNDS {
-            // Backward elimination: the term least distinct from 0 goes, while one's interval contains 0.
-            let ci = intervals(rig, &tried);
-            let distinctness = |i: usize| tried.term.coefs[i].abs() / (0.5 * (ci[i][1] - ci[i][0])).max(1e-300);
-            let weakest = (0..ci.len()).min_by(|&a, &b| distinctness(a).total_cmp(&distinctness(b))).expect("a term");
-            if ci.len() == 1 || distinctness(weakest) > 1.0 {
-                break;
-            }
-            let keep: Vec<usize> = (0..ci.len()).filter(|&i| i != weakest).collect();
-            let term = &tried.term;
-            let pruned = Term {
-                features: keep.iter().map(|&i| term.features[i]).collect(),
-                scales: keep.iter().map(|&i| term.scales[i]).collect(),
-                coefs: keep.iter().map(|&i| term.coefs[i]).collect(),
-                ..term.clone()
-            };
-            let base_globals = &tried.train.globals[..tried.train.globals.len() - term.coefs.len()];
-            let Some(refit) = fit(rig, &final_model.effects, &pruned, base_globals, &tried.train.locals) else { break };
-            tried = refit;
-        }
-        let ci = intervals(rig, &tried);
-        if ci.iter().any(|c| c[0] <= 0.0 && 0.0 <= c[1]) {
-            continue;
-        }
-        if best.as_ref().is_none_or(|b| tried.heldout.chi2 < b.heldout.chi2) {
-            best = Some(tried);
-        }
+    let screening = Options { max_iterations: plan.screening_iterations, ..plan.lm };
+    let mut tried = all
+        .iter()
+        .filter(|p| !sensor(p))
+        .take(1)
+        .chain(all.iter().filter(|p| sensor(p)).take(1))
+        .filter_map(|p| train(rig, effects, &p.term, &before.train.globals, &before.train.locals, &screening))
+        .min_by(|a, b| a.train.chi2.total_cmp(&b.train.chi2))?;
+    let others = |t: &Trained| t.train.globals[..t.train.globals.len() - t.term.coefs.len()].to_vec();
+    if tried.train.iterations >= plan.screening_iterations {
+        tried = train(rig, effects, &tried.term, &others(&tried), &tried.train.locals, &plan.lm)?;
     }
-    let tried = best?;
-    if tried.heldout.chi2 > before.heldout.chi2 - Rig::RULE.min_heldout_drop {
+    // Backward elimination: the term least distinct from 0 goes while its interval contains 0.
+    loop {
+        let ci = intervals(rig, &tried);
+        let distinctness = |i: usize| tried.term.coefs[i].abs() / (0.5 * (ci[i][1] - ci[i][0])).max(1e-300);
+        let weakest = (0..ci.len()).min_by(|&a, &b| distinctness(a).total_cmp(&distinctness(b))).expect("a term");
+        if distinctness(weakest) > 1.0 {
+            break;
+        }
+        if ci.len() == 1 {
+            return None;
+        }
+        let term = &tried.term;
+        let keep: Vec<usize> = (0..ci.len()).filter(|&i| i != weakest).collect();
+        let pruned = Term {
+            features: keep.iter().map(|&i| term.features[i]).collect(),
+            scales: keep.iter().map(|&i| term.scales[i]).collect(),
+            coefs: keep.iter().map(|&i| term.coefs[i]).collect(),
+            ..term.clone()
+        };
+        tried = train(rig, effects, &pruned, &others(&tried), &tried.train.locals, &plan.lm)?;
+    }
+    let heldout = test(rig, effects, &tried)?;
+    if heldout.chi2 > before.heldout.chi2 - Rig::RULE.min_heldout_drop {
         return None;
     }
     let ci = intervals(rig, &tried);
@@ -499,7 +501,7 @@ pub fn close(rig: &Rig, final_model: &Fitted<Effect>) -> Option<Closure> {
     let ns = rig.signals.len();
     let model = rig.closed_model(&final_model.effects, Part::Train, term);
     let mut predictions = rig.predict(&model, &tried.train);
-    let heldout_predictions = rig.predict(&rig.closed_model(&final_model.effects, Part::Heldout, term), &tried.heldout);
+    let heldout_predictions = rig.predict(&rig.closed_model(&final_model.effects, Part::Heldout, term), &heldout);
     for (o, h) in predictions.iter_mut().zip(heldout_predictions) {
         for (v, hv) in o.iter_mut().zip(h) {
             if hv.is_finite() {
@@ -511,9 +513,9 @@ pub fn close(rig: &Rig, final_model: &Fitted<Effect>) -> Option<Closure> {
         equation: equation_text(term.equation, &terms),
         reading: reading(term.equation, &terms),
         heldout_nrmse_before: before.nrmse.clone(),
-        heldout_nrmse_after: rig.nrmse(&tried.heldout.residuals),
+        heldout_nrmse_after: rig.nrmse(&heldout.residuals),
         heldout_chi2_before: names().zip(before.per_signal.iter().map(|c| c[1])).collect(),
-        heldout_chi2_after: names().zip(per_signal(&tried.heldout.residuals, ns)).collect(),
+        heldout_chi2_after: names().zip(per_signal(&heldout.residuals, ns)).collect(),
         terms,
         predictions,
     })
