@@ -268,7 +268,7 @@ pub struct Closure {
 
 /// Least fraction of a residual's square sum a sparse term must explain to be fitted.
 const MIN_EXPLAINED: f64 = 0.1;
-/// Most features in one term, and the least share of the residual a feature must add.
+/// Most features in one term, and the least share of the remaining residual a feature must remove.
 const MAX_TERMS: usize = 3;
 const MIN_GAIN: f64 = 0.05;
 /// Every this many samples enter the regression (neighbouring samples add little).
@@ -291,7 +291,8 @@ fn least_squares(columns: &[&[f64]], target: &[f64], rows: &[usize]) -> Option<(
 }
 
 /// Forward selection of a sparse term: the feature that explains most joins, while it
-/// explains at least `MIN_GAIN` more of the target. Sparser and steadier than thresholding
+/// removes at least `MIN_GAIN` of what the others leave (not of the whole: a constant part,
+/// as a sensor offset, would otherwise hide the rest). Sparser and steadier than thresholding
 /// a fit of all features when features are nearly collinear (p_A, p_A - p_B, sqrt edges).
 fn forward(columns: &[&[f64]], target: &[f64], rows: &[usize]) -> (Vec<usize>, Vec<f64>, f64) {
     let (mut chosen, mut coefs, mut share) = (vec![], vec![], 0.0);
@@ -304,7 +305,7 @@ fn forward(columns: &[&[f64]], target: &[f64], rows: &[usize]) -> (Vec<usize>, V
             })
             .max_by(|a, b| a.2.total_cmp(&b.2));
         match best {
-            Some((c, x, e)) if e - share >= MIN_GAIN => {
+            Some((c, x, e)) if e - share >= MIN_GAIN * (1.0 - share) => {
                 chosen.push(c);
                 coefs = x;
                 share = e;
@@ -331,7 +332,16 @@ fn propose(equation: Equation, states: &[[f64; FlowRotary::N]], held: &[Held], e
         }
     }
     let views: Vec<&[f64]> = columns.iter().map(|c| c.2.as_slice()).collect();
-    let (chosen, coefs, share) = forward(&views, target, &rows);
+    // A sensor's few features all enter: the shooting windows' states absorb part of a sensor
+    // error, so its prediction errors show the term only in part (a gain as an offset); the
+    // fit inside the model and the pruning of its intervals decide.
+    let (chosen, coefs, share) = if matches!(equation, Equation::Sensor(_)) {
+        let all: Vec<usize> = (0..views.len()).collect();
+        let (x, e) = least_squares(&views, target, &rows)?;
+        (all, x, e)
+    } else {
+        forward(&views, target, &rows)
+    };
     if chosen.is_empty() {
         return None;
     }
