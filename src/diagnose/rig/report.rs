@@ -150,7 +150,7 @@ pub fn in_words(d: &Diagnosis) -> String {
     s
 }
 
-/// The report of a rig diagnosis: the page and its three figures.
+/// The report of a rig diagnosis: the page and its three figures, and a fourth of the closure when there is one.
 pub fn write_report(dir: &Path, d: &Diagnosis, recording_name: &str) -> Result<(), String> {
     let tr = &d.details.traces;
     let spans: Vec<(f64, f64)> = d.mismatch_windows.iter().map(|w| (w.t_start, w.t_end)).collect();
@@ -210,6 +210,24 @@ pub fn write_report(dir: &Path, d: &Diagnosis, recording_name: &str) -> Result<(
         })
         .collect();
     figures.push(Figure { file: "before_after.svg", panels, marker: None, x_desc: "time [s]" });
+    if let Some(c) = &d.closure {
+        let panels: Vec<Panel> = tr
+            .signals
+            .iter()
+            .zip(&c.predictions)
+            .map(|(s, closed)| {
+                let (measured, unit) = shown(&s.name, &s.measured);
+                let err = |pred: &[f64]| {
+                    let pred = shown(&s.name, pred).0;
+                    heldout.iter().map(|&k| pred[k] - measured[k]).collect::<Vec<f64>>()
+                };
+                let without = if has_after { &s.best } else { &s.baseline };
+                let series = vec![("error of the final model", BASELINE, thin(&ho_time, &err(without))), ("error with the closure", AUGMENTED, thin(&ho_time, &err(closed)))];
+                Panel { title: format!("{} [{unit}]: held-out prediction error without and with the closure", s.name), series, spans: vec![], hlines: vec![0.0] }
+            })
+            .collect();
+        figures.push(Figure { file: "closure.svg", panels, marker: None, x_desc: "time [s]" });
+    }
 
     let mut md = format!("# WaterJoint diagnosis of `{recording_name}`\n\n**Verdict: {}**\n\n", d.verdict);
     for line in d.details.summary.lines() {
@@ -256,5 +274,8 @@ pub fn write_report(dir: &Path, d: &Diagnosis, recording_name: &str) -> Result<(
         d.details.split_time, d.details.split_time
     );
     md += "## Plots\n\n![signals](signals.svg)\n\n![residuals](residuals.svg)\n\n![before and after](before_after.svg)\n";
+    if let Some(c) = &d.closure {
+        md += &format!("\n## Closure: physics beyond the library\n\n`{}`\n\nReading: {}.\n\n![closure](closure.svg)\n", c.equation, c.reading);
+    }
     write(dir, &md, &figures)
 }
