@@ -32,9 +32,13 @@ pub struct Held {
 
 /// The context of sample `k` of a recording.
 pub fn held_at(rec: &RigRecording, k: usize) -> Held {
-    let dt = rec.dt();
-    let du = DELAYS.map(|d| rec.u[k.saturating_sub((d / dt).round() as usize)] - rec.u[k]);
-    Held { t: rec.time[k], du }
+    held_after(rec.time[k], &rec.u[..=k], rec.dt())
+}
+
+/// The context at time `t` of the last of `commands`, sampled every `dt`.
+pub fn held_after(t: f64, commands: &[f64], dt: f64) -> Held {
+    let k = commands.len() - 1;
+    Held { t, du: DELAYS.map(|d| commands[k.saturating_sub((d / dt).round() as usize)] - commands[k]) }
 }
 
 /// The equation a closure term enters.

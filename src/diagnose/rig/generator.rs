@@ -4,7 +4,7 @@
 //! deviations of J and beta. Nothing in the CSV names the effect.
 
 use super::effects::Effect;
-use super::closure::{Held, Term};
+use super::closure::{held_after, Term};
 use super::model::{self, ClosedParams, Simulation};
 use crate::diagnose::pipeline::Effect as _;
 use crate::diagnose::sensors::{quantise, Truth, PRESSURE_FULL_SCALE, PRESSURE_NOISE, PRESSURE_QUANTUM, SAMPLE_TIME};
@@ -82,6 +82,7 @@ pub fn record_with(base: &Params, effect: Option<(Effect, &[f64])>, beyond: Opti
     let columns = ["time", "u", "theta", "p_A", "p_B", "p_S", "p_T"];
     let mut table = Table { columns: columns.iter().map(|c| c.to_string()).collect(), rows: Vec::with_capacity(reference.len()) };
     let mut previous_theta: Option<f64> = None;
+    let mut commands = Vec::with_capacity(reference.len());
     for (k, &r) in reference.iter().enumerate() {
         let t = k as f64 * SAMPLE_TIME;
         joint.advance_to(t).map_err(|e| format!("rig simulation failed: {e}"))?;
@@ -93,7 +94,8 @@ pub fn record_with(base: &Params, effect: Option<(Effect, &[f64])>, beyond: Opti
         let u = (3.0 * (r - theta_m) - 0.08 * rate).clamp(-1.0, 1.0);
         previous_theta = Some(theta_m);
         joint.hold(u, 0.0);
-        joint.hold_context(Held { t, du: [0.0; 2] });
+        commands.push(u);
+        joint.hold_context(held_after(t, &commands, SAMPLE_TIME));
         table.rows.push(vec![t, u, theta_m, p_a, p_b, p_s, p_t]);
     }
     Ok((table, truth))
