@@ -9,7 +9,8 @@ mod faults;
 pub use faults::{Physics, PhysicsParam, SetupError};
 
 use super::effects::Effect;
-use super::model::{self, Simulation};
+use super::closure::{held_after, Term};
+use super::model::{self, ClosedParams, Simulation};
 use crate::diagnose::pipeline::Effect as _;
 use crate::diagnose::sensors::{quantise, PRESSURE_FULL_SCALE, PRESSURE_NOISE, PRESSURE_QUANTUM, SAMPLE_TIME};
 use crate::joints::flow_rotary::{FlowJointParams as Params, FlowRotary};
@@ -144,6 +145,12 @@ fn check_scenario(s: &Scenario) -> Result<(), String> {
 /// nuisance, supply, reference and sensor noise: a sensor fault or a set-up error changes
 /// nothing but the columns it claims to.
 pub fn record_rig(base: &Params, scenario: &Scenario) -> Result<(Table, RigTruth), String> {
+    record_with(base, scenario, None)
+}
+
+/// `record_rig` with physics beyond the library besides: a closure term in one of the
+/// model's equations (for tests of the closure, `closure.rs`).
+pub fn record_with(base: &Params, scenario: &Scenario, beyond: Option<Term>) -> Result<(Table, RigTruth), String> {
     check_scenario(scenario)?;
     let physics = RigPhysics::new(&scenario.physics, SAMPLE_TIME.max(scenario.sample_time))?;
     let mut rng = ChaCha8Rng::seed_from_u64(scenario.seed);
@@ -185,7 +192,7 @@ pub fn record_rig(base: &Params, scenario: &Scenario) -> Result<(Table, RigTruth
 
     let theta_0 = rng.random_range(-0.5..0.5);
     let reference = reference(&mut rng, scenario.duration, theta_0);
-    let mut joint = Simulation::at_rest(params, supply, theta_0, RIG_TOLERANCE)?;
+    let mut joint = Simulation::at_rest(ClosedParams { joint: params, term: beyond }, supply, theta_0, RIG_TOLERANCE)?;
     let resolver = Normal::new(0.0, RESOLVER_NOISE).expect("valid sigma");
     let transducer = Normal::new(0.0, PRESSURE_NOISE).expect("valid sigma");
     let columns = ["time", "u", "theta", "p_A", "p_B", "p_S", "p_T"];
@@ -202,6 +209,7 @@ pub fn record_rig(base: &Params, scenario: &Scenario) -> Result<(Table, RigTruth
     let mut previous_theta: Option<f64> = None;
     let mut pending: VecDeque<f64> = std::iter::repeat_n(0.0, physics.delay_ticks()).collect();
     let (mut tick, mut sample) = (0u64, 0u64);
+    let mut commands = Vec::with_capacity(reference.len());
     let mut u = 0.0;
     let [theta_i, omega_i, p_a_i, p_b_i] = ["theta", "omega", "p_A", "p_B"].map(model::state_index);
     while tick * tick_ns <= end_ns || sample * sample_ns <= end_ns {
@@ -233,6 +241,8 @@ pub fn record_rig(base: &Params, scenario: &Scenario) -> Result<(Table, RigTruth
             let applied = pending.pop_front().expect("one command per tick");
             let (theta, omega, p_a, p_b) = (joint.signal(theta_i), joint.signal(omega_i), joint.signal(p_a_i), joint.signal(p_b_i));
             joint.hold(applied, physics.torque(theta, omega, p_a, p_b));
+            commands.push(applied);
+            joint.hold_context(held_after(t, &commands, control_period));
             if physics.has_supply_line() {
                 let port = physics.port_pressure(supply.p_s, supply.p_t, |p| joint.supply_flow(p));
                 joint.set_supply_pressure(port);
