@@ -34,23 +34,33 @@ fn run(name: &str, table: &waterjoint::table::Table, rtol: f64) -> (f64, f64, u6
     (wall, joint.time(), joint.stats.rhs_evals)
 }
 
-/// The pressure servovalve driving the Maestro joint (valve_type 1 in the FMU): 10 s of a
-/// current sine with steps at 1 ms communication steps; returns simulated seconds per wall second.
-fn pressure_joint_speed() -> f64 {
+/// The pressure servovalve driving the Maestro joint (valve_type 1 in the FMU) with the
+/// pilot stage `pilot_model`: 10 s of a current sine with steps at 1 ms communication
+/// steps; returns simulated seconds per wall second.
+fn pressure_joint_speed(pilot_model: i32) -> f64 {
     use waterjoint::joints::rotary_model::{RotaryModel, VALVE_PRESSURE};
-    let model = RotaryModel { valve_type: VALVE_PRESSURE, ..RotaryModel::default() };
+    let model = RotaryModel { valve_type: VALVE_PRESSURE, pilot_model, ..RotaryModel::default() };
     let runs = (0..5).map(|_| {
         let mut running = model.build(waterjoint::joints::DEFAULT_TOLERANCE, 0.0).unwrap();
-        let waterjoint::joints::rotary_model::RunningJoint::Pressure(j) = &mut running else { unreachable!("valve_type 1") };
         let start = Instant::now();
         for k in 1..=10_000 {
             let t = k as f64 * 1e-3;
-            j.inputs.i_ma = 4.0 * (2.0 * std::f64::consts::PI * 0.5 * t).sin() + if (k / 1500) % 2 == 1 { 2.0 } else { 0.0 };
-            j.advance_to(t).unwrap();
+            model_input(&mut running, 4.0 * (2.0 * std::f64::consts::PI * 0.5 * t).sin() + if (k / 1500) % 2 == 1 { 2.0 } else { 0.0 });
+            running.get_mut().advance_to(t).unwrap();
         }
         start.elapsed().as_secs_f64()
     });
     10.0 / median(runs.collect())
+}
+
+/// Holds the current `i_ma` in a running pressure-valve joint.
+fn model_input(running: &mut waterjoint::joints::rotary_model::RunningJoint, i_ma: f64) {
+    use waterjoint::joints::rotary_model::RunningJoint;
+    match running {
+        RunningJoint::Pressure(j) => j.inputs.i_ma = i_ma,
+        RunningJoint::ReducedPressure(j) => j.inputs.i_ma = i_ma,
+        RunningJoint::Flow(_) => unreachable!("valve_type 1"),
+    }
 }
 
 fn main() {
@@ -72,5 +82,7 @@ fn main() {
         "slowest: {:.0}x real time at default tolerance (target 1000x), {:.0}x at 1e-8 (target 100x)",
         worst[0], worst[1]
     );
-    println!("pressure servovalve joint (10 s, default tolerance): {:.0}x real time", pressure_joint_speed());
+    for (pilot_model, name) in [(0, "full"), (1, "reduced")] {
+        println!("pressure servovalve joint, {name} pilot stage (10 s, default tolerance): {:.0}x real time", pressure_joint_speed(pilot_model));
+    }
 }

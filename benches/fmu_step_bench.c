@@ -3,8 +3,10 @@
  * Each FMU (an unzipped WaterJoint.fmu) is dlopened and stepped at 1 ms on the
  * spec's four conformance scenarios (inputs from the CSVs in shared/conformance/, the
  * position loop closed here on the FMU's outputs) and on a pressure-valve scenario
- * (valve_type = 1, i = 5 sin 2πt + 2 sin 14πt mA held per step; its reference is the
- * first FMU at rtol 1e-10, as the spec gives no vector for it). The work counts
+ * (valve_type = 1, i = 5 sin 2πt + 2 sin 14πt mA held per step), once with the full pilot
+ * stage and once with the reduced one (pvalve.pilot_model = 1; skipped for an FMU without
+ * it). A pressure scenario's reference is the first FMU that has it at rtol 1e-10, as the
+ * spec gives no vector for it. The work counts
  * come from the FMU itself: fmi2Terminate logs, under logEvents,
  *   integrator statistics: accepted=A rejected=R rhs=F jacobians=J factorizations=L solves=S
  * Built with -DWITH_CVODE it also times a CVODE peer (cvode_peer.c) advanced as a
@@ -132,6 +134,12 @@ static void read_model_description(Fmu *fmu) {
     free(xml);
 }
 
+static int has_var(const Fmu *fmu, const char *name) {
+    for (int i = 0; i < fmu->n_vars; i++)
+        if (strcmp(fmu->vars[i].name, name) == 0) return 1;
+    return 0;
+}
+
 static unsigned vr_of(const Fmu *fmu, const char *name, char type) {
     for (int i = 0; i < fmu->n_vars; i++)
         if (strcmp(fmu->vars[i].name, name) == 0) {
@@ -242,6 +250,7 @@ typedef struct {
     int flow;             /* 1: a conformance vector (flow valve); 0: the pressure-valve scenario */
     int closed_loop;
     double relax;         /* 10x bounds for the vectors that reach the cavitation floor (spec) */
+    int pilot_model;      /* pressure scenarios: pvalve.pilot_model (0 = full, 1 = reduced) */
     const Setting *settings;
     Vector vec;
 } Scenario;
@@ -315,6 +324,10 @@ static Result run_fmu(Fmu *fmu, const Scenario *sc, double tol, Vector *rec) {
         fmi2ValueReference vr = vr_of(fmu, "valve_type", 'I');
         fmi2Integer one = 1;
         check_status(fmu, "valve_type", fmu->set_integer(c, &vr, 1, &one));
+        if (has_var(fmu, "pvalve.pilot_model")) {
+            vr = vr_of(fmu, "pvalve.pilot_model", 'I');
+            check_status(fmu, "pvalve.pilot_model", fmu->set_integer(c, &vr, 1, &sc->pilot_model));
+        }
     }
     check_status(fmu, "fmi2SetupExperiment", fmu->setup_experiment(c, 1, tol, 0.0, 0, 0.0));
     check_status(fmu, "fmi2EnterInitializationMode", fmu->enter_init(c));
@@ -421,7 +434,12 @@ static double median(double *v, int n) {
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-enum { MAX_FMUS = 6, MAX_TOLS = 4, MAX_REPS = 101, N_SCEN = 5 };
+enum { MAX_FMUS = 6, MAX_TOLS = 4, MAX_REPS = 101, N_SCEN = 6, N_FLOW = 4 };
+
+/* Whether `fmu` can run scenario `sc` (an FMU from before the reduced pilot stage cannot). */
+static int runs(const Fmu *fmu, const Scenario *sc) {
+    return sc->flow || sc->pilot_model == 0 || has_var(fmu, "pvalve.pilot_model");
+}
 
 int main(int argc, char **argv) {
     int check = 0, reps = 5, n_tols = 0, n_fmus = 0;
@@ -446,24 +464,28 @@ int main(int argc, char **argv) {
     if (reps < 1 || reps > MAX_REPS) die("--reps must be 1-%d", MAX_REPS);
 
     Scenario scen[N_SCEN] = {
-        {"iha_valve_step", 1, 0, 10.0, IHA, {0}},
-        {"maestro_sine_gravity", 1, 0, 1.0, NONE, {0}},
-        {"maestro_load_steps", 1, 0, 10.0, LOAD_STEPS, {0}},
-        {"maestro_position_loop", 1, 1, 1.0, NONE, {0}},
-        {"pressure_valve_sines", 0, 0, 1.0, NONE, {0}},
+        {"iha_valve_step", 1, 0, 10.0, 0, IHA, {0}},
+        {"maestro_sine_gravity", 1, 0, 1.0, 0, NONE, {0}},
+        {"maestro_load_steps", 1, 0, 10.0, 0, LOAD_STEPS, {0}},
+        {"maestro_position_loop", 1, 1, 1.0, 0, NONE, {0}},
+        {"pressure_valve_sines", 0, 0, 1.0, 0, NONE, {0}},
+        {"pressure_reduced_sines", 0, 0, 1.0, 1, NONE, {0}},
     };
     int selected[N_SCEN], any = 0;
     for (int s = 0; s < N_SCEN; s++) any |= selected[s] = !only || strcmp(only, scen[s].name) == 0;
     if (!any) die("--only: no scenario %s", only);
-    for (int s = 0; s < N_SCEN - 1; s++)
+    for (int s = 0; s < N_FLOW; s++)
         if (selected[s]) scen[s].vec = read_vector(vectors, scen[s].name);
-    if (selected[N_SCEN - 1]) {
-        /* The pressure-valve scenario has no spec vector: its reference is the first FMU at rtol 1e-10. */
+    for (int s = N_FLOW; s < N_SCEN; s++) {
+        /* A pressure-valve scenario has no spec vector: its reference is the first FMU that runs it, at rtol 1e-10. */
+        int first = 0;
+        while (first < n_fmus && !runs(&fmus[first], &scen[s])) first++;
+        if (!selected[s] || first == n_fmus) continue;
         Vector ref = {.rows = PV_STEPS + 1};
         double **cols[4] = {&ref.theta, &ref.omega, &ref.p_a, &ref.p_b};
         for (int k = 0; k < 4; k++) *cols[k] = malloc(sizeof(double) * (PV_STEPS + 1));
-        run_fmu(&fmus[0], &scen[N_SCEN - 1], 1e-10, &ref);
-        scen[N_SCEN - 1].vec = ref;
+        run_fmu(&fmus[first], &scen[s], 1e-10, &ref);
+        scen[s].vec = ref;
     }
 
 #ifdef WITH_CVODE
@@ -479,6 +501,7 @@ int main(int argc, char **argv) {
             for (int t = 0; t < n_tols; t++)
                 for (int i = 0; i < n_impl; i++) {
                     if (!selected[s] || (i == n_fmus && !scen[s].flow)) continue; /* the peer has the flow valve only */
+                    if (i < n_fmus && !runs(&fmus[i], &scen[s])) continue;
 #ifdef WITH_CVODE
                     Result r = i < n_fmus ? run_fmu(&fmus[i], &scen[s], tols[t], NULL) : run_peer(&scen[s], tols[t]);
 #else
@@ -497,6 +520,7 @@ int main(int argc, char **argv) {
             if (peer && scen[s].flow) ref = median(ns[s][t][n_fmus], reps);
             for (int i = 0; i < n_impl; i++) {
                 if (i == n_fmus && !scen[s].flow) continue;
+                if (i < n_fmus && !runs(&fmus[i], &scen[s])) continue;
                 const Result *r = &last[s][t][i];
                 const char *label = i < n_fmus ? fmus[i].label : "cvode";
                 char timing[64] = "", ratio[16] = "", acc[16] = "n/a", rej[16] = "", rhs[16] = "", jac[16] = "", lu[16] = "", sol[16] = "";

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{f9c61756-d088-7918-4ca6-d9135dc9bf6e}" description="Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load" author="WaterJoint" version="0.1.0" generationTool="WaterJoint" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{edd12fbd-5483-9d9d-fa7e-e3f31f5d9389}" description="Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load" author="WaterJoint" version="0.1.0" generationTool="WaterJoint" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WaterJoint" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -139,6 +139,9 @@
     <ScalarVariable name="coupling" valueReference="0" description="0 = torque coupling (the FMU integrates the joint mechanics; the arm supplies tau_ext); 1 = motion coupling (the arm integrates the mechanics and supplies theta_in, omega_in; the FMU returns tau_hyd)" causality="parameter" variability="fixed">
       <Integer start="0" min="0" max="1"/>
     </ScalarVariable>
+    <ScalarVariable name="pvalve.pilot_model" valueReference="2" description="Fidelity of the pressure servovalve&apos;s pilot stage: 0 = full (flapper, pilot chambers and spool dynamics, seed 000 eqs. 2-13); 1 = reduced, the default (flapper, spool inertia and differential pilot pressure quasi-static: static figures unchanged, about twice as fast; see docs/pressure-valve.md); used only when valve_type = 1" causality="parameter" variability="fixed">
+      <Integer start="1" min="0" max="1"/>
+    </ScalarVariable>
     <ScalarVariable name="x_v_0" valueReference="30" description="Initial spool position" causality="parameter" variability="fixed">
       <Real start="0" min="-1" max="1" nominal="1"/>
     </ScalarVariable>
@@ -275,20 +278,20 @@
       <Unknown index="21" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="8" dependencies="28"/>
-      <Unknown index="9" dependencies="29"/>
-      <Unknown index="10" dependencies="3 4 22 26"/>
-      <Unknown index="11" dependencies="3 4 22 27"/>
-      <Unknown index="12" dependencies="23 25"/>
-      <Unknown index="13" dependencies="22 26 27 38"/>
-      <Unknown index="14" dependencies="29 50 51 52 53 54"/>
-      <Unknown index="15" dependencies="3 4 22 23 25 26 30 31 34 35 37 60 61"/>
-      <Unknown index="16" dependencies="3 4 22 23 25 27 30 31 34 35 37 60 61"/>
-      <Unknown index="17" dependencies="3 4 22 23 25 26 27 30 31 34 35 37 60 61"/>
-      <Unknown index="18" dependencies="3 4 22 23 25 26 27 30 31 34 35 37 60 61"/>
-      <Unknown index="19" dependencies="22 26 27 42"/>
+      <Unknown index="8" dependencies="29"/>
+      <Unknown index="9" dependencies="30"/>
+      <Unknown index="10" dependencies="3 4 22 27"/>
+      <Unknown index="11" dependencies="3 4 22 28"/>
+      <Unknown index="12" dependencies="23 26"/>
+      <Unknown index="13" dependencies="22 27 28 39"/>
+      <Unknown index="14" dependencies="30 51 52 53 54 55"/>
+      <Unknown index="15" dependencies="3 4 22 23 25 26 27 31 32 35 36 38 61 62"/>
+      <Unknown index="16" dependencies="3 4 22 23 25 26 28 31 32 35 36 38 61 62"/>
+      <Unknown index="17" dependencies="3 4 22 23 25 26 27 28 31 32 35 36 38 61 62"/>
+      <Unknown index="18" dependencies="3 4 22 23 25 26 27 28 31 32 35 36 38 61 62"/>
+      <Unknown index="19" dependencies="22 27 28 43"/>
       <Unknown index="20" dependencies=""/>
-      <Unknown index="21" dependencies="3 4 22 23 26 27 60"/>
+      <Unknown index="21" dependencies="3 4 22 23 25 27 28 61"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

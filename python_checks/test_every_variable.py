@@ -35,7 +35,8 @@ CONTEXT = {
 # Test values where the generic rule (half again the start) would not act.
 VALUE = {"valve.p_tr": 1.5e7, "fluid.p_vap": 5e4, "fluid.alpha_air": 0.05, "load.M_y": 50.0, "valve.x_d": 0.1,
          "theta_in": 0.3, "omega_in": 0.5, "x_v_0": 0.5, "theta_0": 0.5, "omega_0": 0.5, "valve_type": 1, "coupling": 1,
-         "explicit_start_pressures": True, "pvalve.i_0": 0.5, "pvalve.c_fb": 6.5e-6, "pvalve.i_rated": 2.0, "stop.cushion": 0.1}
+         "explicit_start_pressures": True, "pvalve.i_0": 0.5, "pvalve.c_fb": 6.5e-6, "pvalve.i_rated": 2.0, "stop.cushion": 0.1,
+         "pvalve.pilot_model": 0}
 
 
 def context_of(name):

@@ -7,7 +7,7 @@ mod fmi_support;
 use fmi_support::*;
 use waterjoint::fmi::exports::*;
 use waterjoint::fmi::types::*;
-use waterjoint::joints::rotary_model::{COUPLING_MOTION, COUPLING_VR, VALVE_PRESSURE, VALVE_TYPE_VR};
+use waterjoint::joints::rotary_model::{COUPLING_MOTION, COUPLING_VR, PILOT_FULL, PILOT_MODEL_VR, PILOT_REDUCED, VALVE_PRESSURE, VALVE_TYPE_VR};
 use waterjoint::physics::ParamGroup;
 use waterjoint::physics::pressure_valve::PvParams;
 use waterjoint::pressure_valve::analysis;
@@ -21,9 +21,17 @@ fn set_int(f: &mut Fmu, vr: u32, value: i32) {
 /// An initialised pressure-valve FMU, the vane held at theta = 0 when `held`, and no
 /// cross-vane leakage (so that the chambers are the blocked ports of the valve's test).
 fn pressure_fmu(name: &str, held: bool, settings: &[(&str, f64)]) -> Fmu {
+    pressure_fmu_with(name, None, held, settings)
+}
+
+/// [`pressure_fmu`] with `pvalve.pilot_model` set (`None`: its default).
+fn pressure_fmu_with(name: &str, pilot_model: Option<i32>, held: bool, settings: &[(&str, f64)]) -> Fmu {
     let mut f = Fmu::new(name);
     assert_eq!(f.setup(Some(1e-6), 0.0), Status::Ok);
     set_int(&mut f, VALVE_TYPE_VR, VALVE_PRESSURE);
+    if let Some(pilot) = pilot_model {
+        set_int(&mut f, PILOT_MODEL_VR, pilot);
+    }
     if held {
         set_int(&mut f, COUPLING_VR, COUPLING_MOTION);
     }
@@ -44,14 +52,15 @@ fn run(f: &mut Fmu, from: usize, steps: usize) {
 
 #[test]
 fn current_input_gives_the_blocked_port_pressure_gain() {
-    for (c_fb, expected) in [(None, PvParams::design()), (Some(6.5e-6), PvParams::leaky_prototype())] {
+    let cases = [(None, PvParams::design()), (Some(6.5e-6), PvParams::leaky_prototype())];
+    for ((c_fb, expected), pilot) in cases.iter().flat_map(|case| [PILOT_FULL, PILOT_REDUCED].map(|pilot| (case.clone(), pilot))) {
         let settings: Vec<(&str, f64)> = c_fb.map(|c| ("pvalve.c_fb", c)).into_iter().collect();
-        let mut f = pressure_fmu("pv_gain", true, &settings);
+        let mut f = pressure_fmu_with("pv_gain", Some(pilot), true, &settings);
         assert_eq!(f.set("i", 10.0), Status::Ok);
         run(&mut f, 0, 1000);
         let dp = f.get("p_A") - f.get("p_B");
         let want = analysis::delta_p_at(&expected, 10e-3).unwrap();
-        assert!((dp - want).abs() < 0.005 * want, "c_fb {c_fb:?}: FMU {dp} Pa, valve model {want} Pa");
+        assert!((dp - want).abs() < 0.005 * want, "c_fb {c_fb:?}, pilot model {pilot}: FMU {dp} Pa, valve model {want} Pa");
         assert!(f.get("x_s") > 0.0 && f.get("dp_pilot") > 0.0, "the spool and pilot must be deflected for +10 mA");
         assert_eq!(f.get("x_v"), 0.0, "x_v belongs to the flow servovalve");
     }
@@ -94,7 +103,13 @@ fn u_does_nothing_to_a_pressure_valve_and_i_nothing_to_a_flow_valve() {
 
 #[test]
 fn free_vane_turns_towards_the_commanded_torque_and_restores_bit_identically() {
-    let mut f = pressure_fmu("pv_free", false, &[("load.M_x", 0.0)]);
+    for pilot in [PILOT_FULL, PILOT_REDUCED] {
+        free_vane_restores(pilot);
+    }
+}
+
+fn free_vane_restores(pilot: i32) {
+    let mut f = pressure_fmu_with("pv_free", Some(pilot), false, &[("load.M_x", 0.0)]);
     assert_eq!(f.set("i", 3.0), Status::Ok);
     run(&mut f, 0, 100);
     let saved = f.get_state();
@@ -109,7 +124,7 @@ fn free_vane_turns_towards_the_commanded_torque_and_restores_bit_identically() {
     assert_eq!(fmi2SetFMUstate(f.c, restored), Status::Ok);
     assert_eq!(f.get("i"), 3.0);
     run(&mut f, 100, 200);
-    assert_eq!(bits(&f.outputs()), bits(&after), "restore-then-step differs");
+    assert_eq!(bits(&f.outputs()), bits(&after), "pilot model {pilot}: restore-then-step differs");
     f.free_state(saved);
     f.free_state(restored);
 }
@@ -134,10 +149,12 @@ fn table_defaults_are_the_valve_design() {
 fn unequal_start_pressures_start_the_pilot_stage_at_its_balance() {
     // Each pilot chamber is fed by the leakage from the outlet next to it: P'' from port 1
     // (chamber A), P' from port 2. With p_A > p_B, dp_pilot = P' - P'' starts negative, and
-    // it is a balance: it hardly moves in the first microsecond.
+    // it is a balance: it hardly moves in the first microsecond. (The full pilot stage: the
+    // reduced one has no pilot dynamics of its own, its dp_pilot is the spool's force balance.)
     let mut f = Fmu::new("pv_start");
     assert_eq!(f.setup(Some(1e-8), 0.0), Status::Ok);
     set_int(&mut f, VALVE_TYPE_VR, VALVE_PRESSURE);
+    set_int(&mut f, PILOT_MODEL_VR, PILOT_FULL);
     set_int(&mut f, COUPLING_VR, COUPLING_MOTION);
     assert_eq!(fmi2SetBoolean(f.c, &0, 1, &FMI2_TRUE), Status::Ok);
     assert_eq!(f.set("p_A_0", 150e5), Status::Ok);
@@ -166,4 +183,25 @@ fn a_state_whose_joint_contradicts_valve_type_is_refused() {
     let (status, _) = f.deserialize(&forged);
     assert_eq!(status, Status::Error);
     assert!(f.find_log(&["valve_type and running joint disagree"]).is_some(), "{:?}", f.logs());
+}
+
+#[test]
+fn the_reduced_pilot_stage_is_the_default_and_a_state_must_match_it() {
+    use waterjoint::fmi::saved_state::{frame_state, STATE_FORMAT_VERSION};
+    let mut f = pressure_fmu("pv_pilot", true, &[]);
+    let mut pilot = -1;
+    assert_eq!(fmi2GetInteger(f.c, &PILOT_MODEL_VR, 1, &mut pilot), Status::Ok);
+    assert_eq!(pilot, PILOT_REDUCED);
+    run(&mut f, 0, 10);
+    let state = f.get_state();
+    let bytes = f.serialize(state);
+    f.free_state(state);
+    let payload = std::str::from_utf8(&bytes[20..bytes.len() - 8]).unwrap();
+    let field = format!("\"pilot_model\":{PILOT_REDUCED}");
+    assert!(payload.contains(&field), "{payload}");
+    // the reduced joint's states under a model that says full
+    let forged = frame_state(STATE_FORMAT_VERSION, payload.replace(&field, &format!("\"pilot_model\":{PILOT_FULL}")).as_bytes());
+    let (status, _) = f.deserialize(&forged);
+    assert_eq!(status, Status::Error);
+    assert!(f.find_log(&["pvalve.pilot_model"]).is_some(), "{:?}", f.logs());
 }

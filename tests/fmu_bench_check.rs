@@ -1,5 +1,5 @@
 //! benches/fmu_step_bench.c in its --check mode: the packaged FMU, driven through the
-//! FMI 2.0 C ABI on the conformance and pressure-valve scenarios, reports plausible
+//! FMI 2.0 C ABI on the conformance and pressure-valve scenarios (full and reduced pilot stage), reports plausible
 //! work counts through fmi2Terminate's log and meets the conformance bounds.
 
 mod common;
@@ -32,5 +32,5 @@ fn c_bench_check_mode_finds_plausible_counts() {
     let stdout = String::from_utf8_lossy(&out.stdout);
     println!("{stdout}{}", String::from_utf8_lossy(&out.stderr));
     assert!(out.status.success(), "fmu_step_bench --check failed");
-    assert_eq!(stdout.lines().filter(|l| l.contains(" fmu ")).count(), 10, "five scenarios at two tolerances");
+    assert_eq!(stdout.lines().filter(|l| l.contains(" fmu ")).count(), 12, "six scenarios at two tolerances");
 }

@@ -91,13 +91,18 @@ impl Assembly<{ FlowRotary::N }> for FlowRotary {
         [1.0, params.valve.omega_n(), 1e5, 1e5, 1.0, 1.0]
     }
 
-    fn rhs(p: &FlowJointParams, inp: &RotaryInputs, y: &State) -> State {
+    type Prepared<'a> = (&'a FlowJointParams, RotaryInputs);
+    fn prepare<'a>(params: &'a FlowJointParams, inputs: &RotaryInputs) -> Self::Prepared<'a> {
+        (params, *inputs)
+    }
+
+    fn rhs_prepared(&(p, ref inp): &Self::Prepared<'_>, y: &State) -> State {
         let ev = evaluate(p, inp, y);
         let [dx, dv] = p.valve.spool_rates(inp.u, y[Self::X_V], y[Self::V_V]);
         [dx, dv, ev.chamber_a.rate, ev.chamber_b.rate, y[Self::OMEGA], ev.vane.acceleration]
     }
 
-    fn rhs_and_jacobian(p: &FlowJointParams, inp: &RotaryInputs, y: &State) -> (State, [State; FlowRotary::N]) {
+    fn rhs_and_jacobian_prepared(&(p, ref inp): &Self::Prepared<'_>, y: &State) -> (State, [State; FlowRotary::N]) {
         use FlowRotary as S;
         let ev = evaluate(p, inp, y);
         let [dx, dv] = p.valve.spool_rates(inp.u, y[S::X_V], y[S::V_V]);

@@ -37,8 +37,18 @@ pub trait Assembly<const N: usize>: 'static {
     fn initial_state(params: &Self::Params, inputs: &Self::Inputs, init: &Self::Initial) -> Result<[f64; N], ParamError>;
     /// Typical magnitudes of the states: absolute tolerance = rtol * scale.
     fn scales(params: &Self::Params, inputs: &Self::Inputs) -> [f64; N];
-    fn rhs(params: &Self::Params, inputs: &Self::Inputs, y: &[f64; N]) -> [f64; N];
-    fn rhs_and_jacobian(params: &Self::Params, inputs: &Self::Inputs, y: &[f64; N]) -> ([f64; N], [[f64; N]; N]);
+    /// What the evaluations need of the parameters and the held inputs, derived once per
+    /// interval rather than at every evaluation.
+    type Prepared<'a>;
+    fn prepare<'a>(params: &'a Self::Params, inputs: &Self::Inputs) -> Self::Prepared<'a>;
+    fn rhs_prepared(prepared: &Self::Prepared<'_>, y: &[f64; N]) -> [f64; N];
+    fn rhs_and_jacobian_prepared(prepared: &Self::Prepared<'_>, y: &[f64; N]) -> ([f64; N], [[f64; N]; N]);
+    fn rhs(params: &Self::Params, inputs: &Self::Inputs, y: &[f64; N]) -> [f64; N] {
+        Self::rhs_prepared(&Self::prepare(params, inputs), y)
+    }
+    fn rhs_and_jacobian(params: &Self::Params, inputs: &Self::Inputs, y: &[f64; N]) -> ([f64; N], [[f64; N]; N]) {
+        Self::rhs_and_jacobian_prepared(&Self::prepare(params, inputs), y)
+    }
     /// Maps an accepted state back onto the admissible set (cavitation floors).
     fn project(params: &Self::Params, y: &mut [f64; N]);
     fn outputs(params: &Self::Params, inputs: &Self::Inputs, y: &[f64; N]) -> Self::Outputs;
@@ -54,8 +64,8 @@ pub struct Motion {
 
 /// The assembly with its inputs held: what the integrator sees over one interval.
 struct Held<'a, A: Assembly<N>, const N: usize> {
+    prepared: A::Prepared<'a>,
     params: &'a A::Params,
-    inputs: A::Inputs,
     /// Motion coupling: the held speed; the mechanics are not integrated.
     imposed_velocity: Option<f64>,
 }
@@ -71,7 +81,7 @@ impl<A: Assembly<N>, const N: usize> Held<'_, A, N> {
 
 impl<A: Assembly<N>, const N: usize> OdeSystem<N> for Held<'_, A, N> {
     fn rhs(&self, y: &[f64; N]) -> [f64; N] {
-        let mut f = A::rhs(self.params, &self.inputs, y);
+        let mut f = A::rhs_prepared(&self.prepared, y);
         self.impose(&mut f);
         f
     }
@@ -79,7 +89,7 @@ impl<A: Assembly<N>, const N: usize> OdeSystem<N> for Held<'_, A, N> {
         self.rhs_and_jacobian(y).1
     }
     fn rhs_and_jacobian(&self, y: &[f64; N]) -> ([f64; N], [[f64; N]; N]) {
-        let (mut f, mut jac) = A::rhs_and_jacobian(self.params, &self.inputs, y);
+        let (mut f, mut jac) = A::rhs_and_jacobian_prepared(&self.prepared, y);
         if self.imposed_velocity.is_some() {
             self.impose(&mut f);
             jac[A::POSITION] = [0.0; N];
@@ -142,7 +152,11 @@ impl<A: Assembly<N>, const N: usize> Joint<A, N> {
             self.state.y[A::POSITION] = m.position;
             self.state.y[A::VELOCITY] = m.velocity;
         }
-        let held = Held::<A, N> { params: &self.params, inputs: self.inputs, imposed_velocity: self.motion.map(|m| m.velocity) };
+        let held = Held::<A, N> {
+            prepared: A::prepare(&self.params, &self.inputs),
+            params: &self.params,
+            imposed_velocity: self.motion.map(|m| m.velocity),
+        };
         let tol = Tolerances { rtol: self.rtol, atol: A::scales(&self.params, &self.inputs).map(|s| s * self.rtol) };
         integrator::integrate_with(method, &held, &mut self.state, t_end, &tol, &mut self.stats)
     }

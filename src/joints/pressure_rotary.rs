@@ -2,15 +2,19 @@
 //! spool (seed 000 eqs. 2-21) feeding the vane actuator's chambers, each the valve's port
 //! cavity plus the actuator chamber, with the vane's load. Ten states; the FMU runs it
 //! when `valve_type` = 1. The fluid is the joint's throughout, the pilot stage included.
+//! [`PressureRotaryReduced`] is the same joint with the reduced pilot stage
+//! (`physics::pressure_valve::reduced`, six states), run when `pvalve.pilot_model` = 1.
 
-use super::rotary::{vane_motion, RotaryInitial, RotaryInputs, RotaryOutputs, RotaryParams};
+use super::rotary::{vane_motion, VaneMotion, RotaryInitial, RotaryInputs, RotaryOutputs, RotaryParams};
 use super::{Assembly, Joint};
-use crate::physics::chamber::{self, continuity};
-use crate::physics::pressure_valve::{self as valve, PvInputs, PvParams};
+use crate::physics::chamber::{self, continuity, Continuity};
+use crate::physics::pressure_valve::reduced::{reduced_valve, ReducedValve};
+use crate::physics::pressure_valve::{self as valve, PvConsts, PvInputs, PvParams};
 use crate::physics::ParamError;
 
 pub type PressureJointParams = RotaryParams<PvParams>;
 pub type PressureJoint = Joint<PressureRotary, { PressureRotary::N }>;
+pub type ReducedPressureJoint = Joint<PressureRotaryReduced, { PressureRotaryReduced::N }>;
 
 /// The assembly: the valve's eight states (its ports 1 and 2 are chambers A and B), then the vane.
 #[derive(Debug, Clone, PartialEq)]
@@ -30,9 +34,27 @@ impl PressureRotary {
 type State = [f64; PressureRotary::N];
 
 /// The valve as the joint runs it: supplied from the inputs, on the joint's fluid, its
-/// ports loaded by the actuator instead of the bench's dead volumes, cross-vane area and vents.
+/// ports loaded by the actuator instead of the bench's dead volumes, cross-vane area and
+/// vents.
 fn joint_valve(p: &PressureJointParams, inp: &RotaryInputs) -> PvParams {
     PvParams { p_s: inp.p_s, p_t: inp.p_t, beta: p.fluid.beta, v_dead: 0.0, a_f: 0.0, a_out: 0.0, ..p.valve.clone() }
+}
+
+/// What an evaluation needs, derived once per held interval: the joint's parameters and
+/// inputs, the valve as the joint runs it with its coefficients, the limited current and
+/// the valve's state scales (the finite-difference steps).
+pub struct JointValve<'a> {
+    p: &'a PressureJointParams,
+    inp: RotaryInputs,
+    v: PvParams,
+    c: PvConsts,
+    current: PvInputs,
+    scales: valve::State,
+}
+
+fn prepare<'a>(p: &'a PressureJointParams, inp: &RotaryInputs) -> JointValve<'a> {
+    let v = joint_valve(p, inp);
+    JointValve { p, inp: *inp, c: PvConsts::of(&v), current: valve_inputs(&v, inp), scales: valve::state_scales(&v), v }
 }
 
 struct Eval {
@@ -42,20 +64,26 @@ struct Eval {
     tau_fric: f64,
 }
 
-fn evaluate(p: &PressureJointParams, v: &PvParams, inp: &RotaryInputs, y: &State) -> Eval {
-    use PressureRotary as S;
-    // the amplifier limits the current to +-i_rated
-    let current = (inp.i_ma * 1e-3).clamp(-v.i_rated, v.i_rated);
-    let y_valve: valve::State = y[..valve::N].try_into().expect("8 valve states");
-    let (dv, q_ports, flows) = valve::valve_rhs(v, &PvInputs { current, f_ext: 0.0 }, &y_valve);
-    let (p_a, p_b, theta, omega) = (y[S::P_A], y[S::P_B], y[S::THETA], y[S::OMEGA]);
+/// The current the amplifier passes: limited to +-i_rated.
+fn valve_inputs(v: &PvParams, inp: &RotaryInputs) -> PvInputs {
+    PvInputs { current: (inp.i_ma * 1e-3).clamp(-v.i_rated, v.i_rated), f_ext: 0.0 }
+}
+
+/// The actuator behind the valve's ports: the chambers' continuity and the vane's motion.
+fn actuator(&JointValve { p, ref v, ref inp, .. }: &JointValve, q_ports: [f64; 2], [p_a, p_b, theta, omega]: [f64; 4]) -> ([Continuity; 2], VaneMotion) {
     let (v_a, v_b) = p.actuator.volumes(theta);
     let (net_a, net_b) = p.actuator.chamber_inflows(q_ports[0], q_ports[1], p_a, p_b, omega);
-    let dp_a = continuity(&p.fluid, p_a, v.v_port + v_a, net_a).rate;
-    let dp_b = continuity(&p.fluid, p_b, v.v_port + v_b, net_b).rate;
-    let vane = vane_motion(p, p_a, p_b, theta, omega, inp.tau_ext);
+    let chambers = [continuity(&p.fluid, p_a, v.v_port + v_a, net_a), continuity(&p.fluid, p_b, v.v_port + v_b, net_b)];
+    (chambers, vane_motion(p, p_a, p_b, theta, omega, inp.tau_ext))
+}
+
+fn evaluate(jv: &JointValve, y: &State) -> Eval {
+    use PressureRotary as S;
+    let y_valve: valve::State = y[..valve::N].try_into().expect("8 valve states");
+    let (dv, q_ports, flows) = valve::valve_rhs(&jv.v, &jv.c, &jv.current, &y_valve);
+    let ([a, b], vane) = actuator(jv, q_ports, [y[S::P_A], y[S::P_B], y[S::THETA], y[S::OMEGA]]);
     let [d0, d1, d2, d3, d4, d5] = dv;
-    Eval { dy: [d0, d1, d2, d3, d4, d5, dp_a, dp_b, omega, vane.acceleration], q_ports, flows, tau_fric: vane.tau_fric }
+    Eval { dy: [d0, d1, d2, d3, d4, d5, a.rate, b.rate, y[S::OMEGA], vane.acceleration], q_ports, flows, tau_fric: vane.tau_fric }
 }
 
 /// Pressure of a pilot chamber with flapper and spool centred: where the supply orifice's
@@ -103,15 +131,21 @@ impl Assembly<{ PressureRotary::N }> for PressureRotary {
         [s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], 1.0, 1.0]
     }
 
-    fn rhs(p: &PressureJointParams, inp: &RotaryInputs, y: &State) -> State {
-        evaluate(p, &joint_valve(p, inp), inp, y).dy
+    type Prepared<'a> = JointValve<'a>;
+    fn prepare<'a>(params: &'a PressureJointParams, inputs: &RotaryInputs) -> JointValve<'a> {
+        prepare(params, inputs)
+    }
+
+    fn rhs_prepared(jv: &JointValve, y: &State) -> State {
+        evaluate(jv, y).dy
     }
 
     /// Forward differences: the valve's equations have no analytic Jacobian.
-    fn rhs_and_jacobian(p: &PressureJointParams, inp: &RotaryInputs, y: &State) -> (State, [State; PressureRotary::N]) {
-        let v = joint_valve(p, inp);
-        let f0 = evaluate(p, &v, inp, y).dy;
-        (f0, valve::fd_jacobian(|y| evaluate(p, &v, inp, y).dy, y, &Self::scales(p, inp), Some(&f0)))
+    fn rhs_and_jacobian_prepared(jv: &JointValve, y: &State) -> (State, [State; PressureRotary::N]) {
+        let f0 = evaluate(jv, y).dy;
+        let s = &jv.scales;
+        let scales = [s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], 1.0, 1.0];
+        (f0, valve::fd_jacobian(|y| evaluate(jv, y).dy, y, &scales, Some(&f0)))
     }
 
     fn project(p: &PressureJointParams, y: &mut State) {
@@ -121,23 +155,141 @@ impl Assembly<{ PressureRotary::N }> for PressureRotary {
     }
 
     fn outputs(p: &PressureJointParams, inp: &RotaryInputs, y: &State) -> RotaryOutputs {
-        let ev = evaluate(p, &joint_valve(p, inp), inp, y);
-        let f = &ev.flows;
-        RotaryOutputs {
-            theta: y[Self::THETA],
-            omega: y[Self::OMEGA],
-            p_a: y[Self::P_A],
-            p_b: y[Self::P_B],
-            x_v: 0.0,
-            tau_hyd: p.actuator.torque(y[Self::P_A], y[Self::P_B]),
-            tau_fric: ev.tau_fric,
-            q_a: ev.q_ports[0],
-            q_b: ev.q_ports[1],
-            q_s: f.supply(),
-            q_t: f.q_1r + f.q_2r + f.q_noz[0] + f.q_noz[1] + f.q_sl[0] + f.q_sl[1],
-            q_l: p.actuator.leakage(y[Self::P_A], y[Self::P_B]),
-            x_s: y[Self::X_S],
-            dp_pilot: y[Self::P_R] - y[Self::P_L],
+        let ev = evaluate(&prepare(p, inp), y);
+        let [p_a, p_b, theta, omega] = [y[Self::P_A], y[Self::P_B], y[Self::THETA], y[Self::OMEGA]];
+        joint_outputs(p, &ev.flows, ev.q_ports, ev.tau_fric, [p_a, p_b, theta, omega], y[Self::X_S], y[Self::P_R] - y[Self::P_L])
+    }
+}
+
+fn joint_outputs(p: &PressureJointParams, f: &valve::PvFlows, q_ports: [f64; 2], tau_fric: f64, [p_a, p_b, theta, omega]: [f64; 4], x_s: f64, dp_pilot: f64) -> RotaryOutputs {
+    RotaryOutputs {
+        theta,
+        omega,
+        p_a,
+        p_b,
+        x_v: 0.0,
+        tau_hyd: p.actuator.torque(p_a, p_b),
+        tau_fric,
+        q_a: q_ports[0],
+        q_b: q_ports[1],
+        q_s: f.supply(),
+        q_t: f.q_1r + f.q_2r + f.q_noz[0] + f.q_noz[1] + f.q_sl[0] + f.q_sl[1],
+        q_l: p.actuator.leakage(p_a, p_b),
+        x_s,
+        dp_pilot,
+    }
+}
+
+/// The joint with the reduced pilot stage: the mean pilot pressure, the spool position, the
+/// chambers and the vane.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PressureRotaryReduced;
+
+impl PressureRotaryReduced {
+    pub const N: usize = 6;
+    pub const P_MEAN: usize = 0;
+    pub const X_S: usize = 1;
+    pub const P_A: usize = 2;
+    pub const P_B: usize = 3;
+    pub const THETA: usize = 4;
+    pub const OMEGA: usize = 5;
+}
+
+type ReducedState = [f64; PressureRotaryReduced::N];
+
+struct ReducedEval {
+    dy: ReducedState,
+    valve: ReducedValve,
+    flows: valve::PvFlows,
+    chambers: [Continuity; 2],
+    vane: VaneMotion,
+}
+
+fn evaluate_reduced<const JACOBIAN: bool>(jv: &JointValve, y: &ReducedState) -> ReducedEval {
+    use PressureRotaryReduced as S;
+    let mut flows = valve::PvFlows::default();
+    let rv = reduced_valve::<JACOBIAN>(&jv.v, &jv.c, &jv.current, y[S::P_MEAN], y[S::X_S], y[S::P_A], y[S::P_B], &mut flows);
+    let (chambers, vane) = actuator(jv, rv.q_ports, [y[S::P_A], y[S::P_B], y[S::THETA], y[S::OMEGA]]);
+    let dy = [rv.dp_common, rv.v_s, chambers[0].rate, chambers[1].rate, y[S::OMEGA], vane.acceleration];
+    ReducedEval { dy, valve: rv, flows, chambers, vane }
+}
+
+impl Assembly<{ PressureRotaryReduced::N }> for PressureRotaryReduced {
+    type Params = PressureJointParams;
+    type Inputs = RotaryInputs;
+    type Initial = RotaryInitial;
+    type Outputs = RotaryOutputs;
+    const STATE_NAMES: [&'static str; PressureRotaryReduced::N] = ["P_mean", "x_s", "p_A", "p_B", "theta", "omega"];
+    const POSITION: usize = PressureRotaryReduced::THETA;
+    const VELOCITY: usize = PressureRotaryReduced::OMEGA;
+    const INITIAL_STEP: f64 = 1e-6;
+
+    fn validate(params: &PressureJointParams, inputs: &RotaryInputs) -> Result<(), ParamError> {
+        PressureRotary::validate(params, inputs)
+    }
+
+    /// The full model's start (spool centred, each pilot chamber at its balance), with the
+    /// pilot chambers at their mean.
+    fn initial_state(params: &PressureJointParams, inputs: &RotaryInputs, init: &RotaryInitial) -> Result<ReducedState, ParamError> {
+        use PressureRotary as F;
+        let y = PressureRotary::initial_state(params, inputs, init)?;
+        Ok([0.5 * (y[F::P_R] + y[F::P_L]), 0.0, y[F::P_A], y[F::P_B], y[F::THETA], y[F::OMEGA]])
+    }
+
+    fn scales(params: &PressureJointParams, inputs: &RotaryInputs) -> ReducedState {
+        let s = valve::state_scales(&joint_valve(params, inputs));
+        [s[valve::P_R], s[valve::X_S], s[valve::P_1], s[valve::P_2], 1.0, 1.0]
+    }
+
+    type Prepared<'a> = JointValve<'a>;
+    fn prepare<'a>(params: &'a PressureJointParams, inputs: &RotaryInputs) -> JointValve<'a> {
+        prepare(params, inputs)
+    }
+
+    fn rhs_prepared(jv: &JointValve, y: &ReducedState) -> ReducedState {
+        evaluate_reduced::<false>(jv, y).dy
+    }
+
+    /// Analytic: the valve's derivatives from `reduced_valve`, the chambers' and the
+    /// vane's as the flow joint has them (a test compares them with central differences).
+    fn rhs_and_jacobian_prepared(jv: &JointValve, y: &ReducedState) -> (ReducedState, [ReducedState; PressureRotaryReduced::N]) {
+        use PressureRotaryReduced as S;
+        let ev = evaluate_reduced::<true>(jv, y);
+        let (d, c_l) = (jv.p.actuator.d, jv.p.actuator.c_l);
+        let [a, b] = &ev.chambers;
+        let mut jac = [[0.0; S::N]; S::N];
+        let valve = &ev.valve.jacobian;
+        for (k, col) in [S::P_MEAN, S::X_S, S::P_A, S::P_B].into_iter().enumerate() {
+            jac[S::P_MEAN][col] = valve[0][k];
+            jac[S::X_S][col] = valve[1][k];
+            jac[S::P_A][col] = a.d_inflow * valve[2][k];
+            jac[S::P_B][col] = b.d_inflow * valve[3][k];
         }
+        // the leakage C_L (p_A - p_B) leaves A for B, the bulk modulus varies with pressure
+        jac[S::P_A][S::P_A] += -a.d_inflow * c_l + a.d_pressure;
+        jac[S::P_A][S::P_B] += a.d_inflow * c_l;
+        jac[S::P_B][S::P_A] += b.d_inflow * c_l;
+        jac[S::P_B][S::P_B] += -b.d_inflow * c_l + b.d_pressure;
+        // V_A grows with theta by D, V_B shrinks; the vane displaces D omega out of A into B
+        jac[S::P_A][S::THETA] = a.d_volume * d;
+        jac[S::P_B][S::THETA] = -b.d_volume * d;
+        jac[S::P_A][S::OMEGA] = -a.d_inflow * d;
+        jac[S::P_B][S::OMEGA] = b.d_inflow * d;
+        jac[S::THETA][S::OMEGA] = 1.0;
+        let [dp_a, dp_b, dtheta, domega] = ev.vane.d_acceleration;
+        jac[S::OMEGA] = [0.0, 0.0, dp_a, dp_b, dtheta, domega];
+        (ev.dy, jac)
+    }
+
+    fn project(p: &PressureJointParams, y: &mut ReducedState) {
+        for i in [Self::P_MEAN, Self::P_A, Self::P_B] {
+            y[i] = chamber::floor(&p.fluid, y[i]);
+        }
+    }
+
+    fn outputs(p: &PressureJointParams, inp: &RotaryInputs, y: &ReducedState) -> RotaryOutputs {
+        let ReducedEval { valve: rv, flows, vane, .. } = evaluate_reduced::<false>(&prepare(p, inp), y);
+        let [p_a, p_b, theta, omega] = [y[Self::P_A], y[Self::P_B], y[Self::THETA], y[Self::OMEGA]];
+        joint_outputs(p, &flows, rv.q_ports, vane.tau_fric, [p_a, p_b, theta, omega], y[Self::X_S], rv.p_pilot[0] - rv.p_pilot[1])
     }
 }

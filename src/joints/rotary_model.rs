@@ -3,7 +3,7 @@
 //! and the running joint of the chosen valve type it builds.
 
 use super::flow_rotary::{FlowJoint, FlowJointParams, FlowRotary};
-use super::pressure_rotary::{PressureJoint, PressureJointParams, PressureRotary};
+use super::pressure_rotary::{PressureJoint, PressureJointParams, PressureRotary, PressureRotaryReduced, ReducedPressureJoint};
 use super::rotary::{RotaryInitial, RotaryInputs, RotaryOutputs, RotaryParams, Supply, PRESETS};
 use super::{Assembly, Joint, Motion};
 use crate::integrator::{IntegrationError, IntegratorState, Stats};
@@ -19,6 +19,10 @@ pub const VALVE_PRESSURE: i32 = 1;
 /// Values of `coupling`.
 pub const COUPLING_TORQUE: i32 = 0;
 pub const COUPLING_MOTION: i32 = 1;
+/// Values of `pvalve.pilot_model`: the pressure servovalve's pilot stage in full (eqs. 2-13)
+/// or reduced (`physics::pressure_valve::reduced`).
+pub const PILOT_FULL: i32 = 0;
+pub const PILOT_REDUCED: i32 = 1;
 
 /// Start values as the FMU and `--set` name them.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -45,6 +49,9 @@ pub struct RotaryModel {
     pub explicit_start_pressures: bool,
     pub valve_type: i32,
     pub coupling: i32,
+    /// `pvalve.pilot_model`; states saved before it existed ran the full pilot stage (0).
+    #[serde(default)]
+    pub pilot_model: i32,
 }
 
 pub type RotaryVariable = Variable<RotaryModel, RotaryOutputs>;
@@ -54,6 +61,7 @@ pub type RotaryVariable = Variable<RotaryModel, RotaryOutputs>;
 pub enum RunningJoint {
     Flow(FlowJoint),
     Pressure(PressureJoint),
+    ReducedPressure(ReducedPressureJoint),
 }
 
 /// What the FMU needs of a running joint, whatever its assembly.
@@ -105,6 +113,8 @@ pub trait RotaryAssembly<const N: usize>:
 {
     type Valve: ParamGroup + Clone + PartialEq;
     fn params_of(model: &RotaryModel) -> Self::Params;
+    /// Whether `model` (its valve type and pilot model) builds this assembly.
+    fn built_by(model: &RotaryModel) -> bool;
 }
 
 impl RotaryAssembly<{ FlowRotary::N }> for FlowRotary {
@@ -112,20 +122,40 @@ impl RotaryAssembly<{ FlowRotary::N }> for FlowRotary {
     fn params_of(model: &RotaryModel) -> FlowJointParams {
         model.params.clone()
     }
+    fn built_by(model: &RotaryModel) -> bool {
+        model.valve_type == VALVE_FLOW
+    }
 }
 
 impl RotaryAssembly<{ PressureRotary::N }> for PressureRotary {
     type Valve = PvParams;
     fn params_of(model: &RotaryModel) -> PressureJointParams {
-        let p = &model.params;
-        RotaryParams {
-            valve: model.pvalve.clone(),
-            actuator: p.actuator.clone(),
-            fluid: p.fluid.clone(),
-            load: p.load.clone(),
-            friction: p.friction.clone(),
-            stop: p.stop.clone(),
-        }
+        pressure_params(model)
+    }
+    fn built_by(model: &RotaryModel) -> bool {
+        model.valve_type == VALVE_PRESSURE && model.pilot_model == PILOT_FULL
+    }
+}
+
+impl RotaryAssembly<{ PressureRotaryReduced::N }> for PressureRotaryReduced {
+    type Valve = PvParams;
+    fn params_of(model: &RotaryModel) -> PressureJointParams {
+        pressure_params(model)
+    }
+    fn built_by(model: &RotaryModel) -> bool {
+        model.valve_type == VALVE_PRESSURE && model.pilot_model == PILOT_REDUCED
+    }
+}
+
+fn pressure_params(model: &RotaryModel) -> PressureJointParams {
+    let p = &model.params;
+    RotaryParams {
+        valve: model.pvalve.clone(),
+        actuator: p.actuator.clone(),
+        fluid: p.fluid.clone(),
+        load: p.load.clone(),
+        friction: p.friction.clone(),
+        stop: p.stop.clone(),
     }
 }
 
@@ -160,6 +190,9 @@ impl<A: RotaryAssembly<N>, const N: usize> Running for Joint<A, N> {
     }
     fn check(&self, model: &RotaryModel) -> Result<(), String> {
         super::check_tolerance(self.rtol).map_err(|e| e.to_string())?;
+        if !A::built_by(model) {
+            return Err("the running joint is not the one valve_type and pvalve.pilot_model build".into());
+        }
         A::validate(&self.params, &self.inputs).map_err(|e| e.to_string())?;
         if self.params != A::params_of(model) || self.inputs != model.inputs || self.motion != model.motion() {
             return Err("the running joint's parameters, inputs or motion differ from the model's".into());
@@ -203,6 +236,7 @@ impl RunningJoint {
         match self {
             RunningJoint::Flow(j) => j,
             RunningJoint::Pressure(j) => j,
+            RunningJoint::ReducedPressure(j) => j,
         }
     }
 
@@ -210,13 +244,14 @@ impl RunningJoint {
         match self {
             RunningJoint::Flow(j) => j,
             RunningJoint::Pressure(j) => j,
+            RunningJoint::ReducedPressure(j) => j,
         }
     }
 
     pub fn valve_type(&self) -> i32 {
         match self {
             RunningJoint::Flow(_) => VALVE_FLOW,
-            RunningJoint::Pressure(_) => VALVE_PRESSURE,
+            RunningJoint::Pressure(_) | RunningJoint::ReducedPressure(_) => VALVE_PRESSURE,
         }
     }
 }
@@ -232,6 +267,7 @@ impl Default for RotaryModel {
             explicit_start_pressures: false,
             valve_type: VALVE_FLOW,
             coupling: COUPLING_TORQUE,
+            pilot_model: PILOT_REDUCED,
         };
         // the rows' start values are the defaults: one source
         for v in RotaryModel::variables() {
@@ -388,6 +424,9 @@ impl RotaryModel {
     pub fn build(&self, rtol: f64, t0: f64) -> Result<RunningJoint, ParamError> {
         self.validate()?;
         let mut joint = match self.valve_type {
+            VALVE_PRESSURE if self.pilot_model == PILOT_REDUCED => {
+                RunningJoint::ReducedPressure(Joint::new(PressureRotaryReduced::params_of(self), self.inputs, &self.initial(), rtol, t0)?)
+            }
             VALVE_PRESSURE => RunningJoint::Pressure(Joint::new(PressureRotary::params_of(self), self.inputs, &self.initial(), rtol, t0)?),
             _ => RunningJoint::Flow(Joint::new(FlowRotary::params_of(self), self.inputs, &self.initial(), rtol, t0)?),
         };
@@ -432,6 +471,7 @@ const PVALVE_VR_BASE: u32 = 300;
 /// Integers and Booleans have their own value-reference spaces.
 pub const COUPLING_VR: u32 = 0;
 pub const VALVE_TYPE_VR: u32 = 1;
+pub const PILOT_MODEL_VR: u32 = 2;
 pub const EXPLICIT_START_PRESSURES_VR: u32 = 0;
 
 type Getter = fn(&RotaryModel) -> f64;
@@ -474,11 +514,11 @@ fn value(
     }
 }
 
-/// An Integer switch: a fixed parameter, its first value the start.
-fn switch(name: &str, vr: u32, [first, last]: [i32; 2], get: fn(&RotaryModel) -> i32, set: fn(&mut RotaryModel, i32), description: &str) -> RotaryVariable {
+/// An Integer switch: a fixed parameter, its values `first..=last`, starting at `start`.
+fn switch(name: &str, vr: u32, [first, last]: [i32; 2], start: i32, get: fn(&RotaryModel) -> i32, set: fn(&mut RotaryModel, i32), description: &str) -> RotaryVariable {
     Variable {
         access: Access::Integer { get, set },
-        start: Some(first as f64),
+        start: Some(start as f64),
         min: Some(first as f64),
         max: Some(last as f64),
         description: description.to_string(),
@@ -508,7 +548,7 @@ const START_P_A: [&str; 4] = ["p_S", "p_T", "p_A_0", "explicit_start_pressures"]
 const START_P_B: [&str; 4] = ["p_S", "p_T", "p_B_0", "explicit_start_pressures"];
 const VALVE: [&str; 6] = ["x_v_0", "valve.Q_rated", "valve.dp_rated", "valve.x_leak", "valve.p_tr", "valve.x_d"];
 /// What the pressure servovalve's flows depend on at the start (pilot stage at its balance).
-const PRESSURE_VALVE: [&str; 3] = ["valve_type", "pvalve.c_fb", "pvalve.x_o"];
+const PRESSURE_VALVE: [&str; 4] = ["valve_type", "pvalve.pilot_model", "pvalve.c_fb", "pvalve.x_o"];
 const FRICTION: [&str; 6] = ["omega_0", "friction.b_v", "friction.b_c", "friction.b_s", "friction.omega_s", "friction.omega_reg"];
 
 /// Knowns each output depends on at initialisation (inputs, parameters, start values).
@@ -529,7 +569,7 @@ fn output_init_deps(name: &str) -> Vec<&'static str> {
         "Q_L" => vec!["p_A_0", "p_B_0", "explicit_start_pressures", "actuator.C_L"],
         // the spool starts centred; the pilot chambers at balances fed from the outlets
         "x_s" => vec![],
-        "dp_pilot" => vec!["p_S", "p_T", "p_A_0", "p_B_0", "explicit_start_pressures", "valve_type", "pvalve.c_fb"],
+        "dp_pilot" => vec!["p_S", "p_T", "p_A_0", "p_B_0", "explicit_start_pressures", "valve_type", "pvalve.pilot_model", "pvalve.c_fb"],
         _ => unreachable!("no such output {name}"),
     }
 }
@@ -584,12 +624,16 @@ impl RotaryModel {
             description: "false: both chambers start at the null-valve balance (p_S+p_T)/2; true: at p_A_0 and p_B_0".into(),
             ..real("explicit_start_pressures", EXPLICIT_START_PRESSURES_VR, Parameter, Variability::Fixed, |_| 0.0, |_, _| {})
         });
-        vars.push(switch("valve_type", VALVE_TYPE_VR, [VALVE_FLOW, VALVE_PRESSURE], |m| m.valve_type, |m, v| m.valve_type = v,
+        vars.push(switch("valve_type", VALVE_TYPE_VR, [VALVE_FLOW, VALVE_PRESSURE], VALVE_FLOW, |m| m.valve_type, |m, v| m.valve_type = v,
             "0 = four-way flow servovalve (spec v1; command u); \
              1 = CEA pressure-control servovalve (seed 000 4; command i in mA, parameters pvalve.*)"));
-        vars.push(switch("coupling", COUPLING_VR, [COUPLING_TORQUE, COUPLING_MOTION], |m| m.coupling, |m, v| m.coupling = v,
+        vars.push(switch("coupling", COUPLING_VR, [COUPLING_TORQUE, COUPLING_MOTION], COUPLING_TORQUE, |m| m.coupling, |m, v| m.coupling = v,
             "0 = torque coupling (the FMU integrates the joint mechanics; the arm supplies tau_ext); \
              1 = motion coupling (the arm integrates the mechanics and supplies theta_in, omega_in; the FMU returns tau_hyd)"));
+        vars.push(switch("pvalve.pilot_model", PILOT_MODEL_VR, [PILOT_FULL, PILOT_REDUCED], PILOT_REDUCED, |m| m.pilot_model, |m, v| m.pilot_model = v,
+            "Fidelity of the pressure servovalve's pilot stage: 0 = full (flapper, pilot chambers and spool dynamics, seed 000 eqs. 2-13); \
+             1 = reduced, the default (flapper, spool inertia and differential pilot pressure quasi-static: static figures unchanged, \
+             about twice as fast; see docs/pressure-valve.md); used only when valve_type = 1"));
         vars.extend([
             value(("x_v_0", INITIAL_VR_BASE, "1", 0.0, [-1.0, 1.0], 1.0, "Initial spool position"),
                 Parameter, |m| m.start.x_v_0, |m, v| m.start.x_v_0 = v),

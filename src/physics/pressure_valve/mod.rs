@@ -9,6 +9,7 @@
 //!   the spool's +x end, next to pilot chamber '', and port 2's next to chamber '.
 
 pub mod params;
+pub mod reduced;
 
 pub use params::{maestro_chamber_volume, PvParams, DEAD_VOLUME_FRACTIONS, LEAKY_C_FB};
 
@@ -63,6 +64,14 @@ pub struct PvFlows {
     pub f_tr: f64,
     /// Viscous friction on the spool [N].
     pub f_v: f64,
+    /// Partial derivatives of the net inflows Q' and Q'' of the pilot chambers (supply
+    /// orifice - nozzle - annulus + outlet leak) in the chamber's own pressure, in x_f and in
+    /// x_s [m3/(s.Pa), m2/s, m2/s].
+    pub dq_pilot: [f64; 2],
+    pub dq_pilot_xf: [f64; 2],
+    pub dq_pilot_xs: [f64; 2],
+    /// Partial derivatives of f_ss, Q_1S - Q_1R and Q_2S - Q_2R (rows) in x_s, P_1, P_2.
+    pub d_load: [[f64; 3]; 3],
 }
 
 impl PvFlows {
@@ -80,14 +89,24 @@ fn soft_open(x: f64, c: f64) -> (f64, f64) {
     (0.5 * (x + r), 0.5 * (1.0 + x / r))
 }
 
+/// [`soft_open`] at x and at -x, sharing the root.
+#[inline]
+fn soft_open_both(x: f64, c: f64) -> ((f64, f64), (f64, f64)) {
+    let r = (x * x + c * c).sqrt();
+    let ratio = x / r;
+    ((0.5 * (x + r), 0.5 * (1.0 + ratio)), (0.5 * (-x + r), 0.5 * (1.0 + -ratio)))
+}
+
 /// Combined leakage/orifice opening of eqs. 18-21 for an edge that opens with +x:
 /// x_o + x when opening, x_o^2 / (x_o - k x) when closing.
+/// x_o + x when opening, x_o^2 / (x_o - k x) when closing; and its derivative.
 #[inline]
-fn edge_open(x: f64, x_o: f64, k: f64) -> f64 {
+fn edge_open_d(x: f64, x_o: f64, k: f64) -> (f64, f64) {
     if x >= 0.0 {
-        x_o + x
+        (x_o + x, 1.0)
     } else {
-        x_o * x_o / (x_o - k * x)
+        let r = x_o / (x_o - k * x);
+        (x_o * x_o / (x_o - k * x), k * r * r)
     }
 }
 
@@ -98,68 +117,170 @@ fn sq(dp: f64, p_tr: f64) -> f64 {
 }
 
 pub fn flows(p: &PvParams, y: &State) -> PvFlows {
-    let (x_f, x_s, v_s) = (y[X_F], y[X_S], y[V_S]);
-    let (pr, pl, p1, p2) = (y[P_R], y[P_L], y[P_1], y[P_2]);
-    let k2 = (2.0 / p.rho).sqrt();
+    flows_with(p, &PvConsts::of(p), y)
+}
 
-    // flapper-nozzle amplifier (eq. 7): supply orifice, nozzle curtain, annular leak
-    let q_or = [
-        p.c_do * p.a_o() * k2 * sq(p.p_s - pr, p.p_tr),
-        p.c_do * p.a_o() * k2 * sq(p.p_s - pl, p.p_tr),
-    ];
+fn flows_with(p: &PvParams, c: &PvConsts, y: &State) -> PvFlows {
+    let mut fl = load_flows::<false>(p, c, y[X_S], y[V_S], y[P_1], y[P_2]);
+    pilot_flows::<false>(p, c, y[X_F], y[X_S], y[P_R], y[P_L], y[P_1], y[P_2], &mut fl);
+    fl
+}
+
+/// The coefficients of the equations that depend on the parameters alone: derived once per
+/// right-hand side (or Jacobian) call instead of once per evaluation.
+#[derive(Debug, Clone, Copy)]
+pub struct PvConsts {
+    /// sqrt(2/rho).
+    k2: f64,
+    /// Supply orifice C_do A_o sqrt(2/rho), nozzle curtain C_df pi D_n sqrt(2/rho).
+    k_or: f64,
+    k_noz: f64,
+    /// Annular leak pi D_b C_r^3 / (12 mu), to be divided by the annulus length.
+    g_sl: f64,
+    g_op: f64,
+    /// Metering edges C_d w sqrt(2/rho); steady and transient flow-force gains; viscous friction.
+    kq: f64,
+    kf: f64,
+    kt: f64,
+    c_visc: f64,
+    pub a1: f64,
+    pub a2: f64,
+    pub a_n: f64,
+    pub k_net: f64,
+    /// For the reduced pilot stage: 1/A_1, 1/(k_f - k_m), both pilot chambers' volume at
+    /// null 2 V_p0 and its reciprocal.
+    pub inv_a1: f64,
+    pub inv_k_net: f64,
+    pub v_pilot: f64,
+    pub inv_v_pilot: f64,
+}
+
+impl PvConsts {
+    pub fn of(p: &PvParams) -> Self {
+        let k2 = (2.0 / p.rho).sqrt();
+        PvConsts {
+            k2,
+            k_or: p.c_do * p.a_o() * k2,
+            k_noz: p.c_df * std::f64::consts::PI * p.d_n,
+            g_sl: std::f64::consts::PI * p.d_b * p.c_r.powi(3),
+            g_op: p.g_outlet_pilot(),
+            kq: p.c_d * p.w * k2,
+            kf: p.c_dj * p.c_v * p.w * p.alpha.cos(),
+            kt: p.l_p * p.c_dj * p.w * (2.0 * p.rho).sqrt(),
+            c_visc: p.mu * std::f64::consts::PI * p.d_s * p.l_s / p.c_r,
+            a1: p.a1(),
+            a2: p.a2(),
+            a_n: p.a_n(),
+            k_net: p.k_f_net(),
+            inv_a1: 1.0 / p.a1(),
+            inv_k_net: 1.0 / p.k_f_net(),
+            v_pilot: 2.0 * p.v_p0,
+            inv_v_pilot: 1.0 / (2.0 * p.v_p0),
+        }
+    }
+}
+
+/// The flows of the flapper-nozzle amplifier (eq. 7) into `fl`: supply orifices, nozzle
+/// curtains, annular leaks and the outlet-to-pilot leakage; with `DERIVATIVES` also
+/// `dq_pilot*` (else they are left alone).
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn pilot_flows<const DERIVATIVES: bool>(p: &PvParams, c: &PvConsts, x_f: f64, x_s: f64, pr: f64, pl: f64, p1: f64, p2: f64, fl: &mut PvFlows) {
+    let (or_r, or_l) = (orifice(p.p_s - pr, p.p_tr), orifice(p.p_s - pl, p.p_tr));
+    fl.q_or = [c.k_or * or_r.0, c.k_or * or_l.0];
     let gap_eps = 0.02 * p.x_fo;
-    let gap_r = soft_open(p.x_fo - x_f, gap_eps).0;
-    let gap_l = soft_open(p.x_fo + x_f, gap_eps).0;
-    let q_noz = [
-        p.c_df * std::f64::consts::PI * p.d_n * gap_r * k2 * sq(pr - p.p_t, p.p_tr),
-        p.c_df * std::f64::consts::PI * p.d_n * gap_l * k2 * sq(pl - p.p_t, p.p_tr),
+    let (gap_r, dgap_r) = soft_open(p.x_fo - x_f, gap_eps);
+    let (gap_l, dgap_l) = soft_open(p.x_fo + x_f, gap_eps);
+    let (noz_r, noz_l) = (orifice(pr - p.p_t, p.p_tr), orifice(pl - p.p_t, p.p_tr));
+    let (k_noz_r, k_noz_l) = (c.k_noz * gap_r * c.k2, c.k_noz * gap_l * c.k2);
+    fl.q_noz = [k_noz_r * noz_r.0, k_noz_l * noz_l.0];
+    // the annulus length is clamped at a tenth of its null length
+    let (len_min, len_r, len_l) = (0.1 * p.l_lo, p.l_lo - x_s, p.l_lo + x_s);
+    let g_annulus = |len: f64| c.g_sl / (12.0 * p.mu * len.max(len_min));
+    let (g_sl_r, g_sl_l) = (g_annulus(len_r), g_annulus(len_l));
+    fl.q_sl = [g_sl_r * (pr - p.p_t), g_sl_l * (pl - p.p_t)];
+    fl.q_op = [c.g_op * (p2 - pr), c.g_op * (p1 - pl)];
+    if !DERIVATIVES {
+        return;
+    }
+    fl.dq_pilot = [
+        -c.k_or * or_r.1 - k_noz_r * noz_r.1 - g_sl_r - c.g_op,
+        -c.k_or * or_l.1 - k_noz_l * noz_l.1 - g_sl_l - c.g_op,
     ];
-    let g_annulus = |len: f64| std::f64::consts::PI * p.d_b * p.c_r.powi(3) / (12.0 * p.mu * len.max(0.1 * p.l_lo));
-    let q_sl = [g_annulus(p.l_lo - x_s) * (pr - p.p_t), g_annulus(p.l_lo + x_s) * (pl - p.p_t)];
-    let g_op = p.g_outlet_pilot();
-    let q_op = [g_op * (p2 - pr), g_op * (p1 - pl)];
+    // x_f closes the nozzle of ' and opens that of ''
+    let k_flap = c.k_noz * c.k2;
+    fl.dq_pilot_xf = [k_flap * dgap_r * noz_r.0, -k_flap * dgap_l * noz_l.0];
+    let dg = |g: f64, len: f64| if len > len_min { g / len } else { 0.0 };
+    fl.dq_pilot_xs = [-dg(g_sl_r, len_r) * (pr - p.p_t), dg(g_sl_l, len_l) * (pl - p.p_t)];
+}
 
+/// The flows and forces of the spool's side (eqs. 12, 18-21, 24): metering edges,
+/// cross-vane leakage, outlet orifices and the forces on the spool, with `DERIVATIVES`
+/// also `d_load`; the pilot flows and the other derivatives are 0.
+#[inline]
+pub fn load_flows<const DERIVATIVES: bool>(p: &PvParams, c: &PvConsts, x_s: f64, v_s: f64, p1: f64, p2: f64) -> PvFlows {
+    let (k2, kq) = (c.k2, c.kq);
     // metering edges (eqs. 18-21), K = C_d w sqrt(2/rho)
-    let kq = p.c_d * p.w * k2;
-    let q_1s = kq * sq(p.p_s - p1, p.p_tr) * edge_open(x_s, p.x_o, p.k_edge);
-    let q_1r = kq * sq(p1 - p.p_t, p.p_tr) * edge_open(-x_s, p.x_o, p.k_edge);
-    let q_2s = kq * sq(p.p_s - p2, p.p_tr) * edge_open(-x_s, p.x_o, p.k_edge);
-    let q_2r = kq * sq(p2 - p.p_t, p.p_tr) * edge_open(x_s, p.x_o, p.k_edge);
+    let (o_1s, o_1r, o_2s, o_2r) = (orifice(p.p_s - p1, p.p_tr), orifice(p1 - p.p_t, p.p_tr), orifice(p.p_s - p2, p.p_tr), orifice(p2 - p.p_t, p.p_tr));
+    let (s_1s, s_1r, s_2s, s_2r) = (o_1s.0, o_1r.0, o_2s.0, o_2r.0);
+    let (e_pos, de_pos) = edge_open_d(x_s, p.x_o, p.k_edge);
+    let (e_neg, de_neg) = edge_open_d(-x_s, p.x_o, p.k_edge);
+    let q_1s = kq * s_1s * e_pos;
+    let q_1r = kq * s_1r * e_neg;
+    let q_2s = kq * s_2s * e_neg;
+    let q_2r = kq * s_2r * e_pos;
 
-    // cross-vane leakage (eq. 24) and outlet orifices
-    let q_f = p.c_df * p.a_f * k2 * sq(p1 - p2, p.p_tr);
-    let q_out = [p.c_d * p.a_out * k2 * sq(p1 - p.p_t, p.p_tr), p.c_d * p.a_out * k2 * sq(p2 - p.p_t, p.p_tr)];
+    // cross-vane leakage (eq. 24) and outlet orifices: absent in the joint
+    let q_f = if p.a_f == 0.0 { 0.0 } else { p.c_df * p.a_f * k2 * sq(p1 - p2, p.p_tr) };
+    let q_out = if p.a_out == 0.0 {
+        [0.0; 2]
+    } else {
+        [p.c_d * p.a_out * k2 * s_1r, p.c_d * p.a_out * k2 * s_2r]
+    };
 
     // flow forces (eq. 12), smooth per-edge form of the clearance correction
-    let (h_pos, dh_pos) = soft_open(x_s, p.c_r);
-    let (h_neg, dh_neg) = soft_open(-x_s, p.c_r);
-    let kf = p.c_dj * p.c_v * p.w * p.alpha.cos();
+    let ((h_pos, dh_pos), (h_neg, dh_neg)) = soft_open_both(x_s, p.c_r);
+    let kf = c.kf;
     let dp_1s = (p.p_s - p1).max(0.0);
     let dp_1r = (p1 - p.p_t).max(0.0);
     let dp_2s = (p.p_s - p2).max(0.0);
     let dp_2r = (p2 - p.p_t).max(0.0);
     let f_ss = kf * ((dp_1s + dp_2r) * h_pos - (dp_1r + dp_2s) * h_neg);
-    let kt = p.l_p * p.c_dj * p.w * (2.0 * p.rho).sqrt();
-    let s = |dp: f64| sq(dp, p.p_tr).max(0.0);
-    // port 1's edges damp, port 2's anti-damp (eq. 12's sign pattern)
-    let f_tr = kt * v_s * ((s(dp_1s) * dh_pos + s(dp_1r) * dh_neg) - (s(dp_2r) * dh_pos + s(dp_2s) * dh_neg));
-    let f_v = p.mu * std::f64::consts::PI * p.d_s * p.l_s / p.c_r * v_s;
+    let step = |dp: f64| if dp > 0.0 { 1.0 } else { 0.0 };
+    let d_load = if !DERIVATIVES {
+        [[0.0; 3]; 3]
+    } else {
+        [
+        [
+            kf * ((dp_1s + dp_2r) * dh_pos + (dp_1r + dp_2s) * dh_neg),
+            -kf * (step(dp_1s) * h_pos + step(dp_1r) * h_neg),
+            kf * (step(dp_2r) * h_pos + step(dp_2s) * h_neg),
+        ],
+        [kq * (s_1s * de_pos + s_1r * de_neg), -kq * (o_1s.1 * e_pos + o_1r.1 * e_neg), 0.0],
+        [-kq * (s_2s * de_neg + s_2r * de_pos), 0.0, -kq * (o_2s.1 * e_neg + o_2r.1 * e_pos)],
+        ]
+    };
+    let kt = c.kt;
+    // port 1's edges damp, port 2's anti-damp (eq. 12's sign pattern); sq(max(dp, 0)) = max(sq(dp), 0)
+    let s = |root: f64| root.max(0.0);
+    let f_tr = kt * v_s * ((s(s_1s) * dh_pos + s(s_1r) * dh_neg) - (s(s_2r) * dh_pos + s(s_2s) * dh_neg));
+    let f_v = c.c_visc * v_s;
 
-    PvFlows { q_or, q_noz, q_sl, q_op, q_1s, q_1r, q_2s, q_2r, q_f, q_out, f_ss, f_tr, f_v }
+    PvFlows { q_or: [0.0; 2], q_noz: [0.0; 2], q_sl: [0.0; 2], q_op: [0.0; 2], dq_pilot: [0.0; 2], dq_pilot_xf: [0.0; 2], dq_pilot_xs: [0.0; 2], d_load, q_1s, q_1r, q_2s, q_2r, q_f, q_out, f_ss, f_tr, f_v }
 }
 
 /// Derivatives of the valve's own states (flapper, pilot chambers, spool) and the net
 /// flows it delivers into ports 1 and 2 (metering edges, outlet-to-pilot leakage and the
 /// feedback pistons' displacement), for the port pressures in `y`. The load (dead volumes
 /// or an actuator) adds its own flows and compressibility.
-pub fn valve_rhs(p: &PvParams, inp: &PvInputs, y: &State) -> ([f64; 6], [f64; 2], PvFlows) {
-    let fl = flows(p, y);
-    let (a1, a2) = (p.a1(), p.a2());
+pub fn valve_rhs(p: &PvParams, c: &PvConsts, inp: &PvInputs, y: &State) -> ([f64; 6], [f64; 2], PvFlows) {
+    let fl = flows_with(p, c, y);
+    let (a1, a2) = (c.a1, c.a2);
     let (x_f, v_f, x_s, v_s) = (y[X_F], y[V_F], y[X_S], y[V_S]);
     let (pr, pl, p1, p2) = (y[P_R], y[P_L], y[P_1], y[P_2]);
 
     // armature-flapper (eq. 4): M_f x'' + B_f x' + (K_f - K_m) x = A_n (P'' - P') + K_g (i + i_0)
-    let a_f = (p.a_n() * (pl - pr) + p.k_g * (inp.current + p.i_0) - p.k_f_net() * x_f - p.b_f * v_f) / p.m_f;
+    let a_f = (c.a_n * (pl - pr) + p.k_g * (inp.current + p.i_0) - c.k_net * x_f - p.b_f * v_f) / p.m_f;
 
     // pilot chambers (eq. 6): V' = V0 + A1 x_s grows as the spool moves +x
     let v_r = (p.v_p0 + a1 * x_s).max(0.05 * p.v_p0);
@@ -178,7 +299,7 @@ pub fn valve_rhs(p: &PvParams, inp: &PvInputs, y: &State) -> ([f64; 6], [f64; 2]
 
 /// Right-hand side dy/dt of the valve on its blocked-port test load (dead volumes).
 pub fn rhs(p: &PvParams, inp: &PvInputs, y: &State) -> State {
-    let (valve, q_ports, fl) = valve_rhs(p, inp, y);
+    let (valve, q_ports, fl) = valve_rhs(p, &PvConsts::of(p), inp, y);
     // ports + dead volumes (eqs. 14-17 and 22-23 combined, one pressure per side)
     let (fluid, volume) = (p.pilot_fluid(), p.v_port + p.v_dead);
     let dp1 = continuity(&fluid, y[P_1], volume, q_ports[0] - fl.q_f - fl.q_out[0]).rate;
