@@ -115,8 +115,11 @@ Extensions (off by default): valve.u_0 null bias, valve.x_d spool overlap (openi
 <p>A torque motor moves the armature-flapper between two nozzles; the flapper-nozzle pilot sets the pressures P' and P''
 of two pilot chambers, which push the spool against its centring springs and the load-pressure feedback pistons
 (area A_2, acting on p_A - p_B): the spool settles where the pilot force balances the load pressure, so the current
-sets the chamber pressure difference (a torque source). Ten states: flapper x_f, v_f; pilot P', P''; spool x_s, v_s;
-chambers p_A, p_B; vane theta, omega.</p>
+sets the chamber pressure difference (a torque source). With <code>pvalve.pilot_model = 0</code> (full), ten states: flapper x_f, v_f;
+pilot P', P''; spool x_s, v_s; chambers p_A, p_B; vane theta, omega. With <code>pvalve.pilot_model = 1</code> (reduced, the default,
+about twice as fast) the flapper, the spool's inertia and the pilot pressure difference are quasi-static: the flapper follows its force
+balance, the spool's force balance (M_s = 0, no speed-dependent forces) gives P' - P'', and six states remain: the mean pilot
+pressure, x_s, p_A, p_B, theta, omega. The static figures are the same; trajectories differ by about 1 % of the pressure swing.</p>
 <pre>
 Amplifier:  i_c = clamp(i, -pvalve.i_rated, pvalve.i_rated)
 Flapper:    M_f x_f'' + B_f x_f' + (K_f - K_m) x_f = A_n (P'' - P') + pvalve.k_g (i_c + pvalve.i_0)
