@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{edd12fbd-5483-9d9d-fa7e-e3f31f5d9389}" description="Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load" author="WaterJoint" version="0.1.0" generationTool="WaterJoint" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{8862164c-203e-d064-4b43-cb056de4261d}" description="Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load" author="WaterJoint" version="0.1.0" generationTool="WaterJoint" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WaterJoint" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -285,10 +285,10 @@
       <Unknown index="12" dependencies="23 26"/>
       <Unknown index="13" dependencies="22 27 28 39"/>
       <Unknown index="14" dependencies="30 51 52 53 54 55"/>
-      <Unknown index="15" dependencies="3 4 22 23 25 26 27 31 32 35 36 38 61 62"/>
-      <Unknown index="16" dependencies="3 4 22 23 25 26 28 31 32 35 36 38 61 62"/>
+      <Unknown index="15" dependencies="3 4 5 22 23 25 26 27 28 31 32 35 36 38 59 60 61 62"/>
+      <Unknown index="16" dependencies="3 4 5 22 23 25 26 27 28 31 32 35 36 38 59 60 61 62"/>
       <Unknown index="17" dependencies="3 4 22 23 25 26 27 28 31 32 35 36 38 61 62"/>
-      <Unknown index="18" dependencies="3 4 22 23 25 26 27 28 31 32 35 36 38 61 62"/>
+      <Unknown index="18" dependencies="3 4 5 22 23 25 26 27 28 31 32 35 36 38 59 60 61 62"/>
       <Unknown index="19" dependencies="22 27 28 43"/>
       <Unknown index="20" dependencies=""/>
       <Unknown index="21" dependencies="3 4 22 23 25 27 28 61"/>

@@ -230,9 +230,13 @@ BASE_POINTS = {
     "defaults": {},
     "generic": {"explicit_start_pressures": True, "p_A_0": 211e5 - 0.5e5, "p_B_0": 1e5 + 0.5e5,
                 "x_v_0": 0.3, "omega_0": 2e-3, "theta_0": 0.4, "friction.b_s": 30.0},
-    # the pressure servovalve, with unequal start pressures so its pilot stage shows
+    # the pressure servovalve, with unequal start pressures so its pilot stage shows, and a
+    # current, which the reduced pilot stage's flapper (the default) follows at once
     "pressure": {"valve_type": 1, "explicit_start_pressures": True, "p_A_0": 150e5, "p_B_0": 60e5,
-                 "x_v_0": 0.3, "omega_0": 2e-3, "theta_0": 0.4, "friction.b_s": 30.0},
+                 "x_v_0": 0.3, "omega_0": 2e-3, "theta_0": 0.4, "friction.b_s": 30.0, "i": 2.0},
+    # its full pilot stage: each pilot chamber starts at its own flow balance
+    "pressure_full": {"valve_type": 1, "pvalve.pilot_model": 0, "explicit_start_pressures": True, "p_A_0": 150e5,
+                      "p_B_0": 60e5, "x_v_0": 0.3, "omega_0": 2e-3, "theta_0": 0.4, "friction.b_s": 30.0},
 }
 
 

@@ -549,6 +549,9 @@ const START_P_B: [&str; 4] = ["p_S", "p_T", "p_B_0", "explicit_start_pressures"]
 const VALVE: [&str; 6] = ["x_v_0", "valve.Q_rated", "valve.dp_rated", "valve.x_leak", "valve.p_tr", "valve.x_d"];
 /// What the pressure servovalve's flows depend on at the start (pilot stage at its balance).
 const PRESSURE_VALVE: [&str; 4] = ["valve_type", "pvalve.pilot_model", "pvalve.c_fb", "pvalve.x_o"];
+/// What the reduced pilot stage adds to the flows at the start: its flapper follows the
+/// current at once, and its spool's force balance feels both chamber pressures.
+const REDUCED_PILOT: [&str; 3] = ["i", "pvalve.i_0", "pvalve.k_g"];
 const FRICTION: [&str; 6] = ["omega_0", "friction.b_v", "friction.b_c", "friction.b_s", "friction.omega_s", "friction.omega_reg"];
 
 /// Knowns each output depends on at initialisation (inputs, parameters, start values).
@@ -563,9 +566,8 @@ fn output_init_deps(name: &str) -> Vec<&'static str> {
         // p_A - p_B is 0 at the balance and p_A_0 - p_B_0 otherwise: the supply never enters.
         "tau_hyd" => vec!["p_A_0", "p_B_0", "explicit_start_pressures", "actuator.D"],
         "tau_fric" => FRICTION.to_vec(),
-        "Q_A" => cat(&[&START_P_A, &VALVE, &PRESSURE_VALVE]),
-        "Q_B" => cat(&[&START_P_B, &VALVE, &PRESSURE_VALVE]),
-        "Q_S" | "Q_T" => cat(&[&START_P_A, &START_P_B, &VALVE, &PRESSURE_VALVE]),
+        "Q_A" | "Q_B" | "Q_T" => cat(&[&START_P_A, &START_P_B, &VALVE, &PRESSURE_VALVE, &REDUCED_PILOT]),
+        "Q_S" => cat(&[&START_P_A, &START_P_B, &VALVE, &PRESSURE_VALVE]),
         "Q_L" => vec!["p_A_0", "p_B_0", "explicit_start_pressures", "actuator.C_L"],
         // the spool starts centred; the pilot chambers at balances fed from the outlets
         "x_s" => vec![],
