@@ -42,7 +42,7 @@ fn joint_valve(p: &PressureJointParams, inp: &RotaryInputs) -> PvParams {
 
 /// What an evaluation needs, derived once per held interval: the joint's parameters and
 /// inputs, the valve as the joint runs it with its coefficients, the limited current and
-/// the valve's state scales (the finite-difference steps).
+/// the valve's state scales (the full model's finite-difference steps).
 pub struct JointValve<'a> {
     p: &'a PressureJointParams,
     inp: RotaryInputs,
