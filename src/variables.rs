@@ -224,11 +224,11 @@ impl<M: 'static, O> Variable<M, O> {
         }
     }
 
-    /// An Integer switch: a fixed parameter, its first value the start.
-    pub fn switch(name: &str, vr: u32, [first, last]: [i32; 2], get: fn(&M) -> i32, set: fn(&mut M, i32), description: &str) -> Self {
+    /// An Integer switch: a fixed parameter, its values `first..=last`, starting at `start`.
+    pub fn switch(name: &str, vr: u32, [first, last]: [i32; 2], start: i32, get: fn(&M) -> i32, set: fn(&mut M, i32), description: &str) -> Self {
         Variable {
             access: Access::Integer { get, set },
-            start: Some(first as f64),
+            start: Some(start as f64),
             min: Some(first as f64),
             max: Some(last as f64),
             description: description.to_string(),

@@ -278,13 +278,19 @@ impl Assembly<{ LinearAssembly::N }> for LinearAssembly {
         [1.0, params.valve.omega_n(), 1e5, 1e5, 1e5, 0.1, 0.1]
     }
 
-    fn rhs(p: &LinearParams, inp: &LinearInputs, y: &State) -> State {
+    // Nothing of the linear joint is worth deriving once per interval: its evaluations are cheap.
+    type Prepared<'a> = (&'a LinearParams, LinearInputs);
+    fn prepare<'a>(params: &'a LinearParams, inputs: &LinearInputs) -> Self::Prepared<'a> {
+        (params, *inputs)
+    }
+
+    fn rhs_prepared(&(p, ref inp): &Self::Prepared<'_>, y: &State) -> State {
         let ev = evaluate(p, inp, y);
         let [dx, dv] = p.valve.spool_rates(inp.u, y[Self::X_V], y[Self::V_V]);
         [dx, dv, ev.chamber_a.rate, ev.chamber_b.rate, ev.node.rate, y[Self::V], ev.acceleration]
     }
 
-    fn rhs_and_jacobian(p: &LinearParams, inp: &LinearInputs, y: &State) -> (State, [State; LinearAssembly::N]) {
+    fn rhs_and_jacobian_prepared(&(p, ref inp): &Self::Prepared<'_>, y: &State) -> (State, [State; LinearAssembly::N]) {
         use LinearAssembly as S;
         let ev = evaluate(p, inp, y);
         let [dx, dv] = p.valve.spool_rates(inp.u, y[S::X_V], y[S::V_V]);

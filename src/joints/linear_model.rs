@@ -350,7 +350,7 @@ impl LinearModel {
         }
         vars.push(Variable::flag(EXPLICIT, EXPLICIT_START_PRESSURES_VR, |m| m.explicit_start_pressures, |m, v| m.explicit_start_pressures = v,
             "false: p_Sv starts at p_S, p_B at (p_S+p_T)/2 and p_A where it holds the section at rest; true: at p_A_0, p_B_0, p_Sv_0"));
-        vars.push(Variable::switch("coupling", COUPLING_VR, [COUPLING_FORCE, COUPLING_MOTION], |m| m.coupling, |m, v| m.coupling = v,
+        vars.push(Variable::switch("coupling", COUPLING_VR, [COUPLING_FORCE, COUPLING_MOTION], COUPLING_FORCE, |m| m.coupling, |m, v| m.coupling = v,
             "0 = force coupling (the FMU integrates the section's motion; the arm supplies F_ext); \
              1 = motion coupling (the arm integrates the motion and supplies x_in, v_in; the FMU returns F_hyd)"));
         vars.extend([

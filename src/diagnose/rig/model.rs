@@ -103,7 +103,12 @@ impl Assembly<{ FlowRotary::N }> for Closed {
     fn scales(p: &ClosedParams, inputs: &ClosedInputs) -> State {
         FlowRotary::scales(&p.joint, &inputs.joint)
     }
-    fn rhs(p: &ClosedParams, inputs: &ClosedInputs, y: &State) -> State {
+    type Prepared<'a> = (&'a ClosedParams, ClosedInputs);
+    fn prepare<'a>(params: &'a ClosedParams, inputs: &ClosedInputs) -> Self::Prepared<'a> {
+        (params, *inputs)
+    }
+
+    fn rhs_prepared(&(p, ref inputs): &Self::Prepared<'_>, y: &State) -> State {
         let mut f = FlowRotary::rhs(&p.joint, &inputs.joint, y);
         if p.term.is_some() {
             f.iter_mut().zip(added_rates(p, &inputs.held, y)).for_each(|(a, b)| *a += b);
@@ -112,7 +117,7 @@ impl Assembly<{ FlowRotary::N }> for Closed {
     }
     /// The term's derivative by central differences: its features are products of smooth
     /// functions, cheap beside the assembly's own evaluation.
-    fn rhs_and_jacobian(p: &ClosedParams, inputs: &ClosedInputs, y: &State) -> (State, [State; FlowRotary::N]) {
+    fn rhs_and_jacobian_prepared(&(p, ref inputs): &Self::Prepared<'_>, y: &State) -> (State, [State; FlowRotary::N]) {
         let (mut f, mut jac) = FlowRotary::rhs_and_jacobian(&p.joint, &inputs.joint, y);
         if p.term.is_some() {
             f.iter_mut().zip(added_rates(p, &inputs.held, y)).for_each(|(a, b)| *a += b);
