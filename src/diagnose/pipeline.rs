@@ -122,7 +122,7 @@ impl Tested {
 }
 
 /// Chi-square per value of each of `signals` interleaved signals in `blocks`.
-fn chi2_per_signal(blocks: &[Vec<f64>], signals: usize) -> Vec<f64> {
+pub fn chi2_per_signal(blocks: &[Vec<f64>], signals: usize) -> Vec<f64> {
     let (mut sum, mut count) = (vec![0.0; signals], vec![0usize; signals]);
     for r in blocks {
         for (k, v) in r.iter().enumerate() {

@@ -11,7 +11,7 @@ use super::model;
 use super::shooting::Shooting;
 use super::Rig;
 use crate::diagnose::evidence::{interval, Whiteness};
-use crate::diagnose::pipeline::{self, Bench, Fitted, Part};
+use crate::diagnose::pipeline::{self, chi2_per_signal, Bench, Fitted, Part};
 use crate::diagnose::recording_reader::RigRecording;
 use crate::joints::flow_rotary::FlowRotary;
 use crate::joints::Assembly;
@@ -363,18 +363,6 @@ fn propose(equation: Equation, states: &[[f64; FlowRotary::N]], held: &[Held], e
     })
 }
 
-/// Per signal of `blocks` (interleaved), chi-square per value.
-fn per_signal(blocks: &[Vec<f64>], signals: usize) -> Vec<f64> {
-    let (mut sum, mut count) = (vec![0.0; signals], vec![0usize; signals]);
-    for r in blocks {
-        for (k, v) in r.iter().enumerate() {
-            sum[k % signals] += v * v;
-            count[k % signals] += 1;
-        }
-    }
-    sum.iter().zip(&count).map(|(s, &c)| s / c.max(1) as f64).collect()
-}
-
 /// A closure term fitted on the training part.
 struct Trained {
     term: Term,
@@ -529,7 +517,7 @@ pub fn close(rig: &Rig, final_model: &Fitted<Effect>) -> Option<Closure> {
         heldout_nrmse_before: before.nrmse.clone(),
         heldout_nrmse_after: rig.nrmse(&heldout.residuals),
         heldout_chi2_before: names().zip(before.per_signal.iter().map(|c| c[1])).collect(),
-        heldout_chi2_after: names().zip(per_signal(&heldout.residuals, ns)).collect(),
+        heldout_chi2_after: names().zip(chi2_per_signal(&heldout.residuals, ns)).collect(),
         terms,
         predictions,
     })
