@@ -72,11 +72,11 @@ def test_generated_recordings_meet_the_acceptance(tmp_path):
     assert result.returncode == 0, result.stdout + result.stderr
 
 
-# Families of `evaluate_diagnosis.py --family` whose acceptance fails CI. The diagnosis that must
-# pass them is being rebuilt (issue "Diagnosis for real rigs"): until a family is listed here its
-# figures are printed and a failure is only a warning. Flip a family on by adding its name
-# ("single", "pair", "outside", "setup", "none", or "coverage" for the parameter intervals).
-FAMILIES_GATED = set()
+# Families of `evaluate_diagnosis.py --family` whose acceptance fails CI in the quick form. The
+# families whose target is 100 % are gated; the ratio targets (pairs >= 90 %, closure >= 75 %,
+# intervals >= 90 %) cannot be judged on the quick form's 3-5 cases, so they are printed and a
+# failure is a warning: the full evaluation (`--family all`) judges them.
+FAMILIES_GATED = {"single", "setup", "none"}
 
 
 def test_recording_families_are_reported(tmp_path):

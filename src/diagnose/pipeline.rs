@@ -489,12 +489,13 @@ pub fn run<B: Bench>(bench: &B) -> Result<Outcome<B::Effect>, String> {
         let mut accepted: Vec<(Fitted<B::Effect>, Judged)> = vec![];
         // Two effects may each worsen the held-out fit alone and remove the mismatch together
         // (a gravity load and a valve offset): when no extension is promising, the two that
-        // fit the training part best are each extended once more and judged as a pair.
+        // fit the training part best are each extended once more and judged as a pair (from the
+        // baseline only: later steps already hold an effect that helped).
         let mut by_train: Vec<&Fitted<B::Effect>> = tried.iter().collect();
         by_train.sort_by(|a, b| a.tested.train.chi2.total_cmp(&b.tested.train.chi2));
         let seeds: Vec<Fitted<B::Effect>> = by_train.into_iter().take(2).filter(|f| f.tested.train.chi2 < current.tested.train.chi2).cloned().collect();
         let mut pairs: Vec<Fitted<B::Effect>> = vec![];
-        if current.effects.len() + 2 <= MAX_EFFECTS && !tried.iter().any(|f| judge(bench, f, &current, misfit).promising) {
+        if current.effects.is_empty() && !tried.iter().any(|f| judge(bench, f, &current, misfit).promising) {
             for seed in &seeds {
                 let extensions: Vec<Vec<B::Effect>> =
                     pool.iter().filter(|e| !seed.effects.contains(e)).map(|&e| [seed.effects.clone(), vec![e]].concat()).filter(|x| !pairs.iter().any(|p| p.effects.len() == x.len() && x.iter().all(|e| p.effects.contains(e)))).collect();
