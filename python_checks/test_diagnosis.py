@@ -16,6 +16,13 @@ TRUTH2 = json.loads((PRACTICE2 / "truth.json").read_text())
 ADDED_KEYS = {"warnings", "effects", "remaining", "closure", "alternatives", "remaining_windows"}
 
 
+def diagnosed(recording, preset, tmp_path):
+    """The JSON result of `waterjoint diagnose` on `recording` against `preset`."""
+    out = tmp_path / "d.json"
+    subprocess.run([BINARY, "diagnose", recording, "--preset", preset, "--json", out], check=True, capture_output=True)
+    return json.loads(out.read_text())
+
+
 def same_verdict(a, b):
     """Verdicts compared as sets of effect ids ("a+b" is "b+a")."""
     return set(a.split("+")) == set(b.split("+"))
@@ -24,10 +31,7 @@ def same_verdict(a, b):
 @pytest.mark.parametrize("case", sorted(TRUTH))
 def test_practice_recording_gets_the_right_verdict(case, tmp_path):
     truth = TRUTH[case]
-    out = tmp_path / "d.json"
-    subprocess.run([BINARY, "diagnose", PRACTICE / f"{case}.csv", "--preset", truth["preset"], "--json", out],
-                   check=True, capture_output=True)
-    d = json.loads(out.read_text())
+    d = diagnosed(PRACTICE / f"{case}.csv", truth["preset"], tmp_path)
     assert d["verdict"] == truth["effect"], d["findings"][:2]
     # the first version's keys stay; later keys come only from the documented additions
     assert {"verdict", "findings", "mismatch_windows", "noise"} <= set(d), set(d)
@@ -47,10 +51,7 @@ def test_practice_recording_gets_the_right_verdict(case, tmp_path):
 def test_practice2_recording_gets_the_right_verdict(case, tmp_path):
     """Two effects at once, physics outside the library, a set-up error."""
     truth = TRUTH2[case]
-    out = tmp_path / "d.json"
-    subprocess.run([BINARY, "diagnose", PRACTICE2 / f"{case}.csv", "--preset", truth["preset"], "--json", out],
-                   check=True, capture_output=True)
-    d = json.loads(out.read_text())
+    d = diagnosed(PRACTICE2 / f"{case}.csv", truth["preset"], tmp_path)
     assert same_verdict(d["verdict"], truth["effect"]), (d["verdict"], d["effects"], d["remaining"], d["warnings"])
     if truth["effect"] != "unexplained":
         assert set(d["effects"]) == set(truth["effect"].split("+"))

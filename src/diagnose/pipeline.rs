@@ -410,6 +410,11 @@ fn judge<B: Bench>(bench: &B, bigger: &Fitted<B::Effect>, smaller: &Fitted<B::Ef
     Judged { accepted: promising && worse.is_empty(), promising, evidence, worse }
 }
 
+/// The two lists hold the same effects, in any order.
+fn same_set<E: PartialEq>(a: &[E], b: &[E]) -> bool {
+    a.len() == b.len() && a.iter().all(|e| b.contains(e))
+}
+
 /// The misfit factor over a set of models: the best fitted chi-square per value among them.
 fn misfit_of<'m, E: 'm>(models: impl Iterator<Item = &'m Fitted<E>>) -> f64 {
     models.map(|m| m.tested.train.chi2 / m.tested.train.n_residuals() as f64).fold(f64::INFINITY, f64::min)
@@ -486,25 +491,36 @@ pub fn run<B: Bench>(bench: &B) -> Result<Outcome<B::Effect>, String> {
             history.extend(tried.iter().cloned());
         }
         let misfit = B::RULE.misfit(misfit_of(tried.iter().chain(std::iter::once(&current))));
-        let mut accepted: Vec<(Fitted<B::Effect>, Judged)> = vec![];
+        let mut judged: Vec<(Fitted<B::Effect>, Judged)> = tried.drain(..).map(|f| {
+            let j = judge(bench, &f, &current, misfit);
+            (f, j)
+        }).collect();
         // Two effects may each worsen the held-out fit alone and remove the mismatch together
         // (a gravity load and a valve offset): when no extension is promising, the two that
         // fit the training part best are each extended once more and judged as a pair (from the
         // baseline only: later steps already hold an effect that helped).
-        let mut by_train: Vec<&Fitted<B::Effect>> = tried.iter().collect();
-        by_train.sort_by(|a, b| a.tested.train.chi2.total_cmp(&b.tested.train.chi2));
-        let seeds: Vec<Fitted<B::Effect>> = by_train.into_iter().take(2).filter(|f| f.tested.train.chi2 < current.tested.train.chi2).cloned().collect();
-        let mut pairs: Vec<Fitted<B::Effect>> = vec![];
-        if current.effects.is_empty() && !tried.iter().any(|f| judge(bench, f, &current, misfit).promising) {
+        if current.effects.is_empty() && !judged.iter().any(|(_, j)| j.promising) {
+            let mut by_train: Vec<&Fitted<B::Effect>> = judged.iter().map(|(f, _)| f).collect();
+            by_train.sort_by(|a, b| a.tested.train.chi2.total_cmp(&b.tested.train.chi2));
+            let seeds: Vec<Fitted<B::Effect>> = by_train.into_iter().take(2).filter(|f| f.tested.train.chi2 < current.tested.train.chi2).cloned().collect();
+            let mut pairs: Vec<Fitted<B::Effect>> = vec![];
             for seed in &seeds {
-                let extensions: Vec<Vec<B::Effect>> =
-                    pool.iter().filter(|e| !seed.effects.contains(e)).map(|&e| [seed.effects.clone(), vec![e]].concat()).filter(|x| !pairs.iter().any(|p| p.effects.len() == x.len() && x.iter().all(|e| p.effects.contains(e)))).collect();
+                let extensions: Vec<Vec<B::Effect>> = pool
+                    .iter()
+                    .filter(|e| !seed.effects.contains(e))
+                    .map(|&e| [seed.effects.clone(), vec![e]].concat())
+                    .filter(|x| !pairs.iter().any(|p| same_set(&p.effects, x)))
+                    .collect();
                 pairs.extend(fit_all(bench, &extensions, Some(seed), &seed.tested.train.locals, 1)?);
             }
             history.extend(pairs.iter().cloned());
+            judged.extend(pairs.into_iter().map(|f| {
+                let j = judge(bench, &f, &current, misfit);
+                (f, j)
+            }));
         }
-        for f in tried.drain(..).chain(pairs) {
-            let judged = judge(bench, &f, &current, misfit);
+        let mut accepted: Vec<(Fitted<B::Effect>, Judged)> = vec![];
+        for (f, judged) in judged {
             steps.push(Step {
                 model: f.ids(),
                 heldout_chi2_per_value: f.tested.chi2().per_value()[1],
@@ -542,7 +558,6 @@ pub fn run<B: Bench>(bench: &B) -> Result<Outcome<B::Effect>, String> {
             break;
         }
         let reduced: Vec<Vec<B::Effect>> = (0..current.effects.len()).map(|i| current.effects.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &e)| e).collect()).collect();
-        let same_set = |a: &[B::Effect], b: &[B::Effect]| a.len() == b.len() && a.iter().all(|e| b.contains(e));
         let known: Vec<Option<Fitted<B::Effect>>> =
             reduced.iter().map(|r| history.iter().find(|h| (h.converged || h.effects.is_empty()) && same_set(&h.effects, r)).cloned()).collect();
         let missing: Vec<Vec<B::Effect>> = reduced.iter().zip(&known).filter(|(_, k)| k.is_none()).map(|(r, _)| r.clone()).collect();
