@@ -365,15 +365,15 @@ def family_table(results, summary):
     return "\n".join(lines)
 
 
-def families_main(chosen, seed, quick, out, summary_file):
+def families_main(chosen, seed, quick, out, summary_file, jobs):
     cases = [c for f in chosen for c in family_cases(f, seed, quick)]
     results = []
-    with tempfile.TemporaryDirectory() as tmp, ThreadPoolExecutor(max_workers=2) as pool:
+    with tempfile.TemporaryDirectory() as tmp, ThreadPoolExecutor(max_workers=jobs) as pool:
         for case, truth, d, floor, seconds in pool.map(lambda c: run_family_case(c, pathlib.Path(tmp)), cases):
             results.append((case, truth, d, judge(case, truth, d, floor), seconds))
     summary = family_summary(results)
     slowest = max((r[4] for r in results), default=0.0)
-    text = family_table(results, summary) + f"\n\n- slowest diagnosis: {slowest:.1f} s (two cases at a time on this machine)"
+    text = family_table(results, summary) + f"\n\n- slowest diagnosis: {slowest:.1f} s ({jobs} case{'s' if jobs > 1 else ''} at a time on this machine)"
     print(text)
     if out:
         out.parent.mkdir(parents=True, exist_ok=True)
@@ -391,11 +391,12 @@ def main():
     parser.add_argument("--out", type=pathlib.Path)
     parser.add_argument("--family", choices=list(FAMILIES) + ["all"])
     parser.add_argument("--quick", action="store_true", help="a few cases per family (with --family)")
+    parser.add_argument("--jobs", type=int, default=2, help="diagnoses run at once (with --family; 1 for the time of a single run)")
     parser.add_argument("--summary", type=pathlib.Path, help="figures and pass of each family as JSON (with --family)")
     args = parser.parse_args()
     if args.family:
         chosen = list(FAMILIES) if args.family == "all" else [args.family]
-        return families_main(chosen, args.seed, args.quick, args.out, args.summary)
+        return families_main(chosen, args.seed, args.quick, args.out, args.summary, args.jobs)
     rows, summary = evaluate(args.count, args.seed)
     text = table(rows, summary)
     print(text)

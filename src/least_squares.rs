@@ -34,6 +34,21 @@ pub enum Stop {
     Absolute(f64),
     /// Chi-square fell by more than this fraction.
     Relative(f64),
+    /// Chi-square fell by more than `absolute` and by more than `of_excess` of its excess over
+    /// the noise (chi2 - n, residuals in units of their noise). A model that misses by far
+    /// more than the noise creeps for many iterations at a cost no comparison needs: its
+    /// chi-square is then known well enough.
+    Excess { absolute: f64, of_excess: f64 },
+}
+
+impl Stop {
+    /// The rule without its allowance for a misfit model.
+    pub fn strict(self) -> Stop {
+        match self {
+            Stop::Excess { absolute, .. } => Stop::Absolute(absolute),
+            other => other,
+        }
+    }
 }
 
 /// The damping schedule and the stopping rule of a fit.
@@ -188,6 +203,7 @@ pub fn minimise(
     let ng = if free_globals { g.len() } else { 0 };
     let mut info = Information { matrix: DMatrix::zeros(ng, ng), scores: vec![] };
     let unknowns = ng + l.iter().map(Vec::len).sum::<usize>();
+    let n_residuals = r.iter().map(Vec::len).sum::<usize>() as f64;
     let mut lambda = options.lambda;
     let mut iterations = 0;
     while unknowns > 0 && iterations < options.max_iterations {
@@ -213,6 +229,7 @@ pub fn minimise(
                 improved = match options.stop {
                     Stop::Absolute(tol) => chi2 - chi2_new > tol,
                     Stop::Relative(tol) => (chi2 - chi2_new) / chi2.max(1e-300) > tol,
+                    Stop::Excess { absolute, of_excess } => chi2 - chi2_new > absolute.max(of_excess * (chi2_new - n_residuals)),
                 };
                 (g, l, r, chi2) = (g_new, l_new, r_new, chi2_new);
                 lambda = (lambda * options.lambda_down).max(options.lambda_min);
@@ -292,6 +309,41 @@ mod tests {
     fn frozen_globals_do_not_move() {
         let s = minimise(&Rosenbrock { bounds: None }, vec![0.0, 0.0], vec![vec![]], false, &OPTIONS).unwrap();
         assert_eq!((s.globals, s.iterations), (vec![0.0, 0.0], 0));
+    }
+
+    /// Rosenbrock beside a residual no parameter reaches: a model missing by far more than the noise.
+    struct Misfit;
+
+    impl LeastSquares for Misfit {
+        fn residuals(&self, g: &[f64], l: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, String> {
+            let mut r = Rosenbrock { bounds: None }.residuals(g, l)?;
+            r[0].push(100.0);
+            Ok(r)
+        }
+        fn linearise(&self, g: &[f64], l: &[Vec<f64>], r: &[Vec<f64>], free: bool) -> Result<Vec<Block>, String> {
+            let mut b = Rosenbrock { bounds: None }.linearise(g, l, &[r[0][..2].to_vec()], free)?.remove(0);
+            b.r.push(100.0);
+            b.jl = DMatrix::zeros(3, 0);
+            b.jg = b.jg.insert_row(2, 0.0);
+            Ok(vec![b])
+        }
+    }
+
+    #[test]
+    fn a_misfit_model_stops_once_its_gains_are_small_against_its_excess() {
+        let absolute = Options { stop: Stop::Absolute(1e-12), ..OPTIONS };
+        let excess = Options { stop: Stop::Excess { absolute: 1e-12, of_excess: 1e-5 }, ..OPTIONS };
+        let full = minimise(&Misfit, vec![-1.2, 1.0], vec![vec![]], true, &absolute).unwrap();
+        let early = minimise(&Misfit, vec![-1.2, 1.0], vec![vec![]], true, &excess).unwrap();
+        assert!((full.chi2 - 1e4).abs() < 1e-9, "{}", full.chi2);
+        assert!(early.iterations < full.iterations, "{} vs {} iterations", early.iterations, full.iterations);
+        // Stopped where a step gains less than 1e-5 of the excess (1e4), in the creeping valley:
+        // its chi-square is still known to 1e-3 of the excess, far better than a comparison needs.
+        assert!(early.chi2 - full.chi2 < 1e-3 * 1e4, "{} vs {}", early.chi2, full.chi2);
+        // Without a floor the same rule is the absolute one.
+        let plain = Options { stop: Stop::Excess { absolute: 1e-12, of_excess: 0.0 }, ..OPTIONS };
+        let a = minimise(&Misfit, vec![-1.2, 1.0], vec![vec![]], true, &plain).unwrap();
+        assert_eq!((a.iterations, a.globals), (full.iterations, full.globals));
     }
 
     /// A linear arrow problem: block w's residuals depend on 2 globals and 2 locals of its own.

@@ -6,15 +6,10 @@ use waterjoint::joints::linear::{LinearAssembly as L, LinearInitial, LinearInput
 use waterjoint::joints::{Assembly, Joint, Motion};
 use waterjoint::physics::Parameters;
 
-const N: usize = L::N;
+mod common;
+use common::{central_jacobian, Lcg};
 
-struct Lcg(u64);
-impl Lcg {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
+const N: usize = L::N;
 
 fn preset(name: &str) -> (LinearParams, LinearInputs) {
     let (p, s) = L::preset(name).unwrap();
@@ -23,21 +18,6 @@ fn preset(name: &str) -> (LinearParams, LinearInputs) {
 
 fn is_pressure(j: usize) -> bool {
     j == L::P_A || j == L::P_B || j == L::P_SV
-}
-
-fn fd_jacobian(p: &LinearParams, inp: &LinearInputs, y: &[f64; N]) -> [[f64; N]; N] {
-    let mut jac = [[0.0; N]; N];
-    for j in 0..N {
-        let h = 1e-6 * y[j].abs().max(if is_pressure(j) { 1e3 } else { 1e-3 });
-        let (mut yp, mut ym) = (*y, *y);
-        yp[j] += h;
-        ym[j] -= h;
-        let (fp, fm) = (L::rhs(p, inp, &yp), L::rhs(p, inp, &ym));
-        for i in 0..N {
-            jac[i][j] = (fp[i] - fm[i]) / (2.0 * h);
-        }
-    }
-    jac
 }
 
 #[test]
@@ -92,7 +72,7 @@ fn analytic_jacobian_matches_finite_differences() {
             continue;
         }
         let analytic = L::rhs_and_jacobian(&p, &inp, &y).1;
-        let numeric = fd_jacobian(&p, &inp, &y);
+        let numeric = central_jacobian(|y| L::rhs(&p, &inp, y), &y, is_pressure);
         for i in 0..N {
             let row_scale: f64 = (0..N).map(|j| (analytic[i][j] * y[j].abs().max(1e-3)).abs()).fold(1e-12, f64::max);
             for j in 0..N {

@@ -6,38 +6,17 @@ use waterjoint::joints::flow_rotary::{FlowJoint as Joint, FlowJointParams as Par
 use waterjoint::joints::rotary::{RotaryInitial as InitialState, RotaryInputs as Inputs, Supply};
 use waterjoint::joints::Assembly;
 use waterjoint::physics::{ParamError, Parameters};
+
+mod common;
+use common::{central_jacobian, Lcg};
+
 const N_STATES: usize = FlowRotary::N;
 const P_A: usize = FlowRotary::P_A;
 const P_B: usize = FlowRotary::P_B;
 const THETA: usize = FlowRotary::THETA;
 
-/// Small deterministic generator, so failures reproduce.
-struct Lcg(u64);
-impl Lcg {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
-
 fn maestro() -> (Params, Supply) {
     FlowRotary::preset("maestro_water").unwrap()
-}
-
-/// Central finite-difference Jacobian.
-fn fd_jacobian(p: &Params, inp: &Inputs, y: &[f64; N_STATES]) -> [[f64; N_STATES]; N_STATES] {
-    let mut jac = [[0.0; N_STATES]; N_STATES];
-    for j in 0..N_STATES {
-        let h = 1e-6 * y[j].abs().max(if j == P_A || j == P_B { 1e3 } else { 1e-3 });
-        let (mut yp, mut ym) = (*y, *y);
-        yp[j] += h;
-        ym[j] -= h;
-        let (fp, fm) = (FlowRotary::rhs(p, inp, &yp), FlowRotary::rhs(p, inp, &ym));
-        for i in 0..N_STATES {
-            jac[i][j] = (fp[i] - fm[i]) / (2.0 * h);
-        }
-    }
-    jac
 }
 
 #[test]
@@ -70,7 +49,7 @@ fn analytic_jacobian_matches_finite_differences() {
             rng.uniform(-0.02, 0.02) * if case % 3 == 0 { 100.0 } else { 1.0 },
         ];
         let analytic = FlowRotary::rhs_and_jacobian(&p, &inp, &y).1;
-        let numeric = fd_jacobian(&p, &inp, &y);
+        let numeric = central_jacobian(|y| FlowRotary::rhs(&p, &inp, y), &y, |j| j == P_A || j == P_B);
         for i in 0..N_STATES {
             // Scale of row i: the largest entry magnitude of the analytic row times the state scale.
             let row_scale: f64 = (0..N_STATES).map(|j| (analytic[i][j] * y[j].abs().max(1e-3)).abs()).fold(1e-12, f64::max);

@@ -62,6 +62,8 @@ pub struct Plan {
     /// Candidates start from the baseline's locals (the rig's window states: fewer
     /// iterations); otherwise the baseline is fitted alongside them.
     pub candidates_from_baseline: bool,
+    /// Most effects the search puts into one model (0: only the table of candidates).
+    pub max_effects: usize,
 }
 
 /// A test bench with its recording: what the pipeline diagnoses.
@@ -116,6 +118,11 @@ pub struct Tested {
 }
 
 impl Tested {
+    /// The `n` nuisance values fitted together with the effects: the first globals.
+    pub fn nuisance(&self, n: usize) -> &[f64] {
+        &self.train.globals[..n]
+    }
+
     pub fn chi2(&self) -> Chi2 {
         Chi2 { train: self.train.chi2, n_train: self.train.n_residuals(), heldout: self.heldout.chi2, n_heldout: self.heldout.n_residuals() }
     }
@@ -166,11 +173,6 @@ impl<E: Effect> Fitted<E> {
         None
     }
 
-    /// The nuisance values fitted together with the effects.
-    pub fn nuisance(&self, n: usize) -> &[f64] {
-        &self.tested.train.globals[..n]
-    }
-
     /// Each effect's estimate and interval: the wider of the model-based variance inflated by
     /// the residuals' whiteness and the cluster-robust variance.
     pub fn estimates<B: Bench<Effect = E>>(&self, bench: &B) -> Vec<Estimate<E>> {
@@ -212,13 +214,6 @@ pub struct Candidate<E> {
     pub worse: Vec<String>,
     /// Significant by the rule, its interval leaves out "no effect", and no signal worse.
     pub significant: bool,
-}
-
-impl<E> Candidate<E> {
-    /// The nuisance values fitted together with the effect.
-    pub fn nuisance(&self, n: usize) -> &[f64] {
-        &self.tested.train.globals[..n]
-    }
 }
 
 /// A measured signal next to the baseline's and the final model's predictions.
@@ -300,7 +295,7 @@ pub const TRAIN_FRACTION: f64 = 2.0 / 3.0;
 /// The verdict when a mismatch remains that no candidate removes.
 pub const UNEXPLAINED: &str = "unexplained";
 
-/// Most effects the search puts into one model.
+/// Most effects the search puts into one model, unless a bench's plan says fewer.
 pub const MAX_EFFECTS: usize = 3;
 
 /// A signal's held-out chi-square per value counts as worse when it grows by more than 5 %
@@ -404,7 +399,7 @@ fn judge<B: Bench>(bench: &B, bigger: &Fitted<B::Effect>, smaller: &Fitted<B::Ef
     // effect counts when it is significant on the fitted part and explains the recording with
     // every nuisance inside its range (and, as always, no held-out signal is worse).
     let n = bench.nuisance_names().len();
-    let frees_nuisance = bench.nuisance_at_bound(smaller.nuisance(n)) && !bench.nuisance_at_bound(bigger.nuisance(n)) && explains::<B>(&bigger.tested);
+    let frees_nuisance = bench.nuisance_at_bound(smaller.tested.nuisance(n)) && !bench.nuisance_at_bound(bigger.tested.nuisance(n)) && explains::<B>(&bigger.tested);
     let significant = evidence.significant || (frees_nuisance && evidence.delta_bic < B::RULE.max_delta_bic);
     let promising = significant && excludes;
     Judged { accepted: promising && worse.is_empty(), promising, evidence, worse }
@@ -477,8 +472,8 @@ pub fn run<B: Bench>(bench: &B) -> Result<Outcome<B::Effect>, String> {
     // Every model fitted so far: the backward check reuses those that converged.
     let mut history: Vec<Fitted<B::Effect>> = singles.clone();
     let mut tried = singles;
-    let settled = |m: &Fitted<B::Effect>| explains::<B>(&m.tested) && !bench.nuisance_at_bound(m.nuisance(bench.nuisance_names().len()));
-    while current.effects.len() < MAX_EFFECTS && !settled(&current) {
+    let settled = |m: &Fitted<B::Effect>| explains::<B>(&m.tested) && !bench.nuisance_at_bound(m.tested.nuisance(bench.nuisance_names().len()));
+    while current.effects.len() < plan.max_effects && !settled(&current) {
         if !current.effects.is_empty() {
             let extensions: Vec<Vec<B::Effect>> =
                 pool.iter().filter(|e| !current.effects.contains(e)).map(|&e| [current.effects.clone(), vec![e]].concat()).collect();
@@ -577,6 +572,15 @@ pub fn run<B: Bench>(bench: &B) -> Result<Outcome<B::Effect>, String> {
                 break;
             }
         }
+    }
+
+    // The search compares models by chi-squares its stopping rule knows well enough; the
+    // final model's values, intervals and nuisance are reported, so it is fitted on to the
+    // strict rule (a nuisance creeping towards its bound reaches it).
+    let strict = Options { stop: plan.lm.stop.strict(), ..plan.lm };
+    let polished = minimise(&bench.model(&current.effects, Part::Train), current.tested.train.globals.clone(), current.tested.train.locals.clone(), true, &strict)?;
+    if polished.chi2 < current.tested.train.chi2 {
+        current = Fitted { converged: polished.iterations < strict.max_iterations, tested: test(bench, &current.effects, polished)?, effects: current.effects };
     }
 
     // Most important first: the effect whose removal costs the held-out fit most.

@@ -1,4 +1,5 @@
-//! Shared helpers of the integration tests: the spec's conformance vectors.
+//! Shared helpers of the integration tests: the spec's conformance vectors, a reproducible
+//! random generator, finite differences.
 #![allow(dead_code)] // each test binary uses its own subset
 
 use std::path::{Path, PathBuf};
@@ -121,3 +122,30 @@ pub fn package_fmu(dir: &Path) -> PathBuf {
     out
 }
 
+
+/// Small deterministic generator, so failures reproduce.
+pub struct Lcg(pub u64);
+
+impl Lcg {
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+/// Central finite-difference Jacobian of `rhs` at `y`; a state's step is 1e-6 of its size,
+/// at least 1e-3 Pa for the states `is_pressure` names and 1e-9 for the others.
+pub fn central_jacobian<const N: usize>(rhs: impl Fn(&[f64; N]) -> [f64; N], y: &[f64; N], is_pressure: impl Fn(usize) -> bool) -> [[f64; N]; N] {
+    let mut jac = [[0.0; N]; N];
+    for j in 0..N {
+        let h = 1e-6 * y[j].abs().max(if is_pressure(j) { 1e3 } else { 1e-3 });
+        let (mut yp, mut ym) = (*y, *y);
+        yp[j] += h;
+        ym[j] -= h;
+        let (fp, fm) = (rhs(&yp), rhs(&ym));
+        for i in 0..N {
+            jac[i][j] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+    }
+    jac
+}

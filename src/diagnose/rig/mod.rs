@@ -13,7 +13,7 @@ pub mod setup;
 pub mod shooting;
 
 use super::evidence::Rule;
-use super::pipeline::{self, measure, predictions, Bench, Effect as _, Outcome, Part, Plan, Signal, Step, Traces, Verdict, TRAIN_FRACTION, UNEXPLAINED};
+use super::pipeline::{self, measure, predictions, Bench, Effect as _, Outcome, Part, Plan, Signal, Step, Traces, Verdict, MAX_EFFECTS, TRAIN_FRACTION, UNEXPLAINED};
 use super::recording_reader::RigRecording;
 use crate::least_squares::{Options, Solution, Stop};
 use crate::joints::flow_rotary::FlowJointParams as Params;
@@ -155,6 +155,8 @@ pub struct Rig<'a> {
     parts: [Vec<(usize, usize)>; 2],
     /// Spool trajectory of the base parameters, shared by every parameter set with the same valve dynamics.
     base_spool: OnceLock<Arc<Vec<[f64; 2]>>>,
+    /// Most effects the model search puts into one model (0 on a set-up error).
+    max_effects: usize,
 }
 
 impl<'a> Rig<'a> {
@@ -178,6 +180,7 @@ impl<'a> Rig<'a> {
             split,
             parts: [windows(0, split, settings.window), windows(split, n, settings.window)],
             base_spool: OnceLock::new(),
+            max_effects: MAX_EFFECTS,
         }
     }
 
@@ -210,10 +213,12 @@ impl Bench for Rig<'_> {
     const RULE: Rule = Rule { min_heldout_drop: 25.0, explained: Some([1.5, 2.0]), ..Rule::DEFAULT };
 
     fn plan(&self) -> Plan {
-        // A chi-square change of 0.02 is ~0.1 sigma of a parameter.
-        let lm = Options { max_iterations: self.settings.max_iterations, lambda: 1e-3, lambda_down: 0.2, lambda_min: 1e-9, tries: 8, stop: Stop::Absolute(0.02) };
+        // A chi-square change of 0.02 is ~0.1 sigma of a parameter; a model that misses by far
+        // more than the noise stops once a step gains less than 0.2 % of its excess (its
+        // comparisons with the other models are decided by far more).
+        let lm = Options { max_iterations: self.settings.max_iterations, lambda: 1e-3, lambda_down: 0.2, lambda_min: 1e-9, tries: 8, stop: Stop::Excess { absolute: 0.02, of_excess: 2e-3 } };
         // The windows run on all cores, so the candidates one after the other.
-        Plan { lm, screening_iterations: 3, refined: 3, threads: 1, candidates_from_baseline: true }
+        Plan { lm, screening_iterations: 3, refined: 3, threads: 1, candidates_from_baseline: true, max_effects: self.max_effects }
     }
 
     fn signals(&self) -> &[Signal] {
@@ -295,8 +300,13 @@ impl Bench for Rig<'_> {
 /// Diagnoses a rig recording against `base` (the preset's model, with `preset_supply` where
 /// the recording has no supply pressures).
 pub fn diagnose(rec: &RigRecording, base: &Params, preset_supply: Supply, settings: &Settings) -> Diagnosis {
-    let rig = Rig::new(rec, base, preset_supply, settings);
+    let mut rig = Rig::new(rec, base, preset_supply, settings);
     let setup = setup::check(rec, base, rig.supply, settings);
+    // A recording wired otherwise than the model reads it has no missing physics to search
+    // for; the candidates table still shows what each effect would absorb.
+    if !setup.is_empty() {
+        rig.max_effects = 0;
+    }
     let outcome = pipeline::run(&rig).expect("the rig's simulations report failure in their residuals");
     rig.conclude(outcome, setup)
 }
@@ -372,7 +382,7 @@ impl Rig<'_> {
                     significant: true,
                     in_model: true,
                     windows,
-                    nuisance: final_model.nuisance(nuisance).try_into().expect("J and beta"),
+                    nuisance: final_model.tested.nuisance(nuisance).try_into().expect("J and beta"),
                 }
             })
             .collect();
@@ -387,10 +397,10 @@ impl Rig<'_> {
             significant: c.significant,
             in_model: false,
             windows: vec![],
-            nuisance: c.nuisance(nuisance).try_into().expect("J and beta"),
+            nuisance: c.tested.nuisance(nuisance).try_into().expect("J and beta"),
         }));
 
-        let nuisance_warnings = self.nuisance_warnings(final_model.nuisance(nuisance));
+        let nuisance_warnings = self.nuisance_warnings(final_model.tested.nuisance(nuisance));
         // Never a library verdict on a recording wired otherwise than the model reads it, or
         // fitted only by pushing a nuisance to its bound; never "none" where the baseline misses.
         let mut verdict = outcome.verdict;

@@ -100,11 +100,12 @@ pub fn in_words(d: &Diagnosis) -> String {
             );
         }
         UNEXPLAINED => {
-            s += "Unexplained: a mismatch remains that no set of library candidates removes";
-            s += if d.warnings.iter().any(|w| w.starts_with("set-up")) || d.warnings.iter().any(|w| w.contains("right preset")) {
-                "; see the warnings first.\n"
+            s += if d.warnings.iter().any(|w| w.starts_with("set-up")) {
+                "Unexplained: the recording is wired otherwise than the model reads it (see the warnings), so no model search is run on it; the candidates table shows what each effect alone would absorb.\n"
+            } else if d.warnings.iter().any(|w| w.contains("right preset")) {
+                "Unexplained: a mismatch remains that no set of library candidates removes; see the warnings first.\n"
             } else {
-                ".\n"
+                "Unexplained: a mismatch remains that no set of library candidates removes.\n"
             };
             if !in_model.is_empty() {
                 s += "What the retained effects explain (not named as the cause, since a mismatch remains):\n";

@@ -14,7 +14,7 @@ pub mod report;
 
 use super::evidence::{Rank, Reference, Rule};
 use super::locate::spans;
-use super::pipeline::{self, measure, Bench, Effect as _, Outcome, Part, Plan, Signal, Traces, TRAIN_FRACTION, UNEXPLAINED};
+use super::pipeline::{self, measure, Bench, Effect as _, Outcome, Part, Plan, Signal, Traces, MAX_EFFECTS, TRAIN_FRACTION, UNEXPLAINED};
 use super::recording_reader::GainRecording;
 use crate::integrator::{integrate_to, IntegratorState, OdeSystem, Stats, Tolerances};
 use crate::least_squares::{Block, LeastSquares, Options, Solution, Stop};
@@ -241,7 +241,7 @@ impl Bench for ValveBench<'_> {
     /// Every model fitted to convergence from each start, two at a time.
     fn plan(&self) -> Plan {
         let lm = Options { max_iterations: 12, lambda: 1e-3, lambda_down: 0.3, lambda_min: 1e-7, tries: 6, stop: Stop::Relative(1e-7) };
-        Plan { lm, screening_iterations: lm.max_iterations, refined: 0, threads: 2, candidates_from_baseline: false }
+        Plan { lm, screening_iterations: lm.max_iterations, refined: 0, threads: 2, candidates_from_baseline: false, max_effects: MAX_EFFECTS }
     }
 
     fn signals(&self) -> &[Signal] {
@@ -441,7 +441,7 @@ impl ValveBench<'_> {
                     unit: p.unit,
                     value: estimate.params[p.name],
                     ci95: estimate.ci95[p.name],
-                    compliance_scale: model.nuisance(1)[0],
+                    compliance_scale: model.tested.nuisance(1)[0],
                     delta_bic: evidence.delta_bic,
                     heldout_chi2_ratio: evidence.heldout_ratio,
                     chi2_per_value: evidence.chi2_per_value,
@@ -460,7 +460,7 @@ impl ValveBench<'_> {
                 unit: p.unit,
                 value: c.params[p.name],
                 ci95: c.ci95[p.name],
-                compliance_scale: c.nuisance(1)[0],
+                compliance_scale: c.tested.nuisance(1)[0],
                 delta_bic: c.evidence.delta_bic,
                 heldout_chi2_ratio: c.evidence.heldout_ratio,
                 chi2_per_value: c.evidence.chi2_per_value,
@@ -468,7 +468,7 @@ impl ValveBench<'_> {
                 heldout_nrmse_after: c.tested.nrmse[DP],
             }
         }));
-        let compliance = model.nuisance(1)[0];
+        let compliance = model.tested.nuisance(1)[0];
         let at_bound = self.nuisance_at_bound(&[compliance]);
         let warnings: Vec<String> = at_bound
             .then(|| format!("the bench compliance scale x{compliance:.3} is at the end of its range [{}, {}]: is the dead volume (bench.V_dead) right?", COMPLIANCE_BOUNDS[0], COMPLIANCE_BOUNDS[1]))
