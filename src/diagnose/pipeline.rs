@@ -491,23 +491,19 @@ pub fn run<B: Bench>(bench: &B) -> Result<Outcome<B::Effect>, String> {
             (f, j)
         }).collect();
         // Two effects may each worsen the held-out fit alone and remove the mismatch together
-        // (a gravity load and a valve offset): when no extension is promising, the two that
-        // fit the training part best are each extended once more and judged as a pair (from the
+        // (a gravity load and a valve offset): when no extension is promising, the one that
+        // fits the training part best is extended once more and judged as a pair (from the
         // baseline only: later steps already hold an effect that helped).
-        if current.effects.is_empty() && !judged.iter().any(|(_, j)| j.promising) {
-            let mut by_train: Vec<&Fitted<B::Effect>> = judged.iter().map(|(f, _)| f).collect();
-            by_train.sort_by(|a, b| a.tested.train.chi2.total_cmp(&b.tested.train.chi2));
-            let seeds: Vec<Fitted<B::Effect>> = by_train.into_iter().take(2).filter(|f| f.tested.train.chi2 < current.tested.train.chi2).cloned().collect();
-            let mut pairs: Vec<Fitted<B::Effect>> = vec![];
-            for seed in &seeds {
-                let extensions: Vec<Vec<B::Effect>> = pool
-                    .iter()
-                    .filter(|e| !seed.effects.contains(e))
-                    .map(|&e| [seed.effects.clone(), vec![e]].concat())
-                    .filter(|x| !pairs.iter().any(|p| same_set(&p.effects, x)))
-                    .collect();
-                pairs.extend(fit_all(bench, &extensions, Some(seed), &seed.tested.train.locals, 1)?);
-            }
+        let look_ahead = current.effects.is_empty() && !judged.iter().any(|(_, j)| j.promising);
+        let seed = judged
+            .iter()
+            .map(|(f, _)| f)
+            .filter(|f| look_ahead && f.tested.train.chi2 < current.tested.train.chi2)
+            .min_by(|a, b| a.tested.train.chi2.total_cmp(&b.tested.train.chi2))
+            .cloned();
+        if let Some(seed) = seed {
+            let extensions: Vec<Vec<B::Effect>> = pool.iter().filter(|e| !seed.effects.contains(e)).map(|&e| [seed.effects.clone(), vec![e]].concat()).collect();
+            let pairs = fit_all(bench, &extensions, Some(&seed), &seed.tested.train.locals, 1)?;
             history.extend(pairs.iter().cloned());
             judged.extend(pairs.into_iter().map(|f| {
                 let j = judge(bench, &f, &current, misfit);
