@@ -2,7 +2,8 @@
 //! one code path, so both give the same results and the same error messages.
 
 use crate::diagnose::pipeline::Effect as _;
-use crate::diagnose::recording_reader::{GainRecording, Kind, ReadOptions, RigRecording};
+use crate::diagnose::linear::{self, effects::LinearEffect};
+use crate::diagnose::recording_reader::{GainRecording, Kind, LinearRecording, ReadOptions, RigRecording};
 use crate::diagnose::rig::effects::Effect;
 use crate::diagnose::rig::generator::{record_preset, record_rig, Physics, RigTruth, Scenario, SetupError, SAMPLE_TIME_RANGE};
 use crate::diagnose::sensors::Truth;
@@ -120,13 +121,14 @@ pub enum Concealed {
     Valve(Truth),
 }
 
-/// The rig scenario of `waterjoint record`: each effect and physics at its typical
-/// magnitudes, then every `--param` by its name, which is one effect's or physics' only.
-fn rig_scenario(a: &RecordRequest) -> Result<Scenario, String> {
+/// The rig scenario of `waterjoint record` among the effects `all` (the rotary or the linear
+/// joint's): each effect and physics at its `typical` magnitudes, then every `--param` by
+/// its name, which is one effect's or physics' only.
+fn rig_scenario<E: crate::diagnose::pipeline::Effect>(a: &RecordRequest, all: &[E], typical: impl Fn(E) -> Vec<f64>) -> Result<Scenario<E>, String> {
     let mut effects = vec![];
     for id in a.effects.iter().filter(|id| *id != "none") {
-        let effect = effect_by_id(id, &Effect::ALL, |e| e.id()).map_err(|known| format!("unknown effect '{id}'; known: {known}"))?;
-        effects.extend(effect.map(|e| (e, e.typical())));
+        let effect = effect_by_id(id, all, |e| e.id()).map_err(|known| format!("unknown effect '{id}'; known: {known}"))?;
+        effects.extend(effect.map(|e| (e, typical(e))));
     }
     let mut physics = vec![];
     for id in &a.physics {
@@ -181,10 +183,16 @@ pub fn record_table(a: &RecordRequest) -> Result<(Table, Concealed), ApiError> {
         let effect = a.effects.first().map_or("none", String::as_str);
         return record_valve_table(effect, &a.params, a.seed, a.duration);
     }
-    if FlowRotary::preset(&a.preset).is_none() {
-        return Err(bad(format!("unknown preset '{}'; known presets: {}, {VALVE_PRESET}", a.preset, PRESETS.join(", "))));
+    if LINEAR_PRESETS.contains(&a.preset.as_str()) {
+        let base = configure_linear(&a.preset, &a.settings).map_err(bad)?.params;
+        let scenario = rig_scenario(a, &LinearEffect::ALL, |e| e.typical(&base)).map_err(bad)?;
+        let (table, truth) = linear::generator::record_linear(&base, &scenario).map_err(bad)?;
+        return Ok((table, Concealed::Rig(RigTruth { preset: Some(a.preset.clone()), ..truth })));
     }
-    let scenario = rig_scenario(a).map_err(bad)?;
+    if FlowRotary::preset(&a.preset).is_none() {
+        return Err(bad(format!("unknown preset '{}'; known presets: {}, {}, {VALVE_PRESET}", a.preset, PRESETS.join(", "), LINEAR_PRESETS.join(", "))));
+    }
+    let scenario = rig_scenario(a, &Effect::ALL, |e| e.typical()).map_err(bad)?;
     let recorded = if a.settings.is_empty() {
         record_preset(&a.preset, &scenario)
     } else if scenario.setup.contains(&SetupError::OtherRig) {
@@ -276,13 +284,31 @@ pub fn diagnose(recording: &Path, options: &ReadOptions, preset: Option<&str>, s
     if !(options.ambient >= lo && options.ambient <= hi) {
         return Err(bad(format!("--ambient {}: must be between {} and {} Pa", show(options.ambient), show(lo), show(hi))));
     }
+    let linear_preset = preset.filter(|p| LINEAR_PRESETS.contains(p));
     match Kind::of_file(recording, options).map_err(bad)? {
         Kind::ValveBench => return diagnose_valve(recording, options, preset, settings),
+        Kind::Linear if preset.is_some() && linear_preset.is_none() => {
+            return Err(bad(format!(
+                "{}: a linear joint recording (column x) is diagnosed against --preset {}, not {}",
+                recording.display(),
+                LINEAR_PRESETS.join(" or "),
+                preset.unwrap_or_default()
+            )));
+        }
+        Kind::Linear => return diagnose_linear(recording, options, preset.unwrap_or(LINEAR_PRESETS[0]), settings),
+        Kind::Joint if linear_preset.is_some() => return diagnose_linear(recording, options, preset.unwrap_or_default(), settings),
         Kind::Joint => {}
     }
     let model = configure(preset.unwrap_or("maestro_water"), settings).map_err(bad)?;
     let rec = RigRecording::read_with(recording, options).map_err(bad)?;
     Ok(Diagnosed::Rig(diagnose(&rec, &model.params, model.supply(), &Settings::default())))
+}
+
+/// A linear joint's rig recording against a linear `preset` with `settings`.
+fn diagnose_linear(recording: &Path, options: &ReadOptions, preset: &str, settings: &[String]) -> Result<Diagnosed, ApiError> {
+    let model = configure_linear(preset, settings).map_err(bad)?;
+    let rec = LinearRecording::read_with(recording, options, model.params.cylinder.stroke).map_err(bad)?;
+    Ok(Diagnosed::Rig(linear::diagnose(&rec, &model.params, model.supply(), &crate::diagnose::rig::Settings::default())))
 }
 
 /// [`diagnose`]'s machine-readable result, as JSON text.

@@ -345,6 +345,15 @@ fn starts<B: Bench>(bench: &B, effects: &[B::Effect], known: Option<&Fitted<B::E
     out
 }
 
+/// The model with `effects` fitted on the training part (from the nominal nuisance and each
+/// effect's starts) and tested on held-out data, outside any search: an identification.
+pub fn fit<B: Bench>(bench: &B, effects: &[B::Effect]) -> Result<Fitted<B::Effect>, String> {
+    let plan = bench.plan();
+    let train = fit_from_starts(bench, effects, None, &bench.guess_locals(Part::Train), &plan.lm)?;
+    let converged = train.iterations < plan.lm.max_iterations;
+    Ok(Fitted { effects: effects.to_vec(), tested: test(bench, effects, train)?, converged })
+}
+
 /// The model with `effects` fitted on the training part from each start, the best kept.
 fn fit_from_starts<B: Bench>(bench: &B, effects: &[B::Effect], known: Option<&Fitted<B::Effect>>, locals: &[Vec<f64>], options: &Options) -> Result<Solution, String> {
     let model = bench.model(effects, Part::Train);

@@ -3,12 +3,15 @@
 //! joint on its rig, and the pressure servovalve on blocked ports.
 
 pub use super::recording_units::ReadOptions;
+use crate::joints::linear_model::LinearModel;
 use crate::joints::rotary_model::RotaryModel;
 use crate::table::{show, InputError, Table};
 use std::path::Path;
 
 const RIG_REQUIRED: &[&str] = &["time", "u", "theta"];
 const RIG_OPTIONAL: &[&str] = &["omega", "p_A", "p_B", "p_S", "p_T", "tau_ext"];
+const LINEAR_REQUIRED: &[&str] = &["time", "u", "x"];
+const LINEAR_OPTIONAL: &[&str] = &["v", "p_A", "p_B", "p_S", "p_T", "F_ext"];
 const GAIN_REQUIRED: &[&str] = &["time", "i", "p_1", "p_2"];
 const GAIN_OPTIONAL: &[&str] = &["p_S", "p_T"];
 
@@ -68,6 +71,63 @@ impl RigRecording {
             p_s: table.column("p_S"),
             p_t: table.column("p_T"),
             tau_ext: table.column("tau_ext"),
+        })
+    }
+}
+
+/// A test-rig recording of the linear joint: x in m (0 at full retraction), v in m/s,
+/// absolute pressures in Pa, F_ext in N, as the linear FMU names them.
+#[derive(Debug, Clone)]
+pub struct LinearRecording {
+    pub time: Vec<f64>,
+    pub u: Vec<f64>,
+    pub x: Vec<f64>,
+    pub v: Option<Vec<f64>>,
+    pub p_a: Option<Vec<f64>>,
+    pub p_b: Option<Vec<f64>>,
+    pub p_s: Option<Vec<f64>>,
+    pub p_t: Option<Vec<f64>>,
+    pub f_ext: Option<Vec<f64>>,
+}
+
+impl LinearRecording {
+    pub fn len(&self) -> usize {
+        self.time.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.time.is_empty()
+    }
+
+    pub fn dt(&self) -> f64 {
+        sample_interval(&self.time)
+    }
+
+    /// Reads a recording with header units, gauge pressures and a column map (`options`);
+    /// `stroke` [m] bounds x (a position in mm is refused with its likely cause).
+    pub fn read_with(path: &Path, options: &ReadOptions, stroke: f64) -> Result<LinearRecording, InputError> {
+        let table = read_checked(path, LINEAR_REQUIRED, LINEAR_OPTIONAL, &["p_A", "p_B", "p_S", "p_T"], options)?;
+        let err = |row: usize, column: &str, message: String| located(path, &table, row, column, message);
+        for v in LinearModel::variables_named(&["u", "F_ext"]) {
+            if let Some((i, value)) = table.column(&v.name).and_then(|c| c.into_iter().enumerate().find(|(_, x)| !v.admits(*x))) {
+                return Err(err(i, &v.name, v.outside_range(value)));
+            }
+        }
+        let x = table.column("x").expect("required");
+        // some slack beyond the heads for the sensor's noise and a stop's compression
+        if let Some((i, v)) = x.iter().copied().enumerate().find(|(_, v)| !(-0.1..=stroke + 0.1).contains(v)) {
+            return Err(err(i, "x", format!("x = {v} m is outside the stroke 0..{stroke} m: x must be in m, 0 at full retraction (mm? another origin?)")));
+        }
+        Ok(LinearRecording {
+            time: table.column("time").expect("required"),
+            u: table.column("u").expect("required"),
+            x,
+            v: table.column("v"),
+            p_a: table.column("p_A"),
+            p_b: table.column("p_B"),
+            p_s: table.column("p_S"),
+            p_t: table.column("p_T"),
+            f_ext: table.column("F_ext"),
         })
     }
 }
@@ -146,15 +206,18 @@ pub enum Kind {
     Joint,
     /// The pressure servovalve on its blocked-port bench: `time,i,p_1,p_2[,p_S][,p_T]`.
     ValveBench,
+    /// The linear joint on its rig: `time,u,x[,v][,p_A][,p_B][,p_S][,p_T][,F_ext]`.
+    Linear,
 }
 
 impl Kind {
-    const ALL: [Kind; 2] = [Kind::Joint, Kind::ValveBench];
+    const ALL: [Kind; 3] = [Kind::Joint, Kind::ValveBench, Kind::Linear];
 
     fn columns(self) -> (&'static [&'static str], &'static [&'static str]) {
         match self {
             Kind::Joint => (RIG_REQUIRED, RIG_OPTIONAL),
             Kind::ValveBench => (GAIN_REQUIRED, GAIN_OPTIONAL),
+            Kind::Linear => (LINEAR_REQUIRED, LINEAR_OPTIONAL),
         }
     }
 
@@ -163,20 +226,25 @@ impl Kind {
         let what = match self {
             Kind::Joint => "a joint rig recording",
             Kind::ValveBench => "a pressure-valve bench recording",
+            Kind::Linear => "a linear joint rig recording",
         };
         format!("{what} has the columns {}[,{}]", required.join(","), optional.join("][,"))
     }
 
     /// The kind whose own columns (those the other kind lacks) the header names most;
-    /// a tie is a joint recording, the usual kind. Column errors then name what that kind
+    /// a tie is a (rotary) joint recording, the usual kind. Column errors then name what that kind
     /// misses rather than what the other does not know.
     pub fn of_header(header: &[&str]) -> Kind {
-        let own = |kind: Kind, other: Kind| {
+        let names = |kind: Kind| {
             let (r, o) = kind.columns();
-            let (ro, oo) = other.columns();
-            header.iter().filter(|c| (r.contains(c) || o.contains(c)) && !ro.contains(c) && !oo.contains(c)).count()
+            [r, o].concat()
         };
-        if own(Kind::ValveBench, Kind::Joint) > own(Kind::Joint, Kind::ValveBench) { Kind::ValveBench } else { Kind::Joint }
+        let own = |kind: Kind| {
+            let others: Vec<&str> = Kind::ALL.into_iter().filter(|&k| k != kind).flat_map(names).collect();
+            header.iter().filter(|c| names(kind).contains(c) && !others.contains(c)).count()
+        };
+        // the first of the most is the joint's on a tie (max_by_key keeps the last)
+        Kind::ALL.into_iter().rev().max_by_key(|&k| own(k)).expect("kinds")
     }
 
     /// The kind of the recording at `path`, from its header line read with `options`' column map.

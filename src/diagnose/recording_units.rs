@@ -46,6 +46,9 @@ enum Dimension {
     Pressure,
     Torque,
     Current,
+    Length,
+    Speed,
+    Force,
 }
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -62,6 +65,9 @@ const UNITS: &[(Dimension, &str, Units)] = &[
     (Dimension::Pressure, "a pressure", &[("Pa", 1.0), ("kPa", 1e3), ("MPa", 1e6), ("mbar", 1e2), ("bar", 1e5), ("psi", 6894.757293168361)]),
     (Dimension::Torque, "a torque", &[("N.m", 1.0), ("Nm", 1.0), ("kN.m", 1e3), ("kNm", 1e3)]),
     (Dimension::Current, "a current", &[("mA", 1.0), ("A", 1e3)]),
+    (Dimension::Length, "a length", &[("m", 1.0), ("mm", 1e-3), ("cm", 1e-2)]),
+    (Dimension::Speed, "a speed", &[("m/s", 1.0), ("mm/s", 1e-3)]),
+    (Dimension::Force, "a force", &[("N", 1.0), ("kN", 1e3), ("daN", 10.0)]),
 ];
 
 fn dimension(column: &str) -> Dimension {
@@ -72,6 +78,9 @@ fn dimension(column: &str) -> Dimension {
         "omega" => Dimension::AngularSpeed,
         "tau_ext" => Dimension::Torque,
         "i" => Dimension::Current,
+        "x" => Dimension::Length,
+        "v" => Dimension::Speed,
+        "F_ext" => Dimension::Force,
         _ => Dimension::Pressure,
     }
 }

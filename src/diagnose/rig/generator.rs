@@ -31,11 +31,12 @@ const RIG_TOLERANCE: f64 = 1e-8;
 /// 1 kHz controller gives.
 pub const SAMPLE_TIME_RANGE: [f64; 2] = [5e-4, 1e-2];
 
-/// What a generated recording holds besides the rig's baseline.
+/// What a generated recording holds besides the rig's baseline; `E` is the bench's effects
+/// (the rotary joint's by default, `linear::effects::LinearEffect` for the linear joint).
 #[derive(Debug, Clone)]
-pub struct Scenario {
+pub struct Scenario<E = Effect> {
     /// Library effects with their parameter values (in the order of `params()`).
-    pub effects: Vec<(Effect, Vec<f64>)>,
+    pub effects: Vec<(E, Vec<f64>)>,
     /// Physics outside the library, with values in the order of `Physics::params()`.
     pub physics: Vec<(Physics, Vec<f64>)>,
     /// Set-up errors of the recording (`OtherRig` is applied by `record_preset`).
@@ -46,9 +47,9 @@ pub struct Scenario {
     pub sample_time: f64,
 }
 
-impl Scenario {
+impl<E> Scenario<E> {
     /// No effect, 1 kHz.
-    pub fn clean(seed: u64, duration: f64) -> Scenario {
+    pub fn clean(seed: u64, duration: f64) -> Scenario<E> {
         Scenario { effects: vec![], physics: vec![], setup: vec![], seed, duration, sample_time: SAMPLE_TIME }
     }
 }
@@ -77,18 +78,29 @@ pub struct RigTruth {
     pub sample_time: f64,
 }
 
+/// The moves of a generated rig's position reference: holds of `hold` s, then ramps to
+/// targets drawn from `target` at speeds drawn by `speed` (infinite: a step).
+pub struct Moves {
+    pub hold: std::ops::Range<f64>,
+    pub target: std::ops::Range<f64>,
+    pub speed: fn(&mut ChaCha8Rng) -> f64,
+}
+
+/// The rotary rig's moves [rad, rad/s].
+const ROTARY_MOVES: Moves = Moves { hold: 0.3..1.5, target: -1.6..1.6, speed: |rng| rng.random_range(0.15..0.75) };
+
 /// Position reference at the controller's rate: holds, then ramps to random targets at random speeds.
-fn reference(rng: &mut ChaCha8Rng, duration: f64, start: f64) -> Vec<f64> {
+pub fn reference(rng: &mut ChaCha8Rng, duration: f64, start: f64, moves: &Moves) -> Vec<f64> {
     let n = (duration / SAMPLE_TIME).round() as usize + 1;
     let mut out = Vec::with_capacity(n);
     let mut position = start;
     while out.len() < n {
-        let hold = rng.random_range(0.3..1.5);
+        let hold = rng.random_range(moves.hold.clone());
         for _ in 0..(hold / SAMPLE_TIME) as usize {
             out.push(position);
         }
-        let target: f64 = rng.random_range(-1.6..1.6);
-        let speed: f64 = rng.random_range(0.15..0.75);
+        let target: f64 = rng.random_range(moves.target.clone());
+        let speed: f64 = (moves.speed)(rng);
         let steps = ((target - position).abs() / speed / SAMPLE_TIME).ceil().max(1.0) as usize;
         for k in 1..=steps {
             out.push(position + (target - position) * k as f64 / steps as f64);
@@ -97,6 +109,39 @@ fn reference(rng: &mut ChaCha8Rng, duration: f64, start: f64) -> Vec<f64> {
     }
     out.truncate(n);
     out
+}
+
+/// One instant of a generated recording: a controller tick, a recorder sample or both.
+pub struct Instant {
+    /// Time [s], as k * step of the recorder (at a sample) or of the controller.
+    pub t: f64,
+    /// Index of the reference value in force.
+    pub reference: usize,
+    pub tick: bool,
+    pub sample: bool,
+}
+
+/// The instants of a recording of `reference_len` reference values at the recorder's
+/// `sample_time`, in order, each handed to `at`; returns the controller's period [s].
+/// Instants are whole nanoseconds, so ticks and samples meet exactly. A recorder slower than
+/// 1 kHz runs with a controller of its own rate: every command applied is then in the
+/// recording, as on a rig whose logger records the controller's output.
+pub fn instants(reference_len: usize, sample_time: f64, mut at: impl FnMut(&Instant, f64) -> Result<(), String>) -> Result<(), String> {
+    let reference_ns = (SAMPLE_TIME * 1e9).round() as u64;
+    let sample_ns = (sample_time * 1e9).round() as u64;
+    let tick_ns = reference_ns.max(sample_ns);
+    let control_period = tick_ns as f64 * 1e-9;
+    let end_ns = (reference_len as u64 - 1) * reference_ns;
+    let (mut tick, mut sample) = (0u64, 0u64);
+    while tick * tick_ns <= end_ns || sample * sample_ns <= end_ns {
+        let now_ns = (tick * tick_ns).min(sample * sample_ns);
+        let (is_tick, is_sample) = (tick * tick_ns == now_ns, sample * sample_ns == now_ns && now_ns <= end_ns);
+        let t = if is_sample { sample as f64 * sample_time } else { tick as f64 * control_period };
+        at(&Instant { t, reference: (now_ns / reference_ns) as usize, tick: is_tick, sample: is_sample }, control_period)?;
+        sample += is_sample as u64;
+        tick += is_tick as u64;
+    }
+    Ok(())
 }
 
 /// Simulates `duration` s of the rig with one library effect (if any) at `values`, at 1 kHz.
@@ -123,7 +168,8 @@ pub fn record_preset(preset: &str, scenario: &Scenario) -> Result<(Table, RigTru
     Ok((table, truth))
 }
 
-fn check_scenario(s: &Scenario) -> Result<(), String> {
+/// The scenario's sample time in range, no id twice, each effect with its parameters.
+pub fn check_scenario<E: crate::diagnose::pipeline::Effect>(s: &Scenario<E>) -> Result<(), String> {
     let [lo, hi] = SAMPLE_TIME_RANGE;
     if !(s.sample_time >= lo && s.sample_time <= hi) {
         return Err(format!("sample time {} s: must be between {lo} and {hi} s", s.sample_time));
@@ -191,52 +237,39 @@ pub fn record_with(base: &Params, scenario: &Scenario, beyond: Option<Term>) -> 
     truth.nuisance.insert("p_S".into(), supply.p_s);
 
     let theta_0 = rng.random_range(-0.5..0.5);
-    let reference = reference(&mut rng, scenario.duration, theta_0);
+    let reference = reference(&mut rng, scenario.duration, theta_0, &ROTARY_MOVES);
     let mut joint = Simulation::at_rest(ClosedParams { joint: params, term: beyond }, supply, theta_0, RIG_TOLERANCE)?;
     let resolver = Normal::new(0.0, RESOLVER_NOISE).expect("valid sigma");
     let transducer = Normal::new(0.0, PRESSURE_NOISE).expect("valid sigma");
     let columns = ["time", "u", "theta", "p_A", "p_B", "p_S", "p_T"];
     let setup = |s: SetupError| scenario.setup.contains(&s);
-    // Instants in whole nanoseconds, so controller ticks and samples meet exactly. A recorder
-    // slower than 1 kHz runs with a controller of its own rate: every command applied is then
-    // in the recording, as on a rig whose logger records the controller's output.
-    let reference_ns = (SAMPLE_TIME * 1e9).round() as u64;
-    let sample_ns = (scenario.sample_time * 1e9).round() as u64;
-    let tick_ns = reference_ns.max(sample_ns);
-    let control_period = tick_ns as f64 * 1e-9;
-    let end_ns = (reference.len() as u64 - 1) * reference_ns;
-    let mut table = Table { columns: columns.iter().map(|c| c.to_string()).collect(), rows: Vec::with_capacity((end_ns / sample_ns) as usize + 1) };
+    let mut table = Table { columns: columns.iter().map(|c| c.to_string()).collect(), rows: Vec::with_capacity((scenario.duration / scenario.sample_time) as usize + 1) };
     let mut previous_theta: Option<f64> = None;
     let mut pending: VecDeque<f64> = std::iter::repeat_n(0.0, physics.delay_ticks()).collect();
-    let (mut tick, mut sample) = (0u64, 0u64);
     let mut commands = Vec::with_capacity(reference.len());
     let mut u = 0.0;
     let [theta_i, omega_i, p_a_i, p_b_i] = ["theta", "omega", "p_A", "p_B"].map(model::state_index);
-    while tick * tick_ns <= end_ns || sample * sample_ns <= end_ns {
-        let now_ns = (tick * tick_ns).min(sample * sample_ns);
-        let (is_tick, is_sample) = (tick * tick_ns == now_ns, sample * sample_ns == now_ns && now_ns <= end_ns);
-        // Times as k * step, the recorded column exactly as a logger of that rate writes it.
-        let t = if is_sample { sample as f64 * scenario.sample_time } else { tick as f64 * control_period };
-        let target = reference[(now_ns / reference_ns) as usize];
+    instants(reference.len(), scenario.sample_time, |now, control_period| {
+        let t = now.t;
+        let target = reference[now.reference];
         joint.advance_to(t).map_err(|e| format!("rig simulation failed: {e}"))?;
         let theta_m = quantise(joint.signal(theta_i) + resolver.sample(&mut rng), RESOLVER_QUANTUM);
-        if is_sample {
+        if now.sample {
             let mut pressure = |p: f64| quantise((p + transducer.sample(&mut rng)).min(PRESSURE_FULL_SCALE), PRESSURE_QUANTUM);
             let (sensed_a, sensed_b) = physics.sensed(joint.signal(p_a_i), joint.signal(p_b_i), t);
             let (p_a, p_b) = (pressure(sensed_a), pressure(sensed_b));
             let (p_s, p_t) = (pressure(supply.p_s), pressure(supply.p_t));
-            if is_tick {
+            if now.tick {
                 u = controller(target, theta_m, &mut previous_theta, control_period);
             }
             let (p_a, p_b) = if setup(SetupError::SwappedChambers) { (p_b, p_a) } else { (p_a, p_b) };
             let u_column = if setup(SetupError::CommandSign) { -u } else { u };
             let theta_column = if setup(SetupError::ThetaSign) { -theta_m } else { theta_m };
             table.rows.push(vec![t, u_column, theta_column, p_a, p_b, p_s, p_t]);
-            sample += 1;
-        } else if is_tick {
+        } else if now.tick {
             u = controller(target, theta_m, &mut previous_theta, control_period);
         }
-        if is_tick {
+        if now.tick {
             pending.push_back(physics.amplified(u));
             let applied = pending.pop_front().expect("one command per tick");
             let (theta, omega, p_a, p_b) = (joint.signal(theta_i), joint.signal(omega_i), joint.signal(p_a_i), joint.signal(p_b_i));
@@ -247,9 +280,9 @@ pub fn record_with(base: &Params, scenario: &Scenario, beyond: Option<Term>) -> 
                 let port = physics.port_pressure(supply.p_s, supply.p_t, |p| joint.supply_flow(p));
                 joint.set_supply_pressure(port);
             }
-            tick += 1;
         }
-    }
+        Ok(())
+    })?;
     Ok((table, truth))
 }
 

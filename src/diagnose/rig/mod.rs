@@ -67,9 +67,12 @@ pub struct Finding {
     pub in_model: bool,
     /// Where adding it removes the mismatch (in-model effects only).
     pub windows: Vec<Window>,
-    /// J and beta recalibrated together with it.
+    /// The nuisance values (`Details::nuisance`'s names) recalibrated together with it.
     #[serde(skip)]
-    pub nuisance: [f64; 2],
+    pub nuisance: Vec<f64>,
+    /// What the effect is, in words.
+    #[serde(skip)]
+    pub description: &'static str,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -80,7 +83,8 @@ pub struct MismatchWindow {
     pub regime: String,
 }
 
-/// The result of `waterjoint diagnose` on a rig recording.
+/// The result of `waterjoint diagnose` on a joint's rig recording (the rotary joint's or the
+/// linear joint's: the same result, words and report).
 #[derive(Debug, Clone, Serialize)]
 pub struct Diagnosis {
     /// "none", the final model's effect ids joined by "+" (most important first), or "unexplained".
@@ -109,8 +113,9 @@ pub struct Diagnosis {
 /// What the report needs beyond the JSON.
 #[derive(Debug, Clone, Default)]
 pub struct Details {
-    /// J and beta recalibrated by the baseline fit: value and 95 % half-width.
-    pub nuisance: BTreeMap<String, [f64; 2]>,
+    /// The nuisance recalibrated by the baseline fit, in the bench's order: name, unit,
+    /// value and 95 % half-width.
+    pub nuisance: Vec<(&'static str, &'static str, [f64; 2])>,
     pub baseline_chi2_per_sample: f64,
     /// Lag-1 autocorrelation of the standardized residuals, baseline and final model.
     pub whiteness_before: f64,
@@ -132,11 +137,16 @@ fn mean(v: &[f64]) -> f64 {
 
 /// Supply and tank pressure: constant during a test, so the mean of the recording.
 pub fn recorded_supply(rec: &RigRecording, preset: Supply) -> Supply {
-    Supply { p_s: rec.p_s.as_deref().map_or(preset.p_s, mean), p_t: rec.p_t.as_deref().map_or(preset.p_t, mean) }
+    supply_of(rec.p_s.as_deref(), rec.p_t.as_deref(), preset)
+}
+
+/// The mean of the recorded supply and tank pressures, the preset's where not recorded.
+pub fn supply_of(p_s: Option<&[f64]>, p_t: Option<&[f64]>, preset: Supply) -> Supply {
+    Supply { p_s: p_s.map_or(preset.p_s, mean), p_t: p_t.map_or(preset.p_t, mean) }
 }
 
 /// Shooting windows of `len` samples over rows [from, to); the last absorbs the remainder.
-fn windows(from: usize, to: usize, len: usize) -> Vec<(usize, usize)> {
+pub fn windows(from: usize, to: usize, len: usize) -> Vec<(usize, usize)> {
     let n = ((to - from) / len).max(1);
     (0..n).map(|i| (from + i * len, if i + 1 == n { to } else { from + (i + 1) * len })).collect()
 }
@@ -184,9 +194,9 @@ impl<'a> Rig<'a> {
     /// Spool trajectory for `params`, from the cache when the valve dynamics are the base's.
     pub fn spool(&self, params: &Params) -> Arc<Vec<[f64; 2]>> {
         if model::spool_dynamics(params) == model::spool_dynamics(&self.base) {
-            self.base_spool.get_or_init(|| Arc::new(spool_states(self.rec, &self.base, self.settings.rtol))).clone()
+            self.base_spool.get_or_init(|| Arc::new(spool_states(&self.rec.time, &self.rec.u, model::spool_dynamics(&self.base), self.settings.rtol))).clone()
         } else {
-            Arc::new(spool_states(self.rec, params, self.settings.rtol))
+            Arc::new(spool_states(&self.rec.time, &self.rec.u, model::spool_dynamics(params), self.settings.rtol))
         }
     }
 
@@ -264,32 +274,36 @@ impl Bench for Rig<'_> {
         model.predictions(&solution.globals, &solution.locals)
     }
 
-    /// RMSE over the standard deviation of the held-out signal, per signal.
     fn nrmse(&self, residuals: &[Vec<f64>]) -> BTreeMap<String, f64> {
-        let ns = self.signals.len();
-        let windows = self.windows(Part::Heldout);
-        let mut sq = vec![0.0; ns];
-        let mut all: Vec<Vec<f64>> = vec![vec![]; ns];
-        for (r, &(a, b)) in residuals.iter().zip(windows) {
-            for k in 0..(b - a) {
-                for (s, signal) in self.signals.iter().enumerate() {
-                    let e = r[k * ns + s] * signal.sigma;
-                    sq[s] += e * e;
-                    all[s].push(signal.values[a + k]);
-                }
+        nrmse(&self.signals, self.windows(Part::Heldout), residuals)
+    }
+}
+
+/// RMSE over the standard deviation of the held-out signal, per signal, from the held-out
+/// residuals of shooting `windows` (signals interleaved sample by sample).
+pub fn nrmse(signals: &[Signal], windows: &[(usize, usize)], residuals: &[Vec<f64>]) -> BTreeMap<String, f64> {
+    let ns = signals.len();
+    let mut sq = vec![0.0; ns];
+    let mut all: Vec<Vec<f64>> = vec![vec![]; ns];
+    for (r, &(a, b)) in residuals.iter().zip(windows) {
+        for k in 0..(b - a) {
+            for (s, signal) in signals.iter().enumerate() {
+                let e = r[k * ns + s] * signal.sigma;
+                sq[s] += e * e;
+                all[s].push(signal.values[a + k]);
             }
         }
-        let count = all[0].len() as f64;
-        self.signals
-            .iter()
-            .enumerate()
-            .map(|(s, signal)| {
-                let m = mean(&all[s]);
-                let sd = (all[s].iter().map(|x| (x - m).powi(2)).sum::<f64>() / count).sqrt();
-                (signal.name.to_string(), (sq[s] / count).sqrt() / sd.max(1e-300))
-            })
-            .collect()
     }
+    let count = all[0].len() as f64;
+    signals
+        .iter()
+        .enumerate()
+        .map(|(s, signal)| {
+            let m = mean(&all[s]);
+            let sd = (all[s].iter().map(|x| (x - m).powi(2)).sum::<f64>() / count).sqrt();
+            (signal.name.to_string(), (sq[s] / count).sqrt() / sd.max(1e-300))
+        })
+        .collect()
 }
 
 /// Diagnoses a rig recording against `base` (the preset's model, with `preset_supply` where
@@ -305,24 +319,8 @@ impl Rig<'_> {
     /// A warning for each nuisance (J, beta) that the fit pushed to the end of its range: the
     /// recalibration then stands in for something else, often another rig than the preset.
     fn nuisance_warnings(&self, fitted: &[f64]) -> Vec<String> {
-        let base = model::nuisance(&self.base);
         let ranges = [("J", "kg.m2", shooting::NUISANCE_J), ("beta", "Pa", shooting::NUISANCE_BETA)];
-        ranges
-            .iter()
-            .zip(base.iter().zip(fitted))
-            .filter_map(|(&(name, unit, range), (&nominal, &value))| {
-                let (lo, hi) = ((1.0 - range) * nominal, (1.0 + range) * nominal);
-                let at_end = (value - lo).abs() <= 1e-6 * nominal || (hi - value).abs() <= 1e-6 * nominal;
-                at_end.then(|| {
-                    format!("{name} = {value:.5e} {unit} is at the end of its recalibration range [{lo:.5e}, {hi:.5e}] {unit}: is this the right preset?")
-                })
-            })
-            .collect()
-    }
-
-    /// Prediction error over noise of each signal, from window-wise predictions.
-    fn shooting_z(&self, predicted: &[Vec<f64>]) -> Vec<Vec<f64>> {
-        predicted.iter().zip(&self.signals).map(|(p, s)| p.iter().zip(&s.values).map(|(p, m)| (p - m) / s.sigma).collect()).collect()
+        nuisance_warnings(&ranges, &model::nuisance(&self.base), fitted)
     }
 
     /// Stages 6 and 7: where the baseline misses, where each effect acts and where the final
@@ -331,7 +329,7 @@ impl Rig<'_> {
         let nuisance = model::NUISANCE.len();
         let baseline_params = self.model(&[], Part::Train).params_of(&outcome.baseline.train.globals);
         let baseline_pred: Vec<Vec<f64>> = outcome.traces.signals.iter().map(|t| t.baseline.clone()).collect();
-        let baseline_z = self.shooting_z(&baseline_pred);
+        let baseline_z = shooting_z(&self.signals, &baseline_pred);
         let (mismatch_windows, equations) = equations::attributed_windows(self, &baseline_params, &baseline_z);
         let equation_z = equations.as_ref().map(|(eq, s)| {
             [
@@ -342,98 +340,160 @@ impl Rig<'_> {
         });
         let final_model = &outcome.model;
         let final_params = self.model(&final_model.effects, Part::Train).params_of(&final_model.tested.train.globals);
-        let final_z = if final_model.effects.is_empty() {
-            baseline_z.clone()
+        let remaining_windows = if final_model.effects.is_empty() {
+            mismatch_windows.clone()
         } else {
-            self.shooting_z(&outcome.traces.signals.iter().map(|t| t.best.clone()).collect::<Vec<_>>())
+            let final_z = shooting_z(&self.signals, &outcome.traces.signals.iter().map(|t| t.best.clone()).collect::<Vec<_>>());
+            equations::attributed_windows(self, &final_params, &final_z).0
         };
-        let remaining_windows = if final_model.effects.is_empty() { mismatch_windows.clone() } else { equations::attributed_windows(self, &final_params, &final_z).0 };
-        let still_missed = equations::missed(&final_z);
-
-        let baseline = &outcome.baseline;
-        let mut findings: Vec<Finding> = outcome
-            .effects
-            .iter()
-            .zip(&outcome.without)
-            .map(|(estimate, without)| {
-                let others: Vec<Effect> = final_model.effects.iter().copied().filter(|&e| e != estimate.effect).collect();
-                let missed_without = equations::missed(&self.shooting_z(&predictions(self, &others, without)));
-                let removed: Vec<bool> = missed_without.iter().zip(&still_missed).map(|(&w, &f)| w && !f).collect();
-                let windows = equations::flagged_spans(&self.rec.time, &removed).into_iter().map(|(a, b)| Window { t_start: self.rec.time[a], t_end: self.rec.time[b - 1] }).collect();
-                let evidence = Self::RULE.weigh(final_model.tested.chi2(), without.chi2(), estimate.effect.params().len(), 1.0);
-                Finding {
-                    effect: estimate.effect.id(),
-                    params: estimate.params.clone(),
-                    ci95: estimate.ci95.clone(),
-                    delta_aic: evidence.delta_aic,
-                    delta_bic: evidence.delta_bic,
-                    heldout_nrmse_before: without.nrmse.clone(),
-                    heldout_nrmse_after: final_model.tested.nrmse.clone(),
-                    significant: true,
-                    in_model: true,
-                    windows,
-                    nuisance: final_model.nuisance(nuisance).try_into().expect("J and beta"),
-                }
-            })
-            .collect();
-        findings.extend(outcome.candidates.iter().filter(|c| !final_model.effects.contains(&c.effect)).map(|c| Finding {
-            effect: c.effect.id(),
-            params: c.params.clone(),
-            ci95: c.ci95.clone(),
-            delta_aic: c.evidence.delta_aic,
-            delta_bic: c.evidence.delta_bic,
-            heldout_nrmse_before: baseline.nrmse.clone(),
-            heldout_nrmse_after: c.tested.nrmse.clone(),
-            significant: c.significant,
-            in_model: false,
-            windows: vec![],
-            nuisance: c.nuisance(nuisance).try_into().expect("J and beta"),
-        }));
-
         let nuisance_warnings = self.nuisance_warnings(final_model.nuisance(nuisance));
-        // Never a library verdict on a recording wired otherwise than the model reads it, or
-        // fitted only by pushing a nuisance to its bound; never "none" where the baseline misses.
-        let mut verdict = outcome.verdict;
-        if !setup_warnings.is_empty() || !nuisance_warnings.is_empty() || (verdict == Verdict::Nothing && !mismatch_windows.is_empty()) {
-            verdict = Verdict::Unexplained;
-        }
-        let verdict_id = match verdict {
-            Verdict::Unexplained => UNEXPLAINED.to_string(),
-            _ => outcome.verdict_id(),
-        };
+        let verdict = settled_verdict(&outcome, &setup_warnings, &nuisance_warnings, &mismatch_windows);
         let hint = if verdict == Verdict::Unexplained { equations.as_ref().map(|(eq, s)| equations::sparse_hint(eq, s, &final_params)) } else { None };
-        let covariance = baseline.train.information.covariance();
-        let nuisance_ci = model::NUISANCE
-            .iter()
-            .enumerate()
-            .map(|(i, name)| (name.to_string(), [baseline.train.globals[i], 1.96 * covariance[(i, i)].sqrt()]))
-            .collect();
         let closure = (verdict == Verdict::Unexplained && setup_warnings.is_empty()).then(|| closure::close(self, final_model)).flatten();
-        let mut diagnosis = Diagnosis {
-            verdict: verdict_id,
-            effects: outcome.effects.iter().map(|e| e.effect.id()).collect(),
-            remaining: outcome.remaining(&self.signals),
-            closure,
+        let concluded = Concluded {
+            verdict,
             warnings: [setup_warnings, nuisance_warnings].concat(),
-            alternatives: if verdict == Verdict::Named { outcome.alternatives.clone() } else { vec![] },
-            findings,
             mismatch_windows,
             remaining_windows,
-            noise: outcome.noise,
-            details: Details {
-                nuisance: nuisance_ci,
-                baseline_chi2_per_sample: baseline.train.chi2 / baseline.train.n_residuals() as f64,
-                whiteness_before: baseline.whiteness.pooled_rho(),
-                whiteness_after: (!final_model.effects.is_empty()).then(|| final_model.tested.whiteness.pooled_rho()),
-                split_time: outcome.split_time,
-                hint,
-                summary: String::new(),
-                traces: outcome.traces,
-                equation_z,
-                steps: outcome.steps,
-            },
+            closure,
+            hint,
+            equation_z,
+            nuisance_units: &[("J", "kg.m2"), ("beta", "Pa")],
         };
-        diagnosis.details.summary = report::in_words(&diagnosis);
-        diagnosis
+        joint_diagnosis(self, outcome, concluded)
     }
+}
+
+/// Prediction error over noise of each signal, from window-wise predictions.
+pub fn shooting_z(signals: &[Signal], predicted: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    predicted.iter().zip(signals).map(|(p, s)| p.iter().zip(&s.values).map(|(p, m)| (p - m) / s.sigma).collect()).collect()
+}
+
+/// A warning for each nuisance `(name, unit, relative range)` whose `fitted` value is at the
+/// end of its recalibration range around `nominal`.
+pub fn nuisance_warnings(ranges: &[(&str, &str, f64)], nominal: &[f64], fitted: &[f64]) -> Vec<String> {
+    ranges
+        .iter()
+        .zip(nominal.iter().zip(fitted))
+        .filter_map(|(&(name, unit, range), (&nominal, &value))| {
+            let (lo, hi) = ((1.0 - range) * nominal, (1.0 + range) * nominal);
+            let at_end = (value - lo).abs() <= 1e-6 * nominal || (hi - value).abs() <= 1e-6 * nominal;
+            at_end.then(|| format!("{name} = {value:.5e} {unit} is at the end of its recalibration range [{lo:.5e}, {hi:.5e}] {unit}: is this the right preset?"))
+        })
+        .collect()
+}
+
+/// The pipeline's verdict, unless the recording is wired otherwise than the model reads it,
+/// fits only with a nuisance at its bound, or "none" where the baseline misses: then
+/// "unexplained".
+pub fn settled_verdict<E: pipeline::Effect>(outcome: &Outcome<E>, setup_warnings: &[String], nuisance_warnings: &[String], mismatch_windows: &[MismatchWindow]) -> Verdict {
+    let verdict = outcome.verdict;
+    if !setup_warnings.is_empty() || !nuisance_warnings.is_empty() || (verdict == Verdict::Nothing && !mismatch_windows.is_empty()) {
+        Verdict::Unexplained
+    } else {
+        verdict
+    }
+}
+
+/// What a joint bench concludes of its own (stages 6 and 7) besides the pipeline's outcome.
+pub struct Concluded {
+    pub verdict: Verdict,
+    pub warnings: Vec<String>,
+    pub mismatch_windows: Vec<MismatchWindow>,
+    pub remaining_windows: Vec<MismatchWindow>,
+    pub closure: Option<closure::Closure>,
+    pub hint: Option<String>,
+    pub equation_z: Option<[Vec<f64>; 3]>,
+    /// The nuisance parameters' names and units, in the bench's order.
+    pub nuisance_units: &'static [(&'static str, &'static str)],
+}
+
+/// The findings of a joint bench: the final model's effects (values from their joint fit,
+/// evidence against the model without each, where each removes the mismatch), then every
+/// other candidate alone on the baseline.
+pub fn findings<B: Bench>(bench: &B, outcome: &Outcome<B::Effect>) -> Vec<Finding> {
+    let nuisance = bench.nuisance_names().len();
+    let final_model = &outcome.model;
+    let time = bench.time();
+    let still_missed = equations::missed(&shooting_z(bench.signals(), &outcome.traces.signals.iter().map(|t| if final_model.effects.is_empty() { t.baseline.clone() } else { t.best.clone() }).collect::<Vec<_>>()));
+    let mut findings: Vec<Finding> = outcome
+        .effects
+        .iter()
+        .zip(&outcome.without)
+        .map(|(estimate, without)| {
+            let others: Vec<B::Effect> = final_model.effects.iter().copied().filter(|&e| e != estimate.effect).collect();
+            let missed_without = equations::missed(&shooting_z(bench.signals(), &predictions(bench, &others, without)));
+            let removed: Vec<bool> = missed_without.iter().zip(&still_missed).map(|(&w, &f)| w && !f).collect();
+            let windows = equations::flagged_spans(time, &removed).into_iter().map(|(a, b)| Window { t_start: time[a], t_end: time[b - 1] }).collect();
+            let evidence = B::RULE.weigh(final_model.tested.chi2(), without.chi2(), estimate.effect.params().len(), 1.0);
+            Finding {
+                effect: estimate.effect.id(),
+                params: estimate.params.clone(),
+                ci95: estimate.ci95.clone(),
+                delta_aic: evidence.delta_aic,
+                delta_bic: evidence.delta_bic,
+                heldout_nrmse_before: without.nrmse.clone(),
+                heldout_nrmse_after: final_model.tested.nrmse.clone(),
+                significant: true,
+                in_model: true,
+                windows,
+                nuisance: final_model.nuisance(nuisance).to_vec(),
+                description: estimate.effect.describe(),
+            }
+        })
+        .collect();
+    findings.extend(outcome.candidates.iter().filter(|c| !final_model.effects.contains(&c.effect)).map(|c| Finding {
+        effect: c.effect.id(),
+        params: c.params.clone(),
+        ci95: c.ci95.clone(),
+        delta_aic: c.evidence.delta_aic,
+        delta_bic: c.evidence.delta_bic,
+        heldout_nrmse_before: outcome.baseline.nrmse.clone(),
+        heldout_nrmse_after: c.tested.nrmse.clone(),
+        significant: c.significant,
+        in_model: false,
+        windows: vec![],
+        nuisance: c.nuisance(nuisance).to_vec(),
+        description: c.effect.describe(),
+    }));
+    findings
+}
+
+/// A joint bench's result from the pipeline's outcome and what the bench concluded.
+pub fn joint_diagnosis<B: Bench>(bench: &B, outcome: Outcome<B::Effect>, c: Concluded) -> Diagnosis {
+    let findings = findings(bench, &outcome);
+    let verdict_id = match c.verdict {
+        Verdict::Unexplained => UNEXPLAINED.to_string(),
+        _ => outcome.verdict_id(),
+    };
+    let baseline = &outcome.baseline;
+    let final_model = &outcome.model;
+    let covariance = baseline.train.information.covariance();
+    let nuisance = c.nuisance_units.iter().enumerate().map(|(i, &(name, unit))| (name, unit, [baseline.train.globals[i], 1.96 * covariance[(i, i)].sqrt()])).collect();
+    let mut diagnosis = Diagnosis {
+        verdict: verdict_id,
+        effects: outcome.effects.iter().map(|e| e.effect.id()).collect(),
+        remaining: outcome.remaining(bench.signals()),
+        closure: c.closure,
+        warnings: c.warnings,
+        alternatives: if c.verdict == Verdict::Named { outcome.alternatives.clone() } else { vec![] },
+        findings,
+        mismatch_windows: c.mismatch_windows,
+        remaining_windows: c.remaining_windows,
+        noise: outcome.noise,
+        details: Details {
+            nuisance,
+            baseline_chi2_per_sample: baseline.train.chi2 / baseline.train.n_residuals() as f64,
+            whiteness_before: baseline.whiteness.pooled_rho(),
+            whiteness_after: (!final_model.effects.is_empty()).then(|| final_model.tested.whiteness.pooled_rho()),
+            split_time: outcome.split_time,
+            hint: c.hint,
+            summary: String::new(),
+            traces: outcome.traces,
+            equation_z: c.equation_z,
+            steps: outcome.steps,
+        },
+    };
+    diagnosis.details.summary = report::in_words(&diagnosis, B::RULE);
+    diagnosis
 }

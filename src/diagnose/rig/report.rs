@@ -1,11 +1,11 @@
-//! The rig diagnosis in words and as a report page.
+//! A joint's rig diagnosis (the rotary joint's or the linear joint's) in words and as a
+//! report page.
 
-use super::effects::Effect;
 use super::equations::THRESHOLD;
 use super::{Diagnosis, Finding, MismatchWindow};
 use std::collections::BTreeMap;
 use crate::diagnose::pipeline::UNEXPLAINED;
-use crate::diagnose::pipeline::Effect as _;
+use crate::diagnose::evidence::Rule;
 use crate::diagnose::report::{thin, write, Figure, Panel, AUGMENTED, BASELINE, MEASURED};
 use std::path::Path;
 
@@ -68,8 +68,7 @@ fn per_signal(values: &BTreeMap<String, f64>) -> String {
 
 /// An effect of the final model: what it is, its size, where it acts, its evidence.
 fn effect_in_words(f: &Finding, duration: f64) -> String {
-    let effect = Effect::from_id(f.effect).expect("finding of a known effect");
-    let mut s = format!("- {} ({}).\n  Size (95 % interval):", f.effect, effect.describe());
+    let mut s = format!("- {} ({}).\n  Size (95 % interval):", f.effect, f.description);
     for (name, value) in &f.params {
         let [lo, hi] = f.ci95[name];
         s += &format!(" {name} = {value:.4e} [{lo:.4e}, {hi:.4e}];");
@@ -84,18 +83,23 @@ fn effect_in_words(f: &Finding, duration: f64) -> String {
     s + ".\n"
 }
 
+/// The nuisance values `values` with their names and units, in words.
+fn nuisance_in_words(d: &Diagnosis, values: impl Iterator<Item = String>) -> String {
+    d.details.nuisance.iter().zip(values).map(|((name, unit, _), v)| format!("{name} = {v} {unit}")).collect::<Vec<_>>().join(", ")
+}
+
 /// The verdict in words, first; then the effects with their intervals, what remains, the
-/// warnings and the nuisance recalibration.
-pub fn in_words(d: &Diagnosis) -> String {
+/// warnings and the nuisance recalibration; `rule` is the bench's evidence rule.
+pub fn in_words(d: &Diagnosis, rule: Rule) -> String {
     let duration = duration(d);
-    let [train, heldout] = <crate::diagnose::rig::Rig<'static> as crate::diagnose::pipeline::Bench>::RULE.explained.expect("the rig's rule has thresholds");
+    let [train, heldout] = rule.explained.expect("a joint bench's rule has thresholds");
     let threshold = format!("chi2 per value below {train} fitted and {heldout} held out on every signal; noise alone: 1");
     let in_model: Vec<&Finding> = d.findings.iter().filter(|f| f.in_model).collect();
     let mut s = String::new();
     match d.verdict.as_str() {
         "none" => {
             s += &format!(
-                "Nothing is missing: the baseline model, with J and beta recalibrated, explains the recording to within sensor noise ({threshold}; baseline chi2 per sample {:.2}).\n",
+                "Nothing is missing: the baseline model, with its nuisance recalibrated, explains the recording to within sensor noise ({threshold}; baseline chi2 per sample {:.2}).\n",
                 d.details.baseline_chi2_per_sample
             );
         }
@@ -140,11 +144,10 @@ pub fn in_words(d: &Diagnosis) -> String {
         s += &format!("Warning: {w}\n");
     }
     match in_model.first() {
-        Some(f) => s += &format!("Nuisance recalibration with the final model (not missing physics): J = {:.4} kg.m2, beta = {:.4e} Pa.\n", f.nuisance[0], f.nuisance[1]),
+        Some(f) => s += &format!("Nuisance recalibration with the final model (not missing physics): {}.\n", nuisance_in_words(d, f.nuisance.iter().map(|v| format!("{v:.4e}")))),
         None => {
-            let [j, dj] = d.details.nuisance["J"];
-            let [b, db] = d.details.nuisance["beta"];
-            s += &format!("Nuisance recalibration (not missing physics): J = {j:.4} +- {dj:.4} kg.m2, beta = {b:.4e} +- {db:.2e} Pa.\n");
+            let values = d.details.nuisance.iter().map(|(_, _, [v, half])| format!("{v:.4e} +- {half:.2e}"));
+            s += &format!("Nuisance recalibration (not missing physics): {}.\n", nuisance_in_words(d, values));
         }
     }
     s
@@ -159,7 +162,13 @@ pub fn write_report(dir: &Path, d: &Diagnosis, recording_name: &str) -> Result<(
 
     // Pressures in bar, as engineers read them; the rest in SI.
     let shown = |name: &str, v: &[f64]| -> (Vec<f64>, &'static str) {
-        if name.starts_with("p_") { (v.iter().map(|x| x * 1e-5).collect(), "bar") } else { (v.to_vec(), if name == "theta" { "rad" } else { "rad/s" }) }
+        let unit = match name {
+            "theta" => "rad",
+            "omega" => "rad/s",
+            "x" => "m",
+            _ => "m/s",
+        };
+        if name.starts_with("p_") { (v.iter().map(|x| x * 1e-5).collect(), "bar") } else { (v.to_vec(), unit) }
     };
     let panels: Vec<Panel> = tr
         .signals

@@ -9,7 +9,6 @@ use crate::diagnose::pipeline::Effect as _;
 use super::closure::{self, Term};
 use super::model::{self, ClosedParams, Simulation};
 use super::Rig;
-use crate::diagnose::recording_reader::RigRecording;
 use crate::integrator::{integrate_to, IntegratorState, OdeSystem, Stats, Tolerances};
 use crate::least_squares::{cores, par_map, Block, LeastSquares};
 use crate::joints::flow_rotary::FlowJointParams as Params;
@@ -48,21 +47,23 @@ impl OdeSystem<2> for Spool {
     }
 }
 
-/// Spool position and velocity at every sample, from rest, driven by the recorded command.
-/// The spool does not depend on the rest of the model, so it is simulated once per parameter set.
-pub fn spool_states(rec: &RigRecording, params: &Params, rtol: f64) -> Vec<[f64; 2]> {
-    let [f_n, zeta, u_0] = model::spool_dynamics(params);
+/// Spool position and velocity at every sample `time`, from rest, driven by the recorded
+/// command `u` held between samples; `dynamics` is natural frequency [Hz], damping ratio and
+/// null bias. The spool does not depend on the rest of the model, so it is simulated once per
+/// parameter set (by every joint bench whose valve is the flow servovalve).
+pub fn spool_states(time: &[f64], u: &[f64], dynamics: [f64; 3], rtol: f64) -> Vec<[f64; 2]> {
+    let [f_n, zeta, u_0] = dynamics;
     let omega_n = 2.0 * std::f64::consts::PI * f_n;
     let tol = Tolerances { rtol, atol: [rtol, rtol * omega_n] };
-    let mut state = IntegratorState { t: rec.time[0], y: [0.0, 0.0], h: 1e-4 };
+    let mut state = IntegratorState { t: time[0], y: [0.0, 0.0], h: 1e-4 };
     let mut stats = Stats::default();
-    let mut out = Vec::with_capacity(rec.len());
-    for k in 0..rec.len() {
+    let mut out = Vec::with_capacity(time.len());
+    for k in 0..time.len() {
         out.push(state.y);
-        if k + 1 < rec.len() {
-            let spool = Spool { omega_n, zeta, command: (rec.u[k] + u_0).clamp(-1.0, 1.0) };
+        if k + 1 < time.len() {
+            let spool = Spool { omega_n, zeta, command: (u[k] + u_0).clamp(-1.0, 1.0) };
             // A linear ODE with a bounded input cannot fail to integrate.
-            integrate_to(&spool, &mut state, rec.time[k + 1], &tol, &mut stats).expect("spool integration");
+            integrate_to(&spool, &mut state, time[k + 1], &tol, &mut stats).expect("spool integration");
         }
     }
     out
@@ -112,26 +113,12 @@ impl Shooting<'_> {
     /// Initial guesses of the locals from the data: local polynomial fits at the window start.
     pub fn guess_locals(&self) -> Vec<Vec<f64>> {
         let rec = self.rig.rec;
-        let dt = rec.dt();
+        let balance = 0.5 * (self.rig.supply.p_s + self.rig.supply.p_t);
         self.windows
             .iter()
             .map(|&(a, b)| {
-                let n = 25.min(b - a);
-                // Least-squares line through the first n samples of theta.
-                let (mut st, mut stt, mut sy, mut sty) = (0.0, 0.0, 0.0, 0.0);
-                for k in 0..n {
-                    let t = k as f64 * dt;
-                    st += t;
-                    stt += t * t;
-                    sy += rec.theta[a + k];
-                    sty += t * rec.theta[a + k];
-                }
-                let nf = n as f64;
-                let slope = (nf * sty - st * sy) / (nf * stt - st * st);
-                let intercept = (sy - slope * st) / nf;
-                let mean = |v: &Option<Vec<f64>>, fallback: f64| v.as_ref().map_or(fallback, |v| v[a..a + 5.min(b - a)].iter().sum::<f64>() / 5.0f64.min((b - a) as f64));
-                let balance = 0.5 * (self.rig.supply.p_s + self.rig.supply.p_t);
-                vec![intercept, slope, mean(&rec.p_a, balance), mean(&rec.p_b, balance)]
+                let [intercept, slope] = line_at_start(&rec.theta, a, b, rec.dt());
+                vec![intercept, slope, mean_at_start(rec.p_a.as_deref(), a, b, balance), mean_at_start(rec.p_b.as_deref(), a, b, balance)]
             })
             .collect()
     }
@@ -186,8 +173,30 @@ impl Shooting<'_> {
     }
 }
 
+/// Value and slope at sample `a` of the least-squares line through the first 25 samples of
+/// `values` in [a, b) sampled every `dt`: a window's initial position and speed.
+pub fn line_at_start(values: &[f64], a: usize, b: usize, dt: f64) -> [f64; 2] {
+    let n = 25.min(b - a);
+    let (mut st, mut stt, mut sy, mut sty) = (0.0, 0.0, 0.0, 0.0);
+    for k in 0..n {
+        let t = k as f64 * dt;
+        st += t;
+        stt += t * t;
+        sy += values[a + k];
+        sty += t * values[a + k];
+    }
+    let nf = n as f64;
+    let slope = (nf * sty - st * sy) / (nf * stt - st * st);
+    [(sy - slope * st) / nf, slope]
+}
+
+/// Mean of the first 5 samples of `values` in [a, b), or `fallback` where not recorded.
+pub fn mean_at_start(values: Option<&[f64]>, a: usize, b: usize, fallback: f64) -> f64 {
+    values.map_or(fallback, |v| v[a..a + 5.min(b - a)].iter().sum::<f64>() / 5.0f64.min((b - a) as f64))
+}
+
 /// Residuals of a window whose simulation failed: far worse than any fit.
-const FAILED: f64 = 1e6;
+pub const FAILED: f64 = 1e6;
 
 impl LeastSquares for Shooting<'_> {
     fn residuals(&self, g: &[f64], locals: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, String> {

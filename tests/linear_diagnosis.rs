@@ -1,0 +1,115 @@
+//! The linear joint's diagnosis bench on generated rig recordings (`waterjoint record --preset
+//! cea_linear_*`): Table 4 identified with its intervals, the passive jack's friction named
+//! against the model without it, a valve offset named. Run with `--nocapture` for the table.
+
+use waterjoint::diagnose::linear::{self, effects::LinearEffect};
+use waterjoint::diagnose::pipeline::Effect as _;
+use waterjoint::diagnose::recording_reader::{LinearRecording, ReadOptions};
+use waterjoint::diagnose::rig::generator::{RigTruth, Scenario};
+use waterjoint::diagnose::rig::{Diagnosis, Settings};
+use waterjoint::joints::linear::{LinearAssembly, LinearParams};
+
+/// Seconds recorded: enough for every move kind (holds, ramps at 0.5 and 0.8 m/s, steps).
+const DURATION: f64 = 8.0;
+
+fn preset(name: &str) -> LinearParams {
+    LinearAssembly::preset(name).expect("a linear preset").0
+}
+
+/// A recording of the rig `recorded` with `effects`, read back as the diagnosis reads it.
+fn recording(recorded: &str, effects: Vec<(LinearEffect, Vec<f64>)>, seed: u64) -> (LinearRecording, RigTruth) {
+    let scenario = Scenario { effects, ..Scenario::clean(seed, DURATION) };
+    let (table, truth) = linear::generator::record_linear_preset(recorded, &scenario).expect("recorded");
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let path = dir.path().join("rec.csv");
+    table.write(&path).expect("written");
+    let rec = LinearRecording::read_with(&path, &ReadOptions::default(), 1.2).expect("read");
+    (rec, truth)
+}
+
+fn diagnosed(rec: &LinearRecording, against: &str) -> Diagnosis {
+    let base = preset(against);
+    linear::diagnose(rec, &base, waterjoint::joints::linear::LINEAR_SUPPLY, &Settings::default())
+}
+
+/// Value and 95 % interval of `param` of `effect` among the final model's findings.
+fn named(d: &Diagnosis, effect: &str, param: &str) -> (f64, [f64; 2]) {
+    let f = d.findings.iter().find(|f| f.in_model && f.effect == effect).unwrap_or_else(|| panic!("{effect} not in the model: {}", d.details.summary));
+    (f.params[param], f.ci95[param])
+}
+
+#[test]
+fn table_4_is_identified_with_intervals_from_both_presets() {
+    // seed 000 Table 4: viscous [N/(m/s)], dry [N], offset [N]
+    let seed_values = [("cea_linear_with_passive", 21, [24_600.0, 738.0, 305.0]), ("cea_linear_without_passive", 22, [20_600.0, 214.0, -378.0])];
+    let mut failures = vec![];
+    println!("| test | | viscous friction [N/(m/s)] | dry friction [N] | offset [N] |\n|---|---|---|---|---|");
+    for (name, seed, truth) in seed_values {
+        let (rec, _) = recording(name, vec![], seed);
+        let estimates = linear::identify_table4(&rec, &preset(name), waterjoint::joints::linear::LINEAR_SUPPLY, &Settings::default()).expect("identified");
+        let ids: Vec<&str> = estimates.iter().map(|e| e.effect.id()).collect();
+        assert_eq!(ids, ["viscous_friction", "coulomb_friction", "force_offset"]);
+        let mut row = format!("| {name} | identified (95 %) |");
+        for (e, truth) in estimates.iter().zip(truth) {
+            let p = e.effect.params()[0].name;
+            let (value, [lo, hi]) = (e.params[p], e.ci95[p]);
+            row += &format!(" {value:.1} [{lo:.1}, {hi:.1}] |");
+            // near the truth: within 2 % of the viscous friction's, 10 N of the forces
+            let near = if p == "b_v" { 0.02 * truth } else { 10.0 };
+            if !(lo <= truth && truth <= hi) || (value - truth).abs() >= near {
+                failures.push(format!("{name}: {p} = {value} [{lo}, {hi}], the seed's {truth}"));
+            }
+        }
+        println!("| {name} | seed 000 | {} | {} | {} |\n{row}", truth[0], truth[1], truth[2]);
+    }
+    assert!(failures.is_empty(), "{failures:?}");
+}
+
+#[test]
+fn the_passive_jacks_friction_is_named_against_the_model_without_it() {
+    let (rec, truth) = recording("cea_linear_with_passive", vec![], 4);
+    let d = diagnosed(&rec, "cea_linear_without_passive");
+    println!("{}", d.details.summary);
+    let mut effects = d.effects.clone();
+    effects.sort();
+    assert_eq!(effects, ["coulomb_friction", "force_offset", "viscous_friction"], "{}", d.details.summary);
+    assert_ne!(d.verdict, "unexplained", "{}", d.details.summary);
+    let (with, without) = (preset("cea_linear_with_passive"), preset("cea_linear_without_passive"));
+    // what the passive jack adds: its friction, and the constant force that its pressure
+    // force at the recorded supply leaves beside the other test's offset
+    let added_force = linear::table4_offset(&with) - linear::table4_offset(&without) + with.passive.a_s * (with_supply() - truth.nuisance["p_S"]);
+    for (effect, param, expected) in [
+        ("viscous_friction", "b_v", without.friction.b_v + with.passive.b_v),
+        ("coulomb_friction", "F_c", without.friction.f_c + with.passive.f_c),
+        ("force_offset", "dF", added_force),
+    ] {
+        let (value, [lo, hi]) = named(&d, effect, param);
+        assert!(lo <= expected && expected <= hi, "{effect}: {param} = {value} [{lo}, {hi}] leaves out {expected}");
+    }
+    for f in d.findings.iter().filter(|f| f.in_model) {
+        for (signal, before) in &f.heldout_nrmse_before {
+            assert!(f.heldout_nrmse_after[signal] < *before, "{}: held-out {signal} not better", f.effect);
+        }
+    }
+}
+
+fn with_supply() -> f64 {
+    waterjoint::joints::linear::LINEAR_SUPPLY.p_s
+}
+
+#[test]
+fn an_uncompensated_valve_offset_is_named() {
+    let u0 = 0.015;
+    let (rec, _) = recording("cea_linear_without_passive", vec![(LinearEffect::ValveOffset, vec![u0])], 5);
+    let d = diagnosed(&rec, "cea_linear_without_passive");
+    assert_eq!(d.verdict, "valve_offset", "{}", d.details.summary);
+    let (value, [lo, hi]) = named(&d, "valve_offset", "u0");
+    assert!(lo <= u0 && u0 <= hi, "u0 = {value} [{lo}, {hi}]");
+}
+
+#[test]
+fn a_clean_recording_names_nothing() {
+    let (rec, _) = recording("cea_linear_with_passive", vec![], 6);
+    let d = diagnosed(&rec, "cea_linear_with_passive");
+    assert_eq!(d.verdict, "none", "{}", d.details.summary);
+}
