@@ -47,8 +47,9 @@ enum Command {
     /// Diagnose a test-rig recording: where it differs from the model, which physics is missing, fitted.
     Diagnose {
         /// Recording CSV: time,u,theta[,omega][,p_A][,p_B][,p_S][,p_T][,tau_ext], SI units; or a
-        /// pressure servovalve's blocked-port recording: time,i,p_1,p_2[,p_S][,p_T] (i in mA).
-        /// A header column may give its unit in brackets: time[ms], theta[deg], p_A[bar], p_B[barg].
+        /// pressure servovalve's blocked-port recording: time,i,p_1,p_2[,p_S][,p_T] (i in mA); or the
+        /// linear joint's: time,u,x[,v][,p_A][,p_B][,p_S][,p_T][,F_ext] (x in m, 0 at full retraction).
+        /// A header column may give its unit in brackets: time[ms], theta[deg], x[mm], p_A[bar], p_B[barg].
         recording: PathBuf,
         /// The pressure columns are gauge (the ambient pressure is added), unless their unit says `a`.
         #[arg(long)]
@@ -59,7 +60,8 @@ enum Command {
         /// The header's column SOURCE is the recording's TARGET (e.g. theta=Angle or theta=Angle[deg]).
         #[arg(long = "column", value_name = "TARGET=SOURCE")]
         columns: Vec<String>,
-        /// Joint preset (default maestro_water); blocked-port recordings use cea_pressure_valve.
+        /// Joint preset (default maestro_water; cea_linear_with_passive for a linear recording);
+        /// blocked-port recordings use cea_pressure_valve.
         #[arg(long)]
         preset: Option<String>,
         /// A parameter of the preset, NAME=VALUE (as for simulate; for a blocked-port recording pvalve.* or bench.V_dead).
@@ -74,12 +76,13 @@ enum Command {
     },
     /// Write a test-rig-like recording with concealed effects (or none), physics outside the library and set-up errors.
     Record {
-        /// Joint preset (the one the diagnosis will be told), or cea_pressure_valve for a blocked-port recording of the pressure servovalve.
+        /// Joint preset (the one the diagnosis will be told; cea_linear_with_passive or cea_linear_without_passive
+        /// for the linear joint), or cea_pressure_valve for a blocked-port recording of the pressure servovalve.
         #[arg(long, default_value = "maestro_water")]
         preset: String,
         /// Library effect id, repeatable for several at once (coulomb_friction, internal_leakage, valve_offset,
-        /// valve_overlap, entrained_air, gravity_load; for cea_pressure_valve one of pilot_leakage, current_offset,
-        /// torque_motor_gain) or none.
+        /// valve_overlap, entrained_air, gravity_load; for the linear joint also viscous_friction, force_offset;
+        /// for cea_pressure_valve one of pilot_leakage, current_offset, torque_motor_gain) or none.
         #[arg(long = "effect", value_name = "ID")]
         effects: Vec<String>,
         /// Physics outside the candidate library, repeatable (pressure_gain, pressure_offset, pressure_drift,

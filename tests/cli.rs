@@ -129,3 +129,52 @@ fn simulate_runs_the_linear_joint() {
     assert_eq!(code, 2);
     assert!(stderr.contains("x_0 = 5"), "{stderr}");
 }
+
+/// `record` and `diagnose` take the linear joint's presets: a recording with the simulate
+/// CSV's names and units, diagnosed by the linear bench; a linear recording against a
+/// rotary preset, a position in mm and rotary-only flags are refused by name.
+#[test]
+fn record_and_diagnose_take_the_linear_presets() {
+    let dir = temp_dir("linear-record");
+    let (rec, truth, json) = (dir.join("rec.csv"), dir.join("truth.json"), dir.join("diagnosis.json"));
+    let rec_s = rec.to_str().unwrap();
+    let (code, stderr) = waterjoint(&["record", "--preset", "cea_linear_without_passive", "--seed", "2", "--duration", "3", "--out", rec_s, "--truth", truth.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let table = Table::read(&rec, &["time", "u", "x", "p_A", "p_B", "p_S", "p_T"], &[]).unwrap();
+    assert_eq!(table.rows.len(), 3001);
+    let x = table.column("x").unwrap();
+    assert!(x.iter().all(|v| (0.0..=1.2).contains(v)) && x.iter().any(|v| (v - x[0]).abs() > 0.1), "x in m, moving");
+    assert!(table.column("p_A").unwrap().iter().all(|&p| p > 1e4 && p <= 350e5), "absolute pressures in Pa, at most the 350 bar full scale");
+    let (code, stderr) = waterjoint(&["diagnose", "--preset", "cea_linear_without_passive", rec_s, "--json", json.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let result: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(result["verdict"], "none", "{result}");
+    assert!(result["noise"]["x"].as_f64().unwrap() > 0.0);
+
+    let (code, stderr) = waterjoint(&["diagnose", "--preset", "maestro_water", rec_s]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("linear joint recording") && stderr.contains("cea_linear_without_passive"), "{stderr}");
+    let in_mm = dir.join("mm.csv");
+    let text = std::fs::read_to_string(&rec).unwrap();
+    let mut lines = text.lines();
+    let mut mm = lines.next().unwrap().to_string() + "\n";
+    for line in lines {
+        let mut fields: Vec<String> = line.split(',').map(String::from).collect();
+        fields[2] = format!("{}", fields[2].parse::<f64>().unwrap() * 1e3);
+        mm += &(fields.join(",") + "\n");
+    }
+    std::fs::write(&in_mm, &mm).unwrap();
+    let (code, stderr) = waterjoint(&["diagnose", "--preset", "cea_linear_without_passive", in_mm.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("x must be in m"), "{stderr}");
+    // the header's unit converts it
+    std::fs::write(&in_mm, mm.replacen("time,u,x,", "time,u,x[mm],", 1)).unwrap();
+    let (code, stderr) = waterjoint(&["diagnose", "--preset", "cea_linear_without_passive", in_mm.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let (code, stderr) = waterjoint(&["record", "--preset", "cea_linear_with_passive", "--physics", "dead_time", "--out", rec_s]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("library effects only"), "{stderr}");
+    let (code, stderr) = waterjoint(&["record", "--preset", "cea_linear_with_passive", "--effect", "pilot_leakage", "--out", rec_s]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("viscous_friction"), "{stderr}");
+}

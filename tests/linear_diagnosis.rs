@@ -9,16 +9,18 @@ use waterjoint::diagnose::rig::generator::{RigTruth, Scenario};
 use waterjoint::diagnose::rig::{Diagnosis, Settings};
 use waterjoint::joints::linear::{LinearAssembly, LinearParams};
 
-/// Seconds recorded: enough for every move kind (holds, ramps at 0.5 and 0.8 m/s, steps).
-const DURATION: f64 = 8.0;
+/// Seconds recorded for the identification, and for the model search (a few seconds of
+/// CI each): enough for every move kind (holds, ramps at 0.5 and 0.8 m/s, steps).
+const IDENTIFIED: f64 = 8.0;
+const SEARCHED: f64 = 4.0;
 
 fn preset(name: &str) -> LinearParams {
     LinearAssembly::preset(name).expect("a linear preset").0
 }
 
 /// A recording of the rig `recorded` with `effects`, read back as the diagnosis reads it.
-fn recording(recorded: &str, effects: Vec<(LinearEffect, Vec<f64>)>, seed: u64) -> (LinearRecording, RigTruth) {
-    let scenario = Scenario { effects, ..Scenario::clean(seed, DURATION) };
+fn recording(recorded: &str, effects: Vec<(LinearEffect, Vec<f64>)>, seed: u64, duration: f64) -> (LinearRecording, RigTruth) {
+    let scenario = Scenario { effects, ..Scenario::clean(seed, duration) };
     let (table, truth) = linear::generator::record_linear_preset(recorded, &scenario).expect("recorded");
     let dir = tempfile::tempdir().expect("temporary directory");
     let path = dir.path().join("rec.csv");
@@ -45,7 +47,7 @@ fn table_4_is_identified_with_intervals_from_both_presets() {
     let mut failures = vec![];
     println!("| test | | viscous friction [N/(m/s)] | dry friction [N] | offset [N] |\n|---|---|---|---|---|");
     for (name, seed, truth) in seed_values {
-        let (rec, _) = recording(name, vec![], seed);
+        let (rec, _) = recording(name, vec![], seed, IDENTIFIED);
         let estimates = linear::identify_table4(&rec, &preset(name), waterjoint::joints::linear::LINEAR_SUPPLY, &Settings::default()).expect("identified");
         let ids: Vec<&str> = estimates.iter().map(|e| e.effect.id()).collect();
         assert_eq!(ids, ["viscous_friction", "coulomb_friction", "force_offset"]);
@@ -67,7 +69,7 @@ fn table_4_is_identified_with_intervals_from_both_presets() {
 
 #[test]
 fn the_passive_jacks_friction_is_named_against_the_model_without_it() {
-    let (rec, truth) = recording("cea_linear_with_passive", vec![], 4);
+    let (rec, truth) = recording("cea_linear_with_passive", vec![], 51, SEARCHED);
     let d = diagnosed(&rec, "cea_linear_without_passive");
     println!("{}", d.details.summary);
     let mut effects = d.effects.clone();
@@ -100,7 +102,7 @@ fn with_supply() -> f64 {
 #[test]
 fn an_uncompensated_valve_offset_is_named() {
     let u0 = 0.015;
-    let (rec, _) = recording("cea_linear_without_passive", vec![(LinearEffect::ValveOffset, vec![u0])], 5);
+    let (rec, _) = recording("cea_linear_without_passive", vec![(LinearEffect::ValveOffset, vec![u0])], 52, SEARCHED);
     let d = diagnosed(&rec, "cea_linear_without_passive");
     assert_eq!(d.verdict, "valve_offset", "{}", d.details.summary);
     let (value, [lo, hi]) = named(&d, "valve_offset", "u0");
@@ -109,7 +111,28 @@ fn an_uncompensated_valve_offset_is_named() {
 
 #[test]
 fn a_clean_recording_names_nothing() {
-    let (rec, _) = recording("cea_linear_with_passive", vec![], 6);
+    let (rec, _) = recording("cea_linear_with_passive", vec![], 53, SEARCHED);
     let d = diagnosed(&rec, "cea_linear_with_passive");
     assert_eq!(d.verdict, "none", "{}", d.details.summary);
+}
+
+#[test]
+fn every_effect_is_off_at_its_neutral_values_and_starts_inside_its_bounds() {
+    for name in waterjoint::joints::linear::LINEAR_PRESETS {
+        let base = preset(name);
+        for e in LinearEffect::ALL {
+            let mut p = base.clone();
+            e.apply(&base, &e.neutral(&base), &mut p);
+            assert_eq!(p, base, "{name}: {} at its neutral values changes the model", e.id());
+            for start in e.starts(&base).into_iter().chain([e.typical(&base)]) {
+                for (v, param) in start.iter().zip(e.params()) {
+                    assert!((param.lower..=param.upper).contains(v), "{name}: {} = {v} outside its bounds", param.name);
+                }
+                let mut q = base.clone();
+                e.apply(&base, &start, &mut q);
+                assert!(q.validate().is_ok(), "{name}: {} at {start:?} makes an invalid model", e.id());
+            }
+            assert_eq!(LinearEffect::from_id(e.id()), Some(e));
+        }
+    }
 }

@@ -110,30 +110,47 @@ impl<'a> LinearRig<'a> {
         rig::nuisance_warnings(&ranges, &nuisance(&self.base), fitted)
     }
 
-    /// Where a model's window-wise predictions err beyond the noise: spans of at least 50 ms,
-    /// each attributed to the signal that errs most there (the linear bench has no equation
-    /// residuals yet) and to the motion (extending, retracting, holding) from the measured x.
+    /// Where a model's window-wise predictions err beyond the noise (the rotary rig's test,
+    /// `equations::missed`), cut as the rotary rig's into 100 ms pieces each attributed to the
+    /// signal that errs most there (the linear bench has no equation residuals yet) and to the
+    /// motion from the measured x (extending, retracting, holding); like pieces merged.
     fn missed_windows(&self, predicted: &[Vec<f64>]) -> Vec<MismatchWindow> {
         let z = rig::shooting_z(&self.signals, predicted);
         let time = &self.rec.time;
-        flagged_spans(time, &missed(&z))
-            .into_iter()
-            .map(|(a, b)| {
-                let rms = |zs: &[f64]| zs[a..b].iter().filter(|v| v.is_finite()).map(|v| v * v).sum::<f64>();
-                let worst = (0..z.len()).max_by(|&i, &j| rms(&z[i]).total_cmp(&rms(&z[j]))).expect("a signal");
-                let speed = (self.rec.x[b - 1] - self.rec.x[a]) / (time[b - 1] - time[a]).max(1e-9);
-                let regime = if speed > 0.02 {
-                    "extending"
-                } else if speed < -0.02 {
-                    "retracting"
-                } else {
-                    "holding"
-                };
-                MismatchWindow { t_start: time[a], t_end: time[b - 1], equation: format!("prediction of {}", self.signals[worst].name), regime: regime.into() }
-            })
-            .collect()
+        let piece = (0.1 / self.rec.dt()).round().max(1.0) as usize;
+        let mut windows: Vec<MismatchWindow> = vec![];
+        for (a, b) in flagged_spans(time, &missed(&z)) {
+            let mut start = a;
+            while start < b {
+                let end = if b - start < 2 * piece { b } else { start + piece };
+                let window = self.window(&z, start, end);
+                match windows.last_mut() {
+                    Some(last) if last.equation == window.equation && last.regime == window.regime && last.t_end >= time[start - 1] => last.t_end = window.t_end,
+                    _ => windows.push(window),
+                }
+                start = end;
+            }
+        }
+        windows
+    }
+
+    /// Samples [a, b) as a mismatch window: the signal that errs most, the motion.
+    fn window(&self, z: &[Vec<f64>], a: usize, b: usize) -> MismatchWindow {
+        let time = &self.rec.time;
+        let sum_sq = |zs: &[f64]| zs[a..b].iter().filter(|v| v.is_finite()).map(|v| v * v).sum::<f64>();
+        let worst = (0..z.len()).max_by(|&i, &j| sum_sq(&z[i]).total_cmp(&sum_sq(&z[j]))).expect("a signal");
+        let speed = (self.rec.x[b - 1] - self.rec.x[a]) / (time[b - 1] - time[a]).max(1e-9);
+        let regime = match speed {
+            s if s > HOLDING => "extending",
+            s if s < -HOLDING => "retracting",
+            _ => "holding",
+        };
+        MismatchWindow { t_start: time[a], t_end: time[b - 1], equation: format!("prediction of {}", self.signals[worst].name), regime: regime.into() }
     }
 }
+
+/// Mean speed [m/s] below which a window holds its position: some potentiometer quanta per 100 ms.
+const HOLDING: f64 = 0.02;
 
 impl Bench for LinearRig<'_> {
     type Effect = LinearEffect;
