@@ -159,7 +159,7 @@ impl Bench for LinearRig<'_> {
     where
         Self: 'b;
     /// The rotary rig's thresholds: chi-squares are in units of the measured noise, and a
-    /// right model leaves 0.95-1.05 per value on generated linear recordings too.
+    /// right model leaves 0.92-1.03 per value on generated linear recordings too.
     const RULE: Rule = <rig::Rig<'static> as Bench>::RULE;
 
     fn plan(&self) -> Plan {

@@ -282,7 +282,11 @@ pub fn write_report(dir: &Path, d: &Diagnosis, recording_name: &str) -> Result<(
         "- fitted on t < {:.2} s, evaluated on the held-out t >= {:.2} s (blocked split)\n\n",
         d.details.split_time, d.details.split_time
     );
-    md += "## Plots\n\n![signals](signals.svg)\n\n![residuals](residuals.svg)\n\n![before and after](before_after.svg)\n";
+    md += "## Plots\n\n![signals](signals.svg)\n\n";
+    if d.details.equation_z.is_some() {
+        md += "![residuals](residuals.svg)\n\n";
+    }
+    md += "![before and after](before_after.svg)\n";
     if let Some(c) = &d.closure {
         md += &format!("\n## Closure: physics beyond the library\n\n`{}`\n\nReading: {}.\n\n![closure](closure.svg)\n", c.equation, c.reading);
     }
