@@ -3,7 +3,7 @@
 //! 1 kHz on the cable potentiometer, ramps at 0.5 and 0.8 m/s and steps over the 1 m
 //! stroke with holds between, the potentiometer's resolution and noise (the seed blames
 //! its poor quality for the speed oscillations: the loop's rate term sees them), the 350 bar
-//! chamber transducers, and nuisance deviations of m and beta. Nothing in the CSV names them.
+//! chamber transducers, and a nuisance deviation of beta (the moving mass is weighed). Nothing in the CSV names them.
 
 use super::effects::LinearEffect;
 use super::{nuisance, set_nuisance, NUISANCE};
@@ -46,8 +46,8 @@ pub fn record_linear(base: &Params, scenario: &Scenario<LinearEffect>) -> Result
     }
     let mut rng = ChaCha8Rng::seed_from_u64(scenario.seed);
     let mut params = base.clone();
-    let [m, beta] = nuisance(base);
-    set_nuisance(&mut params, &[m * rng.random_range(0.98..1.02), beta * rng.random_range(0.97..1.03)]);
+    let [beta] = nuisance(base);
+    set_nuisance(&mut params, &[beta * rng.random_range(0.97..1.03)]);
     let supply = Supply { p_s: rng.random_range(200e5..212e5), p_t: 1e5 };
     let nominal = params.clone();
     let mut effect_params = BTreeMap::new();

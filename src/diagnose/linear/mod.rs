@@ -1,6 +1,6 @@
 //! The linear joint of seed 000 §5 on its rig as a bench of the diagnosis pipeline: closed-loop
 //! recordings of x (the cable potentiometer) and p_A, p_B (and v when recorded), multiple
-//! shooting over 0.4 s windows, nuisance m and beta, eight candidate effects (the rotary
+//! shooting over 0.4 s windows, nuisance beta, eight candidate effects (the rotary
 //! rig's ids where the physics is the same, and Table 4's viscous friction and constant
 //! force). The result, its words and its report are the rotary rig's (`rig::Diagnosis`).
 
@@ -22,20 +22,21 @@ use shooting::LinearShooting;
 use std::collections::BTreeMap;
 use std::sync::{Arc, OnceLock};
 
-/// Names of the nuisance parameters: moving mass m and bulk modulus beta.
-pub const NUISANCE: &[&str] = &["m", "beta"];
-const NUISANCE_UNITS: &[(&str, &str)] = &[("m", "kg"), ("beta", "Pa")];
-/// Relative bands of their recalibration, as the rotary rig's J and beta.
-pub const NUISANCE_M: f64 = 0.10;
+/// Names of the nuisance parameters: the bulk modulus beta (as the rotary rig's). The moving
+/// mass is not one: a linear rig's moving parts are weighed, and load.m sets the inertia and
+/// the weight together, so a mass recalibration would be the very candidate `gravity_load`
+/// (an unmodelled payload) and leave it no interval of its own.
+pub const NUISANCE: &[&str] = &["beta"];
+const NUISANCE_UNITS: &[(&str, &str)] = &[("beta", "Pa")];
+/// Relative band of its recalibration, as the rotary rig's.
 pub const NUISANCE_BETA: f64 = 0.15;
 
-pub fn nuisance(p: &Params) -> [f64; 2] {
-    [p.load.m, p.fluid.beta]
+pub fn nuisance(p: &Params) -> [f64; 1] {
+    [p.fluid.beta]
 }
 
 pub fn set_nuisance(p: &mut Params, values: &[f64]) {
-    p.load.m = values[0];
-    p.fluid.beta = values[1];
+    p.fluid.beta = values[0];
 }
 
 /// The spool's dynamics: natural frequency [Hz], damping ratio and null bias of the command.
@@ -106,7 +107,7 @@ impl<'a> LinearRig<'a> {
     }
 
     fn nuisance_warnings(&self, fitted: &[f64]) -> Vec<String> {
-        let ranges = [("m", "kg", NUISANCE_M), ("beta", "Pa", NUISANCE_BETA)];
+        let ranges = [("beta", "Pa", NUISANCE_BETA)];
         rig::nuisance_warnings(&ranges, &nuisance(&self.base), fitted)
     }
 

@@ -4,7 +4,7 @@
 //! recorded command held between samples, the spool from the once-simulated trajectory.
 
 use super::effects::LinearEffect;
-use super::{nuisance, set_nuisance, LinearRig, NUISANCE, NUISANCE_BETA, NUISANCE_M};
+use super::{nuisance, set_nuisance, LinearRig, NUISANCE, NUISANCE_BETA};
 use crate::diagnose::pipeline::Effect as _;
 use crate::diagnose::rig::shooting::{line_at_start, mean_at_start, FAILED};
 use crate::joints::linear::{LinearAssembly, LinearInitial, LinearInputs, LinearJoint, LinearParams as Params};
@@ -25,7 +25,7 @@ pub struct LinearShooting<'a> {
 
 impl LinearShooting<'_> {
     fn global_steps(&self, g: &[f64]) -> Vec<f64> {
-        let mut steps = vec![1e-5 * g[0].abs().max(1e-3), 1e-5 * g[1].abs().max(1e6)];
+        let mut steps = vec![1e-5 * g[0].abs().max(1e6)];
         steps.extend(self.effects.iter().flat_map(|e| e.params().iter().map(|p| p.step)));
         steps
     }
@@ -172,9 +172,8 @@ impl LeastSquares for LinearShooting<'_> {
 
     /// The nuisance stays within its band around the preset, the effects within their bounds.
     fn bound(&self, g: &mut [f64]) {
-        let [m, beta] = nuisance(&self.rig.base);
-        g[0] = g[0].clamp((1.0 - NUISANCE_M) * m, (1.0 + NUISANCE_M) * m);
-        g[1] = g[1].clamp((1.0 - NUISANCE_BETA) * beta, (1.0 + NUISANCE_BETA) * beta);
+        let [beta] = nuisance(&self.rig.base);
+        g[0] = g[0].clamp((1.0 - NUISANCE_BETA) * beta, (1.0 + NUISANCE_BETA) * beta);
         let params = self.effects.iter().flat_map(|e| e.params());
         for (v, p) in g[NUISANCE.len()..].iter_mut().zip(params) {
             *v = v.clamp(p.lower, p.upper);
