@@ -113,7 +113,8 @@ pub fn reference(rng: &mut ChaCha8Rng, duration: f64, start: f64, moves: &Moves)
 
 /// One instant of a generated recording: a controller tick, a recorder sample or both.
 pub struct Instant {
-    /// Time [s], as k * step of the recorder (at a sample) or of the controller.
+    /// Time [s], as k * step of the recorder (at a sample) or of the controller: the recorded
+    /// column exactly as a logger of that rate writes it.
     pub t: f64,
     /// Index of the reference value in force.
     pub reference: usize,
@@ -122,7 +123,7 @@ pub struct Instant {
 }
 
 /// The instants of a recording of `reference_len` reference values at the recorder's
-/// `sample_time`, in order, each handed to `at`; returns the controller's period [s].
+/// `sample_time`, in order, each handed to `at` with the controller's period [s].
 /// Instants are whole nanoseconds, so ticks and samples meet exactly. A recorder slower than
 /// 1 kHz runs with a controller of its own rate: every command applied is then in the
 /// recording, as on a rig whose logger records the controller's output.
