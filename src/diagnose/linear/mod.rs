@@ -246,7 +246,7 @@ pub fn diagnose(rec: &LinearRecording, base: &Params, preset_supply: Supply, set
 pub fn identify_table4(rec: &LinearRecording, base: &Params, preset_supply: Supply, settings: &Settings) -> Result<Vec<pipeline::Estimate<LinearEffect>>, String> {
     let mut bare = base.clone();
     bare.friction.b_v = 0.0;
-    bare.friction.f_s -= bare.friction.f_c;
+    bare.friction.f_s = (bare.friction.f_s - bare.friction.f_c).max(0.0);
     bare.friction.f_c = 0.0;
     bare.passive.b_v = 0.0;
     bare.passive.f_c = 0.0;
@@ -255,6 +255,9 @@ pub fn identify_table4(rec: &LinearRecording, base: &Params, preset_supply: Supp
     bare.load.f_offset = base.load.f_offset - table4_offset(base);
     let bench = LinearRig::new(rec, &bare, preset_supply, settings);
     let fitted = pipeline::fit(&bench, &[LinearEffect::ViscousFriction, LinearEffect::CoulombFriction, LinearEffect::ForceOffset])?;
+    if !fitted.converged {
+        return Err(format!("the identification did not converge in {} iterations", settings.max_iterations));
+    }
     Ok(fitted.estimates(&bench))
 }
 
