@@ -13,6 +13,9 @@ use std::fmt;
 
 /// An autonomous ODE system y' = f(y) with its Jacobian.
 pub trait OdeSystem<const N: usize> {
+    /// A number of leading states whose rates depend on no later state (the Jacobian is
+    /// block lower triangular): the LU then factors the two diagonal blocks alone. 0: dense.
+    const DECOUPLED_LEAD: usize = 0;
     fn rhs(&self, y: &[f64; N]) -> [f64; N];
     fn jacobian(&self, y: &[f64; N]) -> [[f64; N]; N];
     /// Both at once; systems that can share work between the two override this.
@@ -325,7 +328,7 @@ fn step<const N: usize, const K: usize, S: OdeSystem<N>>(
     stats.rhs_evals += 1;
     stats.jac_evals += 1;
     stats.factorizations += 1;
-    let Some(lu) = Lu::iteration_matrix(jac, 1.0 / (h * tab.gamma)) else {
+    let Some(lu) = Lu::iteration_matrix(jac, 1.0 / (h * tab.gamma), S::DECOUPLED_LEAD) else {
         return (*y, f64::INFINITY);
     };
 
@@ -353,7 +356,7 @@ fn step<const N: usize, const K: usize, S: OdeSystem<N>>(
                 }
             }
         }
-        u[stage] = lu.solve(&b);
+        u[stage] = lu.solve(&b, S::DECOUPLED_LEAD);
         stats.solves += 1;
     }
 
@@ -379,40 +382,59 @@ fn step<const N: usize, const K: usize, S: OdeSystem<N>>(
     if err.is_finite() && y_new.iter().all(|v| v.is_finite()) { (y_new, err) } else { (*y, f64::INFINITY) }
 }
 
-/// Dense LU factorisation P·A = L·U with partial pivoting, on the stack. nalgebra's LU
-/// needs typenum bounds that do not compose with a const-generic N, and the system is
-/// tiny (6 or 10 states), so this is the simpler tool here. It keeps the reciprocals of
-/// U's diagonal and the row permutation as a gather, so a solve has no division and
-/// no serial chain of swaps.
+/// LU factorisation P·A = L·U with partial pivoting, on the stack, of a matrix whose
+/// first `split` rows are zero right of column `split` (0: dense). The two diagonal
+/// blocks are factored alone (pivoting inside each), the block below them is kept as it
+/// is, and a solve is a block forward substitution: for the flow joint a 2x2 and a 4x4
+/// LU instead of a 6x6. nalgebra's LU needs typenum bounds that do not compose with a
+/// const-generic N, and the system is tiny (6 to 10 states), so this is the simpler tool
+/// here. It keeps the reciprocals of U's diagonal and the row permutation as a gather,
+/// so a solve has no division and no serial chain of swaps. Every loop runs 0..N with
+/// its range as a condition: with N and `split` constants the compiler unrolls them
+/// all and keeps the solution in registers.
 struct Lu<const N: usize> {
-    /// L below the diagonal (unit diagonal implied), U on and above it; rows in pivoted order.
+    /// In each diagonal block L below the diagonal (unit diagonal implied), U on and above
+    /// it; below the blocks the matrix's own entries; rows in pivoted order.
     lu: [[f64; N]; N],
     inv_diag: [f64; N],
-    /// Row i of P·A is row perm[i] of A.
+    /// Row i of P·A is row perm[i] of A (a row stays inside its block).
     perm: [usize; N],
+}
+
+/// The end of the diagonal block holding row or column `i`.
+#[inline(always)]
+fn block_end<const N: usize>(i: usize, split: usize) -> usize {
+    if i < split { split } else { N }
 }
 
 impl<const N: usize> Lu<N> {
     /// Factors I·d − J, built in the factorisation's own storage (no copy of the matrix).
     /// `None` if a pivot is zero or not finite.
-    fn iteration_matrix(jac: [[f64; N]; N], d: f64) -> Option<Self> {
+    #[inline(always)]
+    fn iteration_matrix(jac: [[f64; N]; N], d: f64, split: usize) -> Option<Self> {
         let mut lu = Lu { lu: jac, inv_diag: [0.0; N], perm: std::array::from_fn(|i| i) };
         for (i, row) in lu.lu.iter_mut().enumerate() {
             for (j, v) in row.iter_mut().enumerate() {
                 *v = if i == j { d - *v } else { -*v };
             }
         }
-        lu.factor().then_some(lu)
+        debug_assert!(
+            lu.lu[..split].iter().all(|row| row[split..].iter().all(|&v| v == 0.0)),
+            "the Jacobian's first {split} rows depend on later states"
+        );
+        lu.factor(split).then_some(lu)
     }
 
-    fn factor(&mut self) -> bool {
+    #[inline(always)]
+    fn factor(&mut self, split: usize) -> bool {
         let a = &mut self.lu;
         for col in 0..N {
+            let end = block_end::<N>(col, split);
             let mut p = col;
             let mut best = a[col][col].abs();
-            for (row, r) in a.iter().enumerate().skip(col + 1) {
-                if r[col].abs() > best {
-                    best = r[col].abs();
+            for row in 0..N {
+                if row > col && row < end && a[row][col].abs() > best {
+                    best = a[row][col].abs();
                     p = row;
                 }
             }
@@ -427,13 +449,15 @@ impl<const N: usize> Lu<N> {
             let inv = 1.0 / a[col][col];
             self.inv_diag[col] = inv;
             let pivot_row = a[col];
-            for row in a.iter_mut().skip(col + 1) {
+            for row in 0..N {
                 // Jacobians are sparse: most multipliers are zero.
-                if row[col] != 0.0 {
-                    let factor = row[col] * inv;
-                    row[col] = factor;
-                    for k in col + 1..N {
-                        row[k] -= factor * pivot_row[k];
+                if row > col && row < end && a[row][col] != 0.0 {
+                    let factor = a[row][col] * inv;
+                    a[row][col] = factor;
+                    for k in 0..N {
+                        if k > col && k < end {
+                            a[row][k] -= factor * pivot_row[k];
+                        }
                     }
                 }
             }
@@ -441,21 +465,33 @@ impl<const N: usize> Lu<N> {
         true
     }
 
-    fn solve(&self, b: &[f64; N]) -> [f64; N] {
+    #[inline(always)]
+    fn solve(&self, b: &[f64; N], split: usize) -> [f64; N] {
         let mut x: [f64; N] = std::array::from_fn(|i| b[self.perm[i]]);
-        for row in 1..N {
-            let mut s = x[row];
-            for k in 0..row {
-                s -= self.lu[row][k] * x[k];
+        for block in [0..split, split..N] {
+            // Forward: the earlier block's solution, then L of this block.
+            for row in 0..N {
+                if block.contains(&row) {
+                    let mut s = x[row];
+                    for k in 0..N {
+                        if k < row {
+                            s -= self.lu[row][k] * x[k];
+                        }
+                    }
+                    x[row] = s;
+                }
             }
-            x[row] = s;
-        }
-        for row in (0..N).rev() {
-            let mut s = x[row];
-            for k in row + 1..N {
-                s -= self.lu[row][k] * x[k];
+            for row in (0..N).rev() {
+                if block.contains(&row) {
+                    let mut s = x[row];
+                    for k in 0..N {
+                        if k > row && k < block.end {
+                            s -= self.lu[row][k] * x[k];
+                        }
+                    }
+                    x[row] = s * self.inv_diag[row];
+                }
             }
-            x[row] = s * self.inv_diag[row];
         }
         x
     }
@@ -544,12 +580,34 @@ mod tests {
         let x = [1.0, -2.0, 0.5, 3.0];
         let b: [f64; 4] = std::array::from_fn(|i| (0..4).map(|j| a[i][j] * x[j]).sum());
         // I·0 − (−A) = A
-        let lu = |a: [[f64; 4]; 4]| Lu::iteration_matrix(a.map(|r| r.map(|v| -v)), 0.0);
-        let solved = lu(a).unwrap().solve(&b);
+        let lu = |a: [[f64; 4]; 4]| Lu::iteration_matrix(a.map(|r| r.map(|v| -v)), 0.0, 0);
+        let solved = lu(a).unwrap().solve(&b, 0);
         for (s, e) in solved.iter().zip(&x) {
             assert!((s - e).abs() < 1e-14, "{solved:?}");
         }
         let singular = [[1.0, 2.0, 0.0, 0.0], [2.0, 4.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
         assert!(lu(singular).is_none());
+    }
+
+    #[test]
+    fn block_lu_solves_like_the_dense_one() {
+        // Blocks [0, 2) and [2, 5), each needing a row exchange, coupled below the diagonal.
+        let a = [
+            [0.5, 3.0, 0.0, 0.0, 0.0],
+            [4.0, 1.0, 0.0, 0.0, 0.0],
+            [2.0, 0.0, 0.1, 1.0, 2.0],
+            [0.0, -1.0, 5.0, 0.0, 1.0],
+            [1.5, 0.0, 0.0, 2.0, -3.0],
+        ];
+        let x = [1.0, -2.0, 0.5, 3.0, -0.25];
+        let b: [f64; 5] = std::array::from_fn(|i| (0..5).map(|j| a[i][j] * x[j]).sum());
+        let lu = |split| Lu::iteration_matrix(a.map(|r| r.map(|v| -v)), 0.0, split).unwrap().solve(&b, split);
+        let (dense, block) = (lu(0), lu(2));
+        for i in 0..5 {
+            assert!((dense[i] - x[i]).abs() < 1e-14 && (block[i] - x[i]).abs() < 1e-14, "{dense:?} {block:?}");
+        }
+        let mut singular = a;
+        singular[1] = [1.0, 6.0, 0.0, 0.0, 0.0];
+        assert!(Lu::iteration_matrix(singular.map(|r| r.map(|v| -v)), 0.0, 2).is_none());
     }
 }

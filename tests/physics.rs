@@ -71,6 +71,11 @@ fn analytic_jacobian_matches_finite_differences() {
         ];
         let analytic = FlowRotary::rhs_and_jacobian(&p, &inp, &y).1;
         let numeric = fd_jacobian(&p, &inp, &y);
+        // The integrator's LU relies on the leading states' rates not depending on the rest.
+        let lead = <FlowRotary as Assembly<N_STATES>>::DECOUPLED_LEAD;
+        for i in 0..lead {
+            assert!(analytic[i][lead..].iter().chain(&numeric[i][lead..]).all(|&v| v == 0.0), "case {case}: row {i} depends on a later state");
+        }
         for i in 0..N_STATES {
             // Scale of row i: the largest entry magnitude of the analytic row times the state scale.
             let row_scale: f64 = (0..N_STATES).map(|j| (analytic[i][j] * y[j].abs().max(1e-3)).abs()).fold(1e-12, f64::max);

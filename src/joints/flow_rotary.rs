@@ -76,6 +76,8 @@ impl Assembly<{ FlowRotary::N }> for FlowRotary {
     const POSITION: usize = FlowRotary::THETA;
     const VELOCITY: usize = FlowRotary::OMEGA;
     const INITIAL_STEP: f64 = 1e-5;
+    /// The spool (x_v, v_v) is driven by the command alone.
+    const DECOUPLED_LEAD: usize = 2;
 
     fn validate(params: &FlowJointParams, inputs: &RotaryInputs) -> Result<(), ParamError> {
         params.validate()?;

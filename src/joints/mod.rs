@@ -34,6 +34,8 @@ pub trait Assembly<const N: usize>: 'static {
     const VELOCITY: usize;
     /// First step tried from a fresh start.
     const INITIAL_STEP: f64;
+    /// Leading states driven by no later one (`OdeSystem::DECOUPLED_LEAD`); 0: dense.
+    const DECOUPLED_LEAD: usize = 0;
 
     /// Consistency of the parameters as a whole and with the inputs (ranges are the rows').
     fn validate(params: &Self::Params, inputs: &Self::Inputs) -> Result<(), ParamError>;
@@ -146,6 +148,8 @@ impl<A: Assembly<N>, const N: usize> Held<'_, A, N> {
 }
 
 impl<A: Assembly<N>, const N: usize> OdeSystem<N> for Held<'_, A, N> {
+    // Imposed motion zeroes whole rows: the blocks stay.
+    const DECOUPLED_LEAD: usize = A::DECOUPLED_LEAD;
     fn rhs(&self, y: &[f64; N]) -> [f64; N] {
         let mut f = A::rhs_prepared(&self.prepared, y);
         self.impose(&mut f);
