@@ -395,8 +395,8 @@ static Result run_peer(const Scenario *sc, double tol) {
 #endif
 
 /* Counts a running joint must show: each 1 ms step takes at least one accepted
- * integrator step, and each attempt one Jacobian, one factorisation, 3-6 stage
- * solves and 2-6 evaluations of f (the methods of src/integrator.rs). */
+ * integrator step, and each attempt one Jacobian, one factorisation, 3-8 stage
+ * solves and 2-8 evaluations of f (the methods of src/integrator.rs). */
 static const char *implausible(const Result *r) {
     const Counts *c = &r->counts;
     unsigned long long attempts = c->accepted + c->rejected;
@@ -405,8 +405,8 @@ static const char *implausible(const Result *r) {
     if (c->rejected > c->accepted) return "more rejected than accepted steps";
     if (c->jacobians != attempts) return "Jacobians != accepted + rejected";
     if (c->factorizations != attempts) return "factorizations != accepted + rejected";
-    if (c->solves < 3 * attempts || c->solves > 6 * attempts) return "solves outside 3-6 per step";
-    if (c->rhs < 2 * attempts || c->rhs > 6 * attempts) return "RHS evaluations outside 2-6 per step";
+    if (c->solves < 3 * attempts || c->solves > 8 * attempts) return "solves outside 3-8 per step";
+    if (c->rhs < 2 * attempts || c->rhs > 8 * attempts) return "RHS evaluations outside 2-8 per step";
     return NULL;
 }
 

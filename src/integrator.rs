@@ -131,6 +131,67 @@ const RODAS4: Tableau<6> = Tableau {
     q: 4,
 };
 
+/// RODAS5 (Di Marzo 1993; Hairer & Wanner's `rodas5` coefficients): order 5(4), 8 stages,
+/// L-stable, stiffly accurate: stages 7 and 8 sit at Y_6 + U_6 and Y_7 + U_7, y1 = Y_8 + U_8,
+/// error U_8.
+const RODAS5: Tableau<8> = Tableau {
+    gamma: 0.19,
+    a: [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [3.040894194418781, 1.041747909077569, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [2.576417536461461, 1.62208306077664, -0.9089668560264532, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [2.760842080225597, 1.446624659844071, -0.3036980084553738, 0.2877498600325443, 0.0, 0.0, 0.0, 0.0],
+        [-14.09640773051259, 6.925207756232704, -41.47510893210728, 2.343771018586405, 24.13215229196062, 0.0, 0.0, 0.0],
+        [-14.09640773051259, 6.925207756232704, -41.47510893210728, 2.343771018586405, 24.13215229196062, 1.0, 0.0, 0.0],
+        [-14.09640773051259, 6.925207756232704, -41.47510893210728, 2.343771018586405, 24.13215229196062, 1.0, 1.0, 0.0],
+    ],
+    c: [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [-10.31323885133993, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [-21.04823117650003, -7.234992135176716, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [32.22751541853323, -4.943732386540191, 19.44922031041879, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [-20.69865579590063, -8.816374604402768, 1.260436877740897, -0.7495647613787146, 0.0, 0.0, 0.0, 0.0],
+        [-46.22004352711257, -17.49534862857472, -289.6389582892057, 93.60855400400906, 318.3822534212147, 0.0, 0.0, 0.0],
+        [34.20013733472935, -14.1553540271769, 57.823356409884, 25.83362985412365, 1.408950972071624, -6.551835421242162, 0.0, 0.0],
+        [42.57076742291101, -13.80770672017997, 93.98938432427124, 18.77919633714503, -31.5835918722337, -6.685968952921985, -5.810979938412932, 0.0],
+    ],
+    m: [-14.09640773051259, 6.925207756232704, -41.47510893210728, 2.343771018586405, 24.13215229196062, 1.0, 1.0, 1.0],
+    e: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+    new_f: [true; 8],
+    q: 5,
+};
+
+/// RODAS5P (Steinebach, 2023): RODAS5's structure with coefficients chosen for a smaller
+/// error constant and better accuracy on Prothero-Robinson problems.
+const RODAS5P: Tableau<8> = Tableau {
+    gamma: 0.21193756319429014,
+    a: [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [2.849394379747939, 0.45842242204463923, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [-6.954028509809101, 2.489845061869568, -10.358996098473584, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [2.8029986275628964, 0.5072464736228206, -0.3988312541770524, -0.04721187230404641, 0.0, 0.0, 0.0, 0.0],
+        [-7.502846399306121, 2.561846144803919, -11.627539656261098, -0.18268767659942256, 0.030198172008377946, 0.0, 0.0, 0.0],
+        [-7.502846399306121, 2.561846144803919, -11.627539656261098, -0.18268767659942256, 0.030198172008377946, 1.0, 0.0, 0.0],
+        [-7.502846399306121, 2.561846144803919, -11.627539656261098, -0.18268767659942256, 0.030198172008377946, 1.0, 1.0, 0.0],
+    ],
+    c: [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [-14.155112264123755, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [-17.97296035885952, -2.859693295451294, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [147.12150275711716, -1.41221402718213, 71.68940251302358, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [165.43517024871676, -0.4592823456491126, 42.90938336958603, -5.961986721573306, 0.0, 0.0, 0.0, 0.0],
+        [24.854864614690072, -3.0009227002832186, 47.4931110020768, 5.5814197821558125, -0.6610691825249471, 0.0, 0.0, 0.0],
+        [30.91273214028599, -3.1208243349937974, 77.79954646070892, 34.28646028294783, -19.097331116725623, -28.087943162872662, 0.0, 0.0],
+        [37.80277123390563, -3.2571969029072276, 112.26918849496327, 66.9347231244047, -40.06618937091002, -54.66780262877968, -9.48861652309627, 0.0],
+    ],
+    m: [-7.502846399306121, 2.561846144803919, -11.627539656261098, -0.18268767659942256, 0.030198172008377946, 1.0, 1.0, 1.0],
+    e: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+    new_f: [true; 8],
+    q: 5,
+};
+
 /// RODAS3 (Sandu et al., Atmos. Environ. 31, 1997): order 3(2), L-stable, stiffly
 /// accurate; stage 2 sits at y (a_21 = 0), so 3 evaluations of f for 4 stages.
 const RODAS3: Tableau<4> = Tableau {
@@ -181,6 +242,8 @@ const ROS34PW2: Tableau<4> = Tableau {
 /// The integration methods; [`integrate_to`] picks one with [`Method::for_tolerance`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Method {
+    Rodas5,
+    Rodas5p,
     Rodas4,
     Rodas3,
     Ros3p,
@@ -195,14 +258,16 @@ pub enum Method {
 pub const LOOSE_RTOL: f64 = 1e-6;
 
 impl Method {
-    pub const ALL: [Method; 4] = [Method::Rodas4, Method::Rodas3, Method::Ros3p, Method::Ros34pw2];
+    pub const ALL: [Method; 6] = [Method::Rodas5, Method::Rodas5p, Method::Rodas4, Method::Rodas3, Method::Ros3p, Method::Ros34pw2];
 
     pub fn for_tolerance(rtol: f64) -> Method {
-        if rtol >= LOOSE_RTOL { Method::Ros3p } else { Method::Rodas4 }
+        if rtol >= LOOSE_RTOL { Method::Ros3p } else { Method::Rodas5p }
     }
 
     pub fn name(self) -> &'static str {
         match self {
+            Method::Rodas5 => "RODAS5",
+            Method::Rodas5p => "RODAS5P",
             Method::Rodas4 => "RODAS4",
             Method::Rodas3 => "RODAS3",
             Method::Ros3p => "ROS3P",
@@ -238,6 +303,8 @@ pub fn integrate_with<const N: usize, S: OdeSystem<N>>(
     stats: &mut Stats,
 ) -> Result<(), IntegrationError> {
     match method {
+        Method::Rodas5 => run(&RODAS5, system, state, t_end, tol, stats),
+        Method::Rodas5p => run(&RODAS5P, system, state, t_end, tol, stats),
         Method::Rodas4 => run(&RODAS4, system, state, t_end, tol, stats),
         Method::Rodas3 => run(&RODAS3, system, state, t_end, tol, stats),
         Method::Ros3p => run(&ROS3P, system, state, t_end, tol, stats),
@@ -301,14 +368,25 @@ fn run<const N: usize, const K: usize, S: OdeSystem<N>>(
 /// taken only where the clamp does not decide: at one step per input interval most
 /// errors are far below 1, and a root costs as much as a quarter of the stage solves.
 fn step_factor(err: f64, q: u8) -> f64 {
-    let pow_q = |x: f64| if q == 4 { (x * x) * (x * x) } else { x * x * x };
+    let pow_q = |x: f64| match q {
+        3 => x * x * x,
+        4 => (x * x) * (x * x),
+        _ => (x * x) * (x * x) * x,
+    };
     if !(err < pow_q(SAFETY / FAC_MIN)) {
         FAC_MIN // also for a non-finite error
     } else if err <= pow_q(SAFETY / FAC_MAX) {
         FAC_MAX
     } else {
-        let root = if q == 4 { err.sqrt().sqrt() } else { err.cbrt() };
-        (SAFETY / root).clamp(FAC_MIN, FAC_MAX)
+        (SAFETY / root_q(err, q)).clamp(FAC_MIN, FAC_MAX)
+    }
+}
+
+fn root_q(err: f64, q: u8) -> f64 {
+    match q {
+        3 => err.cbrt(),
+        4 => err.sqrt().sqrt(),
+        _ => err.powf(1.0 / q as f64),
     }
 }
 
@@ -532,7 +610,7 @@ mod tests {
     #[test]
     fn each_method_converges_at_its_order() {
         let (reference, _) = fixed_steps(Method::Rodas4, 1.0 / 4096.0);
-        for (method, order) in [(Method::Rodas4, 4.0), (Method::Rodas3, 3.0), (Method::Ros3p, 3.0), (Method::Ros34pw2, 3.0)] {
+        for (method, order) in [(Method::Rodas5, 5.0), (Method::Rodas5p, 5.0), (Method::Rodas4, 4.0), (Method::Rodas3, 3.0), (Method::Ros3p, 3.0), (Method::Ros34pw2, 3.0)] {
             let err = |h: f64| {
                 let (y, _) = fixed_steps(method, h);
                 y.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
@@ -544,7 +622,7 @@ mod tests {
 
     #[test]
     fn counters_follow_the_stages() {
-        for (method, stages, evals) in [(Method::Rodas4, 6, 6), (Method::Rodas3, 4, 3), (Method::Ros3p, 3, 2), (Method::Ros34pw2, 4, 4)] {
+        for (method, stages, evals) in [(Method::Rodas5, 8, 8), (Method::Rodas5p, 8, 8), (Method::Rodas4, 6, 6), (Method::Rodas3, 4, 3), (Method::Ros3p, 3, 2), (Method::Ros34pw2, 4, 4)] {
             let (_, s) = fixed_steps(method, 1.0 / 16.0);
             let steps = s.accepted + s.rejected;
             assert_eq!((s.accepted, s.rejected), (16, 0), "{}", method.name());
@@ -557,11 +635,12 @@ mod tests {
 
     #[test]
     fn step_factor_is_the_clamped_root() {
-        for q in [3u8, 4] {
+        for q in [3u8, 4, 5] {
             for err in [0.0, 1e-12, 1e-4, 3e-3, 0.01, 0.5, 1.0, 2.0, 50.0, 100.0, 1e6, f64::INFINITY, f64::NAN] {
-                let root = if q == 4 { err.sqrt().sqrt() } else { err.cbrt() };
+                let root = err.powf(1.0 / q as f64);
                 let expected = if err.is_finite() { (SAFETY / root).clamp(FAC_MIN, FAC_MAX) } else { FAC_MIN };
-                assert_eq!(step_factor(err, q), expected, "q {q}, err {err}");
+                // cbrt and the two square roots round differently from powf.
+                assert!((step_factor(err, q) - expected).abs() <= 1e-14 * expected, "q {q}, err {err}");
             }
         }
     }

@@ -116,7 +116,7 @@ pub fn documentation() -> String {
 vane actuator carrying a load (the CEA LIST Maestro elbow on demineralised water; Conrad &amp; Roli's tap-water
 vane actuator). The Integer parameter <code>valve_type</code> chooses the valve: 0 (default) the four-way flow
 servovalve of spec v1, commanded by <code>u</code>; 1 CEA's pressure-control servovalve, commanded by the current
-<code>i</code> [mA]. The FMU integrates its own stiff ODE (RODAS4, error-controlled, relative tolerance from
+<code>i</code> [mA]. The FMU integrates its own stiff ODE (Rosenbrock: ROS3P at relative tolerance 1e-6 and looser, RODAS5P below; error-controlled, relative tolerance from
 <code>fmi2SetupExperiment</code>, default 1e-6) exactly to each communication point, with the inputs held over the step.</p>
 
 <h2>Equations, valve_type = 0: flow servovalve (spec v1)</h2>

@@ -351,7 +351,7 @@ pub fn input_column(p: &PvParams, inp: &PvInputs, y: &State) -> State {
     col
 }
 
-/// The valve as an ODE for the crate's RODAS4 integrator.
+/// The valve as an ODE for the crate's Rosenbrock integrators.
 pub struct PvSystem<'a> {
     pub params: &'a PvParams,
     pub inputs: PvInputs,
