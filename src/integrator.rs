@@ -341,9 +341,9 @@ fn run<const N: usize, const K: usize, S: OdeSystem<N>>(
             return Err(IntegrationError::StepSizeUnderflow { t: state.t, h });
         }
 
-        let (y_new, err) = step(tab, system, &state.y, h, tol, stats);
-        let fac = step_factor(err, tab.q);
-        if err <= 1.0 {
+        let (y_new, err2) = step(tab, system, &state.y, h, tol, stats);
+        let fac = step_factor(err2, tab.q);
+        if err2 <= 1.0 {
             stats.accepted += 1;
             state.y = y_new;
             system.project(&mut state.y);
@@ -364,34 +364,34 @@ fn run<const N: usize, const K: usize, S: OdeSystem<N>>(
     Ok(())
 }
 
-/// The step-size factor SAFETY·err^(−1/q), clamped to [FAC_MIN, FAC_MAX]. The root is
-/// taken only where the clamp does not decide: at one step per input interval most
-/// errors are far below 1, and a root costs as much as a quarter of the stage solves.
-fn step_factor(err: f64, q: u8) -> f64 {
-    let pow_q = |x: f64| match q {
-        3 => x * x * x,
-        4 => (x * x) * (x * x),
-        _ => (x * x) * (x * x) * x,
-    };
-    if !(err < pow_q(SAFETY / FAC_MIN)) {
+/// The step-size factor SAFETY·err^(−1/q), clamped to [FAC_MIN, FAC_MAX], from the
+/// squared error norm: the root is taken only where the clamp does not decide (at one
+/// step per input interval most errors are far below 1), and then approximately.
+fn step_factor(err2: f64, q: u8) -> f64 {
+    let k = 2 * q as i32;
+    if !(err2 < (SAFETY / FAC_MIN).powi(k)) {
         FAC_MIN // also for a non-finite error
-    } else if err <= pow_q(SAFETY / FAC_MAX) {
+    } else if err2 <= (SAFETY / FAC_MAX).powi(k) {
         FAC_MAX
     } else {
-        (SAFETY / root_q(err, q)).clamp(FAC_MIN, FAC_MAX)
+        (SAFETY * inverse_root(err2, k)).clamp(FAC_MIN, FAC_MAX)
     }
 }
 
-fn root_q(err: f64, q: u8) -> f64 {
-    match q {
-        3 => err.cbrt(),
-        4 => err.sqrt().sqrt(),
-        _ => err.powf(1.0 / q as f64),
-    }
+/// x^(−1/k) for a positive finite x, to 0.6 % for k <= 10 and monotone in x: a float's
+/// bits read as an integer are nearly its scaled logarithm, so one integer division
+/// gives the power to 3 %, and one Newton step (no division) the rest. A step-size
+/// controller needs no more; libm's cbrt or pow cost as much as a stage solve.
+#[inline(always)]
+fn inverse_root(x: f64, k: i32) -> f64 {
+    // (1 + 1/k)·bits(1.0), shifted by 0.05 in the exponent to balance the error.
+    let magic = ((1.0 + 1.0 / k as f64) * (1023.0 - 0.05) * (1u64 << 52) as f64) as u64;
+    let y = f64::from_bits(magic - x.to_bits() / k as u64);
+    y * ((k + 1) as f64 - x * y.powi(k)) / k as f64
 }
 
-/// One step of size h; returns the new state and its scaled error norm (infinite if
-/// anything became non-finite). The tableau is a constant, so after inlining the
+/// One step of size h; returns the new state and the square of its scaled error norm
+/// (infinite if anything became non-finite; the controller needs no square root). The tableau is a constant, so after inlining the
 /// zero coefficients drop out of the stage sums.
 #[inline(always)]
 fn step<const N: usize, const K: usize, S: OdeSystem<N>>(
@@ -456,8 +456,8 @@ fn step<const N: usize, const K: usize, S: OdeSystem<N>>(
         let r = e[i] / scale;
         sum += r * r;
     }
-    let err = (sum / N as f64).sqrt();
-    if err.is_finite() && y_new.iter().all(|v| v.is_finite()) { (y_new, err) } else { (*y, f64::INFINITY) }
+    let err2 = sum / N as f64;
+    if err2.is_finite() && y_new.iter().all(|v| v.is_finite()) { (y_new, err2) } else { (*y, f64::INFINITY) }
 }
 
 /// LU factorisation P·A = L·U with partial pivoting, on the stack, of a matrix whose
@@ -636,11 +636,20 @@ mod tests {
     #[test]
     fn step_factor_is_the_clamped_root() {
         for q in [3u8, 4, 5] {
-            for err in [0.0, 1e-12, 1e-4, 3e-3, 0.01, 0.5, 1.0, 2.0, 50.0, 100.0, 1e6, f64::INFINITY, f64::NAN] {
-                let root = err.powf(1.0 / q as f64);
-                let expected = if err.is_finite() { (SAFETY / root).clamp(FAC_MIN, FAC_MAX) } else { FAC_MIN };
-                // cbrt and the two square roots round differently from powf.
-                assert!((step_factor(err, q) - expected).abs() <= 1e-14 * expected, "q {q}, err {err}");
+            let mut last = FAC_MAX;
+            for j in 0..=20_000 {
+                let err = 10f64.powf(-6.0 + 9.0 * j as f64 / 20_000.0);
+                let exact = (SAFETY / err.powf(1.0 / q as f64)).clamp(FAC_MIN, FAC_MAX);
+                let fac = step_factor(err * err, q);
+                assert!((fac / exact - 1.0).abs() < 6e-3, "q {q}, err {err}: {fac} vs {exact}");
+                assert!(fac <= last, "q {q}, err {err}: the factor grows with the error");
+                last = fac;
+            }
+            for err2 in [0.0, 1e-300] {
+                assert_eq!(step_factor(err2, q), FAC_MAX);
+            }
+            for err2 in [1e300, f64::INFINITY, f64::NAN] {
+                assert_eq!(step_factor(err2, q), FAC_MIN);
             }
         }
     }
