@@ -471,8 +471,9 @@ fn step<const N: usize, const K: usize, S: OdeSystem<N>>(
 /// its range as a condition: with N and `split` constants the compiler unrolls them
 /// all and keeps the solution in registers.
 struct Lu<const N: usize> {
-    /// In each diagonal block L below the diagonal (unit diagonal implied), U on and above
-    /// it; below the blocks the matrix's own entries; rows in pivoted order.
+    /// In each diagonal block L below the diagonal and U divided by its diagonal above it
+    /// (both unit diagonals implied); below the blocks the matrix's own entries; rows in
+    /// pivoted order.
     lu: [[f64; N]; N],
     inv_diag: [f64; N],
     /// Row i of P·A is row perm[i] of A (a row stays inside its block).
@@ -539,6 +540,13 @@ impl<const N: usize> Lu<N> {
                     }
                 }
             }
+            // U's row scaled to a unit diagonal: the back substitution then multiplies
+            // by the reciprocal before its chain of dependent updates, not inside it.
+            for k in 0..N {
+                if k > col && k < end {
+                    a[col][k] *= inv;
+                }
+            }
         }
         true
     }
@@ -559,15 +567,17 @@ impl<const N: usize> Lu<N> {
                     x[row] = s;
                 }
             }
+            // Backward, the latest solved component last: the sum over the others
+            // does not wait for it.
             for row in (0..N).rev() {
                 if block.contains(&row) {
-                    let mut s = x[row];
-                    for k in 0..N {
+                    let mut s = x[row] * self.inv_diag[row];
+                    for k in (0..N).rev() {
                         if k > row && k < block.end {
                             s -= self.lu[row][k] * x[k];
                         }
                     }
-                    x[row] = s * self.inv_diag[row];
+                    x[row] = s;
                 }
             }
         }
