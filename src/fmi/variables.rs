@@ -76,17 +76,9 @@ impl<M: FmuModel> Variables<M> {
             drop(unsafe { Box::from_raw(table) });
         }
     }
-}
 
-impl<M: FmuModel> std::ops::Deref for Variables<M> {
-    type Target = Table<M>;
-
-    fn deref(&self) -> &Table<M> {
-        let current = self.table.load(Ordering::Acquire);
-        if !current.is_null() {
-            // SAFETY: set below from Box::into_raw, freed only when the library is unloaded.
-            return unsafe { &*current };
-        }
+    #[cold]
+    fn build(&self) -> &Table<M> {
         let built = Box::into_raw(Box::new(Table::new(M::variables())));
         match self.table.compare_exchange(std::ptr::null_mut(), built, Ordering::AcqRel, Ordering::Acquire) {
             Ok(_) => unsafe { &*built },
@@ -96,6 +88,21 @@ impl<M: FmuModel> std::ops::Deref for Variables<M> {
                 unsafe { &*other }
             }
         }
+    }
+}
+
+impl<M: FmuModel> std::ops::Deref for Variables<M> {
+    type Target = Table<M>;
+
+    // Every variable look-up comes here: the built table's path is inlined, building is not.
+    #[inline]
+    fn deref(&self) -> &Table<M> {
+        let current = self.table.load(Ordering::Acquire);
+        if !current.is_null() {
+            // SAFETY: set below from Box::into_raw, freed only when the library is unloaded.
+            return unsafe { &*current };
+        }
+        self.build()
     }
 }
 

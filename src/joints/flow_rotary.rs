@@ -147,8 +147,8 @@ impl Assembly<{ FlowRotary::N }> for FlowRotary {
     }
 
     fn outputs(p: &FlowJointParams, inp: &RotaryInputs, y: &State) -> RotaryOutputs {
-        let ev = evaluate(p, inp, y);
-        let f = &ev.flows;
+        // Only what the outputs show: not the chambers' rates nor the load's torques.
+        let f = &metered_flows(&p.valve, y[Self::X_V], inp.p_s, inp.p_t, y[Self::P_A], y[Self::P_B]);
         let (q_a, q_b) = f.net();
         RotaryOutputs {
             theta: y[Self::THETA],
@@ -157,7 +157,7 @@ impl Assembly<{ FlowRotary::N }> for FlowRotary {
             p_b: y[Self::P_B],
             x_v: f.x,
             tau_hyd: p.actuator.torque(y[Self::P_A], y[Self::P_B]),
-            tau_fric: ev.vane.tau_fric,
+            tau_fric: p.friction.torque(y[Self::OMEGA]).0,
             q_a,
             q_b,
             q_s: f.q_pa + f.q_pb,
