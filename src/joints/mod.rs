@@ -159,13 +159,14 @@ impl<A: Assembly<N>, const N: usize> OdeSystem<N> for Held<'_, A, N> {
         self.rhs_and_jacobian(y).1
     }
     fn rhs_and_jacobian(&self, y: &[f64; N]) -> ([f64; N], [[f64; N]; N]) {
-        let (mut f, mut jac) = A::rhs_and_jacobian_prepared(&self.prepared, y);
+        // Changed in place: unpacking and repacking the pair copies the matrix.
+        let mut out = A::rhs_and_jacobian_prepared(&self.prepared, y);
         if self.imposed_velocity.is_some() {
-            self.impose(&mut f);
-            jac[A::POSITION] = [0.0; N];
-            jac[A::VELOCITY] = [0.0; N];
+            self.impose(&mut out.0);
+            out.1[A::POSITION] = [0.0; N];
+            out.1[A::VELOCITY] = [0.0; N];
         }
-        (f, jac)
+        out
     }
     fn project(&self, y: &mut [f64; N]) {
         A::project(self.params, y)
