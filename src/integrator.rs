@@ -406,7 +406,7 @@ fn step<const N: usize, const K: usize, S: OdeSystem<N>>(
     stats.rhs_evals += 1;
     stats.jac_evals += 1;
     stats.factorizations += 1;
-    let Some(lu) = Lu::iteration_matrix(jac, 1.0 / (h * tab.gamma), S::DECOUPLED_LEAD) else {
+    let Some(lu) = Lu::iteration_matrix(&jac, 1.0 / (h * tab.gamma), S::DECOUPLED_LEAD) else {
         return (*y, f64::INFINITY);
     };
 
@@ -487,16 +487,12 @@ fn block_end<const N: usize>(i: usize, split: usize) -> usize {
 }
 
 impl<const N: usize> Lu<N> {
-    /// Factors I·d − J, built in the factorisation's own storage (no copy of the matrix).
+    /// Factors I·d − J, written straight into the factorisation's storage.
     /// `None` if a pivot is zero or not finite.
     #[inline(always)]
-    fn iteration_matrix(jac: [[f64; N]; N], d: f64, split: usize) -> Option<Self> {
-        let mut lu = Lu { lu: jac, inv_diag: [0.0; N], perm: std::array::from_fn(|i| i) };
-        for (i, row) in lu.lu.iter_mut().enumerate() {
-            for (j, v) in row.iter_mut().enumerate() {
-                *v = if i == j { d - *v } else { -*v };
-            }
-        }
+    fn iteration_matrix(jac: &[[f64; N]; N], d: f64, split: usize) -> Option<Self> {
+        let lu = std::array::from_fn(|i| std::array::from_fn(|j| if i == j { d - jac[i][j] } else { -jac[i][j] }));
+        let mut lu = Lu { lu, inv_diag: [0.0; N], perm: std::array::from_fn(|i| i) };
         debug_assert!(
             lu.lu[..split].iter().all(|row| row[split..].iter().all(|&v| v == 0.0)),
             "the Jacobian's first {split} rows depend on later states"
@@ -678,7 +674,7 @@ mod tests {
         let x = [1.0, -2.0, 0.5, 3.0];
         let b: [f64; 4] = std::array::from_fn(|i| (0..4).map(|j| a[i][j] * x[j]).sum());
         // I·0 − (−A) = A
-        let lu = |a: [[f64; 4]; 4]| Lu::iteration_matrix(a.map(|r| r.map(|v| -v)), 0.0, 0);
+        let lu = |a: [[f64; 4]; 4]| Lu::iteration_matrix(&a.map(|r| r.map(|v| -v)), 0.0, 0);
         let solved = lu(a).unwrap().solve(&b, 0);
         for (s, e) in solved.iter().zip(&x) {
             assert!((s - e).abs() < 1e-14, "{solved:?}");
@@ -699,13 +695,13 @@ mod tests {
         ];
         let x = [1.0, -2.0, 0.5, 3.0, -0.25];
         let b: [f64; 5] = std::array::from_fn(|i| (0..5).map(|j| a[i][j] * x[j]).sum());
-        let lu = |split| Lu::iteration_matrix(a.map(|r| r.map(|v| -v)), 0.0, split).unwrap().solve(&b, split);
+        let lu = |split| Lu::iteration_matrix(&a.map(|r| r.map(|v| -v)), 0.0, split).unwrap().solve(&b, split);
         let (dense, block) = (lu(0), lu(2));
         for i in 0..5 {
             assert!((dense[i] - x[i]).abs() < 1e-14 && (block[i] - x[i]).abs() < 1e-14, "{dense:?} {block:?}");
         }
         let mut singular = a;
         singular[1] = [1.0, 6.0, 0.0, 0.0, 0.0];
-        assert!(Lu::iteration_matrix(singular.map(|r| r.map(|v| -v)), 0.0, 2).is_none());
+        assert!(Lu::iteration_matrix(&singular.map(|r| r.map(|v| -v)), 0.0, 2).is_none());
     }
 }
