@@ -1,7 +1,7 @@
-//! Linearly implicit one-step integrators with embedded error control: RODAS4
-//! (Hairer & Wanner, Solving ODEs II, §IV.7; 6 stages, order 4(3)) at tight
-//! tolerances and ROS3P (3 stages, order 3(2)) at loose ones ([`Method::for_tolerance`]);
-//! RODAS3 and ROS34PW2 stay selectable for comparison (`cargo bench --bench methods`).
+//! Linearly implicit one-step integrators with embedded error control: RODAS5P
+//! (Steinebach 2023; 8 stages, order 5(4)) at tight tolerances and ROS3P (3 stages,
+//! order 3(2)) at loose ones ([`Method::for_tolerance`]); RODAS4, RODAS5, RODAS3 and
+//! ROS34PW2 stay selectable for comparison (`cargo bench --bench methods`).
 //!
 //! It is one-step: everything it carries between calls is (t, y, h) in
 //! [`IntegratorState`], so a saved state continues bit-identically.
@@ -131,7 +131,7 @@ const RODAS4: Tableau<6> = Tableau {
     q: 4,
 };
 
-/// RODAS5 (Di Marzo 1993; Hairer & Wanner's `rodas5` coefficients): order 5(4), 8 stages,
+/// RODAS5 (G. A. Di Marzo, master's thesis, Univ. Geneva 1993): order 5(4), 8 stages,
 /// L-stable, stiffly accurate: stages 7 and 8 sit at Y_6 + U_6 and Y_7 + U_7, y1 = Y_8 + U_8,
 /// error U_8.
 const RODAS5: Tableau<8> = Tableau {
@@ -162,8 +162,8 @@ const RODAS5: Tableau<8> = Tableau {
     q: 5,
 };
 
-/// RODAS5P (Steinebach, 2023): RODAS5's structure with coefficients chosen for a smaller
-/// error constant and better accuracy on Prothero-Robinson problems.
+/// RODAS5P (G. Steinebach, BIT Numer. Math. 63, 2023): RODAS5's structure with coefficients
+/// chosen for a smaller error and better accuracy on Prothero-Robinson problems.
 const RODAS5P: Tableau<8> = Tableau {
     gamma: 0.21193756319429014,
     a: [
@@ -250,11 +250,12 @@ pub enum Method {
     Ros34pw2,
 }
 
-/// From this relative tolerance up, ROS3P replaces RODAS4: at 1e-6 it takes as few steps
-/// (one per 1 ms interval) with half the stages and a third of the f evaluations, and
-/// stays far inside the spec's bounds. Below, its error no longer falls with the
-/// tolerance (its estimate misses the error of the stiff components), so RODAS4 takes
-/// over. Figures: docs/integrator.md.
+/// From this relative tolerance up, ROS3P replaces RODAS5P: at 1e-6 it takes as few steps
+/// (one per 1 ms interval) with a quarter of the f evaluations, and stays far inside the
+/// spec's bounds. Below, its error no longer falls with the tolerance (its estimate misses
+/// the error of the stiff components), so RODAS5P takes over: its fifth order keeps 1 ms
+/// steps at 1e-8 where RODAS4's step is held to ~0.3 ms by the spool. Figures:
+/// docs/integrator.md.
 pub const LOOSE_RTOL: f64 = 1e-6;
 
 impl Method {
