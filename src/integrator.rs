@@ -1,7 +1,7 @@
-//! Linearly implicit one-step integrators with embedded error control: RODAS4
-//! (Hairer & Wanner, Solving ODEs II, §IV.7; 6 stages, order 4(3)) at tight
-//! tolerances and ROS3P (3 stages, order 3(2)) at loose ones ([`Method::for_tolerance`]);
-//! RODAS3 and ROS34PW2 stay selectable for comparison (`cargo bench --bench methods`).
+//! Linearly implicit one-step integrators with embedded error control: RODAS5P
+//! (Steinebach 2023; 8 stages, order 5(4)) at tight tolerances and ROS3P (3 stages,
+//! order 3(2)) at loose ones ([`Method::for_tolerance`]); RODAS4, RODAS5, RODAS3 and
+//! ROS34PW2 stay selectable for comparison (`cargo bench --bench methods`).
 //!
 //! It is one-step: everything it carries between calls is (t, y, h) in
 //! [`IntegratorState`], so a saved state continues bit-identically.
@@ -13,6 +13,9 @@ use std::fmt;
 
 /// An autonomous ODE system y' = f(y) with its Jacobian.
 pub trait OdeSystem<const N: usize> {
+    /// A number of leading states whose rates depend on no later state (the Jacobian is
+    /// block lower triangular): the LU then factors the two diagonal blocks alone. 0: dense.
+    const DECOUPLED_LEAD: usize = 0;
     fn rhs(&self, y: &[f64; N]) -> [f64; N];
     fn jacobian(&self, y: &[f64; N]) -> [[f64; N]; N];
     /// Both at once; systems that can share work between the two override this.
@@ -128,6 +131,67 @@ const RODAS4: Tableau<6> = Tableau {
     q: 4,
 };
 
+/// RODAS5 (G. A. Di Marzo, master's thesis, Univ. Geneva 1993): order 5(4), 8 stages,
+/// L-stable, stiffly accurate: stages 7 and 8 sit at Y_6 + U_6 and Y_7 + U_7, y1 = Y_8 + U_8,
+/// error U_8.
+const RODAS5: Tableau<8> = Tableau {
+    gamma: 0.19,
+    a: [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [3.040894194418781, 1.041747909077569, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [2.576417536461461, 1.62208306077664, -0.9089668560264532, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [2.760842080225597, 1.446624659844071, -0.3036980084553738, 0.2877498600325443, 0.0, 0.0, 0.0, 0.0],
+        [-14.09640773051259, 6.925207756232704, -41.47510893210728, 2.343771018586405, 24.13215229196062, 0.0, 0.0, 0.0],
+        [-14.09640773051259, 6.925207756232704, -41.47510893210728, 2.343771018586405, 24.13215229196062, 1.0, 0.0, 0.0],
+        [-14.09640773051259, 6.925207756232704, -41.47510893210728, 2.343771018586405, 24.13215229196062, 1.0, 1.0, 0.0],
+    ],
+    c: [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [-10.31323885133993, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [-21.04823117650003, -7.234992135176716, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [32.22751541853323, -4.943732386540191, 19.44922031041879, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [-20.69865579590063, -8.816374604402768, 1.260436877740897, -0.7495647613787146, 0.0, 0.0, 0.0, 0.0],
+        [-46.22004352711257, -17.49534862857472, -289.6389582892057, 93.60855400400906, 318.3822534212147, 0.0, 0.0, 0.0],
+        [34.20013733472935, -14.1553540271769, 57.823356409884, 25.83362985412365, 1.408950972071624, -6.551835421242162, 0.0, 0.0],
+        [42.57076742291101, -13.80770672017997, 93.98938432427124, 18.77919633714503, -31.5835918722337, -6.685968952921985, -5.810979938412932, 0.0],
+    ],
+    m: [-14.09640773051259, 6.925207756232704, -41.47510893210728, 2.343771018586405, 24.13215229196062, 1.0, 1.0, 1.0],
+    e: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+    new_f: [true; 8],
+    q: 5,
+};
+
+/// RODAS5P (G. Steinebach, BIT Numer. Math. 63, 2023): RODAS5's structure with coefficients
+/// chosen for a smaller error and better accuracy on Prothero-Robinson problems.
+const RODAS5P: Tableau<8> = Tableau {
+    gamma: 0.21193756319429014,
+    a: [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [2.849394379747939, 0.45842242204463923, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [-6.954028509809101, 2.489845061869568, -10.358996098473584, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [2.8029986275628964, 0.5072464736228206, -0.3988312541770524, -0.04721187230404641, 0.0, 0.0, 0.0, 0.0],
+        [-7.502846399306121, 2.561846144803919, -11.627539656261098, -0.18268767659942256, 0.030198172008377946, 0.0, 0.0, 0.0],
+        [-7.502846399306121, 2.561846144803919, -11.627539656261098, -0.18268767659942256, 0.030198172008377946, 1.0, 0.0, 0.0],
+        [-7.502846399306121, 2.561846144803919, -11.627539656261098, -0.18268767659942256, 0.030198172008377946, 1.0, 1.0, 0.0],
+    ],
+    c: [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [-14.155112264123755, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [-17.97296035885952, -2.859693295451294, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [147.12150275711716, -1.41221402718213, 71.68940251302358, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [165.43517024871676, -0.4592823456491126, 42.90938336958603, -5.961986721573306, 0.0, 0.0, 0.0, 0.0],
+        [24.854864614690072, -3.0009227002832186, 47.4931110020768, 5.5814197821558125, -0.6610691825249471, 0.0, 0.0, 0.0],
+        [30.91273214028599, -3.1208243349937974, 77.79954646070892, 34.28646028294783, -19.097331116725623, -28.087943162872662, 0.0, 0.0],
+        [37.80277123390563, -3.2571969029072276, 112.26918849496327, 66.9347231244047, -40.06618937091002, -54.66780262877968, -9.48861652309627, 0.0],
+    ],
+    m: [-7.502846399306121, 2.561846144803919, -11.627539656261098, -0.18268767659942256, 0.030198172008377946, 1.0, 1.0, 1.0],
+    e: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+    new_f: [true; 8],
+    q: 5,
+};
+
 /// RODAS3 (Sandu et al., Atmos. Environ. 31, 1997): order 3(2), L-stable, stiffly
 /// accurate; stage 2 sits at y (a_21 = 0), so 3 evaluations of f for 4 stages.
 const RODAS3: Tableau<4> = Tableau {
@@ -178,28 +242,33 @@ const ROS34PW2: Tableau<4> = Tableau {
 /// The integration methods; [`integrate_to`] picks one with [`Method::for_tolerance`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Method {
+    Rodas5,
+    Rodas5p,
     Rodas4,
     Rodas3,
     Ros3p,
     Ros34pw2,
 }
 
-/// From this relative tolerance up, ROS3P replaces RODAS4: at 1e-6 it takes as few steps
-/// (one per 1 ms interval) with half the stages and a third of the f evaluations, and
-/// stays far inside the spec's bounds. Below, its error no longer falls with the
-/// tolerance (its estimate misses the error of the stiff components), so RODAS4 takes
-/// over. Figures: docs/integrator.md.
+/// From this relative tolerance up, ROS3P replaces RODAS5P: at 1e-6 it takes as few steps
+/// (one per 1 ms interval) with a quarter of the f evaluations, and stays far inside the
+/// spec's bounds. Below, its error no longer falls with the tolerance (its estimate misses
+/// the error of the stiff components), so RODAS5P takes over: its fifth order keeps 1 ms
+/// steps at 1e-8 where RODAS4's step is held to ~0.3 ms by the spool. Figures:
+/// docs/integrator.md.
 pub const LOOSE_RTOL: f64 = 1e-6;
 
 impl Method {
-    pub const ALL: [Method; 4] = [Method::Rodas4, Method::Rodas3, Method::Ros3p, Method::Ros34pw2];
+    pub const ALL: [Method; 6] = [Method::Rodas5, Method::Rodas5p, Method::Rodas4, Method::Rodas3, Method::Ros3p, Method::Ros34pw2];
 
     pub fn for_tolerance(rtol: f64) -> Method {
-        if rtol >= LOOSE_RTOL { Method::Ros3p } else { Method::Rodas4 }
+        if rtol >= LOOSE_RTOL { Method::Ros3p } else { Method::Rodas5p }
     }
 
     pub fn name(self) -> &'static str {
         match self {
+            Method::Rodas5 => "RODAS5",
+            Method::Rodas5p => "RODAS5P",
             Method::Rodas4 => "RODAS4",
             Method::Rodas3 => "RODAS3",
             Method::Ros3p => "ROS3P",
@@ -235,6 +304,8 @@ pub fn integrate_with<const N: usize, S: OdeSystem<N>>(
     stats: &mut Stats,
 ) -> Result<(), IntegrationError> {
     match method {
+        Method::Rodas5 => run(&RODAS5, system, state, t_end, tol, stats),
+        Method::Rodas5p => run(&RODAS5P, system, state, t_end, tol, stats),
         Method::Rodas4 => run(&RODAS4, system, state, t_end, tol, stats),
         Method::Rodas3 => run(&RODAS3, system, state, t_end, tol, stats),
         Method::Ros3p => run(&ROS3P, system, state, t_end, tol, stats),
@@ -271,9 +342,9 @@ fn run<const N: usize, const K: usize, S: OdeSystem<N>>(
             return Err(IntegrationError::StepSizeUnderflow { t: state.t, h });
         }
 
-        let (y_new, err) = step(tab, system, &state.y, h, tol, stats);
-        let fac = step_factor(err, tab.q);
-        if err <= 1.0 {
+        let (y_new, err2) = step(tab, system, &state.y, h, tol, stats);
+        let fac = step_factor(err2, tab.q);
+        if err2 <= 1.0 {
             stats.accepted += 1;
             state.y = y_new;
             system.project(&mut state.y);
@@ -294,23 +365,34 @@ fn run<const N: usize, const K: usize, S: OdeSystem<N>>(
     Ok(())
 }
 
-/// The step-size factor SAFETY·err^(−1/q), clamped to [FAC_MIN, FAC_MAX]. The root is
-/// taken only where the clamp does not decide: at one step per input interval most
-/// errors are far below 1, and a root costs as much as a quarter of the stage solves.
-fn step_factor(err: f64, q: u8) -> f64 {
-    let pow_q = |x: f64| if q == 4 { (x * x) * (x * x) } else { x * x * x };
-    if !(err < pow_q(SAFETY / FAC_MIN)) {
+/// The step-size factor SAFETY·err^(−1/q), clamped to [FAC_MIN, FAC_MAX], from the
+/// squared error norm: the root is taken only where the clamp does not decide (at one
+/// step per input interval most errors are far below 1), and then approximately.
+fn step_factor(err2: f64, q: u8) -> f64 {
+    let k = 2 * q as i32;
+    if !(err2 < (SAFETY / FAC_MIN).powi(k)) {
         FAC_MIN // also for a non-finite error
-    } else if err <= pow_q(SAFETY / FAC_MAX) {
+    } else if err2 <= (SAFETY / FAC_MAX).powi(k) {
         FAC_MAX
     } else {
-        let root = if q == 4 { err.sqrt().sqrt() } else { err.cbrt() };
-        (SAFETY / root).clamp(FAC_MIN, FAC_MAX)
+        (SAFETY * inverse_root(err2, k)).clamp(FAC_MIN, FAC_MAX)
     }
 }
 
-/// One step of size h; returns the new state and its scaled error norm (infinite if
-/// anything became non-finite). The tableau is a constant, so after inlining the
+/// x^(−1/k) for a positive finite x, to 0.6 % for k <= 10 and monotone in x: a float's
+/// bits read as an integer are nearly its scaled logarithm, so one integer division
+/// gives the power to 3 %, and one Newton step (no division) the rest. A step-size
+/// controller needs no more; libm's cbrt or pow cost as much as a stage solve.
+#[inline(always)]
+fn inverse_root(x: f64, k: i32) -> f64 {
+    // (1 + 1/k)·bits(1.0), shifted by 0.05 in the exponent to balance the error.
+    let magic = ((1.0 + 1.0 / k as f64) * (1023.0 - 0.05) * (1u64 << 52) as f64) as u64;
+    let y = f64::from_bits(magic - x.to_bits() / k as u64);
+    y * ((k + 1) as f64 - x * y.powi(k)) / k as f64
+}
+
+/// One step of size h; returns the new state and the square of its scaled error norm
+/// (infinite if anything became non-finite; the controller needs no square root). The tableau is a constant, so after inlining the
 /// zero coefficients drop out of the stage sums.
 #[inline(always)]
 fn step<const N: usize, const K: usize, S: OdeSystem<N>>(
@@ -325,7 +407,7 @@ fn step<const N: usize, const K: usize, S: OdeSystem<N>>(
     stats.rhs_evals += 1;
     stats.jac_evals += 1;
     stats.factorizations += 1;
-    let Some(lu) = Lu::iteration_matrix(jac, 1.0 / (h * tab.gamma)) else {
+    let Some(lu) = Lu::iteration_matrix(&jac, 1.0 / (h * tab.gamma), S::DECOUPLED_LEAD) else {
         return (*y, f64::INFINITY);
     };
 
@@ -353,7 +435,7 @@ fn step<const N: usize, const K: usize, S: OdeSystem<N>>(
                 }
             }
         }
-        u[stage] = lu.solve(&b);
+        u[stage] = lu.solve(&b, S::DECOUPLED_LEAD);
         stats.solves += 1;
     }
 
@@ -375,44 +457,60 @@ fn step<const N: usize, const K: usize, S: OdeSystem<N>>(
         let r = e[i] / scale;
         sum += r * r;
     }
-    let err = (sum / N as f64).sqrt();
-    if err.is_finite() && y_new.iter().all(|v| v.is_finite()) { (y_new, err) } else { (*y, f64::INFINITY) }
+    let err2 = sum / N as f64;
+    if err2.is_finite() && y_new.iter().all(|v| v.is_finite()) { (y_new, err2) } else { (*y, f64::INFINITY) }
 }
 
-/// Dense LU factorisation P·A = L·U with partial pivoting, on the stack. nalgebra's LU
-/// needs typenum bounds that do not compose with a const-generic N, and the system is
-/// tiny (6 or 10 states), so this is the simpler tool here. It keeps the reciprocals of
-/// U's diagonal and the row permutation as a gather, so a solve has no division and
-/// no serial chain of swaps.
+/// LU factorisation P·A = L·U with partial pivoting, on the stack, of a matrix whose
+/// first `split` rows are zero right of column `split` (0: dense). The two diagonal
+/// blocks are factored alone (pivoting inside each), the block below them is kept as it
+/// is, and a solve is a block forward substitution: for the flow joint a 2x2 and a 4x4
+/// LU instead of a 6x6. nalgebra's LU needs typenum bounds that do not compose with a
+/// const-generic N, and the system is tiny (6 to 10 states), so this is the simpler tool
+/// here. It keeps the reciprocals of U's diagonal and the row permutation as a gather,
+/// so a solve has no division and no serial chain of swaps. Every loop runs 0..N with
+/// its range as a condition: with N and `split` constants the compiler unrolls them
+/// all and keeps the solution in registers.
 struct Lu<const N: usize> {
-    /// L below the diagonal (unit diagonal implied), U on and above it; rows in pivoted order.
+    /// In each diagonal block L below the diagonal and U divided by its diagonal above it
+    /// (both unit diagonals implied); below the blocks the matrix's own entries; rows in
+    /// pivoted order.
     lu: [[f64; N]; N],
     inv_diag: [f64; N],
-    /// Row i of P·A is row perm[i] of A.
+    /// Row i of P·A is row perm[i] of A (a row stays inside its block).
     perm: [usize; N],
 }
 
+/// The end of the diagonal block holding row or column `i`.
+#[inline(always)]
+fn block_end<const N: usize>(i: usize, split: usize) -> usize {
+    if i < split { split } else { N }
+}
+
 impl<const N: usize> Lu<N> {
-    /// Factors I·d − J, built in the factorisation's own storage (no copy of the matrix).
+    /// Factors I·d − J, written straight into the factorisation's storage.
     /// `None` if a pivot is zero or not finite.
-    fn iteration_matrix(jac: [[f64; N]; N], d: f64) -> Option<Self> {
-        let mut lu = Lu { lu: jac, inv_diag: [0.0; N], perm: std::array::from_fn(|i| i) };
-        for (i, row) in lu.lu.iter_mut().enumerate() {
-            for (j, v) in row.iter_mut().enumerate() {
-                *v = if i == j { d - *v } else { -*v };
-            }
-        }
-        lu.factor().then_some(lu)
+    #[inline(always)]
+    fn iteration_matrix(jac: &[[f64; N]; N], d: f64, split: usize) -> Option<Self> {
+        let lu = std::array::from_fn(|i| std::array::from_fn(|j| if i == j { d - jac[i][j] } else { -jac[i][j] }));
+        let mut lu = Lu { lu, inv_diag: [0.0; N], perm: std::array::from_fn(|i| i) };
+        debug_assert!(
+            lu.lu[..split].iter().all(|row| row[split..].iter().all(|&v| v == 0.0)),
+            "the Jacobian's first {split} rows depend on later states"
+        );
+        lu.factor(split).then_some(lu)
     }
 
-    fn factor(&mut self) -> bool {
+    #[inline(always)]
+    fn factor(&mut self, split: usize) -> bool {
         let a = &mut self.lu;
         for col in 0..N {
+            let end = block_end::<N>(col, split);
             let mut p = col;
             let mut best = a[col][col].abs();
-            for (row, r) in a.iter().enumerate().skip(col + 1) {
-                if r[col].abs() > best {
-                    best = r[col].abs();
+            for row in 0..N {
+                if row > col && row < end && a[row][col].abs() > best {
+                    best = a[row][col].abs();
                     p = row;
                 }
             }
@@ -427,35 +525,58 @@ impl<const N: usize> Lu<N> {
             let inv = 1.0 / a[col][col];
             self.inv_diag[col] = inv;
             let pivot_row = a[col];
-            for row in a.iter_mut().skip(col + 1) {
+            for row in 0..N {
                 // Jacobians are sparse: most multipliers are zero.
-                if row[col] != 0.0 {
-                    let factor = row[col] * inv;
-                    row[col] = factor;
-                    for k in col + 1..N {
-                        row[k] -= factor * pivot_row[k];
+                if row > col && row < end && a[row][col] != 0.0 {
+                    let factor = a[row][col] * inv;
+                    a[row][col] = factor;
+                    for k in 0..N {
+                        if k > col && k < end {
+                            a[row][k] -= factor * pivot_row[k];
+                        }
                     }
+                }
+            }
+            // U's row scaled to a unit diagonal: the back substitution then multiplies
+            // by the reciprocal before its chain of dependent updates, not inside it.
+            for k in 0..N {
+                if k > col && k < end {
+                    a[col][k] *= inv;
                 }
             }
         }
         true
     }
 
-    fn solve(&self, b: &[f64; N]) -> [f64; N] {
+    #[inline(always)]
+    fn solve(&self, b: &[f64; N], split: usize) -> [f64; N] {
         let mut x: [f64; N] = std::array::from_fn(|i| b[self.perm[i]]);
-        for row in 1..N {
-            let mut s = x[row];
-            for k in 0..row {
-                s -= self.lu[row][k] * x[k];
+        for block in [0..split, split..N] {
+            // Forward: the earlier block's solution, then L of this block.
+            for row in 0..N {
+                if block.contains(&row) {
+                    let mut s = x[row];
+                    for k in 0..N {
+                        if k < row {
+                            s -= self.lu[row][k] * x[k];
+                        }
+                    }
+                    x[row] = s;
+                }
             }
-            x[row] = s;
-        }
-        for row in (0..N).rev() {
-            let mut s = x[row];
-            for k in row + 1..N {
-                s -= self.lu[row][k] * x[k];
+            // Backward, the latest solved component last: the sum over the others
+            // does not wait for it.
+            for row in (0..N).rev() {
+                if block.contains(&row) {
+                    let mut s = x[row] * self.inv_diag[row];
+                    for k in (0..N).rev() {
+                        if k > row && k < block.end {
+                            s -= self.lu[row][k] * x[k];
+                        }
+                    }
+                    x[row] = s;
+                }
             }
-            x[row] = s * self.inv_diag[row];
         }
         x
     }
@@ -496,7 +617,7 @@ mod tests {
     #[test]
     fn each_method_converges_at_its_order() {
         let (reference, _) = fixed_steps(Method::Rodas4, 1.0 / 4096.0);
-        for (method, order) in [(Method::Rodas4, 4.0), (Method::Rodas3, 3.0), (Method::Ros3p, 3.0), (Method::Ros34pw2, 3.0)] {
+        for (method, order) in [(Method::Rodas5, 5.0), (Method::Rodas5p, 5.0), (Method::Rodas4, 4.0), (Method::Rodas3, 3.0), (Method::Ros3p, 3.0), (Method::Ros34pw2, 3.0)] {
             let err = |h: f64| {
                 let (y, _) = fixed_steps(method, h);
                 y.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
@@ -508,7 +629,7 @@ mod tests {
 
     #[test]
     fn counters_follow_the_stages() {
-        for (method, stages, evals) in [(Method::Rodas4, 6, 6), (Method::Rodas3, 4, 3), (Method::Ros3p, 3, 2), (Method::Ros34pw2, 4, 4)] {
+        for (method, stages, evals) in [(Method::Rodas5, 8, 8), (Method::Rodas5p, 8, 8), (Method::Rodas4, 6, 6), (Method::Rodas3, 4, 3), (Method::Ros3p, 3, 2), (Method::Ros34pw2, 4, 4)] {
             let (_, s) = fixed_steps(method, 1.0 / 16.0);
             let steps = s.accepted + s.rejected;
             assert_eq!((s.accepted, s.rejected), (16, 0), "{}", method.name());
@@ -521,11 +642,21 @@ mod tests {
 
     #[test]
     fn step_factor_is_the_clamped_root() {
-        for q in [3u8, 4] {
-            for err in [0.0, 1e-12, 1e-4, 3e-3, 0.01, 0.5, 1.0, 2.0, 50.0, 100.0, 1e6, f64::INFINITY, f64::NAN] {
-                let root = if q == 4 { err.sqrt().sqrt() } else { err.cbrt() };
-                let expected = if err.is_finite() { (SAFETY / root).clamp(FAC_MIN, FAC_MAX) } else { FAC_MIN };
-                assert_eq!(step_factor(err, q), expected, "q {q}, err {err}");
+        for q in [3u8, 4, 5] {
+            let mut last = FAC_MAX;
+            for j in 0..=20_000 {
+                let err = 10f64.powf(-6.0 + 9.0 * j as f64 / 20_000.0);
+                let exact = (SAFETY / err.powf(1.0 / q as f64)).clamp(FAC_MIN, FAC_MAX);
+                let fac = step_factor(err * err, q);
+                assert!((fac / exact - 1.0).abs() < 6e-3, "q {q}, err {err}: {fac} vs {exact}");
+                assert!(fac <= last, "q {q}, err {err}: the factor grows with the error");
+                last = fac;
+            }
+            for err2 in [0.0, 1e-300] {
+                assert_eq!(step_factor(err2, q), FAC_MAX);
+            }
+            for err2 in [1e300, f64::INFINITY, f64::NAN] {
+                assert_eq!(step_factor(err2, q), FAC_MIN);
             }
         }
     }
@@ -544,12 +675,34 @@ mod tests {
         let x = [1.0, -2.0, 0.5, 3.0];
         let b: [f64; 4] = std::array::from_fn(|i| (0..4).map(|j| a[i][j] * x[j]).sum());
         // I·0 − (−A) = A
-        let lu = |a: [[f64; 4]; 4]| Lu::iteration_matrix(a.map(|r| r.map(|v| -v)), 0.0);
-        let solved = lu(a).unwrap().solve(&b);
+        let lu = |a: [[f64; 4]; 4]| Lu::iteration_matrix(&a.map(|r| r.map(|v| -v)), 0.0, 0);
+        let solved = lu(a).unwrap().solve(&b, 0);
         for (s, e) in solved.iter().zip(&x) {
             assert!((s - e).abs() < 1e-14, "{solved:?}");
         }
         let singular = [[1.0, 2.0, 0.0, 0.0], [2.0, 4.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
         assert!(lu(singular).is_none());
+    }
+
+    #[test]
+    fn block_lu_solves_like_the_dense_one() {
+        // Blocks [0, 2) and [2, 5), each needing a row exchange, coupled below the diagonal.
+        let a = [
+            [0.5, 3.0, 0.0, 0.0, 0.0],
+            [4.0, 1.0, 0.0, 0.0, 0.0],
+            [2.0, 0.0, 0.1, 1.0, 2.0],
+            [0.0, -1.0, 5.0, 0.0, 1.0],
+            [1.5, 0.0, 0.0, 2.0, -3.0],
+        ];
+        let x = [1.0, -2.0, 0.5, 3.0, -0.25];
+        let b: [f64; 5] = std::array::from_fn(|i| (0..5).map(|j| a[i][j] * x[j]).sum());
+        let lu = |split| Lu::iteration_matrix(&a.map(|r| r.map(|v| -v)), 0.0, split).unwrap().solve(&b, split);
+        let (dense, block) = (lu(0), lu(2));
+        for i in 0..5 {
+            assert!((dense[i] - x[i]).abs() < 1e-14 && (block[i] - x[i]).abs() < 1e-14, "{dense:?} {block:?}");
+        }
+        let mut singular = a;
+        singular[1] = [1.0, 6.0, 0.0, 0.0, 0.0];
+        assert!(Lu::iteration_matrix(&singular.map(|r| r.map(|v| -v)), 0.0, 2).is_none());
     }
 }

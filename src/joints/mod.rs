@@ -34,6 +34,8 @@ pub trait Assembly<const N: usize>: 'static {
     const VELOCITY: usize;
     /// First step tried from a fresh start.
     const INITIAL_STEP: f64;
+    /// Leading states driven by no later one (`OdeSystem::DECOUPLED_LEAD`); 0: dense.
+    const DECOUPLED_LEAD: usize = 0;
 
     /// Consistency of the parameters as a whole and with the inputs (ranges are the rows').
     fn validate(params: &Self::Params, inputs: &Self::Inputs) -> Result<(), ParamError>;
@@ -146,6 +148,8 @@ impl<A: Assembly<N>, const N: usize> Held<'_, A, N> {
 }
 
 impl<A: Assembly<N>, const N: usize> OdeSystem<N> for Held<'_, A, N> {
+    // Imposed motion zeroes whole rows: the blocks stay.
+    const DECOUPLED_LEAD: usize = A::DECOUPLED_LEAD;
     fn rhs(&self, y: &[f64; N]) -> [f64; N] {
         let mut f = A::rhs_prepared(&self.prepared, y);
         self.impose(&mut f);
@@ -155,13 +159,14 @@ impl<A: Assembly<N>, const N: usize> OdeSystem<N> for Held<'_, A, N> {
         self.rhs_and_jacobian(y).1
     }
     fn rhs_and_jacobian(&self, y: &[f64; N]) -> ([f64; N], [[f64; N]; N]) {
-        let (mut f, mut jac) = A::rhs_and_jacobian_prepared(&self.prepared, y);
+        // Changed in place: unpacking and repacking the pair copies the matrix.
+        let mut out = A::rhs_and_jacobian_prepared(&self.prepared, y);
         if self.imposed_velocity.is_some() {
-            self.impose(&mut f);
-            jac[A::POSITION] = [0.0; N];
-            jac[A::VELOCITY] = [0.0; N];
+            self.impose(&mut out.0);
+            out.1[A::POSITION] = [0.0; N];
+            out.1[A::VELOCITY] = [0.0; N];
         }
-        (f, jac)
+        out
     }
     fn project(&self, y: &mut [f64; N]) {
         A::project(self.params, y)
