@@ -6,11 +6,9 @@
 use super::effects::LinearEffect;
 use super::{nuisance, set_nuisance, LinearRig, NUISANCE, NUISANCE_BETA};
 use crate::diagnose::pipeline::Effect as _;
-use crate::diagnose::rig::shooting::{line_at_start, mean_at_start, FAILED};
+use crate::diagnose::rig::shooting::{forward_differences, line_at_start, mean_at_start, perturbations, FAILED};
 use crate::joints::linear::{LinearAssembly, LinearInitial, LinearInputs, LinearJoint, LinearParams as Params};
 use crate::least_squares::{cores, par_map, Block, LeastSquares};
-use nalgebra::DMatrix;
-use std::sync::Arc;
 
 /// Local unknowns of a window: its initial x, v, p_A, p_B.
 const LOCALS: usize = 4;
@@ -128,46 +126,13 @@ impl LeastSquares for LinearShooting<'_> {
     /// Forward differences, window by window on all cores; the spool is simulated once per
     /// perturbed parameter set, not per window.
     fn linearise(&self, g: &[f64], locals: &[Vec<f64>], r: &[Vec<f64>], free_globals: bool) -> Result<Vec<Block>, String> {
-        let params = self.params_of(g);
-        let spool = self.rig.spool(&params);
-        let steps = self.global_steps(g);
-        let perturbed: Vec<(Params, Arc<Vec<[f64; 2]>>, f64)> = if free_globals {
-            (0..g.len())
-                .map(|i| {
-                    let mut gi = g.to_vec();
-                    gi[i] += steps[i];
-                    let pi = self.params_of(&gi);
-                    let si = self.rig.spool(&pi);
-                    (pi, si, steps[i])
-                })
-                .collect()
-        } else {
-            vec![]
+        let model = |g: &[f64]| {
+            let params = self.params_of(g);
+            let spool = self.rig.spool(&params);
+            (params, spool)
         };
-        Ok(par_map(self.windows.len(), cores(), |w| {
-            let r = &r[w];
-            let n = r.len();
-            let mut jl = DMatrix::zeros(n, LOCALS);
-            let mut tmp = vec![0.0; n];
-            for j in 0..LOCALS {
-                let mut l = locals[w].clone();
-                l[j] += LOCAL_STEPS[j];
-                if self.window_residuals(&params, &spool, w, &l, &mut tmp) {
-                    for k in 0..n {
-                        jl[(k, j)] = (tmp[k] - r[k]) / LOCAL_STEPS[j];
-                    }
-                }
-            }
-            let mut jg = DMatrix::zeros(n, perturbed.len());
-            for (i, (pi, si, step)) in perturbed.iter().enumerate() {
-                if self.window_residuals(pi, si, w, &locals[w], &mut tmp) {
-                    for k in 0..n {
-                        jg[(k, i)] = (tmp[k] - r[k]) / step;
-                    }
-                }
-            }
-            Block { r: r.clone(), jl, jg }
-        }))
+        let perturbed = if free_globals { perturbations(g, &self.global_steps(g), model) } else { vec![] };
+        Ok(forward_differences(r, locals, &LOCAL_STEPS, &model(g), &perturbed, |(params, spool), w, local, out| self.window_residuals(params, spool, w, local, out)))
     }
 
     /// The nuisance stays within its band around the preset, the effects within their bounds.

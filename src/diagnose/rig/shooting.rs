@@ -13,7 +13,6 @@ use crate::integrator::{integrate_to, IntegratorState, OdeSystem, Stats, Toleran
 use crate::least_squares::{cores, par_map, Block, LeastSquares};
 use crate::joints::flow_rotary::FlowJointParams as Params;
 use nalgebra::DMatrix;
-use std::sync::Arc;
 
 /// Relative band of the nuisance recalibration of J and beta.
 pub const NUISANCE_J: f64 = 0.10;
@@ -195,6 +194,54 @@ pub fn mean_at_start(values: Option<&[f64]>, a: usize, b: usize, fallback: f64) 
     values.map_or(fallback, |v| v[a..a + 5.min(b - a)].iter().sum::<f64>() / 5.0f64.min((b - a) as f64))
 }
 
+/// The model of `g` with each global in turn moved by its step, and that step.
+pub fn perturbations<M>(g: &[f64], steps: &[f64], model: impl Fn(&[f64]) -> M) -> Vec<(M, f64)> {
+    (0..g.len())
+        .map(|i| {
+            let mut gi = g.to_vec();
+            gi[i] += steps[i];
+            (model(&gi), steps[i])
+        })
+        .collect()
+}
+
+/// Forward-difference blocks of a multiple-shooting problem, window by window on all cores:
+/// the columns of each window's locals (moved by `local_steps`) at the `nominal` model and
+/// those of every `perturbed` model. `window` writes a window's residuals of a model from
+/// its locals and says whether the simulation succeeded (a failed one leaves its column 0).
+pub fn forward_differences<M: Sync>(
+    r: &[Vec<f64>],
+    locals: &[Vec<f64>],
+    local_steps: &[f64],
+    nominal: &M,
+    perturbed: &[(M, f64)],
+    window: impl Fn(&M, usize, &[f64], &mut [f64]) -> bool + Sync,
+) -> Vec<Block> {
+    par_map(r.len(), cores(), |w| {
+        let r = &r[w];
+        let n = r.len();
+        let mut tmp = vec![0.0; n];
+        let mut column = |m: &M, local: &[f64], step: f64, j: usize, out: &mut DMatrix<f64>| {
+            if window(m, w, local, &mut tmp) {
+                for k in 0..n {
+                    out[(k, j)] = (tmp[k] - r[k]) / step;
+                }
+            }
+        };
+        let mut jl = DMatrix::zeros(n, local_steps.len());
+        for (j, &step) in local_steps.iter().enumerate() {
+            let mut l = locals[w].clone();
+            l[j] += step;
+            column(nominal, &l, step, j, &mut jl);
+        }
+        let mut jg = DMatrix::zeros(n, perturbed.len());
+        for (i, (m, step)) in perturbed.iter().enumerate() {
+            column(m, &locals[w], *step, i, &mut jg);
+        }
+        Block { r: r.clone(), jl, jg }
+    })
+}
+
 /// Residuals of a window whose simulation failed: far worse than any fit.
 pub const FAILED: f64 = 1e6;
 
@@ -214,46 +261,13 @@ impl LeastSquares for Shooting<'_> {
     /// Forward differences, window by window on all cores; the spool is simulated once per
     /// perturbed parameter set, not per window.
     fn linearise(&self, g: &[f64], locals: &[Vec<f64>], r: &[Vec<f64>], free_globals: bool) -> Result<Vec<Block>, String> {
-        let params = self.closed_of(g);
-        let spool = self.rig.spool(&params.joint);
-        let steps = self.global_steps(g);
-        let perturbed: Vec<(ClosedParams, Arc<Vec<[f64; 2]>>, f64)> = if free_globals {
-            (0..g.len())
-                .map(|i| {
-                    let mut gi = g.to_vec();
-                    gi[i] += steps[i];
-                    let pi = self.closed_of(&gi);
-                    let si = self.rig.spool(&pi.joint);
-                    (pi, si, steps[i])
-                })
-                .collect()
-        } else {
-            vec![]
+        let model = |g: &[f64]| {
+            let params = self.closed_of(g);
+            let spool = self.rig.spool(&params.joint);
+            (params, spool)
         };
-        Ok(par_map(self.windows.len(), cores(), |w| {
-            let r = &r[w];
-            let n = r.len();
-            let mut jl = DMatrix::zeros(n, LOCALS);
-            let mut tmp = vec![0.0; n];
-            for j in 0..LOCALS {
-                let mut l = locals[w].clone();
-                l[j] += LOCAL_STEPS[j];
-                if self.window_residuals(&params, &spool, w, &l, &mut tmp) {
-                    for k in 0..n {
-                        jl[(k, j)] = (tmp[k] - r[k]) / LOCAL_STEPS[j];
-                    }
-                }
-            }
-            let mut jg = DMatrix::zeros(n, perturbed.len());
-            for (i, (pi, si, step)) in perturbed.iter().enumerate() {
-                if self.window_residuals(pi, si, w, &locals[w], &mut tmp) {
-                    for k in 0..n {
-                        jg[(k, i)] = (tmp[k] - r[k]) / step;
-                    }
-                }
-            }
-            Block { r: r.clone(), jl, jg }
-        }))
+        let perturbed = if free_globals { perturbations(g, &self.global_steps(g), model) } else { vec![] };
+        Ok(forward_differences(r, locals, &LOCAL_STEPS, &model(g), &perturbed, |(params, spool), w, local, out| self.window_residuals(params, spool, w, local, out)))
     }
 
     /// Nuisance recalibration stays within a plausible band around the preset: it must not be
