@@ -25,6 +25,9 @@ BIN = pathlib.Path(sys.executable).parent
 FLEET = [str(BIN / "waterjoint-fleet")]
 # What identical results compare: everything but the wall time.
 VOLATILE = {"wall_s"}
+# The reduced campaign: its good rows come first in META, the bad ones after them.
+JOINTS, PER_JOINT = 3, 12
+GOOD_ROWS = JOINTS * PER_JOINT
 
 
 def fleet(*args, check=True, **kw):
@@ -34,7 +37,7 @@ def fleet(*args, check=True, **kw):
 @pytest.fixture(scope="module")
 def camp(tmp_path_factory):
     root = tmp_path_factory.mktemp("campaign")
-    meta = campaign.generate(root, joints=3, recordings=12, duration=6.0, bad_rows=True)
+    meta = campaign.generate(root, joints=JOINTS, recordings=PER_JOINT, duration=6.0, bad_rows=True)
     return root, meta
 
 
@@ -56,7 +59,7 @@ def test_onsets_within_one_interval_and_nothing_on_the_healthy_joint(camp, local
     results, run = local
     assert "dashboard: http" in run.stdout
     found = {(o.joint, o.effect): o for o in trends.onsets(results)}
-    hours = campaign.hours_of(12, 500.0)
+    hours = campaign.hours_of(PER_JOINT, 500.0)
     interval = hours[1] - hours[0]
     for joint in (2, 3):
         truth = campaign.truth_of(joint)
@@ -66,7 +69,7 @@ def test_onsets_within_one_interval_and_nothing_on_the_healthy_joint(camp, local
         assert all(math.isnan(o.onset_hours) for (j, e), o in found.items() if j == str(joint) and e != truth.effect)
     healthy = trends.usable(results)
     healthy = healthy[healthy["joint"] == "1"]
-    assert len(healthy) == 12
+    assert len(healthy) == PER_JOINT
     assert not any(named_effects(v) for v in healthy["verdict"]), healthy["verdict"].tolist()
     assert abs(found[("2", "internal_leakage")].growth_per_hour / campaign.truth_of(2).rate - 1) < 0.05
     page = (root / "report" / "index.html").read_text()
@@ -172,7 +175,8 @@ def test_real_cluster_over_loopback_survives_a_killed_worker(camp, local, tmp_pa
 
 def test_interrupted_run_resumes_without_redoing_finished_recordings(camp, local, tmp_path):
     root, meta = camp
-    small = pd.read_csv(meta, dtype=str, keep_default_na=False).iloc[12:22]
+    # every good row: the run must still have many to do when it is interrupted after 3
+    small = pd.read_csv(meta, dtype=str, keep_default_na=False).iloc[:GOOD_ROWS]
     # META's folder is where files resolve from: keep it beside the recordings
     small_meta = root / "META_small.csv"
     small.to_csv(small_meta, index=False)
@@ -189,7 +193,7 @@ def test_interrupted_run_resumes_without_redoing_finished_recordings(camp, local
     assert f"{len(kept)} already done or refused, {len(small) - len(kept)} to diagnose" in again.stdout
     assert {p.name: p.stat().st_mtime_ns for p in parts.glob("*.parquet") if p.name in kept} == kept
     resumed = pd.read_parquet(out)
-    expected = local[0].iloc[12:22]
+    expected = local[0].iloc[:GOOD_ROWS]
     assert resumed["file"].tolist() == expected["file"].tolist()
     # values equal; a column's dtype may differ (int here, float where the error rows add NaN)
     pd.testing.assert_frame_equal(comparable(resumed).drop(columns="meta_row"), comparable(expected).drop(columns="meta_row"),
