@@ -128,8 +128,14 @@ def test_binding_gives_the_cli_json_and_errors(camp, tmp_path):
         waterjoint.simulate(frame[["time", "u"]], step=-1)
 
 
+def _default_sigint():
+    # A shell that runs the suite in the background leaves SIGINT ignored, and a child
+    # inherits that: restore the default so the interrupt test sends what Ctrl-C sends.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(cmd, **kw):
-    return subprocess.Popen([str(c) for c in cmd], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, **kw)
+    return subprocess.Popen([str(c) for c in cmd], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, preexec_fn=_default_sigint, **kw)
 
 
 def _wait_for_parts(parts, n, proc, timeout=300):
