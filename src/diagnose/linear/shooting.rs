@@ -6,9 +6,10 @@
 use super::effects::LinearEffect;
 use super::{nuisance, set_nuisance, LinearRig, NUISANCE, NUISANCE_BETA};
 use crate::diagnose::pipeline::Effect as _;
-use crate::diagnose::rig::shooting::{forward_differences, line_at_start, mean_at_start, perturbations, FAILED};
+use crate::diagnose::rig::shooting::{all_windows, forward_differences, line_at_start, mean_at_start, perturbations};
 use crate::joints::linear::{LinearAssembly, LinearInitial, LinearInputs, LinearJoint, LinearParams as Params};
-use crate::least_squares::{cores, par_map, Block, LeastSquares};
+use crate::least_squares::{Block, LeastSquares};
+use std::sync::Arc;
 
 /// Local unknowns of a window: its initial x, v, p_A, p_B.
 const LOCALS: usize = 4;
@@ -39,6 +40,13 @@ impl LinearShooting<'_> {
             at += n;
         }
         p
+    }
+
+    /// The model of the globals `g` and its spool trajectory.
+    fn model_of(&self, g: &[f64]) -> (Params, Arc<Vec<[f64; 2]>>) {
+        let params = self.params_of(g);
+        let spool = self.rig.spool(&params);
+        (params, spool)
     }
 
     /// Initial guesses of the locals from the data: a line through x, the pressures' means.
@@ -112,27 +120,14 @@ impl LinearShooting<'_> {
 
 impl LeastSquares for LinearShooting<'_> {
     fn residuals(&self, g: &[f64], locals: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, String> {
-        let params = self.params_of(g);
-        let spool = self.rig.spool(&params);
-        Ok(par_map(self.windows.len(), cores(), |w| {
-            let mut r = vec![0.0; self.window_len(w)];
-            if !self.window_residuals(&params, &spool, w, &locals[w], &mut r) {
-                r.fill(FAILED);
-            }
-            r
-        }))
+        Ok(all_windows(locals, |w| self.window_len(w), &self.model_of(g), |(params, spool), w, local, out| self.window_residuals(params, spool, w, local, out)))
     }
 
     /// Forward differences, window by window on all cores; the spool is simulated once per
     /// perturbed parameter set, not per window.
     fn linearise(&self, g: &[f64], locals: &[Vec<f64>], r: &[Vec<f64>], free_globals: bool) -> Result<Vec<Block>, String> {
-        let model = |g: &[f64]| {
-            let params = self.params_of(g);
-            let spool = self.rig.spool(&params);
-            (params, spool)
-        };
-        let perturbed = if free_globals { perturbations(g, &self.global_steps(g), model) } else { vec![] };
-        Ok(forward_differences(r, locals, &LOCAL_STEPS, &model(g), &perturbed, |(params, spool), w, local, out| self.window_residuals(params, spool, w, local, out)))
+        let perturbed = if free_globals { perturbations(g, &self.global_steps(g), |g| self.model_of(g)) } else { vec![] };
+        Ok(forward_differences(r, locals, &LOCAL_STEPS, &self.model_of(g), &perturbed, |(params, spool), w, local, out| self.window_residuals(params, spool, w, local, out)))
     }
 
     /// The nuisance stays within its band around the preset, the effects within their bounds.

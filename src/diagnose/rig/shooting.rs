@@ -13,6 +13,7 @@ use crate::integrator::{integrate_to, IntegratorState, OdeSystem, Stats, Toleran
 use crate::least_squares::{cores, par_map, Block, LeastSquares};
 use crate::joints::flow_rotary::FlowJointParams as Params;
 use nalgebra::DMatrix;
+use std::sync::Arc;
 
 /// Relative band of the nuisance recalibration of J and beta.
 pub const NUISANCE_J: f64 = 0.10;
@@ -96,6 +97,13 @@ impl Shooting<'_> {
             e.apply(&self.rig.base, values, &mut p);
         }
         p
+    }
+
+    /// The model of the globals `g` and its spool trajectory.
+    fn model_of(&self, g: &[f64]) -> (ClosedParams, Arc<Vec<[f64; 2]>>) {
+        let params = self.closed_of(g);
+        let spool = self.rig.spool(&params.joint);
+        (params, spool)
     }
 
     /// The model of the globals `g`: parameters and the closure term with its coefficients.
@@ -194,6 +202,19 @@ pub fn mean_at_start(values: Option<&[f64]>, a: usize, b: usize, fallback: f64) 
     values.map_or(fallback, |v| v[a..a + 5.min(b - a)].iter().sum::<f64>() / 5.0f64.min((b - a) as f64))
 }
 
+/// Residuals of every window of `model` from its `locals`, on all cores; `window` writes a
+/// window's residuals (`len` of them) and says whether its simulation succeeded (a failed
+/// one gets `FAILED`).
+pub fn all_windows<M: Sync>(locals: &[Vec<f64>], len: impl Fn(usize) -> usize + Sync, model: &M, window: impl Fn(&M, usize, &[f64], &mut [f64]) -> bool + Sync) -> Vec<Vec<f64>> {
+    par_map(locals.len(), cores(), |w| {
+        let mut r = vec![0.0; len(w)];
+        if !window(model, w, &locals[w], &mut r) {
+            r.fill(FAILED);
+        }
+        r
+    })
+}
+
 /// The model of `g` with each global in turn moved by its step, and that step.
 pub fn perturbations<M>(g: &[f64], steps: &[f64], model: impl Fn(&[f64]) -> M) -> Vec<(M, f64)> {
     (0..g.len())
@@ -247,27 +268,14 @@ pub const FAILED: f64 = 1e6;
 
 impl LeastSquares for Shooting<'_> {
     fn residuals(&self, g: &[f64], locals: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, String> {
-        let params = self.closed_of(g);
-        let spool = self.rig.spool(&params.joint);
-        Ok(par_map(self.windows.len(), cores(), |w| {
-            let mut r = vec![0.0; self.window_len(w)];
-            if !self.window_residuals(&params, &spool, w, &locals[w], &mut r) {
-                r.fill(FAILED);
-            }
-            r
-        }))
+        Ok(all_windows(locals, |w| self.window_len(w), &self.model_of(g), |(params, spool), w, local, out| self.window_residuals(params, spool, w, local, out)))
     }
 
     /// Forward differences, window by window on all cores; the spool is simulated once per
     /// perturbed parameter set, not per window.
     fn linearise(&self, g: &[f64], locals: &[Vec<f64>], r: &[Vec<f64>], free_globals: bool) -> Result<Vec<Block>, String> {
-        let model = |g: &[f64]| {
-            let params = self.closed_of(g);
-            let spool = self.rig.spool(&params.joint);
-            (params, spool)
-        };
-        let perturbed = if free_globals { perturbations(g, &self.global_steps(g), model) } else { vec![] };
-        Ok(forward_differences(r, locals, &LOCAL_STEPS, &model(g), &perturbed, |(params, spool), w, local, out| self.window_residuals(params, spool, w, local, out)))
+        let perturbed = if free_globals { perturbations(g, &self.global_steps(g), |g| self.model_of(g)) } else { vec![] };
+        Ok(forward_differences(r, locals, &LOCAL_STEPS, &self.model_of(g), &perturbed, |(params, spool), w, local, out| self.window_residuals(params, spool, w, local, out)))
     }
 
     /// Nuisance recalibration stays within a plausible band around the preset: it must not be
