@@ -41,16 +41,6 @@ pub enum Stop {
     Excess { absolute: f64, of_excess: f64 },
 }
 
-impl Stop {
-    /// The rule without its allowance for a misfit model.
-    pub fn strict(self) -> Stop {
-        match self {
-            Stop::Excess { absolute, .. } => Stop::Absolute(absolute),
-            other => other,
-        }
-    }
-}
-
 /// The damping schedule and the stopping rule of a fit.
 #[derive(Debug, Clone, Copy)]
 pub struct Options {
@@ -63,6 +53,17 @@ pub struct Options {
     /// Damped steps tried per iteration (the damping grows tenfold after each rejected one).
     pub tries: usize,
     pub stop: Stop,
+}
+
+impl Options {
+    /// The same fit with its stopping rule's allowance for a misfit model taken away.
+    pub fn strict(self) -> Options {
+        let stop = match self.stop {
+            Stop::Excess { absolute, .. } => Stop::Absolute(absolute),
+            other => other,
+        };
+        Options { stop, ..self }
+    }
 }
 
 /// Undamped normal equations of the globals with the locals eliminated, at one linearisation.

@@ -344,7 +344,7 @@ fn starts<B: Bench>(bench: &B, effects: &[B::Effect], known: Option<&Fitted<B::E
 /// effect's starts) and tested on held-out data, outside any search: an identification.
 pub fn fit<B: Bench>(bench: &B, effects: &[B::Effect]) -> Result<Fitted<B::Effect>, String> {
     let plan = bench.plan();
-    let strict = Options { stop: plan.lm.stop.strict(), ..plan.lm };
+    let strict = plan.lm.strict();
     let train = fit_from_starts(bench, effects, None, &bench.guess_locals(Part::Train), &strict)?;
     let converged = train.iterations < strict.max_iterations;
     Ok(Fitted { effects: effects.to_vec(), tested: test(bench, effects, train)?, converged })
@@ -583,7 +583,7 @@ pub fn run<B: Bench>(bench: &B) -> Result<Outcome<B::Effect>, String> {
     // The search compares models by chi-squares its stopping rule knows well enough; the
     // final model's values, intervals and nuisance are reported, so it is fitted on to the
     // strict rule (a nuisance creeping towards its bound reaches it).
-    let strict = Options { stop: plan.lm.stop.strict(), ..plan.lm };
+    let strict = plan.lm.strict();
     let polished = minimise(&bench.model(&current.effects, Part::Train), current.tested.train.globals.clone(), current.tested.train.locals.clone(), true, &strict)?;
     if polished.chi2 < current.tested.train.chi2 {
         current = Fitted { converged: polished.iterations < strict.max_iterations, tested: test(bench, &current.effects, polished)?, effects: current.effects };
