@@ -94,7 +94,9 @@ impl std::error::Error for IntegrationError {}
 /// needs no products with J: stage i solves
 /// (I/(h·gamma) − J) U_i = f(y + Σ_j a_ij U_j) + Σ_j (c_ij/h) U_j,
 /// then y1 = y + Σ m_i U_i and Σ e_i U_i estimates the local error.
-struct Tableau<const S: usize> {
+/// Q is the order of the error estimate's leading term (embedded order + 1), part of
+/// the type so that the step-size controller's root and thresholds are constants.
+struct Tableau<const S: usize, const Q: u8> {
     gamma: f64,
     a: [[f64; S]; S],
     c: [[f64; S]; S],
@@ -102,12 +104,10 @@ struct Tableau<const S: usize> {
     e: [f64; S],
     /// False where stage i has stage i-1's argument (a rows equal) and reuses its f.
     new_f: [bool; S],
-    /// Order of the error estimate's leading term (embedded order + 1): 3 or 4.
-    q: u8,
 }
 
 /// RODAS4 (coefficients of `rodas.f`): L-stable, stiffly accurate, y1 = Y_6 + U_6, error U_6.
-const RODAS4: Tableau<6> = Tableau {
+const RODAS4: Tableau<6, 4> = Tableau {
     gamma: 0.25,
     a: [
         [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -128,13 +128,12 @@ const RODAS4: Tableau<6> = Tableau {
     m: [1.221224509226641, 6.019134481288629, 12.53708332932087, -0.687886036105895, 1.0, 1.0],
     e: [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
     new_f: [true; 6],
-    q: 4,
 };
 
 /// RODAS5 (G. A. Di Marzo, master's thesis, Univ. Geneva 1993): order 5(4), 8 stages,
 /// L-stable, stiffly accurate: stages 7 and 8 sit at Y_6 + U_6 and Y_7 + U_7, y1 = Y_8 + U_8,
 /// error U_8.
-const RODAS5: Tableau<8> = Tableau {
+const RODAS5: Tableau<8, 5> = Tableau {
     gamma: 0.19,
     a: [
         [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -159,12 +158,11 @@ const RODAS5: Tableau<8> = Tableau {
     m: [-14.09640773051259, 6.925207756232704, -41.47510893210728, 2.343771018586405, 24.13215229196062, 1.0, 1.0, 1.0],
     e: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
     new_f: [true; 8],
-    q: 5,
 };
 
 /// RODAS5P (G. Steinebach, BIT Numer. Math. 63, 2023): RODAS5's structure with coefficients
 /// chosen for a smaller error and better accuracy on Prothero-Robinson problems.
-const RODAS5P: Tableau<8> = Tableau {
+const RODAS5P: Tableau<8, 5> = Tableau {
     gamma: 0.21193756319429014,
     a: [
         [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -189,37 +187,34 @@ const RODAS5P: Tableau<8> = Tableau {
     m: [-7.502846399306121, 2.561846144803919, -11.627539656261098, -0.18268767659942256, 0.030198172008377946, 1.0, 1.0, 1.0],
     e: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
     new_f: [true; 8],
-    q: 5,
 };
 
 /// RODAS3 (Sandu et al., Atmos. Environ. 31, 1997): order 3(2), L-stable, stiffly
 /// accurate; stage 2 sits at y (a_21 = 0), so 3 evaluations of f for 4 stages.
-const RODAS3: Tableau<4> = Tableau {
+const RODAS3: Tableau<4, 3> = Tableau {
     gamma: 0.5,
     a: [[0.0; 4], [0.0, 0.0, 0.0, 0.0], [2.0, 0.0, 0.0, 0.0], [2.0, 0.0, 1.0, 0.0]],
     c: [[0.0; 4], [4.0, 0.0, 0.0, 0.0], [1.0, -1.0, 0.0, 0.0], [1.0, -1.0, -8.0 / 3.0, 0.0]],
     m: [2.0, 0.0, 1.0, 1.0],
     e: [0.0, 0.0, 0.0, 1.0],
     new_f: [true, false, true, true],
-    q: 3,
 };
 
 /// ROS3P (Lang & Verwer, BIT 41, 2001): order 3(2), A-stable but not L-stable
 /// (R(∞) = −0.73); stage 3 shares stage 2's argument, so 2 evaluations of f.
 /// Transformed by scripts/rosenbrock-coefficients.
-const ROS3P: Tableau<3> = Tableau {
+const ROS3P: Tableau<3, 3> = Tableau {
     gamma: 7.88675134594812866e-1,
     a: [[0.0; 3], [1.26794919243112281, 0.0, 0.0], [1.26794919243112281, 0.0, 0.0]],
     c: [[0.0; 3], [-1.60769515458673617, 0.0, 0.0], [-3.46410161513775439, -1.73205080756887719, 0.0]],
     m: [2.0, 5.77350269189625731e-1, 4.22649730810374213e-1],
     e: [-1.13248654051871178e-1, -4.22649730810374213e-1, 0.0],
     new_f: [true, true, false],
-    q: 3,
 };
 
 /// ROS34PW2 (Rang & Angermann, BIT 45, 2005): a W-method of order 3(2), L-stable,
 /// stiffly accurate, 4 evaluations of f. Transformed by scripts/rosenbrock-coefficients.
-const ROS34PW2: Tableau<4> = Tableau {
+const ROS34PW2: Tableau<4, 3> = Tableau {
     gamma: 4.35866521508459004e-1,
     a: [
         [0.0; 4],
@@ -236,7 +231,6 @@ const ROS34PW2: Tableau<4> = Tableau {
     m: [4.18476048231916042, -2.85192017355495875e-1, 2.29428036027904136, 1.0],
     e: [2.77749947647968121e-1, -1.40323989517599901, 1.77263012766755068, 0.5],
     new_f: [true; 4],
-    q: 3,
 };
 
 /// The integration methods; [`integrate_to`] picks one with [`Method::for_tolerance`].
@@ -313,8 +307,8 @@ pub fn integrate_with<const N: usize, S: OdeSystem<N>>(
     }
 }
 
-fn run<const N: usize, const K: usize, S: OdeSystem<N>>(
-    tab: &Tableau<K>,
+fn run<const N: usize, const K: usize, const Q: u8, S: OdeSystem<N>>(
+    tab: &Tableau<K, Q>,
     system: &S,
     state: &mut IntegratorState<N>,
     t_end: f64,
@@ -343,7 +337,7 @@ fn run<const N: usize, const K: usize, S: OdeSystem<N>>(
         }
 
         let (y_new, err2) = step(tab, system, &state.y, h, tol, stats);
-        let fac = step_factor(err2, tab.q);
+        let fac = step_factor::<Q>(err2);
         if err2 <= 1.0 {
             stats.accepted += 1;
             state.y = y_new;
@@ -368,8 +362,8 @@ fn run<const N: usize, const K: usize, S: OdeSystem<N>>(
 /// The step-size factor SAFETY·err^(−1/q), clamped to [FAC_MIN, FAC_MAX], from the
 /// squared error norm: the root is taken only where the clamp does not decide (at one
 /// step per input interval most errors are far below 1), and then approximately.
-fn step_factor(err2: f64, q: u8) -> f64 {
-    let k = 2 * q as i32;
+fn step_factor<const Q: u8>(err2: f64) -> f64 {
+    let k = 2 * Q as i32;
     if !(err2 < (SAFETY / FAC_MIN).powi(k)) {
         FAC_MIN // also for a non-finite error
     } else if err2 <= (SAFETY / FAC_MAX).powi(k) {
@@ -395,8 +389,8 @@ fn inverse_root(x: f64, k: i32) -> f64 {
 /// (infinite if anything became non-finite; the controller needs no square root). The tableau is a constant, so after inlining the
 /// zero coefficients drop out of the stage sums.
 #[inline(always)]
-fn step<const N: usize, const K: usize, S: OdeSystem<N>>(
-    tab: &Tableau<K>,
+fn step<const N: usize, const K: usize, const Q: u8, S: OdeSystem<N>>(
+    tab: &Tableau<K, Q>,
     system: &S,
     y: &[f64; N],
     h: f64,
@@ -458,7 +452,11 @@ fn step<const N: usize, const K: usize, S: OdeSystem<N>>(
         sum += r * r;
     }
     let err2 = sum / N as f64;
-    if err2.is_finite() && y_new.iter().all(|v| v.is_finite()) { (y_new, err2) } else { (*y, f64::INFINITY) }
+    let mut finite = err2.is_finite();
+    for v in y_new {
+        finite &= v.is_finite();
+    }
+    if finite { (y_new, err2) } else { (*y, f64::INFINITY) }
 }
 
 /// LU factorisation P·A = L·U with partial pivoting, on the stack, of a matrix whose
@@ -492,8 +490,16 @@ impl<const N: usize> Lu<N> {
     /// `None` if a pivot is zero or not finite.
     #[inline(always)]
     fn iteration_matrix(jac: &[[f64; N]; N], d: f64, split: usize) -> Option<Self> {
-        let lu = std::array::from_fn(|i| std::array::from_fn(|j| if i == j { d - jac[i][j] } else { -jac[i][j] }));
-        let mut lu = Lu { lu, inv_diag: [0.0; N], perm: std::array::from_fn(|i| i) };
+        // Plain loops, not array::from_fn: its closures are not always inlined, and a call
+        // per element costs as much as the factorisation (it depends on the codegen units).
+        let mut lu = Lu { lu: [[0.0; N]; N], inv_diag: [0.0; N], perm: [0; N] };
+        for i in 0..N {
+            for j in 0..N {
+                lu.lu[i][j] = -jac[i][j];
+            }
+            lu.lu[i][i] += d;
+            lu.perm[i] = i;
+        }
         debug_assert!(
             lu.lu[..split].iter().all(|row| row[split..].iter().all(|&v| v == 0.0)),
             "the Jacobian's first {split} rows depend on later states"
@@ -550,7 +556,10 @@ impl<const N: usize> Lu<N> {
 
     #[inline(always)]
     fn solve(&self, b: &[f64; N], split: usize) -> [f64; N] {
-        let mut x: [f64; N] = std::array::from_fn(|i| b[self.perm[i]]);
+        let mut x = [0.0; N];
+        for i in 0..N {
+            x[i] = b[self.perm[i]];
+        }
         for block in [0..split, split..N] {
             // Forward: the earlier block's solution, then L of this block.
             for row in 0..N {
@@ -642,23 +651,27 @@ mod tests {
 
     #[test]
     fn step_factor_is_the_clamped_root() {
-        for q in [3u8, 4, 5] {
+        fn check<const Q: u8>() {
+            let q = Q as f64;
             let mut last = FAC_MAX;
             for j in 0..=20_000 {
                 let err = 10f64.powf(-6.0 + 9.0 * j as f64 / 20_000.0);
-                let exact = (SAFETY / err.powf(1.0 / q as f64)).clamp(FAC_MIN, FAC_MAX);
-                let fac = step_factor(err * err, q);
+                let exact = (SAFETY / err.powf(1.0 / q)).clamp(FAC_MIN, FAC_MAX);
+                let fac = step_factor::<Q>(err * err);
                 assert!((fac / exact - 1.0).abs() < 6e-3, "q {q}, err {err}: {fac} vs {exact}");
                 assert!(fac <= last, "q {q}, err {err}: the factor grows with the error");
                 last = fac;
             }
             for err2 in [0.0, 1e-300] {
-                assert_eq!(step_factor(err2, q), FAC_MAX);
+                assert_eq!(step_factor::<Q>(err2), FAC_MAX);
             }
             for err2 in [1e300, f64::INFINITY, f64::NAN] {
-                assert_eq!(step_factor(err2, q), FAC_MIN);
+                assert_eq!(step_factor::<Q>(err2), FAC_MIN);
             }
         }
+        check::<3>();
+        check::<4>();
+        check::<5>();
     }
 
     #[test]

@@ -169,15 +169,13 @@ impl<M: FmuModel> Instance<M> {
     /// Outputs now: of the running joint, or, during initialisation, of the initial state.
     /// Never non-finite: an output that overflows (absurd but finite start values or
     /// parameters) is an error naming it, not a value handed to the importer.
+    /// The outputs now: the running joint's, or before initialisation those of the joint
+    /// the model would build.
     fn outputs(&self) -> Result<M::Outputs, String> {
-        let outputs = match &self.model.joint {
-            Some(joint) => joint.outputs(),
-            None => self.model.model.build(self.model.tolerance, self.model.start_time).map_err(|e| e.to_string())?.outputs(),
-        };
-        if let Some((name, value)) = M::first_non_finite(&outputs) {
-            return Err(format!("output {name} = {value} is not finite"));
+        match &self.model.joint {
+            Some(joint) => Ok(joint.outputs()),
+            None => Ok(self.model.model.build(self.model.tolerance, self.model.start_time).map_err(|e| e.to_string())?.outputs()),
         }
-        Ok(outputs)
     }
 
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Status {
@@ -190,13 +188,20 @@ impl<M: FmuModel> Instance<M> {
             values[k] = match &v.access {
                 Access::Real { get, .. } => get(&self.model.model),
                 Access::Output { get } => {
-                    if outputs.is_none() {
-                        match self.outputs() {
-                            Ok(o) => outputs = Some(o),
+                    let computed = match outputs {
+                        Some(ref o) => o,
+                        None => match self.outputs() {
+                            Ok(o) => outputs.insert(o),
                             Err(e) => return self.fail(CALL, format!("{}: cannot evaluate the outputs: {e}", v.name)),
-                        }
+                        },
+                    };
+                    // The values returned are checked, not every output: a master that reads
+                    // a few outputs each step does not pay for all of them.
+                    let value = get(computed);
+                    if !value.is_finite() {
+                        return self.fail(CALL, format!("{}: cannot evaluate the outputs: output {} = {value} is not finite", v.name, v.name));
                     }
-                    get(outputs.as_ref().expect("just computed"))
+                    value
                 }
                 Access::Integer { .. } | Access::Boolean { .. } => unreachable!("found as Real"),
             };
