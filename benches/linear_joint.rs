@@ -14,7 +14,7 @@ use waterjoint::joints::linear::{LinearAssembly, LinearInitial, LinearInputs, Li
 use waterjoint::joints::linear_model::LinearModel;
 use waterjoint::joints::flow_rotary::{FlowJoint, FlowRotary};
 use waterjoint::joints::rotary::{RotaryInitial, RotaryInputs};
-use waterjoint::joints::{Joint, DEFAULT_TOLERANCE};
+use waterjoint::joints::{Joint, JointModel, DEFAULT_TOLERANCE};
 
 const STEP: f64 = 1e-3;
 const DURATION: f64 = 10.0;

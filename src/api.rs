@@ -7,6 +7,7 @@ use crate::diagnose::recording_reader::{GainRecording, Kind, LinearRecording, Re
 use crate::diagnose::rig::effects::Effect;
 use crate::diagnose::rig::generator::{record_preset, record_rig, Physics, RigTruth, Scenario, SetupError, SAMPLE_TIME_RANGE};
 use crate::diagnose::sensors::Truth;
+use crate::joints::JointModel;
 use crate::joints::flow_rotary::FlowRotary;
 use crate::diagnose::valve::{self, effects::ValveEffect, ValveDiagnosis, VALVE_PRESET};
 use crate::joints::rotary::PRESETS;

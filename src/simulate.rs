@@ -2,6 +2,7 @@
 //! pass over the whole input (ranges, supply, the work it asks for), then the simulation,
 //! streaming rows in and out in constant memory.
 
+use crate::joints::JointModel;
 use crate::joints::linear::{LinearInputs, LinearOutputs};
 use crate::joints::linear_model::{self, LinearModel};
 use crate::joints::rotary::{RotaryInputs, RotaryOutputs};

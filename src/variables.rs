@@ -36,6 +36,8 @@ pub enum Kind {
 
 pub struct Variable<M, O> {
     pub name: String,
+    /// Value reference: a Real row's is given by its group in the model's table
+    /// (`joints::model`), an Integer's or a Boolean's by the row itself.
     pub vr: u32,
     pub causality: Causality,
     pub variability: Variability,
@@ -64,7 +66,7 @@ impl<M: 'static, O> Variable<M, O> {
     }
 
     /// A parameter from an element's row, bound into model `M`.
-    pub fn parameter(row: BoundRow<M>, vr: u32) -> Self {
+    pub fn parameter(row: BoundRow<M>) -> Self {
         let nominal = (row.default != 0.0).then(|| row.default.abs());
         let (min, max) = (row.min.is_finite().then_some(row.min), row.max.is_finite().then_some(row.max));
         let (name, unit, default, tunable, description) = (row.name.clone(), row.unit, row.default, row.tunable, row.description);
@@ -72,7 +74,7 @@ impl<M: 'static, O> Variable<M, O> {
         let (get, set) = row.into_accessors();
         Variable {
             name,
-            vr,
+            vr: 0,
             causality: Causality::Parameter,
             variability: if tunable { Variability::Tunable } else { Variability::Fixed },
             access: Access::Real { get, set },
@@ -205,9 +207,9 @@ impl<M: 'static, O> Variable<M, O> {
     }
 
     /// An input (continuous) or a start value (fixed parameter):
-    /// (name, vr, unit, start, [min, max], nominal, description).
+    /// (name, unit, start, [min, max], nominal, description).
     pub fn value(
-        (name, vr, unit, start, [min, max], nominal, description): (&str, u32, &'static str, f64, [f64; 2], f64, &str),
+        (name, unit, start, [min, max], nominal, description): (&str, &'static str, f64, [f64; 2], f64, &str),
         causality: Causality,
         get: fn(&M) -> f64,
         set: fn(&mut M, f64),
@@ -220,7 +222,7 @@ impl<M: 'static, O> Variable<M, O> {
             max: Some(max),
             nominal: Some(nominal),
             description: description.to_string(),
-            ..Self::real(name, vr, causality, variability, get, set)
+            ..Self::real(name, 0, causality, variability, get, set)
         }
     }
 
@@ -247,11 +249,10 @@ impl<M: 'static, O> Variable<M, O> {
     }
 
     /// An output with its direct (step) and initial dependencies.
-    #[allow(clippy::too_many_arguments)]
-    pub fn output(name: &str, vr: u32, unit: &'static str, nominal: f64, description: &str, get: fn(&O) -> f64, step_deps: Vec<&'static str>, init_deps: Vec<&'static str>) -> Self {
+    pub fn output(name: &str, unit: &'static str, nominal: f64, description: &str, get: fn(&O) -> f64, step_deps: Vec<&'static str>, init_deps: Vec<&'static str>) -> Self {
         Variable {
             name: name.to_string(),
-            vr,
+            vr: 0,
             causality: Causality::Output,
             variability: Variability::Continuous,
             access: Access::Output { get },

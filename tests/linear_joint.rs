@@ -293,6 +293,7 @@ fn restart_from_saved_state_is_bit_identical() {
 #[test]
 fn the_models_start_values_are_the_default_preset() {
     use waterjoint::joints::linear_model::LinearModel;
+    use waterjoint::joints::JointModel;
     let model = LinearModel::default();
     assert_eq!(model, LinearModel::preset(LINEAR_PRESETS[0]).unwrap());
     assert_eq!(model.params, L::preset(LINEAR_PRESETS[0]).unwrap().0);

@@ -3,6 +3,7 @@
 //! joint on its rig, and the pressure servovalve on blocked ports.
 
 pub use super::recording_units::ReadOptions;
+use crate::joints::JointModel;
 use crate::joints::linear_model::LinearModel;
 use crate::joints::rotary_model::RotaryModel;
 use crate::table::{show, InputError, Table};

@@ -7,10 +7,10 @@ use super::instance::{FmuInstance, Instance};
 use super::types::{Fmi2CallbackLogger, Fmi2Component, Fmi2ComponentEnvironment};
 use super::variables::{Table, LINEAR_VARIABLES, VARIABLES};
 use crate::joints::linear::LinearOutputs;
-use crate::joints::linear_model::{self, LinearModel};
+use crate::joints::linear_model::LinearModel;
 use crate::joints::rotary::RotaryOutputs;
-use crate::joints::rotary_model::{self, RotaryModel, RunningJoint};
-use crate::joints::{LinearJoint, Running};
+use crate::joints::rotary_model::{RotaryModel, RunningJoint};
+use crate::joints::{JointModel, LinearJoint, Running};
 use crate::physics::ParamError;
 use crate::variables::Variable;
 use serde::de::DeserializeOwned;
@@ -54,7 +54,7 @@ impl FmuModel for RotaryModel {
     const INSTANCE_MAGIC: u64 = 0x5741_5445_524a_4f49; // "WATERJOI"
 
     fn variables() -> Vec<Variable<Self, RotaryOutputs>> {
-        RotaryModel::variables()
+        <RotaryModel as JointModel>::variables()
     }
     fn table() -> &'static Table<Self> {
         &VARIABLES
@@ -72,7 +72,7 @@ impl FmuModel for RotaryModel {
         RotaryModel::explain_failure(self, joint.get(), self.start.theta_0)
     }
     fn first_non_finite(outputs: &RotaryOutputs) -> Option<(&'static str, f64)> {
-        rotary_model::first_non_finite(outputs)
+        <RotaryModel as JointModel>::first_non_finite(outputs)
     }
 }
 
@@ -84,7 +84,7 @@ impl FmuModel for LinearModel {
     const INSTANCE_MAGIC: u64 = 0x5741_5445_524c_494e; // "WATERLIN"
 
     fn variables() -> Vec<Variable<Self, LinearOutputs>> {
-        LinearModel::variables()
+        <LinearModel as JointModel>::variables()
     }
     fn table() -> &'static Table<Self> {
         &LINEAR_VARIABLES
@@ -102,7 +102,7 @@ impl FmuModel for LinearModel {
         LinearModel::explain_failure(self, joint)
     }
     fn first_non_finite(outputs: &LinearOutputs) -> Option<(&'static str, f64)> {
-        linear_model::first_non_finite(outputs)
+        <LinearModel as JointModel>::first_non_finite(outputs)
     }
 }
 

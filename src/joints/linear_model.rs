@@ -4,8 +4,8 @@
 
 use super::linear::{LinearAssembly, LinearInitial, LinearInputs, LinearJoint, LinearOutputs, LinearParams, LINEAR_PRESETS};
 use super::rotary::Supply;
-use super::{Assembly, Checkpoint, Joint, Motion, Running};
-use crate::integrator::{IntegrationError, Stats};
+use super::model::{self, JointModel, ModelAssembly, OutputRow, Rows, PARAM_VR_BASE};
+use super::{Assembly, Joint, Motion, Running};
 use crate::physics::param::{ParamError, Parameters};
 use crate::variables::{Causality, Variable};
 use serde::{Deserialize, Serialize};
@@ -40,84 +40,34 @@ pub struct LinearModel {
 
 pub type LinearVariable = Variable<LinearModel, LinearOutputs>;
 
-/// Upper bound of a pressure state in a saved state (as for the rotary joint).
-const MAX_PRESSURE: f64 = super::rotary_model::MAX_PRESSURE;
-
-impl Running<LinearModel, LinearOutputs> for LinearJoint {
-    fn time(&self) -> f64 {
-        self.state.t
+impl ModelAssembly<{ LinearAssembly::N }> for LinearAssembly {
+    type Model = LinearModel;
+    fn params_of(model: &LinearModel) -> LinearParams {
+        model.params.clone()
     }
-    fn advance_to(&mut self, t_end: f64) -> Result<(), IntegrationError> {
-        Joint::advance_to(self, t_end)
+    fn inputs_of(model: &LinearModel) -> LinearInputs {
+        model.inputs
     }
-    fn outputs(&self) -> LinearOutputs {
-        Joint::outputs(self)
+    fn motion_of(model: &LinearModel) -> Option<Motion> {
+        model.motion()
     }
-    fn hold(&mut self, model: &LinearModel, parameters: bool) {
-        self.inputs = model.inputs;
-        self.motion = model.motion();
-        if parameters {
-            self.params = model.params.clone();
-        }
+    fn check_physical(params: &LinearParams, y: &[f64; LinearAssembly::N]) -> Result<(), String> {
+        model::check_physical(&Self::STATE_NAMES, y, params.fluid.p_vap, ("x", "m"), params.cylinder.volume_limits())
     }
-    fn checkpoint(&self) -> Checkpoint {
-        Joint::checkpoint(self)
-    }
-    fn rollback(&mut self, point: &Checkpoint) {
-        Joint::rollback(self, point)
-    }
-    fn stats(&self) -> Stats {
-        self.stats
-    }
-    fn check(&self, model: &LinearModel) -> Result<(), String> {
-        super::check_tolerance(self.rtol).map_err(|e| e.to_string())?;
-        LinearAssembly::validate(&self.params, &self.inputs).map_err(|e| e.to_string())?;
-        if self.params != model.params || self.inputs != model.inputs || self.motion != model.motion() {
-            return Err("the running joint's parameters, inputs or motion differ from the model's".into());
-        }
-        self.check_integrator_state()?;
-        let y = &self.state.y;
-        let p_vap = self.params.fluid.p_vap;
-        for k in [LinearAssembly::P_A, LinearAssembly::P_B, LinearAssembly::P_SV] {
-            if !(y[k] >= p_vap * (1.0 - 1e-12) && y[k] <= MAX_PRESSURE) {
-                return Err(format!("state {} = {} Pa is outside [{p_vap}, {MAX_PRESSURE:e}] Pa", LinearAssembly::STATE_NAMES[k], y[k]));
-            }
-        }
-        let (lo, hi) = self.params.cylinder.volume_limits();
-        let x = y[LinearAssembly::X];
-        if !(x > lo && x < hi) {
-            return Err(format!("state x = {x} m is outside ({lo}, {hi}) m, where a chamber volume vanishes"));
-        }
-        Ok(())
-    }
-    fn state_names(&self) -> &'static [&'static str] {
-        &LinearAssembly::STATE_NAMES
-    }
-}
-
-/// The first output that is not finite, with its value.
-pub fn first_non_finite(outputs: &LinearOutputs) -> Option<(&'static str, f64)> {
-    OUTPUTS.iter().map(|o| (o.0, (o.4)(outputs))).find(|(_, v)| !v.is_finite())
 }
 
 impl Default for LinearModel {
     fn default() -> Self {
         let (params, supply) = LinearAssembly::preset(LINEAR_PRESETS[0]).expect("the default preset");
-        let mut model = LinearModel {
+        LinearModel {
             params,
             inputs: LinearInputs { u: 0.0, f_ext: 0.0, p_s: supply.p_s, p_t: supply.p_t },
             motion_in: Motion { position: 0.0, velocity: 0.0 },
             start: LinearStart { x_v_0: 0.0, p_a_0: 0.0, p_b_0: 0.0, p_sv_0: 0.0, x_0: 0.0, v_0: 0.0 },
             explicit_start_pressures: false,
             coupling: COUPLING_FORCE,
-        };
-        // the rows' start values are the defaults: one source
-        for v in LinearModel::variables() {
-            if let Some(start) = v.start {
-                v.set_number(&mut model, start).expect("start values are inside their ranges");
-            }
         }
-        model
+        .at_row_starts()
     }
 }
 
@@ -147,22 +97,9 @@ impl LinearModel {
         LinearInitial { x_v: s.x_v_0, p_a: explicit(s.p_a_0), p_b: explicit(s.p_b_0), p_sv: explicit(s.p_sv_0), x: s.x_0, v: s.v_0 }
     }
 
-    /// Sets a variable by name from a number (`--set NAME=VALUE`), range-checked.
-    pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
-        let variables = LinearModel::variables();
-        let v = variables.iter().find(|v| v.name == name).ok_or_else(|| ParamError::Unknown(name.to_string()))?;
-        v.set_number(self, value)
-    }
-
     /// Every check of a model before it runs, shared by the FMU and the CLI.
     pub fn validate(&self) -> Result<(), ParamError> {
-        for v in LinearModel::variables() {
-            if let Some(value) = v.number(self) {
-                if !v.admits(value) {
-                    return Err(v.out_of_range(value));
-                }
-            }
-        }
+        self.check_ranges()?;
         self.params.check_geometry()?;
         self.supply().validate(self.params.fluid.p_vap)?;
         let stroke = self.params.cylinder.stroke;
@@ -170,15 +107,8 @@ impl LinearModel {
             return Err(ParamError::OutOfRange { name: "x_0".into(), value: self.start.x_0, allowed: format!("inside the stroke [0, {stroke}] m") });
         }
         if self.explicit_start_pressures {
-            for (name, value) in [("p_A_0", self.start.p_a_0), ("p_B_0", self.start.p_b_0), ("p_Sv_0", self.start.p_sv_0)] {
-                if value < self.params.fluid.p_vap {
-                    return Err(ParamError::OutOfRange {
-                        name: name.into(),
-                        value,
-                        allowed: format!(">= fluid.p_vap = {} Pa (explicit_start_pressures is true)", self.params.fluid.p_vap),
-                    });
-                }
-            }
+            let s = &self.start;
+            model::check_start_pressures(&[("p_A_0", s.p_a_0), ("p_B_0", s.p_b_0), ("p_Sv_0", s.p_sv_0)], self.params.fluid.p_vap)?;
         }
         Ok(())
     }
@@ -187,17 +117,7 @@ impl LinearModel {
     /// in motion coupling an imposed extension that keeps both chamber volumes positive.
     pub fn check_step(&self, h: f64) -> Result<(), ParamError> {
         self.supply().validate(self.params.fluid.p_vap)?;
-        if let Some(motion) = self.motion() {
-            let (lo, hi) = self.params.cylinder.volume_limits();
-            let end = motion.position + h * motion.velocity;
-            if !(motion.position > lo && motion.position < hi && end > lo && end < hi) {
-                return Err(ParamError::Invalid(format!(
-                    "motion coupling: x_in = {} m with v_in = {} m/s leaves ({lo}, {hi}) m within the step, where a chamber volume would vanish",
-                    motion.position, motion.velocity
-                )));
-            }
-        }
-        Ok(())
+        model::check_motion(self.motion(), h, self.params.cylinder.volume_limits(), ["x_in", "v_in"], ["m", "m/s"])
     }
 
     /// The running joint in its initial state at `t0`.
@@ -214,11 +134,7 @@ impl LinearModel {
         let (p, i) = (&self.params, &self.inputs);
         let point = joint.checkpoint();
         let y = point.states();
-        let states: Vec<String> = joint.state_names().iter().zip(y).map(|(n, v)| format!("{n} = {}", show(*v))).collect();
         let mut causes = vec![];
-        if y.iter().any(|v| !v.is_finite()) {
-            causes.push("a state is no longer finite: check the parameters".to_string());
-        }
         let largest = p.cylinder.a_a * (i.p_s - i.p_t);
         if i.f_ext.abs() > 10.0 * largest {
             causes.push(format!(
@@ -239,25 +155,15 @@ impl LinearModel {
                 show(p.stop.k)
             ));
         }
-        if causes.is_empty() {
-            causes.push("none found in the states and inputs: try a tighter tolerance, or check the parameters".to_string());
-        }
-        format!(
-            "  states: {}\n  inputs: u = {}, F_ext = {} N, p_S = {} Pa, p_T = {} Pa\n  likely cause: {}",
-            states.join(", "),
-            show(i.u),
-            show(i.f_ext),
-            show(i.p_s),
-            show(i.p_t),
-            causes.join("; ")
-        )
+        let inputs = format!("u = {}, F_ext = {} N, p_S = {} Pa, p_T = {} Pa", show(i.u), show(i.f_ext), show(i.p_s), show(i.p_t));
+        model::failure_context(joint.state_names(), y, &inputs, causes)
     }
 }
 
 // ---- the variables table ----
 
 /// The outputs: (name, unit, nominal, description, field).
-pub const OUTPUTS: [(&str, &str, f64, &str, fn(&LinearOutputs) -> f64); 15] = [
+pub const OUTPUTS: [OutputRow<LinearOutputs>; 15] = [
     ("x", "m", 0.1, "Extension, 0 at full retraction", |o| o.x),
     ("v", "m/s", 0.1, "Velocity, positive extending", |o| o.v),
     ("p_A", "Pa", 1e7, "Pressure in the primary jack's cap chamber A (absolute)", |o| o.p_a),
@@ -275,11 +181,7 @@ pub const OUTPUTS: [(&str, &str, f64, &str, fn(&LinearOutputs) -> f64); 15] = [
     ("Q_relief", "m3/s", 1e-4, "Relief flow from the supply line to the tank", |o| o.q_relief),
 ];
 
-const INPUT_VR_BASE: u32 = 0;
-const OUTPUT_VR_BASE: u32 = 10;
-const INITIAL_VR_BASE: u32 = 30;
-const MOTION_INPUT_VR_BASE: u32 = 50;
-const PARAM_VR_BASE: u32 = 100;
+/// Integers and Booleans have their own value-reference spaces.
 pub const COUPLING_VR: u32 = 0;
 pub const EXPLICIT_START_PRESSURES_VR: u32 = 0;
 
@@ -293,95 +195,89 @@ const VALVE: [&str; 6] = ["x_v_0", "valve.Q_rated", "valve.dp_rated", "valve.x_l
 const FRICTION: [&str; 8] = ["v_0", "friction.b_v", "friction.F_c", "friction.F_s", "friction.v_s", "friction.v_reg", "passive.b_v", "passive.F_c"];
 const RELIEF: [&str; 3] = ["supply.p_relief", "supply.dp_relief", "supply.G_relief"];
 
-/// Knowns each output depends on at initialisation (inputs, parameters, start values).
-fn output_init_deps(name: &str) -> Vec<&'static str> {
-    let cat = |parts: &[&[&'static str]]| parts.iter().flat_map(|p| p.iter().copied()).collect::<Vec<_>>();
-    match name {
-        "x" => vec!["x_0"],
-        "v" => vec!["v_0"],
-        "p_A" => START_P_A.to_vec(),
-        "p_B" => START_P_B.to_vec(),
-        "p_Sv" => START_P_SV.to_vec(),
-        "x_v" => vec!["x_v_0"],
-        "F_hyd" => cat(&[&START_P_A, &START_P_B]),
-        "F_fric" => FRICTION.to_vec(),
-        "Q_A" => cat(&[&START_P_A, &START_P_SV, &VALVE]),
-        "Q_B" => cat(&[&START_P_B, &START_P_SV, &VALVE]),
-        "Q_P" => cat(&[&START_P_A, &START_P_B, &START_P_SV, &VALVE]),
-        "Q_S" => cat(&[&START_P_SV, &["supply.Q_nom", "supply.dp_nom", "supply.p_crack"]]),
-        "Q_T" => cat(&[&START_P_A, &START_P_B, &START_P_SV, &VALVE, &RELIEF, &["passive.A_R", "v_0"]]),
-        "Q_L" => cat(&[&START_P_A, &START_P_B, &["cylinder.C_L"]]),
-        // p_Sv starts at p_S, below the relief, unless explicit: p_S never opens it at the start
-        "Q_relief" => cat(&[&["p_Sv_0", EXPLICIT], &RELIEF]),
-        _ => unreachable!("no such output {name}"),
-    }
-}
 
-/// Inputs each output depends on directly at communication points.
-fn output_step_deps(name: &str) -> Vec<&'static str> {
-    match name {
-        "Q_A" | "Q_B" | "Q_T" => vec!["p_T"],
-        "Q_S" => vec!["p_S"],
-        _ => vec![],
-    }
-}
 
-impl LinearModel {
-    /// Every variable, in modelDescription order: one row each, bound to its field.
-    pub fn variables() -> Vec<LinearVariable> {
+impl JointModel for LinearModel {
+    type Outputs = LinearOutputs;
+    const OUTPUTS: &'static [OutputRow<LinearOutputs>] = &OUTPUTS;
+
+    fn output_step_deps(name: &str) -> Vec<&'static str> {
+        match name {
+            "Q_A" | "Q_B" | "Q_T" => vec!["p_T"],
+            "Q_S" => vec!["p_S"],
+            _ => vec![],
+        }
+    }
+    fn output_init_deps(name: &str) -> Vec<&'static str> {
+        use model::concat as cat;
+        match name {
+            "x" => vec!["x_0"],
+            "v" => vec!["v_0"],
+            "p_A" => START_P_A.to_vec(),
+            "p_B" => START_P_B.to_vec(),
+            "p_Sv" => START_P_SV.to_vec(),
+            "x_v" => vec!["x_v_0"],
+            "F_hyd" => cat(&[&START_P_A, &START_P_B]),
+            "F_fric" => FRICTION.to_vec(),
+            "Q_A" => cat(&[&START_P_A, &START_P_SV, &VALVE]),
+            "Q_B" => cat(&[&START_P_B, &START_P_SV, &VALVE]),
+            "Q_P" => cat(&[&START_P_A, &START_P_B, &START_P_SV, &VALVE]),
+            "Q_S" => cat(&[&START_P_SV, &["supply.Q_nom", "supply.dp_nom", "supply.p_crack"]]),
+            "Q_T" => cat(&[&START_P_A, &START_P_B, &START_P_SV, &VALVE, &RELIEF, &["passive.A_R", "v_0"]]),
+            "Q_L" => cat(&[&START_P_A, &START_P_B, &["cylinder.C_L"]]),
+            // p_Sv starts at p_S, below the relief, unless explicit: p_S never opens it at the start
+            "Q_relief" => cat(&[&["p_Sv_0", EXPLICIT], &RELIEF]),
+            _ => unreachable!("no such output {name}"),
+        }
+    }
+
+    fn rows() -> Rows<LinearModel, LinearOutputs> {
         use Causality::{Input, Parameter};
         const P_MAX: f64 = 1e9;
-        let mut vars = vec![
-            Variable::value(("u", INPUT_VR_BASE, "1", 0.0, [-10.0, 10.0], 1.0, "Servovalve command, normalised; saturates at +-1; positive extends"),
-                Input, |m: &LinearModel| m.inputs.u, |m, v| m.inputs.u = v),
-            Variable::value(("F_ext", INPUT_VR_BASE + 1, "N", 0.0, [-1e7, 1e7], 1e3, "External force on the moving section, positive extending (1e7 N is some 240 times what the primary jack pushes)"),
-                Input, |m| m.inputs.f_ext, |m, v| m.inputs.f_ext = v),
-            Variable::value(("p_S", INPUT_VR_BASE + 2, "Pa", 211e5, [1e3, P_MAX], 1e7, "Supply pressure of the power pack (absolute); must exceed p_T"),
-                Input, |m| m.inputs.p_s, |m, v| m.inputs.p_s = v),
-            Variable::value(("p_T", INPUT_VR_BASE + 3, "Pa", 1e5, [1.0, P_MAX / 2.0], 1e5, "Tank pressure (absolute); at least fluid.p_vap, below p_S"),
-                Input, |m| m.inputs.p_t, |m, v| m.inputs.p_t = v),
-            Variable::value(("x_in", MOTION_INPUT_VR_BASE, "m", 0.0, [-100.0, 100.0], 0.1, "Imposed extension at the start of each step; used only when coupling = 1 (motion)"),
-                Input, |m| m.motion_in.position, |m, v| m.motion_in.position = v),
-            Variable::value(("v_in", MOTION_INPUT_VR_BASE + 1, "m/s", 0.0, [-1e3, 1e3], 0.1, "Imposed velocity, held over each step; used only when coupling = 1 (motion)"),
-                Input, |m| m.motion_in.velocity, |m, v| m.motion_in.velocity = v),
-        ];
-        for (k, &(name, unit, nominal, description, get)) in OUTPUTS.iter().enumerate() {
-            vars.push(Variable::output(name, OUTPUT_VR_BASE + k as u32, unit, nominal, description, get, output_step_deps(name), output_init_deps(name)));
-        }
-        vars.push(Variable::flag(EXPLICIT, EXPLICIT_START_PRESSURES_VR, |m| m.explicit_start_pressures, |m, v| m.explicit_start_pressures = v,
-            "false: p_Sv starts at p_S, p_B at (p_S+p_T)/2 and p_A where it holds the section at rest; true: at p_A_0, p_B_0, p_Sv_0"));
-        vars.push(Variable::switch("coupling", COUPLING_VR, [COUPLING_FORCE, COUPLING_MOTION], COUPLING_FORCE, |m| m.coupling, |m, v| m.coupling = v,
-            "0 = force coupling (the FMU integrates the section's motion; the arm supplies F_ext); \
-             1 = motion coupling (the arm integrates the motion and supplies x_in, v_in; the FMU returns F_hyd)"));
-        vars.extend([
-            Variable::value(("x_v_0", INITIAL_VR_BASE, "1", 0.0, [-1.0, 1.0], 1.0, "Initial spool position"),
-                Parameter, |m: &LinearModel| m.start.x_v_0, |m, v| m.start.x_v_0 = v),
-            Variable::value(("p_A_0", INITIAL_VR_BASE + 1, "Pa", 106e5, [0.0, P_MAX], 1e7, "Initial pressure in chamber A, used when explicit_start_pressures is true"),
-                Parameter, |m| m.start.p_a_0, |m, v| m.start.p_a_0 = v),
-            Variable::value(("p_B_0", INITIAL_VR_BASE + 2, "Pa", 106e5, [0.0, P_MAX], 1e7, "Initial pressure in chamber B, used when explicit_start_pressures is true"),
-                Parameter, |m| m.start.p_b_0, |m, v| m.start.p_b_0 = v),
-            Variable::value(("p_Sv_0", INITIAL_VR_BASE + 3, "Pa", 211e5, [0.0, P_MAX], 1e7, "Initial supply pressure after the passive jack, used when explicit_start_pressures is true"),
-                Parameter, |m| m.start.p_sv_0, |m, v| m.start.p_sv_0 = v),
-            Variable::value(("x_0", INITIAL_VR_BASE + 4, "m", 0.6, [-100.0, 100.0], 0.1, "Initial extension; must lie inside the stroke"),
-                Parameter, |m| m.start.x_0, |m, v| m.start.x_0 = v),
-            Variable::value(("v_0", INITIAL_VR_BASE + 5, "m/s", 0.0, [-1e3, 1e3], 0.1, "Initial velocity"),
-                Parameter, |m| m.start.v_0, |m, v| m.start.v_0 = v),
-        ]);
+        let value = LinearVariable::value;
         // start values are the default preset's, which differs from the element defaults
         // where the linear joint has its own (the servovalve)
         let defaults = LinearParams::default();
-        for (k, row) in LinearParams::rows().into_iter().enumerate() {
+        let params = LinearParams::rows().into_iter().map(|row| {
             let start = row.get(&defaults);
-            let mut v = Variable::parameter(row.lift(|m: &LinearModel| &m.params, |m| &mut m.params), PARAM_VR_BASE + k as u32);
-            v.start = Some(start);
-            vars.push(v);
+            Variable { start: Some(start), ..Variable::parameter(row.lift(|m: &LinearModel| &m.params, |m| &mut m.params)) }
+        });
+        Rows {
+            inputs: vec![
+                value(("u", "1", 0.0, [-10.0, 10.0], 1.0, "Servovalve command, normalised; saturates at +-1; positive extends"),
+                    Input, |m| m.inputs.u, |m, v| m.inputs.u = v),
+                value(("F_ext", "N", 0.0, [-1e7, 1e7], 1e3, "External force on the moving section, positive extending (1e7 N is some 240 times what the primary jack pushes)"),
+                    Input, |m| m.inputs.f_ext, |m, v| m.inputs.f_ext = v),
+                value(("p_S", "Pa", 211e5, [1e3, P_MAX], 1e7, "Supply pressure of the power pack (absolute); must exceed p_T"),
+                    Input, |m| m.inputs.p_s, |m, v| m.inputs.p_s = v),
+                value(("p_T", "Pa", 1e5, [1.0, P_MAX / 2.0], 1e5, "Tank pressure (absolute); at least fluid.p_vap, below p_S"),
+                    Input, |m| m.inputs.p_t, |m, v| m.inputs.p_t = v),
+            ],
+            motion_inputs: [
+                value(("x_in", "m", 0.0, [-100.0, 100.0], 0.1, "Imposed extension at the start of each step; used only when coupling = 1 (motion)"),
+                    Input, |m| m.motion_in.position, |m, v| m.motion_in.position = v),
+                value(("v_in", "m/s", 0.0, [-1e3, 1e3], 0.1, "Imposed velocity, held over each step; used only when coupling = 1 (motion)"),
+                    Input, |m| m.motion_in.velocity, |m, v| m.motion_in.velocity = v),
+            ],
+            switches: vec![
+                LinearVariable::flag(EXPLICIT, EXPLICIT_START_PRESSURES_VR, |m| m.explicit_start_pressures, |m, v| m.explicit_start_pressures = v,
+                    "false: p_Sv starts at p_S, p_B at (p_S+p_T)/2 and p_A where it holds the section at rest; true: at p_A_0, p_B_0, p_Sv_0"),
+                LinearVariable::switch("coupling", COUPLING_VR, [COUPLING_FORCE, COUPLING_MOTION], COUPLING_FORCE, |m| m.coupling, |m, v| m.coupling = v,
+                    "0 = force coupling (the FMU integrates the section's motion; the arm supplies F_ext); \
+                     1 = motion coupling (the arm integrates the motion and supplies x_in, v_in; the FMU returns F_hyd)"),
+            ],
+            start: vec![
+                value(("x_v_0", "1", 0.0, [-1.0, 1.0], 1.0, "Initial spool position"), Parameter, |m| m.start.x_v_0, |m, v| m.start.x_v_0 = v),
+                value(("p_A_0", "Pa", 106e5, [0.0, P_MAX], 1e7, "Initial pressure in chamber A, used when explicit_start_pressures is true"),
+                    Parameter, |m| m.start.p_a_0, |m, v| m.start.p_a_0 = v),
+                value(("p_B_0", "Pa", 106e5, [0.0, P_MAX], 1e7, "Initial pressure in chamber B, used when explicit_start_pressures is true"),
+                    Parameter, |m| m.start.p_b_0, |m, v| m.start.p_b_0 = v),
+                value(("p_Sv_0", "Pa", 211e5, [0.0, P_MAX], 1e7, "Initial supply pressure after the passive jack, used when explicit_start_pressures is true"),
+                    Parameter, |m| m.start.p_sv_0, |m, v| m.start.p_sv_0 = v),
+                value(("x_0", "m", 0.6, [-100.0, 100.0], 0.1, "Initial extension; must lie inside the stroke"), Parameter, |m| m.start.x_0, |m, v| m.start.x_0 = v),
+                value(("v_0", "m/s", 0.0, [-1e3, 1e3], 0.1, "Initial velocity"), Parameter, |m| m.start.v_0, |m, v| m.start.v_0 = v),
+            ],
+            params: vec![(PARAM_VR_BASE, params.collect())],
         }
-        vars
-    }
-
-    /// The variables of these names, in this order (each must exist).
-    pub fn variables_named(names: &[&str]) -> Vec<LinearVariable> {
-        let mut all = LinearModel::variables();
-        names.iter().map(|name| all.iter().position(|v| v.name == *name).map(|i| all.swap_remove(i)).expect("a variable of the model")).collect()
     }
 }

@@ -5,6 +5,7 @@
 pub mod flow_rotary;
 pub mod linear;
 pub mod linear_model;
+pub mod model;
 pub mod pressure_rotary;
 pub mod rotary;
 pub mod rotary_model;
@@ -17,6 +18,7 @@ use std::fmt::Debug;
 
 pub use flow_rotary::{FlowJoint, FlowRotary};
 pub use linear::{LinearAssembly, LinearJoint};
+pub use model::JointModel;
 pub use pressure_rotary::{PressureJoint, PressureRotary};
 
 pub const DEFAULT_TOLERANCE: f64 = 1e-6;

@@ -5,12 +5,13 @@
 use super::flow_rotary::{FlowJoint, FlowJointParams, FlowRotary};
 use super::pressure_rotary::{PressureJoint, PressureJointParams, PressureRotary, PressureRotaryReduced, ReducedPressureJoint};
 use super::rotary::{RotaryInitial, RotaryInputs, RotaryOutputs, RotaryParams, Supply, PRESETS};
+use super::model::{self, JointModel, ModelAssembly, OutputRow, Rows, PARAM_VR_BASE};
 use super::{Assembly, Joint, Motion};
 use crate::integrator::{IntegrationError, Stats};
 use crate::physics::flow_valve::FlowValveParams;
 use crate::physics::param::{BoundRow, ParamError, ParamGroup, Parameters};
 use crate::physics::pressure_valve::PvParams;
-use crate::variables::{Access, Causality, Variability, Variable};
+use crate::variables::{Causality, Variable};
 use serde::{Deserialize, Serialize};
 
 /// Values of `valve_type`.
@@ -67,58 +68,56 @@ pub enum RunningJoint {
 /// What the FMU and the CLI need of a running rotary joint.
 pub trait Running: super::Running<RotaryModel, RotaryOutputs> {
     fn outputs_finite(&self) -> bool {
-        first_non_finite(&self.outputs()).is_none()
+        RotaryModel::first_non_finite(&self.outputs()).is_none()
     }
 }
 
 impl<T: super::Running<RotaryModel, RotaryOutputs> + ?Sized> Running for T {}
 
-/// The first output that is not finite, with its value.
-pub fn first_non_finite(outputs: &RotaryOutputs) -> Option<(&'static str, f64)> {
-    OUTPUTS.iter().map(|o| (o.0, (o.4)(outputs))).find(|(_, v)| !v.is_finite())
-}
-
 pub use super::Checkpoint;
 
-/// A rotary assembly: builds its parameters from the model.
+/// A rotary assembly: the valve it drives the vane with.
 pub trait RotaryAssembly<const N: usize>:
-    Assembly<N, Params = RotaryParams<Self::Valve>, Inputs = RotaryInputs, Initial = RotaryInitial, Outputs = RotaryOutputs>
+    ModelAssembly<N, Model = RotaryModel, Params = RotaryParams<Self::Valve>, Inputs = RotaryInputs, Initial = RotaryInitial, Outputs = RotaryOutputs>
 {
     type Valve: ParamGroup + Clone + PartialEq;
-    fn params_of(model: &RotaryModel) -> Self::Params;
-    /// Whether `model` (its valve type and pilot model) builds this assembly.
-    fn built_by(model: &RotaryModel) -> bool;
 }
 
-impl RotaryAssembly<{ FlowRotary::N }> for FlowRotary {
-    type Valve = FlowValveParams;
-    fn params_of(model: &RotaryModel) -> FlowJointParams {
-        model.params.clone()
-    }
-    fn built_by(model: &RotaryModel) -> bool {
-        model.valve_type == VALVE_FLOW
-    }
+/// What the rotary assemblies take of the model alike; `$valve` and `$built_by` are theirs.
+macro_rules! rotary_assembly {
+    ($assembly:ty, $valve:ty, $params_of:expr, $built_by:expr) => {
+        impl RotaryAssembly<{ <$assembly>::N }> for $assembly {
+            type Valve = $valve;
+        }
+        impl ModelAssembly<{ <$assembly>::N }> for $assembly {
+            type Model = RotaryModel;
+            fn params_of(model: &RotaryModel) -> RotaryParams<$valve> {
+                $params_of(model)
+            }
+            fn inputs_of(model: &RotaryModel) -> RotaryInputs {
+                model.inputs
+            }
+            fn motion_of(model: &RotaryModel) -> Option<Motion> {
+                model.motion()
+            }
+            fn built_by(model: &RotaryModel) -> Result<(), String> {
+                if $built_by(model) {
+                    Ok(())
+                } else {
+                    Err("the running joint is not the one valve_type and pvalve.pilot_model build".into())
+                }
+            }
+            fn check_physical(params: &RotaryParams<$valve>, y: &[f64; { <$assembly>::N }]) -> Result<(), String> {
+                model::check_physical(&Self::STATE_NAMES, y, params.fluid.p_vap, ("theta", "rad"), params.actuator.volume_limits())
+            }
+        }
+    };
 }
 
-impl RotaryAssembly<{ PressureRotary::N }> for PressureRotary {
-    type Valve = PvParams;
-    fn params_of(model: &RotaryModel) -> PressureJointParams {
-        pressure_params(model)
-    }
-    fn built_by(model: &RotaryModel) -> bool {
-        model.valve_type == VALVE_PRESSURE && model.pilot_model == PILOT_FULL
-    }
-}
-
-impl RotaryAssembly<{ PressureRotaryReduced::N }> for PressureRotaryReduced {
-    type Valve = PvParams;
-    fn params_of(model: &RotaryModel) -> PressureJointParams {
-        pressure_params(model)
-    }
-    fn built_by(model: &RotaryModel) -> bool {
-        model.valve_type == VALVE_PRESSURE && model.pilot_model == PILOT_REDUCED
-    }
-}
+rotary_assembly!(FlowRotary, FlowValveParams, |m: &RotaryModel| m.params.clone(), |m: &RotaryModel| m.valve_type == VALVE_FLOW);
+rotary_assembly!(PressureRotary, PvParams, pressure_params, |m: &RotaryModel| m.valve_type == VALVE_PRESSURE && m.pilot_model == PILOT_FULL);
+rotary_assembly!(PressureRotaryReduced, PvParams, pressure_params, |m: &RotaryModel| m.valve_type == VALVE_PRESSURE
+    && m.pilot_model == PILOT_REDUCED);
 
 fn pressure_params(model: &RotaryModel) -> PressureJointParams {
     let p = &model.params;
@@ -130,67 +129,6 @@ fn pressure_params(model: &RotaryModel) -> PressureJointParams {
         friction: p.friction.clone(),
         stop: p.stop.clone(),
     }
-}
-
-impl<A: RotaryAssembly<N>, const N: usize> super::Running<RotaryModel, RotaryOutputs> for Joint<A, N> {
-    fn time(&self) -> f64 {
-        self.state.t
-    }
-    fn advance_to(&mut self, t_end: f64) -> Result<(), IntegrationError> {
-        Joint::advance_to(self, t_end)
-    }
-    fn outputs(&self) -> RotaryOutputs {
-        Joint::outputs(self)
-    }
-    fn hold(&mut self, model: &RotaryModel, parameters: bool) {
-        self.inputs = model.inputs;
-        self.motion = model.motion();
-        if parameters {
-            self.params = A::params_of(model);
-        }
-    }
-    fn checkpoint(&self) -> Checkpoint {
-        Joint::checkpoint(self)
-    }
-    fn rollback(&mut self, point: &Checkpoint) {
-        Joint::rollback(self, point)
-    }
-    fn stats(&self) -> Stats {
-        self.stats
-    }
-    fn check(&self, model: &RotaryModel) -> Result<(), String> {
-        super::check_tolerance(self.rtol).map_err(|e| e.to_string())?;
-        if !A::built_by(model) {
-            return Err("the running joint is not the one valve_type and pvalve.pilot_model build".into());
-        }
-        A::validate(&self.params, &self.inputs).map_err(|e| e.to_string())?;
-        if self.params != A::params_of(model) || self.inputs != model.inputs || self.motion != model.motion() {
-            return Err("the running joint's parameters, inputs or motion differ from the model's".into());
-        }
-        self.check_integrator_state()?;
-        check_physical(&self.params, &A::STATE_NAMES, &self.state.y)
-    }
-    fn state_names(&self) -> &'static [&'static str] {
-        &A::STATE_NAMES
-    }
-}
-
-/// Upper bound of a pressure state in a saved state: far beyond any rig (an integrator
-/// failing on an absurd input gets to about 4e10 Pa before it gives up), below forgeries.
-pub const MAX_PRESSURE: f64 = 1e11;
-
-fn check_physical<V>(params: &RotaryParams<V>, names: &[&str], y: &[f64]) -> Result<(), String> {
-    let (limits, p_vap) = (params.actuator.volume_limits(), params.fluid.p_vap);
-    for (name, &value) in names.iter().zip(y) {
-        let is_pressure = name.starts_with('p') || name.starts_with('P');
-        if is_pressure && !(value >= p_vap * (1.0 - 1e-12) && value <= MAX_PRESSURE) {
-            return Err(format!("state {name} = {value} Pa is outside [{}, {MAX_PRESSURE:e}] Pa", p_vap));
-        }
-        if *name == "theta" && !(value > limits.0 && value < limits.1) {
-            return Err(format!("state theta = {value} rad is outside ({}, {}) rad, where a chamber volume vanishes", limits.0, limits.1));
-        }
-    }
-    Ok(())
 }
 
 /// The running joint of either valve type is itself a running rotary joint.
@@ -254,7 +192,7 @@ impl RunningJoint {
 
 impl Default for RotaryModel {
     fn default() -> Self {
-        let mut model = RotaryModel {
+        RotaryModel {
             params: FlowJointParams::default(),
             pvalve: PvParams::design(),
             inputs: RotaryInputs { u: 0.0, i_ma: 0.0, tau_ext: 0.0, p_s: 211e5, p_t: 1e5 },
@@ -264,14 +202,8 @@ impl Default for RotaryModel {
             valve_type: VALVE_FLOW,
             coupling: COUPLING_TORQUE,
             pilot_model: PILOT_REDUCED,
-        };
-        // the rows' start values are the defaults: one source
-        for v in RotaryModel::variables() {
-            if let Some(start) = v.start {
-                v.set_number(&mut model, start).expect("start values are inside their ranges");
-            }
         }
-        model
+        .at_row_starts()
     }
 }
 
@@ -301,23 +233,10 @@ impl RotaryModel {
         RotaryInitial { x_v: s.x_v_0, p_a, p_b, theta: s.theta_0, omega: s.omega_0 }
     }
 
-    /// Sets a variable by name from a number (`--set NAME=VALUE`), range-checked.
-    pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
-        let variables = RotaryModel::variables();
-        let v = variables.iter().find(|v| v.name == name).ok_or_else(|| ParamError::Unknown(name.to_string()))?;
-        v.set_number(self, value)
-    }
-
     /// Every check of a model before it runs, shared by the FMU, the CLI and the diagnosis.
     pub fn validate(&self) -> Result<(), ParamError> {
-        for v in RotaryModel::variables() {
-            if let Some(value) = v.number(self) {
-                if !v.admits(value) {
-                    return Err(v.out_of_range(value));
-                }
-            }
-        }
-        // the ranges were checked through the rows above: what remains are the cross-checks
+        self.check_ranges()?;
+        // what remains are the cross-checks
         self.params.check_stroke()?;
         self.supply().validate(self.params.fluid.p_vap)?;
         // the pressure valve's parameters are checked whichever valve runs, as the others are
@@ -332,15 +251,7 @@ impl RotaryModel {
             });
         }
         if self.explicit_start_pressures {
-            for (name, value) in [("p_A_0", self.start.p_a_0), ("p_B_0", self.start.p_b_0)] {
-                if value < self.params.fluid.p_vap {
-                    return Err(ParamError::OutOfRange {
-                        name: name.into(),
-                        value,
-                        allowed: format!(">= fluid.p_vap = {} Pa (explicit_start_pressures is true)", self.params.fluid.p_vap),
-                    });
-                }
-            }
+            model::check_start_pressures(&[("p_A_0", self.start.p_a_0), ("p_B_0", self.start.p_b_0)], self.params.fluid.p_vap)?;
         }
         Ok(())
     }
@@ -349,17 +260,7 @@ impl RotaryModel {
     /// in motion coupling an imposed angle that keeps both chamber volumes positive.
     pub fn check_step(&self, h: f64) -> Result<(), ParamError> {
         self.supply().validate(self.params.fluid.p_vap)?;
-        if let Some(motion) = self.motion() {
-            let (lo, hi) = self.params.actuator.volume_limits();
-            let end = motion.position + h * motion.velocity;
-            if !(motion.position > lo && motion.position < hi && end > lo && end < hi) {
-                return Err(ParamError::Invalid(format!(
-                    "motion coupling: theta_in = {} rad with omega_in = {} rad/s leaves ({lo}, {hi}) rad within the step, where a chamber volume would vanish",
-                    motion.position, motion.velocity
-                )));
-            }
-        }
-        Ok(())
+        model::check_motion(self.motion(), h, self.params.actuator.volume_limits(), ["theta_in", "omega_in"], ["rad", "rad/s"])
     }
 
     /// Where a failed integration stopped and what most likely made the model unsolvable:
@@ -370,12 +271,8 @@ impl RotaryModel {
         let (p, i) = (&self.params, &self.inputs);
         let point = joint.checkpoint();
         let names = joint.state_names();
-        let states: Vec<String> = names.iter().zip(point.states()).map(|(n, v)| format!("{n} = {}", show(*v))).collect();
         let theta = names.iter().position(|n| *n == "theta").map_or(theta_start, |k| point.y[k]);
         let mut causes = vec![];
-        if point.states().iter().any(|v| !v.is_finite()) {
-            causes.push("a state is no longer finite: check the parameters".to_string());
-        }
         let hydraulic = p.actuator.d * (i.p_s - i.p_t);
         if i.tau_ext.abs() > 10.0 * hydraulic {
             causes.push(format!(
@@ -401,19 +298,8 @@ impl RotaryModel {
                 show(a.v_0)
             ));
         }
-        if causes.is_empty() {
-            causes.push("none found in the states and inputs: try a tighter tolerance, or check the parameters".to_string());
-        }
-        format!(
-            "  states: {}\n  inputs: u = {}, i = {} mA, tau_ext = {} N.m, p_S = {} Pa, p_T = {} Pa\n  likely cause: {}",
-            states.join(", "),
-            show(i.u),
-            show(i.i_ma),
-            show(i.tau_ext),
-            show(i.p_s),
-            show(i.p_t),
-            causes.join("; ")
-        )
+        let inputs = format!("u = {}, i = {} mA, tau_ext = {} N.m, p_S = {} Pa, p_T = {} Pa", show(i.u), show(i.i_ma), show(i.tau_ext), show(i.p_s), show(i.p_t));
+        model::failure_context(names, point.states(), &inputs, causes)
     }
 
     /// The running joint of the chosen valve type, in its initial state at `t0`.
@@ -440,7 +326,7 @@ impl RotaryModel {
 // ---- the variables table ----
 
 /// The outputs: (name, unit, nominal, description, field).
-pub const OUTPUTS: [(&str, &str, f64, &str, fn(&RotaryOutputs) -> f64); 14] = [
+pub const OUTPUTS: [OutputRow<RotaryOutputs>; 14] = [
     ("theta", "rad", 1.0, "Vane angle, 0 at mid stroke", |o| o.theta),
     ("omega", "rad/s", 1.0, "Angular velocity", |o| o.omega),
     ("p_A", "Pa", 1e7, "Pressure in chamber A (absolute)", |o| o.p_a),
@@ -457,39 +343,13 @@ pub const OUTPUTS: [(&str, &str, f64, &str, fn(&RotaryOutputs) -> f64); 14] = [
     ("dp_pilot", "Pa", 1e7, "Pressure servovalve: pilot pressure difference P' - P'' (0 when valve_type = 0)", |o| o.dp_pilot),
 ];
 
-
-const INPUT_VR_BASE: u32 = 0;
-const OUTPUT_VR_BASE: u32 = 10;
-const INITIAL_VR_BASE: u32 = 30;
-const MOTION_INPUT_VR_BASE: u32 = 50;
-const PARAM_VR_BASE: u32 = 100;
+/// The pressure servovalve's parameter block.
 const PVALVE_VR_BASE: u32 = 300;
 /// Integers and Booleans have their own value-reference spaces.
 pub const COUPLING_VR: u32 = 0;
 pub const VALVE_TYPE_VR: u32 = 1;
 pub const PILOT_MODEL_VR: u32 = 2;
 pub const EXPLICIT_START_PRESSURES_VR: u32 = 0;
-
-type Getter = fn(&RotaryModel) -> f64;
-type Setter = fn(&mut RotaryModel, f64);
-
-fn real(name: &str, vr: u32, causality: Causality, variability: Variability, get: Getter, set: Setter) -> RotaryVariable {
-    Variable::real(name, vr, causality, variability, get, set)
-}
-
-/// An input or start value: (name, vr, unit, start, [min, max], nominal, description, field).
-fn value(spec: (&str, u32, &'static str, f64, [f64; 2], f64, &str), causality: Causality, get: Getter, set: Setter) -> RotaryVariable {
-    Variable::value(spec, causality, get, set)
-}
-
-/// An Integer switch: a fixed parameter, its values `first..=last`, starting at `start`.
-fn switch(name: &str, vr: u32, range: [i32; 2], start: i32, get: fn(&RotaryModel) -> i32, set: fn(&mut RotaryModel, i32), description: &str) -> RotaryVariable {
-    Variable::switch(name, vr, range, start, get, set, description)
-}
-
-fn output(name: &str, vr: u32, unit: &'static str, nominal: f64, description: &str, get: fn(&RotaryOutputs) -> f64) -> RotaryVariable {
-    Variable::output(name, vr, unit, nominal, description, get, output_step_deps(name), output_init_deps(name))
-}
 
 const START_P_A: [&str; 4] = ["p_S", "p_T", "p_A_0", "explicit_start_pressures"];
 const START_P_B: [&str; 4] = ["p_S", "p_T", "p_B_0", "explicit_start_pressures"];
@@ -501,107 +361,93 @@ const PRESSURE_VALVE: [&str; 4] = ["valve_type", "pvalve.pilot_model", "pvalve.c
 const REDUCED_PILOT: [&str; 3] = ["i", "pvalve.i_0", "pvalve.k_g"];
 const FRICTION: [&str; 6] = ["omega_0", "friction.b_v", "friction.b_c", "friction.b_s", "friction.omega_s", "friction.omega_reg"];
 
-/// Knowns each output depends on at initialisation (inputs, parameters, start values).
-fn output_init_deps(name: &str) -> Vec<&'static str> {
-    let cat = |parts: &[&[&'static str]]| parts.iter().flat_map(|p| p.iter().copied()).collect::<Vec<_>>();
-    match name {
-        "theta" => vec!["theta_0"],
-        "omega" => vec!["omega_0"],
-        "p_A" => START_P_A.to_vec(),
-        "p_B" => START_P_B.to_vec(),
-        "x_v" => vec!["x_v_0", "valve_type"],
-        // p_A - p_B is 0 at the balance and p_A_0 - p_B_0 otherwise: the supply never enters.
-        "tau_hyd" => vec!["p_A_0", "p_B_0", "explicit_start_pressures", "actuator.D"],
-        "tau_fric" => FRICTION.to_vec(),
-        "Q_A" | "Q_B" | "Q_T" => cat(&[&START_P_A, &START_P_B, &VALVE, &PRESSURE_VALVE, &REDUCED_PILOT]),
-        "Q_S" => cat(&[&START_P_A, &START_P_B, &VALVE, &PRESSURE_VALVE]),
-        "Q_L" => vec!["p_A_0", "p_B_0", "explicit_start_pressures", "actuator.C_L"],
-        // the spool starts centred; the pilot chambers at balances fed from the outlets
-        "x_s" => vec![],
-        "dp_pilot" => vec!["p_S", "p_T", "p_A_0", "p_B_0", "explicit_start_pressures", "valve_type", "pvalve.pilot_model", "pvalve.c_fb"],
-        _ => unreachable!("no such output {name}"),
-    }
-}
 
-/// Inputs each output depends on directly at communication points.
-fn output_step_deps(name: &str) -> Vec<&'static str> {
-    match name {
-        "Q_A" | "Q_B" => vec!["p_S", "p_T"],
-        "Q_S" => vec!["p_S"],
-        "Q_T" => vec!["p_T"],
-        _ => vec![],
-    }
-}
 
-impl RotaryModel {
-    /// The variables of these names, in this order (each must exist).
-    pub fn variables_named(names: &[&str]) -> Vec<RotaryVariable> {
-        let mut all = RotaryModel::variables();
-        names.iter().map(|name| all.iter().position(|v| v.name == *name).map(|i| all.swap_remove(i)).expect("a variable of the model")).collect()
+impl JointModel for RotaryModel {
+    type Outputs = RotaryOutputs;
+    const OUTPUTS: &'static [OutputRow<RotaryOutputs>] = &OUTPUTS;
+
+    fn output_step_deps(name: &str) -> Vec<&'static str> {
+        match name {
+            "Q_A" | "Q_B" => vec!["p_S", "p_T"],
+            "Q_S" => vec!["p_S"],
+            "Q_T" => vec!["p_T"],
+            _ => vec![],
+        }
+    }
+    fn output_init_deps(name: &str) -> Vec<&'static str> {
+        use model::concat as cat;
+        match name {
+            "theta" => vec!["theta_0"],
+            "omega" => vec!["omega_0"],
+            "p_A" => START_P_A.to_vec(),
+            "p_B" => START_P_B.to_vec(),
+            "x_v" => vec!["x_v_0", "valve_type"],
+            // p_A - p_B is 0 at the balance and p_A_0 - p_B_0 otherwise: the supply never enters.
+            "tau_hyd" => vec!["p_A_0", "p_B_0", "explicit_start_pressures", "actuator.D"],
+            "tau_fric" => FRICTION.to_vec(),
+            "Q_A" | "Q_B" | "Q_T" => cat(&[&START_P_A, &START_P_B, &VALVE, &PRESSURE_VALVE, &REDUCED_PILOT]),
+            "Q_S" => cat(&[&START_P_A, &START_P_B, &VALVE, &PRESSURE_VALVE]),
+            "Q_L" => vec!["p_A_0", "p_B_0", "explicit_start_pressures", "actuator.C_L"],
+            // the spool starts centred; the pilot chambers at balances fed from the outlets
+            "x_s" => vec![],
+            "dp_pilot" => vec!["p_S", "p_T", "p_A_0", "p_B_0", "explicit_start_pressures", "valve_type", "pvalve.pilot_model", "pvalve.c_fb"],
+            _ => unreachable!("no such output {name}"),
+        }
     }
 
-    /// Every variable, in modelDescription order: one row each, bound to its field.
-    pub fn variables() -> Vec<RotaryVariable> {
+    fn rows() -> Rows<RotaryModel, RotaryOutputs> {
         use Causality::{Input, Parameter};
         const P_MAX: f64 = 1e9;
-        let mut vars = vec![
-            value(("u", INPUT_VR_BASE, "1", 0.0, [-10.0, 10.0], 1.0,
-                "Flow servovalve command, normalised; saturates at +-1; used only when valve_type = 0"),
-                Input, |m| m.inputs.u, |m, v| m.inputs.u = v),
-            value(("tau_ext", INPUT_VR_BASE + 1, "N.m", 0.0, [-1e6, 1e6], 100.0, "External torque on the joint (1e6 N.m is some 800 times what the Maestro's vane holds)"),
-                Input, |m| m.inputs.tau_ext, |m, v| m.inputs.tau_ext = v),
-            value(("p_S", INPUT_VR_BASE + 2, "Pa", 211e5, [1e3, P_MAX], 1e7, "Supply pressure (absolute); must exceed p_T"),
-                Input, |m| m.inputs.p_s, |m, v| m.inputs.p_s = v),
-            value(("p_T", INPUT_VR_BASE + 3, "Pa", 1e5, [1.0, P_MAX / 2.0], 1e5, "Tank pressure (absolute); at least fluid.p_vap, below p_S"),
-                Input, |m| m.inputs.p_t, |m, v| m.inputs.p_t = v),
-            value(("i", INPUT_VR_BASE + 4, "mA", 0.0, [-1e3, 1e3], 10.0,
-                "Torque-motor current of the pressure servovalve (210 bar at 10 mA); used only when valve_type = 1"),
-                Input, |m| m.inputs.i_ma, |m, v| m.inputs.i_ma = v),
-            value(("theta_in", MOTION_INPUT_VR_BASE, "rad", 0.0, [-100.0, 100.0], 1.0,
-                "Imposed vane angle at the start of each step; used only when coupling = 1 (motion)"),
-                Input, |m| m.motion_in.position, |m, v| m.motion_in.position = v),
-            value(("omega_in", MOTION_INPUT_VR_BASE + 1, "rad/s", 0.0, [-1e4, 1e4], 1.0,
-                "Imposed angular velocity, held over each step; used only when coupling = 1 (motion)"),
-                Input, |m| m.motion_in.velocity, |m, v| m.motion_in.velocity = v),
-        ];
-        for (k, &(name, unit, nominal, description, get)) in OUTPUTS.iter().enumerate() {
-            vars.push(output(name, OUTPUT_VR_BASE + k as u32, unit, nominal, description, get));
+        let value = RotaryVariable::value;
+        let switch = RotaryVariable::switch;
+        let params = FlowJointParams::rows().into_iter().map(|row| Variable::parameter(row.lift(|m: &RotaryModel| &m.params, |m| &mut m.params)));
+        let pvalve = BoundRow::of_group(|m: &RotaryModel| &m.pvalve, |m| &mut m.pvalve).map(Variable::parameter);
+        Rows {
+            inputs: vec![
+                value(("u", "1", 0.0, [-10.0, 10.0], 1.0, "Flow servovalve command, normalised; saturates at +-1; used only when valve_type = 0"),
+                    Input, |m| m.inputs.u, |m, v| m.inputs.u = v),
+                value(("tau_ext", "N.m", 0.0, [-1e6, 1e6], 100.0, "External torque on the joint (1e6 N.m is some 800 times what the Maestro's vane holds)"),
+                    Input, |m| m.inputs.tau_ext, |m, v| m.inputs.tau_ext = v),
+                value(("p_S", "Pa", 211e5, [1e3, P_MAX], 1e7, "Supply pressure (absolute); must exceed p_T"),
+                    Input, |m| m.inputs.p_s, |m, v| m.inputs.p_s = v),
+                value(("p_T", "Pa", 1e5, [1.0, P_MAX / 2.0], 1e5, "Tank pressure (absolute); at least fluid.p_vap, below p_S"),
+                    Input, |m| m.inputs.p_t, |m, v| m.inputs.p_t = v),
+                value(("i", "mA", 0.0, [-1e3, 1e3], 10.0,
+                    "Torque-motor current of the pressure servovalve (210 bar at 10 mA); used only when valve_type = 1"),
+                    Input, |m| m.inputs.i_ma, |m, v| m.inputs.i_ma = v),
+            ],
+            motion_inputs: [
+                value(("theta_in", "rad", 0.0, [-100.0, 100.0], 1.0, "Imposed vane angle at the start of each step; used only when coupling = 1 (motion)"),
+                    Input, |m| m.motion_in.position, |m, v| m.motion_in.position = v),
+                value(("omega_in", "rad/s", 0.0, [-1e4, 1e4], 1.0, "Imposed angular velocity, held over each step; used only when coupling = 1 (motion)"),
+                    Input, |m| m.motion_in.velocity, |m, v| m.motion_in.velocity = v),
+            ],
+            switches: vec![
+                RotaryVariable::flag("explicit_start_pressures", EXPLICIT_START_PRESSURES_VR, |m| m.explicit_start_pressures, |m, v| m.explicit_start_pressures = v,
+                    "false: both chambers start at the null-valve balance (p_S+p_T)/2; true: at p_A_0 and p_B_0"),
+                switch("valve_type", VALVE_TYPE_VR, [VALVE_FLOW, VALVE_PRESSURE], VALVE_FLOW, |m| m.valve_type, |m, v| m.valve_type = v,
+                    "0 = four-way flow servovalve (spec v1; command u); \
+                     1 = CEA pressure-control servovalve (seed 000 4; command i in mA, parameters pvalve.*)"),
+                switch("coupling", COUPLING_VR, [COUPLING_TORQUE, COUPLING_MOTION], COUPLING_TORQUE, |m| m.coupling, |m, v| m.coupling = v,
+                    "0 = torque coupling (the FMU integrates the joint mechanics; the arm supplies tau_ext); \
+                     1 = motion coupling (the arm integrates the mechanics and supplies theta_in, omega_in; the FMU returns tau_hyd)"),
+                switch("pvalve.pilot_model", PILOT_MODEL_VR, [PILOT_FULL, PILOT_REDUCED], PILOT_REDUCED, |m| m.pilot_model, |m, v| m.pilot_model = v,
+                    "Fidelity of the pressure servovalve's pilot stage: 0 = full (flapper, pilot chambers and spool dynamics, seed 000 eqs. 2-13); \
+                     1 = reduced, the default (flapper, spool inertia and differential pilot pressure quasi-static: static figures unchanged, \
+                     about twice as fast; see docs/pressure-valve.md); used only when valve_type = 1"),
+            ],
+            start: vec![
+                value(("x_v_0", "1", 0.0, [-1.0, 1.0], 1.0, "Initial spool position"), Parameter, |m| m.start.x_v_0, |m, v| m.start.x_v_0 = v),
+                value(("p_A_0", "Pa", 106e5, [0.0, P_MAX], 1e7, "Initial pressure in chamber A, used when explicit_start_pressures is true"),
+                    Parameter, |m| m.start.p_a_0, |m, v| m.start.p_a_0 = v),
+                value(("p_B_0", "Pa", 106e5, [0.0, P_MAX], 1e7, "Initial pressure in chamber B, used when explicit_start_pressures is true"),
+                    Parameter, |m| m.start.p_b_0, |m, v| m.start.p_b_0 = v),
+                value(("theta_0", "rad", 0.0, [-100.0, 100.0], 1.0, "Initial vane angle; must lie inside the end stops"),
+                    Parameter, |m| m.start.theta_0, |m, v| m.start.theta_0 = v),
+                value(("omega_0", "rad/s", 0.0, [-1e4, 1e4], 1.0, "Initial angular velocity"), Parameter, |m| m.start.omega_0, |m, v| m.start.omega_0 = v),
+            ],
+            params: vec![(PARAM_VR_BASE, params.collect()), (PVALVE_VR_BASE, pvalve.collect())],
         }
-        vars.push(Variable {
-            access: Access::Boolean { get: |m| m.explicit_start_pressures, set: |m, v| m.explicit_start_pressures = v },
-            start: Some(0.0),
-            description: "false: both chambers start at the null-valve balance (p_S+p_T)/2; true: at p_A_0 and p_B_0".into(),
-            ..real("explicit_start_pressures", EXPLICIT_START_PRESSURES_VR, Parameter, Variability::Fixed, |_| 0.0, |_, _| {})
-        });
-        vars.push(switch("valve_type", VALVE_TYPE_VR, [VALVE_FLOW, VALVE_PRESSURE], VALVE_FLOW, |m| m.valve_type, |m, v| m.valve_type = v,
-            "0 = four-way flow servovalve (spec v1; command u); \
-             1 = CEA pressure-control servovalve (seed 000 4; command i in mA, parameters pvalve.*)"));
-        vars.push(switch("coupling", COUPLING_VR, [COUPLING_TORQUE, COUPLING_MOTION], COUPLING_TORQUE, |m| m.coupling, |m, v| m.coupling = v,
-            "0 = torque coupling (the FMU integrates the joint mechanics; the arm supplies tau_ext); \
-             1 = motion coupling (the arm integrates the mechanics and supplies theta_in, omega_in; the FMU returns tau_hyd)"));
-        vars.push(switch("pvalve.pilot_model", PILOT_MODEL_VR, [PILOT_FULL, PILOT_REDUCED], PILOT_REDUCED, |m| m.pilot_model, |m, v| m.pilot_model = v,
-            "Fidelity of the pressure servovalve's pilot stage: 0 = full (flapper, pilot chambers and spool dynamics, seed 000 eqs. 2-13); \
-             1 = reduced, the default (flapper, spool inertia and differential pilot pressure quasi-static: static figures unchanged, \
-             about twice as fast; see docs/pressure-valve.md); used only when valve_type = 1"));
-        vars.extend([
-            value(("x_v_0", INITIAL_VR_BASE, "1", 0.0, [-1.0, 1.0], 1.0, "Initial spool position"),
-                Parameter, |m| m.start.x_v_0, |m, v| m.start.x_v_0 = v),
-            value(("p_A_0", INITIAL_VR_BASE + 1, "Pa", 106e5, [0.0, P_MAX], 1e7,
-                "Initial pressure in chamber A, used when explicit_start_pressures is true"),
-                Parameter, |m| m.start.p_a_0, |m, v| m.start.p_a_0 = v),
-            value(("p_B_0", INITIAL_VR_BASE + 2, "Pa", 106e5, [0.0, P_MAX], 1e7,
-                "Initial pressure in chamber B, used when explicit_start_pressures is true"),
-                Parameter, |m| m.start.p_b_0, |m, v| m.start.p_b_0 = v),
-            value(("theta_0", INITIAL_VR_BASE + 3, "rad", 0.0, [-100.0, 100.0], 1.0,
-                "Initial vane angle; must lie inside the end stops"),
-                Parameter, |m| m.start.theta_0, |m, v| m.start.theta_0 = v),
-            value(("omega_0", INITIAL_VR_BASE + 4, "rad/s", 0.0, [-1e4, 1e4], 1.0, "Initial angular velocity"),
-                Parameter, |m| m.start.omega_0, |m, v| m.start.omega_0 = v),
-        ]);
-        let params = FlowJointParams::rows().into_iter().map(|row| row.lift(|m: &RotaryModel| &m.params, |m| &mut m.params));
-        vars.extend(params.enumerate().map(|(k, row)| Variable::parameter(row, PARAM_VR_BASE + k as u32)));
-        let pvalve = BoundRow::of_group(|m: &RotaryModel| &m.pvalve, |m| &mut m.pvalve);
-        vars.extend(pvalve.enumerate().map(|(k, row)| Variable::parameter(row, PVALVE_VR_BASE + k as u32)));
-        vars
     }
 }

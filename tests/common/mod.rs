@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use waterjoint::joints::flow_rotary::FlowJoint as Joint;
 use waterjoint::joints::rotary_model::RotaryModel;
+use waterjoint::joints::JointModel;
 use waterjoint::table::Table;
 
 pub fn shared_dir() -> PathBuf {
