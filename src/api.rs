@@ -4,6 +4,7 @@
 use crate::diagnose::pipeline::Effect as _;
 use crate::diagnose::linear::{self, effects::LinearEffect};
 use crate::diagnose::recording_reader::{GainRecording, Kind, LinearRecording, ReadOptions, RigRecording};
+use crate::diagnose::report::PlotUnit;
 use crate::diagnose::rig::effects::Effect;
 use crate::diagnose::rig::generator::{record_preset, record_rig, Physics, RigTruth, Scenario, SetupError, SAMPLE_TIME_RANGE};
 use crate::diagnose::sensors::Truth;
@@ -302,14 +303,18 @@ pub fn diagnose(recording: &Path, options: &ReadOptions, preset: Option<&str>, s
     }
     let model = configure(preset.unwrap_or("maestro_water"), settings).map_err(bad)?;
     let rec = RigRecording::read_with(recording, options).map_err(bad)?;
-    Ok(Diagnosed::Rig(diagnose(&rec, &model.params, model.supply(), &Settings::default())))
+    let mut d = diagnose(&rec, &model.params, model.supply(), &Settings::default());
+    d.details.plot_units = PlotUnit::of_recording(Kind::Joint, recording, options).map_err(bad)?;
+    Ok(Diagnosed::Rig(d))
 }
 
 /// A linear joint's rig recording against a linear `preset` with `settings`.
 fn diagnose_linear(recording: &Path, options: &ReadOptions, preset: &str, settings: &[String]) -> Result<Diagnosed, ApiError> {
     let model = configure_linear(preset, settings).map_err(bad)?;
     let rec = LinearRecording::read_with(recording, options, model.params.cylinder.stroke).map_err(bad)?;
-    Ok(Diagnosed::Rig(linear::diagnose(&rec, &model.params, model.supply(), &crate::diagnose::rig::Settings::default())))
+    let mut d = linear::diagnose(&rec, &model.params, model.supply(), &crate::diagnose::rig::Settings::default());
+    d.details.plot_units = PlotUnit::of_recording(Kind::Linear, recording, options).map_err(bad)?;
+    Ok(Diagnosed::Rig(d))
 }
 
 /// [`diagnose`]'s machine-readable result, as JSON text.

@@ -2,7 +2,7 @@
 //! duration, absolute pressures in Pa, supply above tank), then each kind's own: the rotary
 //! joint on its rig, and the pressure servovalve on blocked ports.
 
-pub use super::recording_units::ReadOptions;
+pub use super::recording_units::{Conversion, ReadOptions};
 use crate::joints::JointModel;
 use crate::joints::linear_model::LinearModel;
 use crate::joints::rotary_model::RotaryModel;
@@ -250,15 +250,30 @@ impl Kind {
 
     /// The kind of the recording at `path`, from its header line read with `options`' column map.
     pub fn of_file(path: &Path, options: &ReadOptions) -> Result<Kind, InputError> {
-        use std::io::BufRead;
-        let err = |message: String| InputError { file: path.to_path_buf(), line: 1, column: 0, message };
-        let file = std::fs::File::open(path).map_err(|e| InputError { line: 0, ..err(format!("cannot open: {e}")) })?;
-        let mut first = String::new();
-        std::io::BufReader::new(file).read_line(&mut first).map_err(|e| err(format!("cannot read header: {e}")))?;
+        let first = header_line(path)?;
         let header: Vec<&str> = first.split(',').map(str::trim).collect();
         let names = super::recording_units::expected_names(&header, options);
         Ok(Kind::of_header(&names.iter().map(String::as_str).collect::<Vec<_>>()))
     }
+
+    /// The columns of this kind that the recording at `path` gives in a unit of its own, with
+    /// that unit and its conversion to SI (what its report plots them in).
+    pub fn units_given(self, path: &Path, options: &ReadOptions) -> Result<Vec<(String, String, Conversion)>, InputError> {
+        let first = header_line(path)?;
+        let header: Vec<&str> = first.split(',').map(str::trim).collect();
+        let (required, optional) = self.columns();
+        super::recording_units::units_given(&header, &[required, optional].concat(), options)
+            .map_err(|(column, message)| InputError { file: path.to_path_buf(), line: 1, column, message })
+    }
+}
+
+fn header_line(path: &Path) -> Result<String, InputError> {
+    use std::io::BufRead;
+    let err = |message: String| InputError { file: path.to_path_buf(), line: 1, column: 0, message };
+    let file = std::fs::File::open(path).map_err(|e| InputError { line: 0, ..err(format!("cannot open: {e}")) })?;
+    let mut first = String::new();
+    std::io::BufReader::new(file).read_line(&mut first).map_err(|e| err(format!("cannot read header: {e}")))?;
+    Ok(first)
 }
 
 /// Sampling intervals the method is built for: the joint's and the valve's dynamics

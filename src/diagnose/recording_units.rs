@@ -24,7 +24,7 @@ impl Default for ReadOptions {
 
 /// Raw to SI: `raw * scale + offset`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct Conversion {
+pub struct Conversion {
     pub scale: f64,
     pub offset: f64,
 }
@@ -134,11 +134,10 @@ fn conversion(name: &str, unit: Option<&str>, options: &ReadOptions) -> Result<C
     })
 }
 
-/// The expected name of each header column and its conversion to SI, absolute: the
-/// header's brackets and `--column` applied. Columns not in `known` keep their name and
-/// are left for the table's own checks. Err: 1-based column (0: the header as a whole)
-/// and message.
-pub(super) fn resolve(header: &[&str], known: &[&str], options: &ReadOptions) -> Result<(Vec<String>, Vec<Conversion>), (usize, String)> {
+/// The expected name of each header column and the unit it is given in (the header's
+/// brackets or `--column`'s; None: SI), `--column` applied. Err: 1-based column (0: the
+/// header as a whole) and message.
+fn declared<'a>(header: &[&'a str], known: &[&str], options: &'a ReadOptions) -> Result<Vec<(&'a str, Option<&'a str>)>, (usize, String)> {
     // (target, source name, its unit, the flag as given), one per --column.
     let mut map: Vec<(&str, &str, Option<&str>, &str)> = Vec::new();
     for text in &options.columns {
@@ -158,26 +157,45 @@ pub(super) fn resolve(header: &[&str], known: &[&str], options: &ReadOptions) ->
         }
         map.push((target, source, unit, text));
     }
-    let mut names = Vec::with_capacity(header.len());
-    let mut conversions = Vec::with_capacity(header.len());
-    for (i, raw) in header.iter().enumerate() {
-        let (base, header_unit) = split_unit(raw);
-        let (name, unit) = match map.iter().find(|m| m.1 == base) {
-            Some(&(_, _, Some(flag_unit), text)) if header_unit.is_some_and(|u| u != flag_unit) => {
-                return Err((i + 1, format!("--column '{text}' gives the unit '{flag_unit}', the header '{raw}': they must agree")));
+    header
+        .iter()
+        .enumerate()
+        .map(|(i, raw)| {
+            let (base, header_unit) = split_unit(raw);
+            match map.iter().find(|m| m.1 == base) {
+                Some(&(_, _, Some(flag_unit), text)) if header_unit.is_some_and(|u| u != flag_unit) => {
+                    Err((i + 1, format!("--column '{text}' gives the unit '{flag_unit}', the header '{raw}': they must agree")))
+                }
+                Some(&(target, _, flag_unit, _)) => Ok((target, flag_unit.or(header_unit))),
+                None => Ok((base, header_unit)),
             }
-            Some(&(target, _, flag_unit, _)) => (target, flag_unit.or(header_unit)),
-            None => (base, header_unit),
-        };
-        let c = if known.contains(&name) {
-            conversion(name, unit, options).map_err(|m| (i + 1, format!("column '{raw}': {m}")))?
-        } else {
-            Conversion::SI
-        };
-        names.push(name.to_string());
-        conversions.push(c);
-    }
-    Ok((names, conversions))
+        })
+        .collect()
+}
+
+/// Each header column's expected name, the unit it is given in and its conversion to SI,
+/// absolute: the header's brackets and `--column` applied. Columns not in `known` keep
+/// their name and are left for the table's own checks. Err: 1-based column (0: the header
+/// as a whole) and message.
+fn columns<'a>(header: &[&'a str], known: &[&str], options: &'a ReadOptions) -> Result<Vec<(&'a str, Option<&'a str>, Conversion)>, (usize, String)> {
+    let declared = declared(header, known, options)?;
+    let convert = |(i, (name, unit)): (usize, (&'a str, Option<&'a str>))| {
+        let c = if known.contains(&name) { conversion(name, unit, options).map_err(|m| (i + 1, format!("column '{}': {m}", header[i])))? } else { Conversion::SI };
+        Ok((name, unit, c))
+    };
+    declared.into_iter().enumerate().map(convert).collect()
+}
+
+/// The expected name of each header column and its conversion to SI, absolute (see [`columns`]).
+pub(super) fn resolve(header: &[&str], known: &[&str], options: &ReadOptions) -> Result<(Vec<String>, Vec<Conversion>), (usize, String)> {
+    Ok(columns(header, known, options)?.into_iter().map(|(name, _, c)| (name.to_string(), c)).unzip())
+}
+
+/// The known columns the header gives in a unit of their own (brackets or `--column`), by
+/// expected name, with that unit and its conversion to SI: what a report plots them in.
+pub(super) fn units_given(header: &[&str], known: &[&str], options: &ReadOptions) -> Result<Vec<(String, String, Conversion)>, (usize, String)> {
+    let given = columns(header, known, options)?.into_iter().filter(|(name, ..)| known.contains(name));
+    Ok(given.filter_map(|(name, unit, c)| Some((name.to_string(), unit?.to_string(), c))).collect())
 }
 
 /// The expected names of a header's columns, leniently (for telling the kind of a

@@ -1,12 +1,35 @@
 //! The one report writer: a Markdown page with SVG figures, written as report.md and
 //! index.html. Each bench says what its page holds.
 
+use super::recording_reader::{Conversion, Kind, ReadOptions};
+use crate::table::InputError;
 use plotters::prelude::*;
 use std::path::Path;
 
 /// Every file a report (of either kind) writes: a report directory holding anything else
 /// is not replaced.
 pub const REPORT_FILES: &[&str] = &["index.html", "report.md", "signals.svg", "residuals.svg", "before_after.svg", "gain.svg"];
+
+/// A signal's unit on the plots, as its recording gives it (header brackets or `--column`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlotUnit {
+    pub signal: String,
+    pub unit: String,
+    /// From the unit's readings to the SI, absolute values the diagnosis works in.
+    pub to_si: Conversion,
+}
+
+impl PlotUnit {
+    /// The units `kind`'s recording at `path` gives its signals in.
+    pub fn of_recording(kind: Kind, path: &Path, options: &ReadOptions) -> Result<Vec<PlotUnit>, InputError> {
+        Ok(kind.units_given(path, options)?.into_iter().map(|(signal, unit, to_si)| PlotUnit { signal, unit, to_si }).collect())
+    }
+
+    /// An SI, absolute value as a reading in this unit.
+    pub fn reading(&self, si: f64) -> f64 {
+        (si - self.to_si.offset) / self.to_si.scale
+    }
+}
 
 fn plot_error(e: impl std::fmt::Display) -> String {
     format!("plot: {e}")

@@ -129,6 +129,9 @@ pub struct Details {
     pub equation_z: Option<[Vec<f64>; 3]>,
     /// The model search, step by step.
     pub steps: Vec<Step>,
+    /// The units the recording gives its signals in, for the plots (set by the caller
+    /// that read the recording; a signal without one is plotted in SI, pressures in bar).
+    pub plot_units: Vec<crate::diagnose::report::PlotUnit>,
 }
 
 fn mean(v: &[f64]) -> f64 {
@@ -507,6 +510,7 @@ pub fn joint_diagnosis<B: Bench>(bench: &B, outcome: Outcome<B::Effect>, c: Conc
             traces: outcome.traces,
             equation_z: c.equation_z,
             steps: outcome.steps,
+            plot_units: vec![],
         },
     };
     diagnosis.details.summary = report::in_words(&diagnosis, B::RULE);

@@ -161,15 +161,19 @@ pub fn write_report(dir: &Path, d: &Diagnosis, recording_name: &str) -> Result<(
     let has_after = tr.signals.iter().any(|s| s.best.iter().any(|v| v.is_finite()));
     let label = d.verdict.as_str();
 
-    // Pressures in bar, as engineers read them; the rest in SI.
-    let shown = |name: &str, v: &[f64]| -> (Vec<f64>, &'static str) {
+    // In the unit the recording gives the signal in; else pressures in bar (absolute), as
+    // engineers read them, and the rest in SI.
+    let shown = |name: &str, v: &[f64]| -> (Vec<f64>, String) {
+        if let Some(given) = d.details.plot_units.iter().find(|u| u.signal == name) {
+            return (v.iter().map(|&x| given.reading(x)).collect(), given.unit.clone());
+        }
         let unit = match name {
             "theta" => "rad",
             "omega" => "rad/s",
             "x" => "m",
             _ => "m/s",
         };
-        if name.starts_with("p_") { (v.iter().map(|x| x * 1e-5).collect(), "bar") } else { (v.to_vec(), unit) }
+        if name.starts_with("p_") { (v.iter().map(|x| x * 1e-5).collect(), "bar".into()) } else { (v.to_vec(), unit.into()) }
     };
     let panels: Vec<Panel> = tr
         .signals
