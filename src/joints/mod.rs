@@ -215,11 +215,16 @@ impl<A: Assembly<N>, const N: usize> Joint<A, N> {
 
     /// Integrates with the current inputs held, to exactly `t_end`, by the method that
     /// suits the tolerance.
+    // #[inline] (both): compiled in its caller's codegen unit, the running joint's. Where it
+    // falls otherwise depends on how rustc splits the crate, and with the joints' common
+    // model code in its own module it pulled the integrator into itself: 15-20 % slower steps.
+    #[inline]
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), IntegrationError> {
         self.advance_with(Method::for_tolerance(self.rtol), t_end)
     }
 
     /// [`Joint::advance_to`] by a given method.
+    #[inline]
     pub fn advance_with(&mut self, method: Method, t_end: f64) -> Result<(), IntegrationError> {
         if let Some(m) = self.motion {
             self.state.y[A::POSITION] = m.position;
