@@ -7,7 +7,7 @@ use waterjoint::joints::{Assembly, Joint, Motion};
 use waterjoint::physics::Parameters;
 
 mod common;
-use common::{central_jacobian, Lcg};
+use common::{central_jacobian, reversing_trace, Lcg};
 
 const N: usize = L::N;
 
@@ -152,14 +152,8 @@ fn equal_areas_give_mirrored_trajectories() {
     p.load.f_offset = 0.0;
     let mid = 0.5 * p.cylinder.stroke;
     let run = |u: f64| {
-        let mut joint: LinearJoint = Joint::new(p.clone(), inp, &LinearInitial { x: mid, ..Default::default() }, 1e-8, 0.0).unwrap();
-        let mut trace = vec![];
-        for k in 1..=1500 {
-            joint.inputs.u = u * (k as f64 * 0.004).sin();
-            joint.advance_to(k as f64 * 1e-3).unwrap();
-            trace.push(joint.state.y);
-        }
-        trace
+        let joint: LinearJoint = Joint::new(p.clone(), inp, &LinearInitial { x: mid, ..Default::default() }, 1e-8, 0.0).unwrap();
+        reversing_trace(joint, u, |i| &mut i.u)
     };
     let (plus, minus) = (run(0.4), run(-0.4));
     let mut reach: f64 = 0.0;

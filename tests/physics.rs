@@ -8,7 +8,7 @@ use waterjoint::joints::Assembly;
 use waterjoint::physics::{ParamError, Parameters};
 
 mod common;
-use common::{central_jacobian, Lcg};
+use common::{central_jacobian, reversing_trace, Lcg};
 
 const N_STATES: usize = FlowRotary::N;
 const P_A: usize = FlowRotary::P_A;
@@ -97,17 +97,7 @@ fn closed_valve_without_leakage_holds_pressures() {
 fn opposite_commands_give_mirrored_trajectories() {
     let (mut p, supply) = maestro();
     p.load.m_x = 0.0;
-    let run = |u: f64| {
-        let mut joint = Joint::new(p.clone(), Inputs::new(0.0, 0.0, supply), &InitialState::default(), 1e-8, 0.0).unwrap();
-        let mut trace = vec![];
-        for k in 1..=1500 {
-            // A command with reversals, to cross friction's zero-velocity region.
-            joint.inputs.u = u * (k as f64 * 0.004).sin();
-            joint.advance_to(k as f64 * 1e-3).unwrap();
-            trace.push(joint.state.y);
-        }
-        trace
-    };
+    let run = |u: f64| reversing_trace(Joint::new(p.clone(), Inputs::new(0.0, 0.0, supply), &InitialState::default(), 1e-8, 0.0).unwrap(), u, |i| &mut i.u);
     let (plus, minus) = (run(0.4), run(-0.4));
     let mut max_theta: f64 = 0.0;
     for (a, b) in plus.iter().zip(&minus) {

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use waterjoint::joints::flow_rotary::FlowJoint as Joint;
 use waterjoint::joints::rotary_model::RotaryModel;
-use waterjoint::joints::JointModel;
+use waterjoint::joints::{Assembly, JointModel};
 use waterjoint::table::Table;
 
 pub fn shared_dir() -> PathBuf {
@@ -123,6 +123,19 @@ pub fn package_fmu(dir: &Path) -> PathBuf {
     out
 }
 
+
+/// The states every 1 ms over 1.5 s of `joint` under the valve command
+/// `amplitude * sin(4 t)` (`command`: the command among its inputs): reversals that cross
+/// friction's zero-velocity region, for the mirror-symmetry checks of both joints.
+pub fn reversing_trace<A: Assembly<N>, const N: usize>(mut joint: waterjoint::joints::Joint<A, N>, amplitude: f64, command: fn(&mut A::Inputs) -> &mut f64) -> Vec<[f64; N]> {
+    let mut trace = vec![];
+    for k in 1..=1500 {
+        *command(&mut joint.inputs) = amplitude * (k as f64 * 0.004).sin();
+        joint.advance_to(k as f64 * 1e-3).unwrap();
+        trace.push(joint.state.y);
+    }
+    trace
+}
 
 /// Small deterministic generator, so failures reproduce.
 pub struct Lcg(pub u64);
