@@ -14,7 +14,7 @@ from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFr
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
 from fmpy.logging import addLoggerProxy
 
-from conftest import FMU, SHARED
+from conftest import FMU, ROOT, SHARED
 
 OUTPUTS = ["theta", "omega", "p_A", "p_B", "x_v", "tau_hyd", "tau_fric", "Q_A", "Q_B", "Q_S", "Q_T", "Q_L",
            "x_s", "dp_pilot"]
@@ -36,9 +36,19 @@ VECTORS = {
 SSV_NS = {"ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues"}
 
 
+LINEAR_FMU = ROOT / "fmu" / "WaterLinearJoint.fmu"
+LINEAR_OUTPUTS = ["x", "v", "p_A", "p_B", "p_Sv", "x_v", "F_hyd", "F_fric", "Q_A", "Q_B", "Q_S", "Q_P", "Q_T", "Q_L", "Q_relief"]
+LINEAR_INPUTS = ["u", "F_ext", "p_S", "p_T", "x_in", "v_in"]
+
+
 def require_fmu():
     assert FMU.is_file(), f"{FMU} does not exist: build it with `cargo build --release && ./target/release/waterjoint package`"
     return FMU
+
+
+def require_linear_fmu():
+    assert LINEAR_FMU.is_file(), f"{LINEAR_FMU} does not exist: `cargo build --release && ./target/release/waterjoint package`"
+    return LINEAR_FMU
 
 
 def position_loop_command(t, theta, omega):
