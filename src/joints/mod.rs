@@ -5,6 +5,7 @@
 pub mod flow_rotary;
 pub mod linear;
 pub mod linear_model;
+pub mod model;
 pub mod pressure_rotary;
 pub mod rotary;
 pub mod rotary_model;
@@ -17,6 +18,7 @@ use std::fmt::Debug;
 
 pub use flow_rotary::{FlowJoint, FlowRotary};
 pub use linear::{LinearAssembly, LinearJoint};
+pub use model::JointModel;
 pub use pressure_rotary::{PressureJoint, PressureRotary};
 
 pub const DEFAULT_TOLERANCE: f64 = 1e-6;
@@ -213,11 +215,16 @@ impl<A: Assembly<N>, const N: usize> Joint<A, N> {
 
     /// Integrates with the current inputs held, to exactly `t_end`, by the method that
     /// suits the tolerance.
+    // #[inline] (both): compiled in its caller's codegen unit, the running joint's. Where it
+    // falls otherwise depends on how rustc splits the crate, and with the joints' common
+    // model code in its own module it pulled the integrator into itself: 15-20 % slower steps.
+    #[inline]
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), IntegrationError> {
         self.advance_with(Method::for_tolerance(self.rtol), t_end)
     }
 
     /// [`Joint::advance_to`] by a given method.
+    #[inline]
     pub fn advance_with(&mut self, method: Method, t_end: f64) -> Result<(), IntegrationError> {
         if let Some(m) = self.motion {
             self.state.y[A::POSITION] = m.position;
