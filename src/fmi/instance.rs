@@ -180,7 +180,11 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Status {
         const CALL: Call = Call::GetReal;
-        let mut outputs = None;
+        // The outputs that are states first; all of them only if a variable asked for is
+        // not among those (NaN there): a master that reads the states each step does not
+        // pay for the valve's and the load's evaluation.
+        let mut of_states = None;
+        let mut all = None;
         for (k, &vr) in vrs.iter().enumerate() {
             let Some(v) = find::<M>(Kind::Real, vr) else {
                 return self.fail(CALL, unknown_vr::<M>("Real", vr));
@@ -188,16 +192,21 @@ impl<M: FmuModel> Instance<M> {
             values[k] = match &v.access {
                 Access::Real { get, .. } => get(&self.model.model),
                 Access::Output { get } => {
-                    let computed = match outputs {
-                        Some(ref o) => o,
-                        None => match self.outputs() {
-                            Ok(o) => outputs.insert(o),
-                            Err(e) => return self.fail(CALL, format!("{}: cannot evaluate the outputs: {e}", v.name)),
-                        },
-                    };
-                    // The values returned are checked, not every output: a master that reads
-                    // a few outputs each step does not pay for all of them.
-                    let value = get(computed);
+                    if of_states.is_none() {
+                        of_states = self.model.joint.as_ref().map(|joint| joint.state_outputs());
+                    }
+                    let mut value = of_states.as_ref().map_or(f64::NAN, get);
+                    if value.is_nan() {
+                        let computed = match all {
+                            Some(ref o) => o,
+                            None => match self.outputs() {
+                                Ok(o) => all.insert(o),
+                                Err(e) => return self.fail(CALL, format!("{}: cannot evaluate the outputs: {e}", v.name)),
+                            },
+                        };
+                        value = get(computed);
+                    }
+                    // The values returned are checked, not every output.
                     if !value.is_finite() {
                         return self.fail(CALL, format!("{}: cannot evaluate the outputs: output {} = {value} is not finite", v.name, v.name));
                     }

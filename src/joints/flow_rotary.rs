@@ -146,6 +146,10 @@ impl Assembly<{ FlowRotary::N }> for FlowRotary {
         y[Self::P_B] = chamber::floor(&p.fluid, y[Self::P_B]);
     }
 
+    fn state_outputs(_: &Self::Params, _: &Self::Inputs, y: &State) -> RotaryOutputs {
+        RotaryOutputs::of_states(y[Self::P_A], y[Self::P_B], y[Self::THETA], y[Self::OMEGA])
+    }
+
     fn outputs(p: &FlowJointParams, inp: &RotaryInputs, y: &State) -> RotaryOutputs {
         // Only what the outputs show: not the chambers' rates nor the load's torques.
         let f = &metered_flows(&p.valve, y[Self::X_V], inp.p_s, inp.p_t, y[Self::P_A], y[Self::P_B]);

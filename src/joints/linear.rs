@@ -346,6 +346,27 @@ impl Assembly<{ LinearAssembly::N }> for LinearAssembly {
         }
     }
 
+    fn state_outputs(_: &Self::Params, _: &Self::Inputs, y: &State) -> LinearOutputs {
+        let nan = f64::NAN;
+        LinearOutputs {
+            x: y[Self::X],
+            v: y[Self::V],
+            p_a: y[Self::P_A],
+            p_b: y[Self::P_B],
+            p_sv: y[Self::P_SV],
+            x_v: nan,
+            f_hyd: nan,
+            f_fric: nan,
+            q_a: nan,
+            q_b: nan,
+            q_s: nan,
+            q_p: nan,
+            q_t: nan,
+            q_l: nan,
+            q_relief: nan,
+        }
+    }
+
     fn outputs(p: &LinearParams, inp: &LinearInputs, y: &State) -> LinearOutputs {
         let ev = evaluate(p, inp, y);
         let f = &ev.flows;

@@ -59,6 +59,12 @@ pub trait Assembly<const N: usize>: 'static {
     /// Maps an accepted state back onto the admissible set (cavitation floors).
     fn project(params: &Self::Params, y: &mut [f64; N]);
     fn outputs(params: &Self::Params, inputs: &Self::Inputs, y: &[f64; N]) -> Self::Outputs;
+    /// At least the outputs that are states, any other one may be NaN (not evaluated):
+    /// what a master that reads only those needs, without evaluating the valve and the
+    /// load. By default all of them.
+    fn state_outputs(params: &Self::Params, inputs: &Self::Inputs, y: &[f64; N]) -> Self::Outputs {
+        Self::outputs(params, inputs, y)
+    }
 }
 
 /// What the FMU and the CLI need of a running joint of model `M` with outputs `O`,
@@ -67,6 +73,8 @@ pub trait Running<M, O> {
     fn time(&self) -> f64;
     fn advance_to(&mut self, t_end: f64) -> Result<(), IntegrationError>;
     fn outputs(&self) -> O;
+    /// [`Assembly::state_outputs`]: at least the outputs that are states, others may be NaN.
+    fn state_outputs(&self) -> O;
     /// Holds the inputs and imposed motion of `model`, and its (tunable) parameters
     /// when `parameters` says they changed.
     fn hold(&mut self, model: &M, parameters: bool);

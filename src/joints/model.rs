@@ -208,6 +208,9 @@ impl<A: ModelAssembly<N>, const N: usize> Running<A::Model, A::Outputs> for Join
     fn outputs(&self) -> A::Outputs {
         Joint::outputs(self)
     }
+    fn state_outputs(&self) -> A::Outputs {
+        A::state_outputs(&self.params, &self.inputs, &self.state.y)
+    }
     fn hold(&mut self, model: &A::Model, parameters: bool) {
         self.inputs = A::inputs_of(model);
         self.motion = A::motion_of(model);

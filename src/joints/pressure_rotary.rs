@@ -154,6 +154,10 @@ impl Assembly<{ PressureRotary::N }> for PressureRotary {
         }
     }
 
+    fn state_outputs(_: &Self::Params, _: &Self::Inputs, y: &State) -> RotaryOutputs {
+        RotaryOutputs { x_s: y[Self::X_S], dp_pilot: y[Self::P_R] - y[Self::P_L], ..RotaryOutputs::of_states(y[Self::P_A], y[Self::P_B], y[Self::THETA], y[Self::OMEGA]) }
+    }
+
     fn outputs(p: &PressureJointParams, inp: &RotaryInputs, y: &State) -> RotaryOutputs {
         let ev = evaluate(&prepare(p, inp), y);
         let [p_a, p_b, theta, omega] = [y[Self::P_A], y[Self::P_B], y[Self::THETA], y[Self::OMEGA]];
@@ -285,6 +289,10 @@ impl Assembly<{ PressureRotaryReduced::N }> for PressureRotaryReduced {
         for i in [Self::P_MEAN, Self::P_A, Self::P_B] {
             y[i] = chamber::floor(&p.fluid, y[i]);
         }
+    }
+
+    fn state_outputs(_: &Self::Params, _: &Self::Inputs, y: &ReducedState) -> RotaryOutputs {
+        RotaryOutputs { x_s: y[Self::X_S], ..RotaryOutputs::of_states(y[Self::P_A], y[Self::P_B], y[Self::THETA], y[Self::OMEGA]) }
     }
 
     fn outputs(p: &PressureJointParams, inp: &RotaryInputs, y: &ReducedState) -> RotaryOutputs {

@@ -139,6 +139,29 @@ pub struct RotaryOutputs {
     pub dp_pilot: f64,
 }
 
+impl RotaryOutputs {
+    /// The outputs that are states of every rotary assembly; the others NaN (not evaluated).
+    pub fn of_states(p_a: f64, p_b: f64, theta: f64, omega: f64) -> Self {
+        let nan = f64::NAN;
+        RotaryOutputs {
+            theta,
+            omega,
+            p_a,
+            p_b,
+            x_v: nan,
+            tau_hyd: nan,
+            tau_fric: nan,
+            q_a: nan,
+            q_b: nan,
+            q_s: nan,
+            q_t: nan,
+            q_l: nan,
+            x_s: nan,
+            dp_pilot: nan,
+        }
+    }
+}
+
 /// The vane's angular acceleration from the chamber pressures and the load torques, its
 /// derivatives d/d(p_A, p_B, theta, omega), and the friction torque.
 pub struct VaneMotion {

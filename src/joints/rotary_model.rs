@@ -142,6 +142,9 @@ impl super::Running<RotaryModel, RotaryOutputs> for RunningJoint {
     fn outputs(&self) -> RotaryOutputs {
         self.get().outputs()
     }
+    fn state_outputs(&self) -> RotaryOutputs {
+        self.get().state_outputs()
+    }
     fn hold(&mut self, model: &RotaryModel, parameters: bool) {
         self.get_mut().hold(model, parameters)
     }
