@@ -71,6 +71,8 @@ fn a_concealed_valve_offset_is_found_and_sized() {
         assert!(best.heldout_nrmse_after[signal] < 0.5 * before, "{signal} did not improve");
     }
     assert!(!d.mismatch_windows.is_empty());
+    // A model that fits needs about the baseline's work: the step budget never bites on it.
+    assert!(!d.warnings.iter().any(|w| w.contains("step budget")), "{:?}", d.warnings);
     std::fs::remove_file(path).ok();
 }
 
@@ -90,4 +92,30 @@ fn a_recording_of_another_rig_is_unexplained_with_a_warning() {
     assert!(d.warnings.iter().any(|w| w.starts_with("J = ") && w.contains("end of its recalibration range")), "{:?}", d.warnings);
     assert!(d.details.summary.contains("Warning: J = "), "{}", d.details.summary);
     assert!(!d.details.summary.contains("Missing physics"), "{}", d.details.summary);
+}
+
+/// An iha recording diagnosed against maestro_water: its models are far from the recording and
+/// the closure's are stiff there (the integrator allows 1e6 steps per sample), which took over
+/// ten CPU minutes. The step budget judges such window simulations as not fitting, so the
+/// diagnosis does a few times the work of the right preset's on the same recording, and says
+/// what happened besides the wrong preset.
+#[test]
+fn the_wrong_preset_is_answered_within_bounded_work_and_says_so() {
+    let (iha, iha_supply) = FlowRotary::preset("iha_tapwater").unwrap();
+    let (maestro, maestro_supply) = FlowRotary::preset("maestro_water").unwrap();
+    let (table, _) = record(&iha, Some((Effect::CoulombFriction, &Effect::CoulombFriction.typical())), 4, 12.0).unwrap();
+    let path = std::env::temp_dir().join(format!("waterjoint-wrong-preset-{}.csv", std::process::id()));
+    table.write(&path).unwrap();
+    let rec = RigRecording::read(&path).unwrap();
+    std::fs::remove_file(&path).ok();
+    let right = diagnose(&rec, &iha, iha_supply, &Settings::default());
+    let wrong = diagnose(&rec, &maestro, maestro_supply, &Settings::default());
+    let (right_steps, wrong_steps) = (right.details.simulation_steps, wrong.details.simulation_steps);
+    println!("integrator steps: right preset {right_steps}, wrong preset {wrong_steps}");
+    assert!(!right.warnings.iter().any(|w| w.contains("step budget")), "{:?}", right.warnings);
+    assert_eq!(wrong.verdict, "unexplained", "{}", wrong.details.summary);
+    assert!(wrong.warnings.iter().any(|w| w.contains("right preset")), "{:?}", wrong.warnings);
+    assert!(wrong.warnings.iter().any(|w| w.contains("exceeded its integrator step budget") && w.contains("judged as not fitting")), "{:?}", wrong.warnings);
+    assert!(wrong.details.summary.contains("step budget"), "{}", wrong.details.summary);
+    assert!(right_steps > 0 && wrong_steps < 10 * right_steps, "wrong preset {wrong_steps} steps, right preset {right_steps}");
 }

@@ -107,6 +107,9 @@ fn an_uncompensated_valve_offset_is_named() {
     assert_eq!(d.verdict, "valve_offset", "{}", d.details.summary);
     let (value, [lo, hi]) = named(&d, "valve_offset", "u0");
     assert!(lo <= u0 && u0 <= hi, "u0 = {value} [{lo}, {hi}]");
+    // A model that fits needs about the baseline's work: the step budget never bites on it.
+    assert!(!d.warnings.iter().any(|w| w.contains("step budget")), "{:?}", d.warnings);
+    assert!(d.details.simulation_steps > 0);
 }
 
 #[test]

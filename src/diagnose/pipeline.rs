@@ -34,12 +34,44 @@ pub struct EffectParam {
     pub upper: f64,
 }
 
-/// Physics a bench's model may be missing: a parametrised extension, off by default.
-pub trait Effect: Copy + PartialEq + Send + Sync + 'static {
-    fn id(self) -> &'static str;
+impl EffectParam {
+    pub const fn new(name: &'static str, unit: &'static str, step: f64, lower: f64, upper: f64) -> EffectParam {
+        EffectParam { name, unit, step, lower, upper }
+    }
+}
+
+/// One row of a bench's table of candidate effects.
+#[derive(Debug)]
+pub struct EffectRow<E: 'static> {
+    pub effect: E,
+    /// Its id in results and in `waterjoint record --effect`.
+    pub id: &'static str,
     /// What the effect is, in words for the report.
-    fn describe(self) -> &'static str;
-    fn params(self) -> &'static [EffectParam];
+    pub describe: &'static str,
+    pub params: &'static [EffectParam],
+}
+
+/// Physics a bench's model may be missing: a parametrised extension, off by default, named
+/// and parametrised by its row of the bench's table.
+pub trait Effect: Copy + PartialEq + Send + Sync + 'static {
+    /// One row per effect.
+    const TABLE: &'static [EffectRow<Self>];
+
+    fn row(self) -> &'static EffectRow<Self> {
+        Self::TABLE.iter().find(|r| r.effect == self).expect("every effect has its row")
+    }
+    fn id(self) -> &'static str {
+        self.row().id
+    }
+    fn describe(self) -> &'static str {
+        self.row().describe
+    }
+    fn params(self) -> &'static [EffectParam] {
+        self.row().params
+    }
+    fn from_id(id: &str) -> Option<Self> {
+        Self::TABLE.iter().find(|r| r.id == id).map(|r| r.effect)
+    }
 }
 
 /// The fitted part of a recording (its start) and the held-out rest.
@@ -84,7 +116,7 @@ pub trait Bench: Sync {
     fn split(&self) -> usize;
     fn candidates(&self) -> &'static [Self::Effect];
     /// Names of the nuisance parameters: the first globals of every model.
-    fn nuisance_names(&self) -> &'static [&'static str];
+    fn nuisance_names(&self) -> Vec<&'static str>;
     /// The least-squares problem of the model with `effects` (none: the baseline) on `part`;
     /// its globals are the nuisance, then each effect's parameters in the order given.
     fn model(&self, effects: &[Self::Effect], part: Part) -> Self::Model<'_>;

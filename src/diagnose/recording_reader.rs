@@ -6,6 +6,7 @@ pub use super::recording_units::ReadOptions;
 use crate::joints::linear_model::LinearModel;
 use crate::joints::rotary_model::RotaryModel;
 use crate::table::{show, InputError, Table};
+use std::marker::PhantomData;
 use std::path::Path;
 
 const RIG_REQUIRED: &[&str] = &["time", "u", "theta"];
@@ -15,21 +16,76 @@ const LINEAR_OPTIONAL: &[&str] = &["v", "p_A", "p_B", "p_S", "p_T", "F_ext"];
 const GAIN_REQUIRED: &[&str] = &["time", "i", "p_1", "p_2"];
 const GAIN_OPTIONAL: &[&str] = &["p_S", "p_T"];
 
-/// A test-rig recording of the rotary joint: SI units, absolute pressures.
+/// What tells one joint's rig recordings from another's: the names of its position, velocity
+/// and external load columns (the command, pressures and time are every joint's), and the
+/// check of its command and load against the joint model's declared ranges.
+pub struct JointColumns {
+    pub required: &'static [&'static str],
+    pub optional: &'static [&'static str],
+    pub position: &'static str,
+    pub velocity: &'static str,
+    pub load: &'static str,
+}
+
+/// A joint whose rig recordings the diagnosis reads (`JointRecording`).
+pub trait JointKind: Sized {
+    const COLUMNS: JointColumns;
+    /// The first command or load value outside the model's declared range: row, column, message.
+    fn input_outside(table: &Table) -> Option<(usize, String, String)>;
+}
+
+/// The rotary joint: `time,u,theta[,omega][,p_A][,p_B][,p_S][,p_T][,tau_ext]`, angles in rad.
+#[derive(Debug, Clone, Copy)]
+pub enum Rotary {}
+
+/// The linear joint: `time,u,x[,v][,p_A][,p_B][,p_S][,p_T][,F_ext]`, x in m (0 at full
+/// retraction), v in m/s, F_ext in N, as the linear FMU names them.
+#[derive(Debug, Clone, Copy)]
+pub enum Linear {}
+
+/// The first value of the columns of `variables` that its variable does not admit.
+fn first_outside<M: 'static, O: 'static>(table: &Table, variables: Vec<crate::variables::Variable<M, O>>) -> Option<(usize, String, String)> {
+    variables.into_iter().find_map(|v| {
+        let (i, value) = table.column(&v.name)?.into_iter().enumerate().find(|(_, x)| !v.admits(*x))?;
+        Some((i, v.name.clone(), v.outside_range(value)))
+    })
+}
+
+impl JointKind for Rotary {
+    const COLUMNS: JointColumns = JointColumns { required: RIG_REQUIRED, optional: RIG_OPTIONAL, position: "theta", velocity: "omega", load: "tau_ext" };
+    fn input_outside(table: &Table) -> Option<(usize, String, String)> {
+        first_outside(table, RotaryModel::variables_named(&["u", "tau_ext"]))
+    }
+}
+
+impl JointKind for Linear {
+    const COLUMNS: JointColumns = JointColumns { required: LINEAR_REQUIRED, optional: LINEAR_OPTIONAL, position: "x", velocity: "v", load: "F_ext" };
+    fn input_outside(table: &Table) -> Option<(usize, String, String)> {
+        first_outside(table, LinearModel::variables_named(&["u", "F_ext"]))
+    }
+}
+
+/// A test-rig recording of a joint (`K`'s columns): SI units, absolute pressures.
 #[derive(Debug, Clone)]
-pub struct RigRecording {
+pub struct JointRecording<K> {
     pub time: Vec<f64>,
     pub u: Vec<f64>,
-    pub theta: Vec<f64>,
-    pub omega: Option<Vec<f64>>,
+    /// theta [rad] or x [m].
+    pub position: Vec<f64>,
+    pub velocity: Option<Vec<f64>>,
     pub p_a: Option<Vec<f64>>,
     pub p_b: Option<Vec<f64>>,
     pub p_s: Option<Vec<f64>>,
     pub p_t: Option<Vec<f64>>,
-    pub tau_ext: Option<Vec<f64>>,
+    /// The external torque or force.
+    pub load: Option<Vec<f64>>,
+    kind: PhantomData<K>,
 }
 
-impl RigRecording {
+pub type RigRecording = JointRecording<Rotary>;
+pub type LinearRecording = JointRecording<Linear>;
+
+impl<K: JointKind> JointRecording<K> {
     pub fn len(&self) -> usize {
         self.time.len()
     }
@@ -43,6 +99,34 @@ impl RigRecording {
         sample_interval(&self.time)
     }
 
+    /// Reads a recording with header units, gauge pressures and a column map (`options`);
+    /// `misread` says why a position value cannot be one (a unit slip), if it cannot.
+    fn read_joint(path: &Path, options: &ReadOptions, misread: impl Fn(f64) -> Option<String>) -> Result<Self, InputError> {
+        let c = K::COLUMNS;
+        let table = read_checked(path, c.required, c.optional, &["p_A", "p_B", "p_S", "p_T"], options)?;
+        if let Some((i, column, message)) = K::input_outside(&table) {
+            return Err(located(path, &table, i, &column, message));
+        }
+        let position = table.column(c.position).expect("required");
+        if let Some((i, message)) = position.iter().enumerate().find_map(|(i, &v)| Some((i, misread(v)?))) {
+            return Err(located(path, &table, i, c.position, message));
+        }
+        Ok(JointRecording {
+            time: table.column("time").expect("required"),
+            u: table.column("u").expect("required"),
+            position,
+            velocity: table.column(c.velocity),
+            p_a: table.column("p_A"),
+            p_b: table.column("p_B"),
+            p_s: table.column("p_S"),
+            p_t: table.column("p_T"),
+            load: table.column(c.load),
+            kind: PhantomData,
+        })
+    }
+}
+
+impl RigRecording {
     /// Reads a recording in SI units, absolute pressures, named as expected.
     pub fn read(path: &Path) -> Result<RigRecording, InputError> {
         Self::read_with(path, &ReadOptions::default())
@@ -50,84 +134,17 @@ impl RigRecording {
 
     /// Reads a recording with header units, gauge pressures and a column map (`options`).
     pub fn read_with(path: &Path, options: &ReadOptions) -> Result<RigRecording, InputError> {
-        let table = read_checked(path, RIG_REQUIRED, RIG_OPTIONAL, &["p_A", "p_B", "p_S", "p_T"], options)?;
-        let err = |row: usize, column: &str, message: String| located(path, &table, row, column, message);
-        for v in RotaryModel::variables_named(&["u", "tau_ext"]) {
-            if let Some((i, value)) = table.column(&v.name).and_then(|c| c.into_iter().enumerate().find(|(_, x)| !v.admits(*x))) {
-                return Err(err(i, &v.name, v.outside_range(value)));
-            }
-        }
-        let theta = table.column("theta").expect("required");
-        if let Some((i, v)) = theta.iter().copied().enumerate().find(|(_, v)| v.abs() > 2.0 * std::f64::consts::PI) {
-            return Err(err(i, "theta", format!("theta = {v} exceeds a full turn: angles must be in rad (degrees?)")));
-        }
-        Ok(RigRecording {
-            time: table.column("time").expect("required"),
-            u: table.column("u").expect("required"),
-            theta,
-            omega: table.column("omega"),
-            p_a: table.column("p_A"),
-            p_b: table.column("p_B"),
-            p_s: table.column("p_S"),
-            p_t: table.column("p_T"),
-            tau_ext: table.column("tau_ext"),
-        })
+        Self::read_joint(path, options, |v| (v.abs() > 2.0 * std::f64::consts::PI).then(|| format!("theta = {v} exceeds a full turn: angles must be in rad (degrees?)")))
     }
-}
-
-/// A test-rig recording of the linear joint: x in m (0 at full retraction), v in m/s,
-/// absolute pressures in Pa, F_ext in N, as the linear FMU names them.
-#[derive(Debug, Clone)]
-pub struct LinearRecording {
-    pub time: Vec<f64>,
-    pub u: Vec<f64>,
-    pub x: Vec<f64>,
-    pub v: Option<Vec<f64>>,
-    pub p_a: Option<Vec<f64>>,
-    pub p_b: Option<Vec<f64>>,
-    pub p_s: Option<Vec<f64>>,
-    pub p_t: Option<Vec<f64>>,
-    pub f_ext: Option<Vec<f64>>,
 }
 
 impl LinearRecording {
-    pub fn len(&self) -> usize {
-        self.time.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.time.is_empty()
-    }
-
-    pub fn dt(&self) -> f64 {
-        sample_interval(&self.time)
-    }
-
     /// Reads a recording with header units, gauge pressures and a column map (`options`);
     /// `stroke` [m] bounds x (a position in mm is refused with its likely cause).
     pub fn read_with(path: &Path, options: &ReadOptions, stroke: f64) -> Result<LinearRecording, InputError> {
-        let table = read_checked(path, LINEAR_REQUIRED, LINEAR_OPTIONAL, &["p_A", "p_B", "p_S", "p_T"], options)?;
-        let err = |row: usize, column: &str, message: String| located(path, &table, row, column, message);
-        for v in LinearModel::variables_named(&["u", "F_ext"]) {
-            if let Some((i, value)) = table.column(&v.name).and_then(|c| c.into_iter().enumerate().find(|(_, x)| !v.admits(*x))) {
-                return Err(err(i, &v.name, v.outside_range(value)));
-            }
-        }
-        let x = table.column("x").expect("required");
         // some slack beyond the heads for the sensor's noise and a stop's compression
-        if let Some((i, v)) = x.iter().copied().enumerate().find(|(_, v)| !(-0.1..=stroke + 0.1).contains(v)) {
-            return Err(err(i, "x", format!("x = {v} m is outside the stroke 0..{stroke} m: x must be in m, 0 at full retraction (mm? another origin?)")));
-        }
-        Ok(LinearRecording {
-            time: table.column("time").expect("required"),
-            u: table.column("u").expect("required"),
-            x,
-            v: table.column("v"),
-            p_a: table.column("p_A"),
-            p_b: table.column("p_B"),
-            p_s: table.column("p_S"),
-            p_t: table.column("p_T"),
-            f_ext: table.column("F_ext"),
+        Self::read_joint(path, options, |v| {
+            (!(-0.1..=stroke + 0.1).contains(&v)).then(|| format!("x = {v} m is outside the stroke 0..{stroke} m: x must be in m, 0 at full retraction (mm? another origin?)"))
         })
     }
 }

@@ -2,7 +2,7 @@
 //! (dry friction, valve null bias and overlap, leakage across the piston, entrained air, an
 //! unmodelled payload), and Table 4's other two terms, viscous friction and a constant force.
 
-use crate::diagnose::pipeline::{self, Effect as _, EffectParam};
+use crate::diagnose::pipeline::{self, EffectRow};
 use crate::joints::linear::LinearParams as Params;
 use serde::Serialize;
 
@@ -18,58 +18,60 @@ pub enum LinearEffect {
     GravityLoad,
 }
 
-const fn p(name: &'static str, unit: &'static str, step: f64, lower: f64, upper: f64) -> EffectParam {
-    EffectParam { name, unit, step, lower, upper }
-}
+use pipeline::EffectParam as P;
 
 impl pipeline::Effect for LinearEffect {
-    fn id(self) -> &'static str {
-        match self {
-            LinearEffect::CoulombFriction => "coulomb_friction",
-            LinearEffect::ViscousFriction => "viscous_friction",
-            LinearEffect::ForceOffset => "force_offset",
-            LinearEffect::InternalLeakage => "internal_leakage",
-            LinearEffect::ValveOffset => "valve_offset",
-            LinearEffect::ValveOverlap => "valve_overlap",
-            LinearEffect::EntrainedAir => "entrained_air",
-            LinearEffect::GravityLoad => "gravity_load",
-        }
-    }
-
-    fn describe(self) -> &'static str {
-        match self {
-            LinearEffect::CoulombFriction => "dry (Coulomb) friction of the moving section other than the model's: friction.F_c (the Stribeck peak F_s moves with it)",
-            LinearEffect::ViscousFriction => "viscous friction of the moving section other than the model's: friction.b_v",
-            LinearEffect::ForceOffset => "a constant force resisting extension (Table 4's offset), added to load.F_offset",
-            LinearEffect::InternalLeakage => "extra laminar leakage across the piston from the high- to the low-pressure chamber (C_L adds to cylinder.C_L)",
-            LinearEffect::ValveOffset => "a null bias of the servovalve: flow at zero command",
-            LinearEffect::ValveOverlap => "spool overlap: a dead band around null where the valve passes no metered flow",
-            LinearEffect::EntrainedAir => "entrained air: an effective bulk modulus that falls at low pressure",
-            LinearEffect::GravityLoad => "an unmodelled payload: extra moving mass dm, its weight along the axis at load.incline",
-        }
-    }
-
-    fn params(self) -> &'static [EffectParam] {
-        const COULOMB: [EffectParam; 1] = [p("F_c", "N", 5.0, 0.0, 1e5)];
-        const VISCOUS: [EffectParam; 1] = [p("b_v", "N.s/m", 50.0, 0.0, 1e6)];
-        const OFFSET: [EffectParam; 1] = [p("dF", "N", 5.0, -1e5, 1e5)];
-        const LEAKAGE: [EffectParam; 1] = [p("C_L", "m3/(s.Pa)", 1e-14, -1e-9, 1e-9)];
-        const VALVE: [EffectParam; 1] = [p("u0", "1", 1e-4, -0.5, 0.5)];
-        const OVERLAP: [EffectParam; 1] = [p("x_d", "1", 1e-4, 0.0, 0.5)];
-        const AIR: [EffectParam; 1] = [p("alpha", "1", 1e-4, 0.0, 0.5)];
-        // the moving mass stays positive: the presets' 50 kg less 45
-        const PAYLOAD: [EffectParam; 1] = [p("dm", "kg", 0.5, -45.0, 1e4)];
-        match self {
-            LinearEffect::CoulombFriction => &COULOMB,
-            LinearEffect::ViscousFriction => &VISCOUS,
-            LinearEffect::ForceOffset => &OFFSET,
-            LinearEffect::InternalLeakage => &LEAKAGE,
-            LinearEffect::ValveOffset => &VALVE,
-            LinearEffect::ValveOverlap => &OVERLAP,
-            LinearEffect::EntrainedAir => &AIR,
-            LinearEffect::GravityLoad => &PAYLOAD,
-        }
-    }
+    const TABLE: &'static [EffectRow<LinearEffect>] = &[
+        EffectRow {
+            effect: LinearEffect::CoulombFriction,
+            id: "coulomb_friction",
+            describe: "dry (Coulomb) friction of the moving section other than the model's: friction.F_c (the Stribeck peak F_s moves with it)",
+            params: &[P::new("F_c", "N", 5.0, 0.0, 1e5)],
+        },
+        EffectRow {
+            effect: LinearEffect::ViscousFriction,
+            id: "viscous_friction",
+            describe: "viscous friction of the moving section other than the model's: friction.b_v",
+            params: &[P::new("b_v", "N.s/m", 50.0, 0.0, 1e6)],
+        },
+        EffectRow {
+            effect: LinearEffect::ForceOffset,
+            id: "force_offset",
+            describe: "a constant force resisting extension (Table 4's offset), added to load.F_offset",
+            params: &[P::new("dF", "N", 5.0, -1e5, 1e5)],
+        },
+        EffectRow {
+            effect: LinearEffect::InternalLeakage,
+            id: "internal_leakage",
+            describe: "extra laminar leakage across the piston from the high- to the low-pressure chamber (C_L adds to cylinder.C_L)",
+            params: &[P::new("C_L", "m3/(s.Pa)", 1e-14, -1e-9, 1e-9)],
+        },
+        EffectRow {
+            effect: LinearEffect::ValveOffset,
+            id: "valve_offset",
+            describe: "a null bias of the servovalve: flow at zero command",
+            params: &[P::new("u0", "1", 1e-4, -0.5, 0.5)],
+        },
+        EffectRow {
+            effect: LinearEffect::ValveOverlap,
+            id: "valve_overlap",
+            describe: "spool overlap: a dead band around null where the valve passes no metered flow",
+            params: &[P::new("x_d", "1", 1e-4, 0.0, 0.5)],
+        },
+        EffectRow {
+            effect: LinearEffect::EntrainedAir,
+            id: "entrained_air",
+            describe: "entrained air: an effective bulk modulus that falls at low pressure",
+            params: &[P::new("alpha", "1", 1e-4, 0.0, 0.5)],
+        },
+        EffectRow {
+            effect: LinearEffect::GravityLoad,
+            id: "gravity_load",
+            describe: "an unmodelled payload: extra moving mass dm, its weight along the axis at load.incline",
+            // the moving mass stays positive: the presets' 50 kg less 45
+            params: &[P::new("dm", "kg", 0.5, -45.0, 1e4)],
+        },
+    ];
 }
 
 impl LinearEffect {
@@ -83,10 +85,6 @@ impl LinearEffect {
         LinearEffect::EntrainedAir,
         LinearEffect::GravityLoad,
     ];
-
-    pub fn from_id(id: &str) -> Option<LinearEffect> {
-        LinearEffect::ALL.into_iter().find(|e| e.id() == id)
-    }
 
     /// Typical magnitudes on `base`, used by `waterjoint record` when a parameter is not
     /// given: the passive jack's friction (seed 000 Table 4), the two tests' offsets apart, a

@@ -6,9 +6,10 @@
 //! chamber transducers, and a nuisance deviation of beta (the moving mass is weighed). Nothing in the CSV names them.
 
 use super::effects::LinearEffect;
-use super::{nuisance, set_nuisance, NUISANCE};
+use crate::diagnose::recording_reader::Linear;
+use crate::diagnose::rig::RigJoint;
 use crate::diagnose::pipeline::Effect as _;
-use crate::diagnose::rig::generator::{check_scenario, instants, reference, Moves, RigTruth, Scenario};
+use crate::diagnose::rig::generator::{check_scenario, instants, reference, with_effects, Moves, RigTruth, Scenario};
 use crate::diagnose::sensors::{quantise, PRESSURE_FULL_SCALE, PRESSURE_NOISE, PRESSURE_QUANTUM, SAMPLE_TIME};
 use crate::joints::linear::{LinearAssembly, LinearInitial, LinearInputs, LinearJoint, LinearParams as Params, LINEAR_PRESETS};
 use crate::joints::rotary::Supply;
@@ -46,15 +47,10 @@ pub fn record_linear(base: &Params, scenario: &Scenario<LinearEffect>) -> Result
     }
     let mut rng = ChaCha8Rng::seed_from_u64(scenario.seed);
     let mut params = base.clone();
-    let [beta] = nuisance(base);
-    set_nuisance(&mut params, &[beta * rng.random_range(0.97..1.03)]);
+    let nominal = Linear::nuisance(base);
+    Linear::set_nuisance(&mut params, &[nominal[0] * rng.random_range(0.97..1.03)]);
     let supply = Supply { p_s: rng.random_range(200e5..212e5), p_t: 1e5 };
-    let nominal = params.clone();
-    let mut effect_params = BTreeMap::new();
-    for (e, values) in &scenario.effects {
-        e.apply(&nominal, values, &mut params);
-        effect_params.extend(e.params().iter().zip(values).map(|(p, v)| (p.name.to_string(), *v)));
-    }
+    let (params, effect_params) = with_effects::<Linear>(&params, &scenario.effects);
     params.validate().map_err(|e| e.to_string())?;
     let ids: Vec<&str> = scenario.effects.iter().map(|(e, _)| e.id()).collect();
     let mut truth = RigTruth {
@@ -64,7 +60,7 @@ pub fn record_linear(base: &Params, scenario: &Scenario<LinearEffect>) -> Result
         effect_params,
         physics_params: BTreeMap::new(),
         note: String::new(),
-        nuisance: NUISANCE.iter().zip(nuisance(&params)).map(|(n, v)| (n.to_string(), v)).collect(),
+        nuisance: Linear::NUISANCE.iter().zip(Linear::nuisance(&params)).map(|(n, v)| (n.name.to_string(), v)).collect(),
         seed: scenario.seed,
         duration: scenario.duration,
         sample_time: scenario.sample_time,

@@ -8,109 +8,18 @@ pub mod effects;
 pub mod generator;
 pub mod shooting;
 
-use super::evidence::Rule;
-use super::pipeline::{self, measure, Bench, Part, Plan, Signal, MAX_EFFECTS};
-use super::recording_reader::LinearRecording;
+use super::pipeline;
+use super::recording_reader::{Linear, LinearRecording};
 use super::rig::equations::{flagged_spans, missed};
-use super::rig::shooting::spool_states;
-use super::rig::{self, Concluded, Diagnosis, MismatchWindow, Settings};
-use crate::joints::linear::{LinearAssembly, LinearParams as Params};
+use super::rig::{self, Concluded, Diagnosis, JointRig, MismatchWindow, RigJoint, Settings};
+use crate::joints::linear::LinearParams as Params;
 use crate::joints::rotary::Supply;
-use crate::least_squares::Solution;
 use effects::LinearEffect;
-use shooting::LinearShooting;
-use std::collections::BTreeMap;
-use std::sync::{Arc, OnceLock};
-
-/// Names of the nuisance parameters: the bulk modulus beta (as the rotary rig's). The moving
-/// mass is not one: a linear rig's moving parts are weighed, and load.m sets the inertia and
-/// the weight together, so a mass recalibration would be the very candidate `gravity_load`
-/// (an unmodelled payload) and leave it no interval of its own.
-pub const NUISANCE: &[&str] = &["beta"];
-const NUISANCE_UNITS: &[(&str, &str)] = &[("beta", "Pa")];
-/// Relative band of its recalibration, as the rotary rig's.
-pub const NUISANCE_BETA: f64 = 0.15;
-
-pub fn nuisance(p: &Params) -> [f64; 1] {
-    [p.fluid.beta]
-}
-
-pub fn set_nuisance(p: &mut Params, values: &[f64]) {
-    p.fluid.beta = values[0];
-}
-
-/// The spool's dynamics: natural frequency [Hz], damping ratio and null bias of the command.
-pub fn spool_dynamics(p: &Params) -> [f64; 3] {
-    [p.valve.f_n, p.valve.zeta, p.valve.u_0]
-}
-
-/// Index into the state vector of a measured signal.
-pub fn state_index(signal: &str) -> usize {
-    match signal {
-        "x" => LinearAssembly::X,
-        "v" => LinearAssembly::V,
-        "p_A" => LinearAssembly::P_A,
-        "p_B" => LinearAssembly::P_B,
-        other => unreachable!("no state for signal {other}"),
-    }
-}
 
 /// The linear joint's rig with its recording.
-pub struct LinearRig<'a> {
-    pub rec: &'a LinearRecording,
-    pub base: Params,
-    pub supply: Supply,
-    pub settings: Settings,
-    signals: Vec<Signal>,
-    states: Vec<usize>,
-    split: usize,
-    parts: [Vec<(usize, usize)>; 2],
-    base_spool: OnceLock<Arc<Vec<[f64; 2]>>>,
-}
+pub type LinearRig<'a> = JointRig<'a, Linear>;
 
-impl<'a> LinearRig<'a> {
-    /// Stages 1 and 2: a recording read and checked (`LinearRecording::read_with`), its noise.
-    pub fn new(rec: &'a LinearRecording, base: &Params, preset_supply: Supply, settings: &Settings) -> LinearRig<'a> {
-        let mut signals = vec![measure("x", &rec.x, 0.0)];
-        for (name, values) in [("v", &rec.v), ("p_A", &rec.p_a), ("p_B", &rec.p_b)] {
-            if let Some(v) = values {
-                signals.push(measure(name, v, 0.0));
-            }
-        }
-        let n = rec.len();
-        let split = ((n as f64) * settings.train_fraction) as usize;
-        LinearRig {
-            rec,
-            base: base.clone(),
-            supply: rig::supply_of(rec.p_s.as_deref(), rec.p_t.as_deref(), preset_supply),
-            settings: settings.clone(),
-            states: signals.iter().map(|s| state_index(s.name)).collect(),
-            signals,
-            split,
-            parts: [rig::windows(0, split, settings.window), rig::windows(split, n, settings.window)],
-            base_spool: OnceLock::new(),
-        }
-    }
-
-    /// Spool trajectory for `params`, from the cache when the valve dynamics are the base's.
-    pub fn spool(&self, params: &Params) -> Arc<Vec<[f64; 2]>> {
-        let dynamics = spool_dynamics(params);
-        if dynamics == spool_dynamics(&self.base) {
-            self.base_spool.get_or_init(|| Arc::new(spool_states(&self.rec.time, &self.rec.u, dynamics, self.settings.rtol))).clone()
-        } else {
-            Arc::new(spool_states(&self.rec.time, &self.rec.u, dynamics, self.settings.rtol))
-        }
-    }
-
-    fn windows(&self, part: Part) -> &[(usize, usize)] {
-        &self.parts[(part == Part::Heldout) as usize]
-    }
-
-    fn nuisance_warnings(&self, fitted: &[f64]) -> Vec<String> {
-        let ranges = [("beta", "Pa", NUISANCE_BETA)];
-        rig::nuisance_warnings(&ranges, &nuisance(&self.base), fitted)
-    }
-
+impl LinearRig<'_> {
     /// Where a model's window-wise predictions err beyond the noise (the rotary rig's test,
     /// `equations::missed`), cut as the rotary rig's into 100 ms pieces each attributed to the
     /// signal that errs most there (the linear bench has no equation residuals yet) and to the
@@ -140,7 +49,7 @@ impl<'a> LinearRig<'a> {
         let time = &self.rec.time;
         let sum_sq = |zs: &[f64]| zs[a..b].iter().filter(|v| v.is_finite()).map(|v| v * v).sum::<f64>();
         let worst = (0..z.len()).max_by(|&i, &j| sum_sq(&z[i]).total_cmp(&sum_sq(&z[j]))).expect("a signal");
-        let speed = (self.rec.x[b - 1] - self.rec.x[a]) / (time[b - 1] - time[a]).max(1e-9);
+        let speed = (self.rec.position[b - 1] - self.rec.position[a]) / (time[b - 1] - time[a]).max(1e-9);
         let regime = match speed {
             s if s > HOLDING => "extending",
             s if s < -HOLDING => "retracting",
@@ -152,73 +61,6 @@ impl<'a> LinearRig<'a> {
 
 /// Mean speed [m/s] below which a window holds its position: some potentiometer quanta per 100 ms.
 const HOLDING: f64 = 0.02;
-
-impl Bench for LinearRig<'_> {
-    type Effect = LinearEffect;
-    type Model<'b>
-        = LinearShooting<'b>
-    where
-        Self: 'b;
-    /// The rotary rig's thresholds: chi-squares are in units of the measured noise, and a
-    /// right model leaves 0.92-1.03 per value on generated linear recordings too.
-    const RULE: Rule = <rig::Rig<'static> as Bench>::RULE;
-
-    fn plan(&self) -> Plan {
-        rig::shooting_plan(self.settings.max_iterations, MAX_EFFECTS)
-    }
-
-    fn signals(&self) -> &[Signal] {
-        &self.signals
-    }
-
-    fn time(&self) -> &[f64] {
-        &self.rec.time
-    }
-
-    fn split(&self) -> usize {
-        self.split
-    }
-
-    fn candidates(&self) -> &'static [LinearEffect] {
-        &LinearEffect::ALL
-    }
-
-    fn nuisance_names(&self) -> &'static [&'static str] {
-        NUISANCE
-    }
-
-    fn model(&self, effects: &[LinearEffect], part: Part) -> LinearShooting<'_> {
-        LinearShooting { rig: self, effects: effects.to_vec(), windows: self.windows(part) }
-    }
-
-    fn nominal(&self) -> Vec<f64> {
-        nuisance(&self.base).to_vec()
-    }
-
-    fn effect_starts(&self, effect: LinearEffect) -> Vec<Vec<f64>> {
-        effect.starts(&self.base)
-    }
-
-    fn neutral(&self, effect: LinearEffect) -> Vec<f64> {
-        effect.neutral(&self.base)
-    }
-
-    fn nuisance_at_bound(&self, nuisance: &[f64]) -> bool {
-        !self.nuisance_warnings(nuisance).is_empty()
-    }
-
-    fn guess_locals(&self, part: Part) -> Vec<Vec<f64>> {
-        self.model(&[], part).guess_locals()
-    }
-
-    fn predict(&self, model: &LinearShooting<'_>, solution: &Solution) -> Vec<Vec<f64>> {
-        model.predictions(&solution.globals, &solution.locals)
-    }
-
-    fn nrmse(&self, residuals: &[Vec<f64>]) -> BTreeMap<String, f64> {
-        rig::nrmse(&self.signals, self.windows(Part::Heldout), residuals)
-    }
-}
 
 /// Diagnoses a linear rig recording against `base` (the preset's model, with
 /// `preset_supply` where the recording has no supply pressures).
@@ -232,9 +74,9 @@ pub fn diagnose(rec: &LinearRecording, base: &Params, preset_supply: Supply, set
     } else {
         bench.missed_windows(&outcome.traces.signals.iter().map(|t| t.best.clone()).collect::<Vec<_>>())
     };
-    let nuisance_warnings = bench.nuisance_warnings(outcome.model.tested.nuisance(NUISANCE.len()));
+    let nuisance_warnings = bench.nuisance_warnings(outcome.model.tested.nuisance(Linear::NUISANCE.len()));
     let verdict = rig::settled_verdict(&outcome, &[], &nuisance_warnings, &mismatch_windows);
-    let concluded = Concluded { verdict, warnings: nuisance_warnings, mismatch_windows, remaining_windows, closure: None, hint: None, equation_z: None, nuisance_units: NUISANCE_UNITS };
+    let concluded = Concluded { verdict, warnings: [nuisance_warnings, bench.budget_warnings()].concat(), mismatch_windows, remaining_windows, closure: None, hint: None, equation_z: None, nuisance_units: LinearRig::nuisance_units(), simulation_steps: bench.simulation_steps() };
     rig::joint_diagnosis(&bench, outcome, concluded)
 }
 

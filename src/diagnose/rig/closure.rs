@@ -9,6 +9,7 @@ use super::effects::Effect;
 use super::equations;
 use super::model;
 use super::shooting::Shooting;
+use crate::diagnose::recording_reader::Rotary;
 use super::Rig;
 use crate::diagnose::evidence::{interval, Whiteness};
 use crate::diagnose::pipeline::{self, chi2_per_signal, Bench, Fitted, Part};
@@ -56,7 +57,7 @@ pub enum Equation {
 }
 
 impl Equation {
-    fn name(self) -> String {
+    pub(super) fn name(self) -> String {
         match self {
             Equation::Torque => "torque balance".into(),
             Equation::ChamberA => "chamber A continuity".into(),
@@ -370,8 +371,8 @@ struct Trained {
 }
 
 impl Rig<'_> {
-    fn closed_model(&self, effects: &[Effect], part: Part, term: &Term) -> Shooting<'_> {
-        Shooting { rig: self, effects: effects.to_vec(), windows: self.windows(part), closure: Some(term.clone()) }
+    fn closed_model(&self, effects: &[Effect], part: Part, term: &Term) -> Shooting<'_, Rotary> {
+        Shooting { rig: self, effects: effects.to_vec(), part, closure: Some(term.clone()) }
     }
 }
 

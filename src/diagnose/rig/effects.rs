@@ -1,7 +1,7 @@
 //! The library of candidate physics: each a parametrised extension of the
 //! baseline model, off by default, fitted on top of the nuisance parameters.
 
-use crate::diagnose::pipeline::{self, Effect as _, EffectParam};
+use crate::diagnose::pipeline::{self, EffectRow};
 use crate::joints::flow_rotary::FlowJointParams as Params;
 use serde::Serialize;
 
@@ -15,49 +15,42 @@ pub enum Effect {
     GravityLoad,
 }
 
-const fn p(name: &'static str, unit: &'static str, step: f64, lower: f64, upper: f64) -> EffectParam {
-    EffectParam { name, unit, step, lower, upper }
-}
+use pipeline::EffectParam as P;
 
 impl pipeline::Effect for Effect {
-    fn id(self) -> &'static str {
-        match self {
-            Effect::CoulombFriction => "coulomb_friction",
-            Effect::InternalLeakage => "internal_leakage",
-            Effect::ValveOffset => "valve_offset",
-            Effect::ValveOverlap => "valve_overlap",
-            Effect::EntrainedAir => "entrained_air",
-            Effect::GravityLoad => "gravity_load",
-        }
-    }
-
-    fn describe(self) -> &'static str {
-        match self {
-            Effect::CoulombFriction => "Coulomb and Stribeck friction in the vane seals (torque against motion, peaking at low speed)",
-            Effect::InternalLeakage => "extra laminar leakage across the vane from the high- to the low-pressure chamber (C_L adds to actuator.C_L)",
-            Effect::ValveOffset => "a null bias of the servovalve: flow at zero command",
-            Effect::ValveOverlap => "spool overlap: a dead band around null where the valve passes no metered flow",
-            Effect::EntrainedAir => "entrained air: an effective bulk modulus that falls at low pressure",
-            Effect::GravityLoad => "an unmodelled payload: extra gravity torque dM_x*sin(theta) on top of load.M_x",
-        }
-    }
-
-    fn params(self) -> &'static [EffectParam] {
-        const COULOMB: [EffectParam; 3] = [p("b_c", "N.m", 0.5, 0.0, 1e4), p("b_s", "N.m", 0.5, 0.0, 1e4), p("omega_s", "rad/s", 1e-3, 1e-3, 2.0)];
-        const LEAKAGE: [EffectParam; 1] = [p("C_L", "m3/(s.Pa)", 2e-14, -1e-9, 1e-9)];
-        const OFFSET: [EffectParam; 1] = [p("u0", "1", 1e-4, -0.5, 0.5)];
-        const OVERLAP: [EffectParam; 1] = [p("x_d", "1", 1e-4, 0.0, 0.5)];
-        const AIR: [EffectParam; 1] = [p("alpha", "1", 1e-4, 0.0, 1.0)];
-        const GRAVITY: [EffectParam; 1] = [p("dM_x", "N.m", 0.5, -1e5, 1e5)];
-        match self {
-            Effect::CoulombFriction => &COULOMB,
-            Effect::InternalLeakage => &LEAKAGE,
-            Effect::ValveOffset => &OFFSET,
-            Effect::ValveOverlap => &OVERLAP,
-            Effect::EntrainedAir => &AIR,
-            Effect::GravityLoad => &GRAVITY,
-        }
-    }
+    const TABLE: &'static [EffectRow<Effect>] = &[
+        EffectRow {
+            effect: Effect::CoulombFriction,
+            id: "coulomb_friction",
+            describe: "Coulomb and Stribeck friction in the vane seals (torque against motion, peaking at low speed)",
+            params: &[P::new("b_c", "N.m", 0.5, 0.0, 1e4), P::new("b_s", "N.m", 0.5, 0.0, 1e4), P::new("omega_s", "rad/s", 1e-3, 1e-3, 2.0)],
+        },
+        EffectRow {
+            effect: Effect::InternalLeakage,
+            id: "internal_leakage",
+            describe: "extra laminar leakage across the vane from the high- to the low-pressure chamber (C_L adds to actuator.C_L)",
+            params: &[P::new("C_L", "m3/(s.Pa)", 2e-14, -1e-9, 1e-9)],
+        },
+        EffectRow { effect: Effect::ValveOffset, id: "valve_offset", describe: "a null bias of the servovalve: flow at zero command", params: &[P::new("u0", "1", 1e-4, -0.5, 0.5)] },
+        EffectRow {
+            effect: Effect::ValveOverlap,
+            id: "valve_overlap",
+            describe: "spool overlap: a dead band around null where the valve passes no metered flow",
+            params: &[P::new("x_d", "1", 1e-4, 0.0, 0.5)],
+        },
+        EffectRow {
+            effect: Effect::EntrainedAir,
+            id: "entrained_air",
+            describe: "entrained air: an effective bulk modulus that falls at low pressure",
+            params: &[P::new("alpha", "1", 1e-4, 0.0, 1.0)],
+        },
+        EffectRow {
+            effect: Effect::GravityLoad,
+            id: "gravity_load",
+            describe: "an unmodelled payload: extra gravity torque dM_x*sin(theta) on top of load.M_x",
+            params: &[P::new("dM_x", "N.m", 0.5, -1e5, 1e5)],
+        },
+    ];
 }
 
 impl Effect {
@@ -69,10 +62,6 @@ impl Effect {
         Effect::EntrainedAir,
         Effect::GravityLoad,
     ];
-
-    pub fn from_id(id: &str) -> Option<Effect> {
-        Effect::ALL.into_iter().find(|e| e.id() == id)
-    }
 
     /// Typical magnitudes, used by `waterjoint record` when a parameter is not given.
     pub fn typical(self) -> Vec<f64> {

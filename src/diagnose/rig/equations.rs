@@ -86,7 +86,7 @@ fn equations_at(rig: &Rig, params: &Params, theta: &[f64], p_a: &[f64], p_b: &[f
         if omega_raw[k].is_nan() {
             continue;
         }
-        let tau_ext = rec.tau_ext.as_ref().map_or(0.0, |t| t[k]);
+        let tau_ext = rec.load.as_ref().map_or(0.0, |t| t[k]);
         [f_omega[k], f_pa[k], f_pb[k]] = model::rates(params, rig.supply, rec.u[k], tau_ext, spool[k], [theta[k], omega_raw[k], p_a[k], p_b[k]]);
     }
     // NaNs at the ends propagate through the kernel, which is what we want there.
@@ -126,13 +126,13 @@ pub fn equation_residuals(rig: &Rig, params: &Params) -> Option<(EquationResidua
     let (p_a, p_b) = (rec.p_a.as_ref()?, rec.p_b.as_ref()?);
     let sigma = |name: &str| rig.signals.iter().find(|s| s.name == name).map_or(0.0, |s| s.sigma);
     let floor_margin = 5.0 * sigma("p_A").max(sigma("p_B"));
-    let base = equations_at(rig, params, &rec.theta, p_a, p_b, floor_margin);
+    let base = equations_at(rig, params, &rec.position, p_a, p_b, floor_margin);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x5eed);
     let mut noisy = |v: &[f64], s: f64| {
         let normal = Normal::new(0.0, s.max(1e-300)).expect("finite sigma");
         v.iter().map(|x| x + normal.sample(&mut rng)).collect::<Vec<f64>>()
     };
-    let (th, pa, pb) = (noisy(&rec.theta, sigma("theta")), noisy(p_a, sigma("p_A")), noisy(p_b, sigma("p_B")));
+    let (th, pa, pb) = (noisy(&rec.position, sigma("theta")), noisy(p_a, sigma("p_A")), noisy(p_b, sigma("p_B")));
     let perturbed = equations_at(rig, params, &th, &pa, &pb, floor_margin);
     let spread = |a: &[f64], b: &[f64]| std_dev(a.iter().zip(b).map(|(x, y)| x - y));
     let sigmas = [

@@ -10,7 +10,9 @@ pub use faults::{Physics, PhysicsParam, SetupError};
 
 use super::effects::Effect;
 use super::closure::{held_after, Term};
-use super::model::{self, ClosedParams, Simulation};
+use super::model::{ClosedParams, Simulation};
+use super::RigJoint;
+use crate::diagnose::recording_reader::Rotary;
 use crate::diagnose::pipeline::Effect as _;
 use crate::diagnose::sensors::{quantise, PRESSURE_FULL_SCALE, PRESSURE_NOISE, PRESSURE_QUANTUM, SAMPLE_TIME};
 use crate::joints::flow_rotary::{FlowJointParams as Params, FlowRotary};
@@ -187,6 +189,18 @@ pub fn check_scenario<E: crate::diagnose::pipeline::Effect>(s: &Scenario<E>) -> 
     Ok(())
 }
 
+/// `nominal` with library `effects` applied (as a joint's rig bench applies them), and their
+/// parameter values by name.
+pub fn with_effects<J: RigJoint>(nominal: &J::Params, effects: &[(J::Effect, Vec<f64>)]) -> (J::Params, BTreeMap<String, f64>) {
+    let mut params = nominal.clone();
+    let mut values_by_name = BTreeMap::new();
+    for (e, values) in effects {
+        J::apply(*e, nominal, values, &mut params);
+        values_by_name.extend(e.params().iter().zip(values).map(|(p, v)| (p.name.to_string(), *v)));
+    }
+    (params, values_by_name)
+}
+
 /// Simulates the rig `base` with everything `scenario` holds and returns the recording.
 /// The random draws do not depend on the scenario, so two scenarios with one seed share
 /// nuisance, supply, reference and sensor noise: a sensor fault or a set-up error changes
@@ -202,15 +216,10 @@ pub fn record_with(base: &Params, scenario: &Scenario, beyond: Option<Term>) -> 
     let physics = RigPhysics::new(&scenario.physics, SAMPLE_TIME.max(scenario.sample_time))?;
     let mut rng = ChaCha8Rng::seed_from_u64(scenario.seed);
     let mut params = base.clone();
-    let [j, beta] = model::nuisance(base);
-    model::set_nuisance(&mut params, &[j * rng.random_range(0.98..1.02), beta * rng.random_range(0.97..1.03)]);
+    let nominal = Rotary::nuisance(base);
+    Rotary::set_nuisance(&mut params, &[nominal[0] * rng.random_range(0.98..1.02), nominal[1] * rng.random_range(0.97..1.03)]);
     let supply = Supply { p_s: rng.random_range(60e5..210e5), p_t: 1e5 };
-    let nominal = params.clone();
-    let mut effect_params = BTreeMap::new();
-    for (e, values) in &scenario.effects {
-        e.apply(&nominal, values, &mut params);
-        effect_params.extend(e.params().iter().zip(values).map(|(p, v)| (p.name.to_string(), *v)));
-    }
+    let (params, effect_params) = with_effects::<Rotary>(&params, &scenario.effects);
     params.validate().map_err(|e| e.to_string())?;
     let mut notes: Vec<String> = scenario.physics.iter().map(|(k, v)| k.note(v)).collect();
     notes.extend(scenario.setup.iter().map(|s| s.note().to_string()));
@@ -232,8 +241,8 @@ pub fn record_with(base: &Params, scenario: &Scenario, beyond: Option<Term>) -> 
         duration: scenario.duration,
         sample_time: scenario.sample_time,
     };
-    for (name, value) in model::NUISANCE.iter().zip(model::nuisance(&params)) {
-        truth.nuisance.insert(name.to_string(), value);
+    for (n, value) in Rotary::NUISANCE.iter().zip(Rotary::nuisance(&params)) {
+        truth.nuisance.insert(n.name.to_string(), value);
     }
     truth.nuisance.insert("p_S".into(), supply.p_s);
 
@@ -249,7 +258,7 @@ pub fn record_with(base: &Params, scenario: &Scenario, beyond: Option<Term>) -> 
     let mut pending: VecDeque<f64> = std::iter::repeat_n(0.0, physics.delay_ticks()).collect();
     let mut commands = Vec::with_capacity(reference.len());
     let mut u = 0.0;
-    let [theta_i, omega_i, p_a_i, p_b_i] = ["theta", "omega", "p_A", "p_B"].map(model::state_index);
+    let [theta_i, omega_i, p_a_i, p_b_i] = ["theta", "omega", "p_A", "p_B"].map(Rotary::state_index);
     instants(reference.len(), scenario.sample_time, |now, control_period| {
         let t = now.t;
         let target = reference[now.reference];

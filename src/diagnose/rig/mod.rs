@@ -14,15 +14,17 @@ pub mod shooting;
 
 use super::evidence::Rule;
 use super::pipeline::{self, measure, predictions, Bench, Effect as _, Outcome, Part, Plan, Signal, Step, Traces, Verdict, MAX_EFFECTS, TRAIN_FRACTION, UNEXPLAINED};
-use super::recording_reader::RigRecording;
+use super::recording_reader::{JointKind, JointRecording, RigRecording, Rotary};
 use crate::least_squares::{Options, Solution, Stop};
-use crate::joints::flow_rotary::FlowJointParams as Params;
 use crate::joints::rotary::Supply;
 use effects::Effect;
+use crate::joints::flow_rotary::FlowJointParams as Params;
 use serde::Serialize;
 use shooting::{spool_states, Shooting};
 use std::collections::BTreeMap;
-use std::sync::{Arc, OnceLock};
+use crate::least_squares::{cores, par_map};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// Settings of a diagnosis.
 #[derive(Debug, Clone)]
@@ -129,18 +131,17 @@ pub struct Details {
     pub equation_z: Option<[Vec<f64>; 3]>,
     /// The model search, step by step.
     pub steps: Vec<Step>,
+    /// The integrator steps of the window simulations of every model fitted and tested: the
+    /// diagnosis's work.
+    pub simulation_steps: u64,
 }
 
 fn mean(v: &[f64]) -> f64 {
     v.iter().sum::<f64>() / v.len() as f64
 }
 
-/// Supply and tank pressure: constant during a test, so the mean of the recording.
-pub fn recorded_supply(rec: &RigRecording, preset: Supply) -> Supply {
-    supply_of(rec.p_s.as_deref(), rec.p_t.as_deref(), preset)
-}
-
-/// The mean of the recorded supply and tank pressures, the preset's where not recorded.
+/// Supply and tank pressure, constant during a test: the mean of the recorded supply and tank
+/// pressures, the preset's where not recorded.
 pub fn supply_of(p_s: Option<&[f64]>, p_t: Option<&[f64]>, preset: Supply) -> Supply {
     Supply { p_s: p_s.map_or(preset.p_s, mean), p_t: p_t.map_or(preset.p_t, mean) }
 }
@@ -151,23 +152,114 @@ pub fn windows(from: usize, to: usize, len: usize) -> Vec<(usize, usize)> {
     (0..n).map(|i| (from + i * len, if i + 1 == n { to } else { from + (i + 1) * len })).collect()
 }
 
-/// The rig with its recording.
-pub struct Rig<'a> {
-    pub rec: &'a RigRecording,
-    pub base: Params,
+/// A nuisance parameter of a joint's rig bench: recalibrated in every fit, within a band.
+pub struct Nuisance {
+    pub name: &'static str,
+    pub unit: &'static str,
+    /// Relative band of its recalibration around the preset's value.
+    pub band: f64,
+    /// The scale below which its finite-difference step does not shrink.
+    pub scale: f64,
+}
+
+/// What a joint's rig bench has of its own: the joint's physics, its parameters and candidate
+/// effects. The bench (`JointRig`), its windows and their multiple shooting
+/// (`shooting::Shooting`) are written once over it.
+pub trait RigJoint: JointKind + Sync + 'static {
+    type Params: Clone + PartialEq + Send + Sync;
+    type Effect: pipeline::Effect;
+    /// What a window is simulated with: the parameters and what the bench adds to them.
+    type Model: Send + Sync;
+    /// What a model may carry beyond effects, its coefficients the last globals (the rotary
+    /// rig's closure term; the linear rig has none yet).
+    type Closure: Clone + Default + Send + Sync;
+    const NUISANCE: &'static [Nuisance];
+    const CANDIDATES: &'static [Self::Effect];
+
+    fn nuisance(p: &Self::Params) -> Vec<f64>;
+    fn set_nuisance(p: &mut Self::Params, values: &[f64]);
+    /// The spool's dynamics: natural frequency [Hz], damping ratio and null bias of the command.
+    fn spool_dynamics(p: &Self::Params) -> [f64; 3];
+    /// Index into the state vector of a measured signal.
+    fn state_index(signal: &str) -> usize;
+    fn starts(effect: Self::Effect, base: &Self::Params) -> Vec<Vec<f64>>;
+    fn neutral(effect: Self::Effect, base: &Self::Params) -> Vec<f64>;
+    /// Puts the effect's parameter values into a parameter set built on `base`.
+    fn apply(effect: Self::Effect, base: &Self::Params, values: &[f64], out: &mut Self::Params);
+    /// Finite-difference steps of the closure's coefficients.
+    fn closure_steps(closure: &Self::Closure) -> Vec<f64>;
+    /// The model of `params` with `closure`, its coefficients the last of the globals `g`.
+    fn model(params: Self::Params, closure: &Self::Closure, g: &[f64]) -> Self::Model;
+    fn params(model: &Self::Model) -> &Self::Params;
+    /// The closure a model carries, in words (None: none).
+    fn closure_name(closure: &Self::Closure) -> Option<String>;
+    /// Simulates samples [a, b) of `rig`'s recording from the window state `local` (position,
+    /// velocity, p_A, p_B), the recorded command held between samples, handing each sample's
+    /// index and a reader of its measured signals (by state index) to `visit`, and stops
+    /// once the integrator has taken more than `budget` steps (accepted and rejected).
+    fn simulate(
+        rig: &JointRig<'_, Self>,
+        model: &Self::Model,
+        spool: &[[f64; 2]],
+        window: (usize, usize),
+        local: &[f64],
+        budget: u64,
+        visit: &mut dyn FnMut(usize, &dyn Fn(usize) -> f64),
+    ) -> Simulated;
+}
+
+/// A window's simulation: the integrator's steps (accepted and rejected), and why it stopped
+/// short of the window's end, if it did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Simulated {
+    pub steps: u64,
+    pub stopped: Option<Stopped>,
+}
+
+/// Why a window's simulation stopped short of its end.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stopped {
+    /// The joint could not start from the window's state, or the integrator failed.
+    Failed,
+    /// The integrator took more steps than the window's budget.
+    OverBudget,
+}
+
+/// A window's simulation may take this many times the integrator steps (accepted and
+/// rejected) that the baseline takes on it at the nominal nuisance from the window states
+/// guessed from the data, and at least `BUDGET_FLOOR` a sample. A model that needs far more
+/// (stiff windows of a model far from the recording, e.g. the wrong preset) is judged as not
+/// fitting there instead of running the integrator for minutes: a model that fits needs about
+/// the baseline's work.
+pub const BUDGET_MULTIPLE: u64 = 20;
+pub const BUDGET_FLOOR: u64 = 10;
+
+/// A joint's rig with its recording: the bench of the rotary (`Rig`) and the linear joint.
+pub struct JointRig<'a, J: RigJoint> {
+    pub rec: &'a JointRecording<J>,
+    pub base: J::Params,
     pub supply: Supply,
     pub settings: Settings,
-    signals: Vec<Signal>,
+    pub(crate) signals: Vec<Signal>,
     /// State index of each signal.
-    states: Vec<usize>,
-    split: usize,
+    pub(crate) states: Vec<usize>,
+    pub(crate) split: usize,
     /// Shooting windows of the fitted and of the held-out part.
     parts: [Vec<(usize, usize)>; 2],
     /// Spool trajectory of the base parameters, shared by every parameter set with the same valve dynamics.
     base_spool: OnceLock<Arc<Vec<[f64; 2]>>>,
     /// Most effects the model search puts into one model (0 on a set-up error).
     max_effects: usize,
+    /// Each window's step budget, on the fitted and on the held-out part.
+    budgets: [OnceLock<Vec<u64>>; 2],
+    /// The models that exceeded a window's budget, with how many window simulations did.
+    over_budget: Mutex<BTreeMap<String, usize>>,
+    /// The integrator steps of every window simulation of the models fitted and tested.
+    steps: AtomicU64,
 }
+
+/// The rotary joint's rig.
+pub type Rig<'a> = JointRig<'a, Rotary>;
 
 /// How a rig bench (rotary or linear) fits its multiple-shooting models.
 pub fn shooting_plan(max_iterations: usize, max_effects: usize) -> Plan {
@@ -179,49 +271,109 @@ pub fn shooting_plan(max_iterations: usize, max_effects: usize) -> Plan {
     Plan { lm, screening_iterations: 3, refined: 3, threads: 1, candidates_from_baseline: true, max_effects }
 }
 
-impl<'a> Rig<'a> {
-    /// Stages 1 and 2: a recording read and checked (`RigRecording::read`), its noise.
-    pub fn new(rec: &'a RigRecording, base: &Params, preset_supply: Supply, settings: &Settings) -> Rig<'a> {
-        let mut signals = vec![measure("theta", &rec.theta, 0.0)];
-        for (name, values) in [("omega", &rec.omega), ("p_A", &rec.p_a), ("p_B", &rec.p_b)] {
+impl<'a, J: RigJoint> JointRig<'a, J> {
+    /// Stages 1 and 2: a recording read and checked (`JointRecording`'s readers), its noise.
+    pub fn new(rec: &'a JointRecording<J>, base: &J::Params, preset_supply: Supply, settings: &Settings) -> JointRig<'a, J> {
+        let c = J::COLUMNS;
+        let mut signals = vec![measure(c.position, &rec.position, 0.0)];
+        for (name, values) in [(c.velocity, &rec.velocity), ("p_A", &rec.p_a), ("p_B", &rec.p_b)] {
             if let Some(v) = values {
                 signals.push(measure(name, v, 0.0));
             }
         }
         let n = rec.len();
         let split = ((n as f64) * settings.train_fraction) as usize;
-        Rig {
+        JointRig {
             rec,
             base: base.clone(),
-            supply: recorded_supply(rec, preset_supply),
+            supply: supply_of(rec.p_s.as_deref(), rec.p_t.as_deref(), preset_supply),
             settings: settings.clone(),
-            states: signals.iter().map(|s| model::state_index(s.name)).collect(),
+            states: signals.iter().map(|s| J::state_index(s.name)).collect(),
             signals,
             split,
             parts: [windows(0, split, settings.window), windows(split, n, settings.window)],
             base_spool: OnceLock::new(),
             max_effects: MAX_EFFECTS,
+            budgets: [OnceLock::new(), OnceLock::new()],
+            over_budget: Mutex::new(BTreeMap::new()),
+            steps: AtomicU64::new(0),
         }
+    }
+
+    /// The step budget of each window of `part` (`BUDGET_MULTIPLE`).
+    pub(crate) fn budgets(&self, part: Part) -> &[u64] {
+        self.budgets[(part == Part::Heldout) as usize].get_or_init(|| {
+            let baseline = Shooting::new(self, &[], part);
+            let (model, spool) = baseline.model_of(&J::nuisance(&self.base));
+            let locals = baseline.guess_locals();
+            let windows = self.windows(part);
+            par_map(windows.len(), cores(), |w| {
+                let (a, b) = windows[w];
+                let steps = J::simulate(self, &model, &spool, (a, b), &locals[w], u64::MAX, &mut |_, _| {}).steps;
+                (BUDGET_MULTIPLE * steps).max(BUDGET_FLOOR * (b - a) as u64)
+            })
+        })
+    }
+
+    /// Counts the integrator steps of a window simulation of a model fitted or tested.
+    pub(crate) fn note_steps(&self, steps: u64) {
+        self.steps.fetch_add(steps, Ordering::Relaxed);
+    }
+
+    /// The integrator steps of the window simulations so far (`note_steps`).
+    pub fn simulation_steps(&self) -> u64 {
+        self.steps.load(Ordering::Relaxed)
+    }
+
+    /// Notes that a window simulation of the model `name` exceeded its budget.
+    pub(crate) fn note_over_budget(&self, name: String) {
+        *self.over_budget.lock().expect("no panic holding it").entry(name).or_default() += 1;
+    }
+
+    /// A warning for each model that exceeded a window's step budget, and so was judged as not
+    /// fitting there.
+    pub(crate) fn budget_warnings(&self) -> Vec<String> {
+        let over = self.over_budget.lock().expect("no panic holding it");
+        over.iter()
+            .map(|(model, n)| {
+                format!(
+                    "the {model} exceeded its integrator step budget in {n} window simulations ({BUDGET_MULTIPLE} times the baseline's steps on the window, at least {BUDGET_FLOOR} a sample) and was judged as not fitting there: it is far from this recording (is this the right preset?)"
+                )
+            })
+            .collect()
     }
 
     /// Spool trajectory for `params`, from the cache when the valve dynamics are the base's.
-    pub fn spool(&self, params: &Params) -> Arc<Vec<[f64; 2]>> {
-        if model::spool_dynamics(params) == model::spool_dynamics(&self.base) {
-            self.base_spool.get_or_init(|| Arc::new(spool_states(&self.rec.time, &self.rec.u, model::spool_dynamics(&self.base), self.settings.rtol))).clone()
+    pub fn spool(&self, params: &J::Params) -> Arc<Vec<[f64; 2]>> {
+        let dynamics = J::spool_dynamics(params);
+        if dynamics == J::spool_dynamics(&self.base) {
+            self.base_spool.get_or_init(|| Arc::new(spool_states(&self.rec.time, &self.rec.u, dynamics, self.settings.rtol))).clone()
         } else {
-            Arc::new(spool_states(&self.rec.time, &self.rec.u, model::spool_dynamics(params), self.settings.rtol))
+            Arc::new(spool_states(&self.rec.time, &self.rec.u, dynamics, self.settings.rtol))
         }
     }
 
-    fn windows(&self, part: Part) -> &[(usize, usize)] {
+    pub(crate) fn windows(&self, part: Part) -> &[(usize, usize)] {
         &self.parts[(part == Part::Heldout) as usize]
+    }
+
+    /// A warning for each nuisance that the fit pushed to the end of its range: the
+    /// recalibration then stands in for something else, often another rig than the preset.
+    pub(crate) fn nuisance_warnings(&self, fitted: &[f64]) -> Vec<String> {
+        let ranges: Vec<(&str, &str, f64)> = J::NUISANCE.iter().map(|n| (n.name, n.unit, n.band)).collect();
+        nuisance_warnings(&ranges, &J::nuisance(&self.base), fitted)
+    }
+
+    /// The nuisance parameters' names and units, in the bench's order.
+    pub(crate) fn nuisance_units() -> Vec<(&'static str, &'static str)> {
+        J::NUISANCE.iter().map(|n| (n.name, n.unit)).collect()
     }
 }
 
-impl Bench for Rig<'_> {
-    type Effect = Effect;
+impl<J: RigJoint> Bench for JointRig<'_, J> {
+    type Effect = J::Effect;
     type Model<'b>
-        = Shooting<'b>
+        = Shooting<'b, J>
     where
         Self: 'b;
     /// The candidate that lowers the held-out chi-square most, by at least 25 besides the
@@ -229,7 +381,9 @@ impl Bench for Rig<'_> {
     /// An effect is named only when the model with it leaves about nothing but noise: its
     /// chi-square per value below 1.5 on the fitted part and 2 on the held-out part (a right
     /// single effect leaves 0.96-1.01 on generated recordings; a second effect, physics outside
-    /// the library or another rig than the preset leave 25 to 1e6).
+    /// the library or another rig than the preset leave 25 to 1e6). Chi-squares are in units
+    /// of the measured noise, and a right model leaves 0.92-1.03 per value on generated linear
+    /// recordings too.
     const RULE: Rule = Rule { min_heldout_drop: 25.0, explained: Some([1.5, 2.0]), ..Rule::DEFAULT };
 
     fn plan(&self) -> Plan {
@@ -248,28 +402,28 @@ impl Bench for Rig<'_> {
         self.split
     }
 
-    fn candidates(&self) -> &'static [Effect] {
-        &Effect::ALL
+    fn candidates(&self) -> &'static [J::Effect] {
+        J::CANDIDATES
     }
 
-    fn nuisance_names(&self) -> &'static [&'static str] {
-        model::NUISANCE
+    fn nuisance_names(&self) -> Vec<&'static str> {
+        J::NUISANCE.iter().map(|n| n.name).collect()
     }
 
-    fn model(&self, effects: &[Effect], part: Part) -> Shooting<'_> {
-        Shooting { rig: self, effects: effects.to_vec(), windows: self.windows(part), closure: None }
+    fn model(&self, effects: &[J::Effect], part: Part) -> Shooting<'_, J> {
+        Shooting::new(self, effects, part)
     }
 
     fn nominal(&self) -> Vec<f64> {
-        model::nuisance(&self.base).to_vec()
+        J::nuisance(&self.base)
     }
 
-    fn effect_starts(&self, effect: Effect) -> Vec<Vec<f64>> {
-        effect.starts(&self.base)
+    fn effect_starts(&self, effect: J::Effect) -> Vec<Vec<f64>> {
+        J::starts(effect, &self.base)
     }
 
-    fn neutral(&self, effect: Effect) -> Vec<f64> {
-        effect.neutral(&self.base)
+    fn neutral(&self, effect: J::Effect) -> Vec<f64> {
+        J::neutral(effect, &self.base)
     }
 
     fn nuisance_at_bound(&self, nuisance: &[f64]) -> bool {
@@ -280,7 +434,7 @@ impl Bench for Rig<'_> {
         self.model(&[], part).guess_locals()
     }
 
-    fn predict(&self, model: &Shooting<'_>, solution: &Solution) -> Vec<Vec<f64>> {
+    fn predict(&self, model: &Shooting<'_, J>, solution: &Solution) -> Vec<Vec<f64>> {
         model.predictions(&solution.globals, &solution.locals)
     }
 
@@ -331,17 +485,10 @@ pub fn diagnose(rec: &RigRecording, base: &Params, preset_supply: Supply, settin
 }
 
 impl Rig<'_> {
-    /// A warning for each nuisance (J, beta) that the fit pushed to the end of its range: the
-    /// recalibration then stands in for something else, often another rig than the preset.
-    fn nuisance_warnings(&self, fitted: &[f64]) -> Vec<String> {
-        let ranges = [("J", "kg.m2", shooting::NUISANCE_J), ("beta", "Pa", shooting::NUISANCE_BETA)];
-        nuisance_warnings(&ranges, &model::nuisance(&self.base), fitted)
-    }
-
     /// Stages 6 and 7: where the baseline misses, where each effect acts and where the final
     /// model still misses (each with its equation and regime), the verdict and the result.
     fn conclude(&self, outcome: Outcome<Effect>, setup_warnings: Vec<String>) -> Diagnosis {
-        let nuisance = model::NUISANCE.len();
+        let nuisance = Rotary::NUISANCE.len();
         let baseline_params = self.model(&[], Part::Train).params_of(&outcome.baseline.train.globals);
         let baseline_pred: Vec<Vec<f64>> = outcome.traces.signals.iter().map(|t| t.baseline.clone()).collect();
         let baseline_z = shooting_z(&self.signals, &baseline_pred);
@@ -367,13 +514,14 @@ impl Rig<'_> {
         let closure = (verdict == Verdict::Unexplained && setup_warnings.is_empty()).then(|| closure::close(self, final_model)).flatten();
         let concluded = Concluded {
             verdict,
-            warnings: [setup_warnings, nuisance_warnings].concat(),
+            warnings: [setup_warnings, nuisance_warnings, self.budget_warnings()].concat(),
             mismatch_windows,
             remaining_windows,
             closure,
             hint,
             equation_z,
-            nuisance_units: &[("J", "kg.m2"), ("beta", "Pa")],
+            nuisance_units: Self::nuisance_units(),
+            simulation_steps: self.simulation_steps(),
         };
         joint_diagnosis(self, outcome, concluded)
     }
@@ -420,7 +568,9 @@ pub struct Concluded {
     pub hint: Option<String>,
     pub equation_z: Option<[Vec<f64>; 3]>,
     /// The nuisance parameters' names and units, in the bench's order.
-    pub nuisance_units: &'static [(&'static str, &'static str)],
+    pub nuisance_units: Vec<(&'static str, &'static str)>,
+    /// The bench's integrator steps (`JointRig::simulation_steps`).
+    pub simulation_steps: u64,
 }
 
 /// The findings of a joint bench: the final model's effects (values from their joint fit,
@@ -507,6 +657,7 @@ pub fn joint_diagnosis<B: Bench>(bench: &B, outcome: Outcome<B::Effect>, c: Conc
             traces: outcome.traces,
             equation_z: c.equation_z,
             steps: outcome.steps,
+            simulation_steps: c.simulation_steps,
         },
     };
     diagnosis.details.summary = report::in_words(&diagnosis, B::RULE);

@@ -3,7 +3,10 @@
 //! through these functions (and the candidate effects' `apply`), so a change of the model
 //! layer is met here.
 
-use super::closure::{Equation, Held, Term};
+use super::closure::{self, Equation, Held, Term};
+use super::effects::Effect;
+use super::{Nuisance, Rig, RigJoint, Simulated, Stopped};
+use crate::diagnose::recording_reader::Rotary;
 use crate::joints::flow_rotary::{FlowJointParams as Params, FlowRotary};
 use crate::joints::rotary::{RotaryInitial, RotaryInputs, RotaryOutputs, Supply};
 use crate::joints::{Assembly, Joint};
@@ -11,32 +14,96 @@ use crate::physics::{chamber, ParamError};
 use serde::{Deserialize, Serialize};
 use crate::physics::flow_valve::metered_flows;
 
-/// Names of the nuisance parameters: load inertia J and bulk modulus beta.
-pub const NUISANCE: &[&str] = &["J", "beta"];
+impl RigJoint for Rotary {
+    type Params = Params;
+    type Effect = Effect;
+    type Model = ClosedParams;
+    type Closure = Option<Term>;
+    /// Load inertia J (within 10 %) and bulk modulus beta (within 15 %).
+    const NUISANCE: &'static [Nuisance] = &[Nuisance { name: "J", unit: "kg.m2", band: 0.10, scale: 1e-3 }, Nuisance { name: "beta", unit: "Pa", band: 0.15, scale: 1e6 }];
+    const CANDIDATES: &'static [Effect] = &Effect::ALL;
 
-pub fn nuisance(p: &Params) -> [f64; 2] {
-    [p.load.j, p.fluid.beta]
-}
-
-pub fn set_nuisance(p: &mut Params, values: &[f64]) {
-    p.load.j = values[0];
-    p.fluid.beta = values[1];
-}
-
-/// Index into the state vector of a measured signal.
-pub fn state_index(signal: &str) -> usize {
-    match signal {
-        "theta" => FlowRotary::THETA,
-        "omega" => FlowRotary::OMEGA,
-        "p_A" => FlowRotary::P_A,
-        "p_B" => FlowRotary::P_B,
-        other => unreachable!("no state for signal {other}"),
+    fn nuisance(p: &Params) -> Vec<f64> {
+        vec![p.load.j, p.fluid.beta]
     }
-}
 
-/// The spool's dynamics: natural frequency [Hz], damping ratio and null bias of the command.
-pub fn spool_dynamics(p: &Params) -> [f64; 3] {
-    [p.valve.f_n, p.valve.zeta, p.valve.u_0]
+    fn set_nuisance(p: &mut Params, values: &[f64]) {
+        p.load.j = values[0];
+        p.fluid.beta = values[1];
+    }
+
+    fn spool_dynamics(p: &Params) -> [f64; 3] {
+        [p.valve.f_n, p.valve.zeta, p.valve.u_0]
+    }
+
+    fn state_index(signal: &str) -> usize {
+        match signal {
+            "theta" => FlowRotary::THETA,
+            "omega" => FlowRotary::OMEGA,
+            "p_A" => FlowRotary::P_A,
+            "p_B" => FlowRotary::P_B,
+            other => unreachable!("no state for signal {other}"),
+        }
+    }
+
+    fn starts(effect: Effect, base: &Params) -> Vec<Vec<f64>> {
+        effect.starts(base)
+    }
+
+    fn neutral(effect: Effect, base: &Params) -> Vec<f64> {
+        effect.neutral(base)
+    }
+
+    fn apply(effect: Effect, base: &Params, values: &[f64], out: &mut Params) {
+        effect.apply(base, values, out)
+    }
+
+    fn closure_steps(closure: &Option<Term>) -> Vec<f64> {
+        closure.iter().flat_map(|t| t.coefs.iter().map(|_| t.step)).collect()
+    }
+
+    fn model(params: Params, closure: &Option<Term>, g: &[f64]) -> ClosedParams {
+        let term = closure.as_ref().map(|t| Term { coefs: g[g.len() - t.coefs.len()..].to_vec(), ..t.clone() });
+        ClosedParams { joint: params, term }
+    }
+
+    fn params(model: &ClosedParams) -> &Params {
+        &model.joint
+    }
+
+    fn closure_name(closure: &Option<Term>) -> Option<String> {
+        closure.as_ref().map(|t| t.equation.name())
+    }
+
+    fn simulate(
+        rig: &Rig<'_>,
+        model: &ClosedParams,
+        spool: &[[f64; 2]],
+        (a, b): (usize, usize),
+        local: &[f64],
+        budget: u64,
+        visit: &mut dyn FnMut(usize, &dyn Fn(usize) -> f64),
+    ) -> Simulated {
+        let rec = rig.rec;
+        let Some(mut sim) = Simulation::from_state(model, rig.supply, spool[a], local, rig.settings.rtol, rec.time[a]) else {
+            return Simulated { steps: 0, stopped: Some(Stopped::Failed) };
+        };
+        for k in a..b {
+            if k > a {
+                let failed = sim.advance_to(rec.time[k]).is_err();
+                let over = sim.steps() > budget;
+                if failed || over {
+                    return Simulated { steps: sim.steps(), stopped: Some(if failed { Stopped::Failed } else { Stopped::OverBudget }) };
+                }
+            }
+            visit(k, &|index| sim.measured(index));
+            sim.hold(rec.u[k], rec.load.as_ref().map_or(0.0, |t| t[k]));
+            if model.term.is_some() {
+                sim.hold_context(closure::held_at(rec, k));
+            }
+        }
+        Simulated { steps: sim.steps(), stopped: None }
+    }
 }
 
 /// The flow joint with a closure term (physics beyond the library, `closure.rs`) added to
@@ -163,6 +230,11 @@ impl Simulation {
 
     pub fn advance_to(&mut self, t: f64) -> Result<(), String> {
         self.0.advance_to(t).map_err(|e| e.to_string())
+    }
+
+    /// The integrator's steps so far, accepted and rejected: the simulation's work.
+    pub fn steps(&self) -> u64 {
+        self.0.stats.accepted + self.0.stats.rejected
     }
 
     /// The signal `index` (from `state_index`) of the current state.

@@ -34,8 +34,8 @@ const WIRINGS: [Wiring; 3] = [
         what: "the angle sensor counts the other way (theta reversed)",
         check: "the resolver's direction and the sign of theta (and omega) in the logger",
         apply: |r| {
-            r.theta.iter_mut().for_each(|t| *t = -*t);
-            if let Some(omega) = &mut r.omega {
+            r.position.iter_mut().for_each(|t| *t = -*t);
+            if let Some(omega) = &mut r.velocity {
                 omega.iter_mut().for_each(|w| *w = -*w);
             }
         },
@@ -62,7 +62,7 @@ fn polarity_agreement(rec: &RigRecording) -> Option<f64> {
     let n = rec.len();
     let (mut moving, mut agree) = (0usize, 0usize);
     for k in half..n.saturating_sub(half) {
-        let omega = (rec.theta[k + half] - rec.theta[k - half]) / (rec.time[k + half] - rec.time[k - half]);
+        let omega = (rec.position[k + half] - rec.position[k - half]) / (rec.time[k + half] - rec.time[k - half]);
         if omega.abs() > 0.05 && rec.u[k].abs() > 0.02 {
             moving += 1;
             agree += (omega * rec.u[k] > 0.0) as usize;

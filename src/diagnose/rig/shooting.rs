@@ -1,35 +1,29 @@
 //! Multiple shooting: the recording is cut into short windows, each simulated
-//! from its own fitted initial state (theta, omega, p_A, p_B) with the recorded
-//! command, so closed-loop drift cannot build up. Global parameters (nuisance
-//! J, beta and an effect's parameters) are shared by all windows; the window
-//! states are the locals of the crate's least squares (arrow structure).
+//! from its own fitted initial state (position, velocity, p_A, p_B) with the recorded
+//! command, so closed-loop drift cannot build up. Global parameters (the nuisance and the
+//! effects' parameters) are shared by all windows; the window states are the locals of the
+//! crate's least squares (arrow structure). Written once for every joint's rig bench
+//! (`RigJoint`): the joint gives its physics, this its windowed model.
 
-use super::effects::Effect;
-use crate::diagnose::pipeline::Effect as _;
-use super::closure::{self, Term};
-use super::model::{self, ClosedParams, Simulation};
-use super::Rig;
+use super::{JointRig, RigJoint, Stopped};
+use crate::diagnose::pipeline::{Effect as _, Part};
 use crate::integrator::{integrate_to, IntegratorState, OdeSystem, Stats, Tolerances};
 use crate::least_squares::{cores, par_map, Block, LeastSquares};
-use crate::joints::flow_rotary::FlowJointParams as Params;
 use nalgebra::DMatrix;
 use std::sync::Arc;
 
-/// Relative band of the nuisance recalibration of J and beta.
-pub const NUISANCE_J: f64 = 0.10;
-pub const NUISANCE_BETA: f64 = 0.15;
-
-/// Local unknowns of a window: its initial theta, omega, p_A, p_B.
+/// Local unknowns of a window: its initial position, velocity, p_A, p_B.
 const LOCALS: usize = 4;
 const LOCAL_STEPS: [f64; LOCALS] = [1e-6, 1e-5, 100.0, 100.0];
 
-/// The rig's model with `effects` (none: the baseline) over shooting `windows`.
-pub struct Shooting<'a> {
-    pub rig: &'a Rig<'a>,
-    pub effects: Vec<Effect>,
-    pub windows: &'a [(usize, usize)],
-    /// A closure term whose coefficients are the last globals (`closure.rs`).
-    pub closure: Option<Term>,
+/// A joint's rig model with `effects` (none: the baseline) over the shooting windows of `part`.
+pub struct Shooting<'a, J: RigJoint> {
+    pub rig: &'a JointRig<'a, J>,
+    pub effects: Vec<J::Effect>,
+    /// The part of the recording whose windows it simulates.
+    pub part: Part,
+    /// What the model carries beyond the effects, its coefficients the last globals.
+    pub closure: J::Closure,
 }
 
 struct Spool {
@@ -69,110 +63,104 @@ pub fn spool_states(time: &[f64], u: &[f64], dynamics: [f64; 3], rtol: f64) -> V
     out
 }
 
-impl Shooting<'_> {
+impl<'a, J: RigJoint> Shooting<'a, J> {
+    /// The model with `effects` on `part`, without a closure.
+    pub fn new(rig: &'a JointRig<'a, J>, effects: &[J::Effect], part: Part) -> Shooting<'a, J> {
+        Shooting { rig, effects: effects.to_vec(), part, closure: J::Closure::default() }
+    }
+
+    fn windows(&self) -> &'a [(usize, usize)] {
+        self.rig.windows(self.part)
+    }
+}
+
+impl<J: RigJoint> Shooting<'_, J> {
     fn global_steps(&self, g: &[f64]) -> Vec<f64> {
-        let mut steps = vec![1e-5 * g[0].abs().max(1e-3), 1e-5 * g[1].abs().max(1e6)];
+        let mut steps: Vec<f64> = J::NUISANCE.iter().zip(g).map(|(n, v)| 1e-5 * v.abs().max(n.scale)).collect();
         steps.extend(self.effects.iter().flat_map(|e| e.params().iter().map(|p| p.step)));
-        if let Some(term) = &self.closure {
-            steps.extend(term.coefs.iter().map(|_| term.step));
-        }
+        steps.extend(J::closure_steps(&self.closure));
         steps
     }
 
-    /// The effects' parameter values among the globals `g`, each effect with its own.
-    fn effect_values<'g>(&self, g: &'g [f64]) -> impl Iterator<Item = (Effect, &'g [f64])> + use<'_, 'g> {
-        let mut at = model::NUISANCE.len();
-        self.effects.iter().map(move |&e| {
-            let n = e.params().len();
-            at += n;
-            (e, &g[at - n..at])
-        })
-    }
-
     /// Parameters of the globals `g`.
-    pub fn params_of(&self, g: &[f64]) -> Params {
+    pub fn params_of(&self, g: &[f64]) -> J::Params {
         let mut p = self.rig.base.clone();
-        model::set_nuisance(&mut p, g);
-        for (e, values) in self.effect_values(g) {
-            e.apply(&self.rig.base, values, &mut p);
+        J::set_nuisance(&mut p, g);
+        let mut at = J::NUISANCE.len();
+        for &e in &self.effects {
+            let n = e.params().len();
+            J::apply(e, &self.rig.base, &g[at..at + n], &mut p);
+            at += n;
         }
         p
     }
 
     /// The model of the globals `g` and its spool trajectory.
-    fn model_of(&self, g: &[f64]) -> (ClosedParams, Arc<Vec<[f64; 2]>>) {
-        let params = self.closed_of(g);
-        let spool = self.rig.spool(&params.joint);
-        (params, spool)
-    }
-
-    /// The model of the globals `g`: parameters and the closure term with its coefficients.
-    pub fn closed_of(&self, g: &[f64]) -> ClosedParams {
-        let term = self.closure.as_ref().map(|t| Term { coefs: g[g.len() - t.coefs.len()..].to_vec(), ..t.clone() });
-        ClosedParams { joint: self.params_of(g), term }
+    pub(crate) fn model_of(&self, g: &[f64]) -> (J::Model, Arc<Vec<[f64; 2]>>) {
+        let model = J::model(self.params_of(g), &self.closure, g);
+        let spool = self.rig.spool(J::params(&model));
+        (model, spool)
     }
 
     fn window_len(&self, w: usize) -> usize {
-        let (a, b) = self.windows[w];
+        let (a, b) = self.windows()[w];
         (b - a) * self.rig.signals.len()
     }
 
-    /// Initial guesses of the locals from the data: local polynomial fits at the window start.
+    /// Initial guesses of the locals from the data: a line through the position at the window
+    /// start, the pressures' means there.
     pub fn guess_locals(&self) -> Vec<Vec<f64>> {
         let rec = self.rig.rec;
         let balance = 0.5 * (self.rig.supply.p_s + self.rig.supply.p_t);
-        self.windows
+        self.windows()
             .iter()
             .map(|&(a, b)| {
-                let [intercept, slope] = line_at_start(&rec.theta, a, b, rec.dt());
+                let [intercept, slope] = line_at_start(&rec.position, a, b, rec.dt());
                 vec![intercept, slope, mean_at_start(rec.p_a.as_deref(), a, b, balance), mean_at_start(rec.p_b.as_deref(), a, b, balance)]
             })
             .collect()
     }
 
-    /// Simulates window `w` from `local`, handing each sample's index and simulation to `visit`.
-    /// Returns false if the integrator failed.
-    fn simulate_window(&self, params: &ClosedParams, spool: &[[f64; 2]], w: usize, local: &[f64], mut visit: impl FnMut(usize, &Simulation)) -> bool {
-        let (a, b) = self.windows[w];
-        let rec = self.rig.rec;
-        let Some(mut sim) = Simulation::from_state(params, self.rig.supply, spool[a], local, self.rig.settings.rtol, rec.time[a]) else {
-            return false;
-        };
-        for k in a..b {
-            if k > a && sim.advance_to(rec.time[k]).is_err() {
-                return false;
-            }
-            visit(k, &sim);
-            sim.hold(rec.u[k], rec.tau_ext.as_ref().map_or(0.0, |t| t[k]));
-            if params.term.is_some() {
-                sim.hold_context(closure::held_at(rec, k));
-            }
+    /// The model in words: its effects (or "baseline") and its closure.
+    fn name(&self) -> String {
+        let effects = if self.effects.is_empty() { "baseline".to_string() } else { self.effects.iter().map(|e| e.id()).collect::<Vec<_>>().join("+") };
+        match J::closure_name(&self.closure) {
+            Some(closure) => format!("model {effects} with a closure term in the {closure}"),
+            None => format!("model {effects}"),
         }
-        true
     }
 
-    /// Writes (prediction - measurement)/sigma of window `w`; false if the integrator failed.
-    fn window_residuals(&self, params: &ClosedParams, spool: &[[f64; 2]], w: usize, local: &[f64], out: &mut [f64]) -> bool {
-        let a = self.windows[w].0;
-        let signals = &self.rig.signals;
-        let states = &self.rig.states;
+    /// Simulates window `w` within its step budget (one over it is noted); false if it
+    /// stopped short.
+    fn simulate_window(&self, model: &J::Model, spool: &[[f64; 2]], w: usize, local: &[f64], visit: &mut dyn FnMut(usize, &dyn Fn(usize) -> f64)) -> bool {
+        let simulated = J::simulate(self.rig, model, spool, self.windows()[w], local, self.rig.budgets(self.part)[w], visit);
+        self.rig.note_steps(simulated.steps);
+        if simulated.stopped == Some(Stopped::OverBudget) {
+            self.rig.note_over_budget(self.name());
+        }
+        simulated.stopped.is_none()
+    }
+
+    /// Writes (prediction - measurement)/sigma of window `w`; false if the simulation stopped short.
+    fn window_residuals(&self, model: &J::Model, spool: &[[f64; 2]], w: usize, local: &[f64], out: &mut [f64]) -> bool {
+        let a = self.windows()[w].0;
+        let (signals, states) = (&self.rig.signals, &self.rig.states);
         let ns = signals.len();
-        self.simulate_window(params, spool, w, local, |k, sim| {
+        self.simulate_window(model, spool, w, local, &mut |k, measured| {
             for (s, signal) in signals.iter().enumerate() {
-                out[(k - a) * ns + s] = (sim.measured(states[s]) - signal.values[k]) / signal.sigma;
+                out[(k - a) * ns + s] = (measured(states[s]) - signal.values[k]) / signal.sigma;
             }
         })
     }
 
     /// Predicted signals at every sample of the windows (NaN elsewhere and after a failure).
     pub fn predictions(&self, g: &[f64], locals: &[Vec<f64>]) -> Vec<Vec<f64>> {
-        let params = self.closed_of(g);
-        let spool = self.rig.spool(&params.joint);
+        let (model, spool) = self.model_of(g);
         let mut out = vec![vec![f64::NAN; self.rig.rec.len()]; self.rig.signals.len()];
         for (w, local) in locals.iter().enumerate() {
-            self.simulate_window(&params, &spool, w, local, |k, sim| {
+            self.simulate_window(&model, &spool, w, local, &mut |k, measured| {
                 for (s, o) in out.iter_mut().enumerate() {
-                    o[k] = sim.measured(self.rig.states[s]);
+                    o[k] = measured(self.rig.states[s]);
                 }
             });
         }
@@ -266,26 +254,26 @@ pub fn forward_differences<M: Sync>(
 /// Residuals of a window whose simulation failed: far worse than any fit.
 pub const FAILED: f64 = 1e6;
 
-impl LeastSquares for Shooting<'_> {
+impl<J: RigJoint> LeastSquares for Shooting<'_, J> {
     fn residuals(&self, g: &[f64], locals: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, String> {
-        Ok(all_windows(locals, |w| self.window_len(w), &self.model_of(g), |(params, spool), w, local, out| self.window_residuals(params, spool, w, local, out)))
+        Ok(all_windows(locals, |w| self.window_len(w), &self.model_of(g), |(model, spool), w, local, out| self.window_residuals(model, spool, w, local, out)))
     }
 
     /// Forward differences, window by window on all cores; the spool is simulated once per
     /// perturbed parameter set, not per window.
     fn linearise(&self, g: &[f64], locals: &[Vec<f64>], r: &[Vec<f64>], free_globals: bool) -> Result<Vec<Block>, String> {
         let perturbed = if free_globals { perturbations(g, &self.global_steps(g), |g| self.model_of(g)) } else { vec![] };
-        Ok(forward_differences(r, locals, &LOCAL_STEPS, &self.model_of(g), &perturbed, |(params, spool), w, local, out| self.window_residuals(params, spool, w, local, out)))
+        Ok(forward_differences(r, locals, &LOCAL_STEPS, &self.model_of(g), &perturbed, |(model, spool), w, local, out| self.window_residuals(model, spool, w, local, out)))
     }
 
     /// Nuisance recalibration stays within a plausible band around the preset: it must not be
-    /// able to stand in for missing physics.
+    /// able to stand in for missing physics. The effects stay within their bounds.
     fn bound(&self, g: &mut [f64]) {
-        let [j, beta] = model::nuisance(&self.rig.base);
-        g[0] = g[0].clamp((1.0 - NUISANCE_J) * j, (1.0 + NUISANCE_J) * j);
-        g[1] = g[1].clamp((1.0 - NUISANCE_BETA) * beta, (1.0 + NUISANCE_BETA) * beta);
+        for ((v, n), nominal) in g.iter_mut().zip(J::NUISANCE).zip(J::nuisance(&self.rig.base)) {
+            *v = v.clamp((1.0 - n.band) * nominal, (1.0 + n.band) * nominal);
+        }
         let params = self.effects.iter().flat_map(|e| e.params());
-        for (v, p) in g[model::NUISANCE.len()..].iter_mut().zip(params) {
+        for (v, p) in g[J::NUISANCE.len()..].iter_mut().zip(params) {
             *v = v.clamp(p.lower, p.upper);
         }
     }

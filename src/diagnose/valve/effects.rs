@@ -1,6 +1,6 @@
 //! Physics the pressure servovalve's baseline model may be missing on its bench.
 
-use crate::diagnose::pipeline::{self, EffectParam};
+use crate::diagnose::pipeline::{self, EffectParam, EffectRow};
 use crate::physics::pressure_valve::PvParams;
 
 /// Physics the baseline valve model may be missing.
@@ -16,37 +16,31 @@ pub enum ValveEffect {
 
 /// Bounds of a parameter; the finite-difference step is 1e-4 of their span.
 const fn p(name: &'static str, unit: &'static str, lower: f64, upper: f64) -> EffectParam {
-    EffectParam { name, unit, step: 1e-4 * (upper - lower), lower, upper }
+    EffectParam::new(name, unit, 1e-4 * (upper - lower), lower, upper)
 }
 
+/// One parameter each (the design's value is at a bound or inside).
 impl pipeline::Effect for ValveEffect {
-    fn id(self) -> &'static str {
-        match self {
-            ValveEffect::PilotLeakage => "pilot_leakage",
-            ValveEffect::CurrentOffset => "current_offset",
-            ValveEffect::MotorGain => "torque_motor_gain",
-        }
-    }
-
-    fn describe(self) -> &'static str {
-        match self {
-            ValveEffect::PilotLeakage => "leakage from the outlets toward the pilot chambers along the feedback pistons (clearance c_fb)",
-            ValveEffect::CurrentOffset => "null bias of the torque motor, a current i_0 added to the command",
-            ValveEffect::MotorGain => "torque-motor force per current differs from the design (ratio k_g / k_g,design)",
-        }
-    }
-
-    /// One parameter each (the design's value is at a bound or inside).
-    fn params(self) -> &'static [EffectParam] {
-        const LEAKAGE: [EffectParam; 1] = [p("c_fb", "m", 2e-6, 15e-6)];
-        const OFFSET: [EffectParam; 1] = [p("i_0", "mA", -3.0, 3.0)];
-        const GAIN: [EffectParam; 1] = [p("k_g_ratio", "1", 0.3, 1.5)];
-        match self {
-            ValveEffect::PilotLeakage => &LEAKAGE,
-            ValveEffect::CurrentOffset => &OFFSET,
-            ValveEffect::MotorGain => &GAIN,
-        }
-    }
+    const TABLE: &'static [EffectRow<ValveEffect>] = &[
+        EffectRow {
+            effect: ValveEffect::PilotLeakage,
+            id: "pilot_leakage",
+            describe: "leakage from the outlets toward the pilot chambers along the feedback pistons (clearance c_fb)",
+            params: &[p("c_fb", "m", 2e-6, 15e-6)],
+        },
+        EffectRow {
+            effect: ValveEffect::CurrentOffset,
+            id: "current_offset",
+            describe: "null bias of the torque motor, a current i_0 added to the command",
+            params: &[p("i_0", "mA", -3.0, 3.0)],
+        },
+        EffectRow {
+            effect: ValveEffect::MotorGain,
+            id: "torque_motor_gain",
+            describe: "torque-motor force per current differs from the design (ratio k_g / k_g,design)",
+            params: &[p("k_g_ratio", "1", 0.3, 1.5)],
+        },
+    ];
 }
 
 impl ValveEffect {

@@ -260,8 +260,8 @@ impl Bench for ValveBench<'_> {
         &ValveEffect::ALL
     }
 
-    fn nuisance_names(&self) -> &'static [&'static str] {
-        &["compliance_scale"]
+    fn nuisance_names(&self) -> Vec<&'static str> {
+        vec!["compliance_scale"]
     }
 
     fn model(&self, effects: &[ValveEffect], part: Part) -> ValveModel<'_> {
