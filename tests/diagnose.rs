@@ -2,6 +2,7 @@
 //! end-to-end diagnosis.
 
 use waterjoint::diagnose::pipeline::Effect as _;
+use waterjoint::diagnose::rig::JointEffect as _;
 use waterjoint::diagnose::recording_reader::RigRecording;
 use waterjoint::diagnose::rig::effects::Effect;
 use waterjoint::diagnose::rig::generator::record;
@@ -103,7 +104,7 @@ fn a_recording_of_another_rig_is_unexplained_with_a_warning() {
 fn the_wrong_preset_is_answered_within_bounded_work_and_says_so() {
     let (iha, iha_supply) = FlowRotary::preset("iha_tapwater").unwrap();
     let (maestro, maestro_supply) = FlowRotary::preset("maestro_water").unwrap();
-    let (table, _) = record(&iha, Some((Effect::CoulombFriction, &Effect::CoulombFriction.typical())), 4, 12.0).unwrap();
+    let (table, _) = record(&iha, Some((Effect::CoulombFriction, &Effect::CoulombFriction.typical())), 10, 12.0).unwrap();
     let path = std::env::temp_dir().join(format!("waterjoint-wrong-preset-{}.csv", std::process::id()));
     table.write(&path).unwrap();
     let rec = RigRecording::read(&path).unwrap();

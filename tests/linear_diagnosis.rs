@@ -4,6 +4,7 @@
 
 use waterjoint::diagnose::linear::{self, effects::LinearEffect};
 use waterjoint::diagnose::pipeline::Effect as _;
+use waterjoint::diagnose::rig::JointEffect as _;
 use waterjoint::diagnose::recording_reader::{LinearRecording, ReadOptions};
 use waterjoint::diagnose::rig::generator::{RigTruth, Scenario};
 use waterjoint::diagnose::rig::{Diagnosis, Settings};

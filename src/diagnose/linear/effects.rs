@@ -3,6 +3,7 @@
 //! unmodelled payload), and Table 4's other two terms, viscous friction and a constant force.
 
 use crate::diagnose::pipeline::{self, EffectRow};
+use crate::diagnose::rig::JointEffect;
 use crate::joints::linear::LinearParams as Params;
 use serde::Serialize;
 
@@ -101,9 +102,11 @@ impl LinearEffect {
             LinearEffect::GravityLoad => vec![30.0],
         }
     }
+}
 
+impl JointEffect<Params> for LinearEffect {
     /// Values of the effect's parameters that leave the model as it is.
-    pub fn neutral(self, base: &Params) -> Vec<f64> {
+    fn neutral(self, base: &Params) -> Vec<f64> {
         match self {
             LinearEffect::CoulombFriction => vec![base.friction.f_c],
             LinearEffect::ViscousFriction => vec![base.friction.b_v],
@@ -116,7 +119,7 @@ impl LinearEffect {
 
     /// Starting points of a fit: the neutral values, pushed off a boundary where the
     /// effect's gradient vanishes there.
-    pub fn starts(self, base: &Params) -> Vec<Vec<f64>> {
+    fn starts(self, base: &Params) -> Vec<Vec<f64>> {
         let n = self.neutral(base);
         match self {
             LinearEffect::InternalLeakage => vec![vec![n[0] + base.cylinder.c_l]],
@@ -127,7 +130,7 @@ impl LinearEffect {
     }
 
     /// Puts the effect's parameter values into a parameter set built on `base`.
-    pub fn apply(self, base: &Params, values: &[f64], out: &mut Params) {
+    fn apply(self, base: &Params, values: &[f64], out: &mut Params) {
         let v = values[0];
         match self {
             LinearEffect::CoulombFriction => {

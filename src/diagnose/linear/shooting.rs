@@ -44,18 +44,6 @@ impl RigJoint for Linear {
         }
     }
 
-    fn starts(effect: LinearEffect, base: &Params) -> Vec<Vec<f64>> {
-        effect.starts(base)
-    }
-
-    fn neutral(effect: LinearEffect, base: &Params) -> Vec<f64> {
-        effect.neutral(base)
-    }
-
-    fn apply(effect: LinearEffect, base: &Params, values: &[f64], out: &mut Params) {
-        effect.apply(base, values, out)
-    }
-
     fn closure_steps(_: &()) -> Vec<f64> {
         vec![]
     }

@@ -2,6 +2,7 @@
 //! baseline model, off by default, fitted on top of the nuisance parameters.
 
 use crate::diagnose::pipeline::{self, EffectRow};
+use crate::diagnose::rig::JointEffect;
 use crate::joints::flow_rotary::FlowJointParams as Params;
 use serde::Serialize;
 
@@ -74,9 +75,11 @@ impl Effect {
             Effect::GravityLoad => vec![300.0],
         }
     }
+}
 
+impl JointEffect<Params> for Effect {
     /// Values of the effect's parameters that leave the model as it is.
-    pub fn neutral(self, base: &Params) -> Vec<f64> {
+    fn neutral(self, base: &Params) -> Vec<f64> {
         match self {
             Effect::CoulombFriction => vec![base.friction.b_c, base.friction.b_s, base.friction.omega_s],
             Effect::InternalLeakage => vec![0.0],
@@ -89,7 +92,7 @@ impl Effect {
 
     /// Starting points of a fit: neutral values pushed off the boundary where
     /// the effect's gradient vanishes there.
-    pub fn starts(self, base: &Params) -> Vec<Vec<f64>> {
+    fn starts(self, base: &Params) -> Vec<Vec<f64>> {
         let n = self.neutral(base);
         match self {
             Effect::CoulombFriction => vec![vec![n[0].max(10.0), n[1].max(20.0), 0.05], vec![n[0].max(30.0), n[1].max(60.0), 0.03]],
@@ -102,7 +105,7 @@ impl Effect {
     }
 
     /// Puts the effect's parameter values into a parameter set built on `base`.
-    pub fn apply(self, base: &Params, values: &[f64], out: &mut Params) {
+    fn apply(self, base: &Params, values: &[f64], out: &mut Params) {
         match self {
             Effect::CoulombFriction => {
                 out.friction.b_c = values[0];

@@ -11,7 +11,7 @@ pub use faults::{Physics, PhysicsParam, SetupError};
 use super::effects::Effect;
 use super::closure::{held_after, Term};
 use super::model::{ClosedParams, Simulation};
-use super::RigJoint;
+use super::{JointEffect, RigJoint};
 use crate::diagnose::recording_reader::Rotary;
 use crate::diagnose::pipeline::Effect as _;
 use crate::diagnose::sensors::{quantise, PRESSURE_FULL_SCALE, PRESSURE_NOISE, PRESSURE_QUANTUM, SAMPLE_TIME};
@@ -195,7 +195,7 @@ pub fn with_effects<J: RigJoint>(nominal: &J::Params, effects: &[(J::Effect, Vec
     let mut params = nominal.clone();
     let mut values_by_name = BTreeMap::new();
     for (e, values) in effects {
-        J::apply(*e, nominal, values, &mut params);
+        e.apply(nominal, values, &mut params);
         values_by_name.extend(e.params().iter().zip(values).map(|(p, v)| (p.name.to_string(), *v)));
     }
     (params, values_by_name)

@@ -162,12 +162,23 @@ pub struct Nuisance {
     pub scale: f64,
 }
 
+/// A candidate effect of a joint's rig bench on the joint's parameters `P`.
+pub trait JointEffect<P>: pipeline::Effect {
+    /// Values of the effect's parameters that leave the model as it is.
+    fn neutral(self, base: &P) -> Vec<f64>;
+    /// Starting points of a fit: neutral values pushed off a boundary where the effect's
+    /// gradient vanishes there.
+    fn starts(self, base: &P) -> Vec<Vec<f64>>;
+    /// Puts the effect's parameter values into a parameter set built on `base`.
+    fn apply(self, base: &P, values: &[f64], out: &mut P);
+}
+
 /// What a joint's rig bench has of its own: the joint's physics, its parameters and candidate
 /// effects. The bench (`JointRig`), its windows and their multiple shooting
 /// (`shooting::Shooting`) are written once over it.
 pub trait RigJoint: JointKind + Sync + 'static {
     type Params: Clone + PartialEq + Send + Sync;
-    type Effect: pipeline::Effect;
+    type Effect: JointEffect<Self::Params>;
     /// What a window is simulated with: the parameters and what the bench adds to them.
     type Model: Send + Sync;
     /// What a model may carry beyond effects, its coefficients the last globals (the rotary
@@ -182,10 +193,6 @@ pub trait RigJoint: JointKind + Sync + 'static {
     fn spool_dynamics(p: &Self::Params) -> [f64; 3];
     /// Index into the state vector of a measured signal.
     fn state_index(signal: &str) -> usize;
-    fn starts(effect: Self::Effect, base: &Self::Params) -> Vec<Vec<f64>>;
-    fn neutral(effect: Self::Effect, base: &Self::Params) -> Vec<f64>;
-    /// Puts the effect's parameter values into a parameter set built on `base`.
-    fn apply(effect: Self::Effect, base: &Self::Params, values: &[f64], out: &mut Self::Params);
     /// Finite-difference steps of the closure's coefficients.
     fn closure_steps(closure: &Self::Closure) -> Vec<f64>;
     /// The model of `params` with `closure`, its coefficients the last of the globals `g`.
@@ -419,11 +426,11 @@ impl<J: RigJoint> Bench for JointRig<'_, J> {
     }
 
     fn effect_starts(&self, effect: J::Effect) -> Vec<Vec<f64>> {
-        J::starts(effect, &self.base)
+        effect.starts(&self.base)
     }
 
     fn neutral(&self, effect: J::Effect) -> Vec<f64> {
-        J::neutral(effect, &self.base)
+        effect.neutral(&self.base)
     }
 
     fn nuisance_at_bound(&self, nuisance: &[f64]) -> bool {

@@ -46,18 +46,6 @@ impl RigJoint for Rotary {
         }
     }
 
-    fn starts(effect: Effect, base: &Params) -> Vec<Vec<f64>> {
-        effect.starts(base)
-    }
-
-    fn neutral(effect: Effect, base: &Params) -> Vec<f64> {
-        effect.neutral(base)
-    }
-
-    fn apply(effect: Effect, base: &Params, values: &[f64], out: &mut Params) {
-        effect.apply(base, values, out)
-    }
-
     fn closure_steps(closure: &Option<Term>) -> Vec<f64> {
         closure.iter().flat_map(|t| t.coefs.iter().map(|_| t.step)).collect()
     }

@@ -5,7 +5,7 @@
 //! crate's least squares (arrow structure). Written once for every joint's rig bench
 //! (`RigJoint`): the joint gives its physics, this its windowed model.
 
-use super::{JointRig, RigJoint, Stopped};
+use super::{JointEffect, JointRig, RigJoint, Stopped};
 use crate::diagnose::pipeline::{Effect as _, Part};
 use crate::integrator::{integrate_to, IntegratorState, OdeSystem, Stats, Tolerances};
 use crate::least_squares::{cores, par_map, Block, LeastSquares};
@@ -89,7 +89,7 @@ impl<J: RigJoint> Shooting<'_, J> {
         let mut at = J::NUISANCE.len();
         for &e in &self.effects {
             let n = e.params().len();
-            J::apply(e, &self.rig.base, &g[at..at + n], &mut p);
+            e.apply(&self.rig.base, &g[at..at + n], &mut p);
             at += n;
         }
         p
