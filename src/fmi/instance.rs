@@ -183,18 +183,16 @@ impl<M: FmuModel> Instance<M> {
         // The outputs that are states first; all of them only if a variable asked for is
         // not among those (NaN there): a master that reads the states each step does not
         // pay for the valve's and the load's evaluation.
-        let mut of_states = None;
+        let of_states = self.model.joint.as_ref().map(|joint| joint.state_outputs());
         let mut all = None;
+        let table = M::table();
         for (k, &vr) in vrs.iter().enumerate() {
-            let Some(v) = find::<M>(Kind::Real, vr) else {
+            let Some(v) = table.find(Kind::Real, vr) else {
                 return self.fail(CALL, unknown_vr::<M>("Real", vr));
             };
             values[k] = match &v.access {
                 Access::Real { get, .. } => get(&self.model.model),
                 Access::Output { get } => {
-                    if of_states.is_none() {
-                        of_states = self.model.joint.as_ref().map(|joint| joint.state_outputs());
-                    }
                     let mut value = of_states.as_ref().map_or(f64::NAN, get);
                     if value.is_nan() {
                         let computed = match all {
@@ -240,8 +238,9 @@ impl<M: FmuModel> Instance<M> {
 
     /// Sets all values or none: every value is checked before any is written.
     fn set_values(&mut self, call: Call, kind: Kind, type_name: &str, vrs: &[u32], values: &[f64]) -> Status {
+        let table = M::table();
         for (&vr, &value) in vrs.iter().zip(values) {
-            let Some(v) = find::<M>(kind, vr) else {
+            let Some(v) = table.find(kind, vr) else {
                 return self.fail(call, unknown_vr::<M>(type_name, vr));
             };
             if let Err(e) = self.settable(v, value) {
@@ -253,7 +252,7 @@ impl<M: FmuModel> Instance<M> {
         }
         let mut parameters = false;
         for (&vr, &value) in vrs.iter().zip(values) {
-            let v = find::<M>(kind, vr).expect("checked above");
+            let v = table.find(kind, vr).expect("checked above");
             parameters |= v.causality == Causality::Parameter;
             match &v.access {
                 Access::Real { set, .. } => set(&mut self.model.model, value),
