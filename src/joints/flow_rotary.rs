@@ -155,10 +155,6 @@ impl Assembly<{ FlowRotary::N }> for FlowRotary {
         let f = &metered_flows(&p.valve, y[Self::X_V], inp.p_s, inp.p_t, y[Self::P_A], y[Self::P_B]);
         let (q_a, q_b) = f.net();
         RotaryOutputs {
-            theta: y[Self::THETA],
-            omega: y[Self::OMEGA],
-            p_a: y[Self::P_A],
-            p_b: y[Self::P_B],
             x_v: f.x,
             tau_hyd: p.actuator.torque(y[Self::P_A], y[Self::P_B]),
             tau_fric: p.friction.torque(y[Self::OMEGA]).0,
@@ -169,6 +165,7 @@ impl Assembly<{ FlowRotary::N }> for FlowRotary {
             q_l: p.actuator.leakage(y[Self::P_A], y[Self::P_B]),
             x_s: 0.0,
             dp_pilot: 0.0,
+            ..Self::state_outputs(p, inp, y)
         }
     }
 }

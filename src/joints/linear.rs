@@ -372,11 +372,6 @@ impl Assembly<{ LinearAssembly::N }> for LinearAssembly {
         let f = &ev.flows;
         let (q_a, q_b) = f.net();
         LinearOutputs {
-            x: y[Self::X],
-            v: y[Self::V],
-            p_a: y[Self::P_A],
-            p_b: y[Self::P_B],
-            p_sv: y[Self::P_SV],
             x_v: f.x,
             f_hyd: p.cylinder.force(y[Self::P_A], y[Self::P_B]),
             f_fric: ev.f_fric,
@@ -387,6 +382,7 @@ impl Assembly<{ LinearAssembly::N }> for LinearAssembly {
             q_t: f.q_at + f.q_bt + ev.relief.0 - p.passive.return_draw(y[Self::V]),
             q_l: p.cylinder.leakage(y[Self::P_A], y[Self::P_B]),
             q_relief: ev.relief.0,
+            ..Self::state_outputs(p, inp, y)
         }
     }
 }
