@@ -179,41 +179,53 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Status {
-        const CALL: Call = Call::GetReal;
         // The outputs that are states first; all of them only if a variable asked for is
         // not among those (NaN there): a master that reads the states each step does not
         // pay for the valve's and the load's evaluation.
         let of_states = self.model.joint.as_ref().map(|joint| joint.state_outputs());
         let mut all = None;
         let table = M::table();
-        for (k, &vr) in vrs.iter().enumerate() {
+        for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
             let Some(v) = table.find(Kind::Real, vr) else {
-                return self.fail(CALL, unknown_vr::<M>("Real", vr));
+                return self.fail(Call::GetReal, unknown_vr::<M>("Real", vr));
             };
-            values[k] = match &v.access {
+            *out = match &v.access {
                 Access::Real { get, .. } => get(&self.model.model),
-                Access::Output { get } => {
-                    let mut value = of_states.as_ref().map_or(f64::NAN, get);
-                    if value.is_nan() {
-                        let computed = match all {
-                            Some(ref o) => o,
-                            None => match self.outputs() {
-                                Ok(o) => all.insert(o),
-                                Err(e) => return self.fail(CALL, format!("{}: cannot evaluate the outputs: {e}", v.name)),
-                            },
-                        };
-                        value = get(computed);
-                    }
-                    // The values returned are checked, not every output.
-                    if !value.is_finite() {
-                        return self.fail(CALL, format!("{}: cannot evaluate the outputs: output {} = {value} is not finite", v.name, v.name));
-                    }
-                    value
-                }
+                Access::Output { get } => match of_states.as_ref().map_or(f64::NAN, get) {
+                    value if value.is_finite() => value,
+                    value => match self.output_beyond_states(&mut all, v, *get, value) {
+                        Ok(value) => value,
+                        Err(status) => return status,
+                    },
+                },
                 Access::Integer { .. } | Access::Boolean { .. } => unreachable!("found as Real"),
             };
         }
         Status::Ok
+    }
+
+    /// An output that `state_outputs` left NaN, from all the outputs (evaluated once per
+    /// call, in `all`), or the error for a non-finite value: the values returned are
+    /// checked, not every output.
+    #[cold]
+    fn output_beyond_states(&mut self, all: &mut Option<M::Outputs>, v: &Variable<M, M::Outputs>, get: fn(&M::Outputs) -> f64, of_states: f64) -> Result<f64, Status> {
+        const CALL: Call = Call::GetReal;
+        let mut value = of_states;
+        if value.is_nan() {
+            let computed = match all {
+                Some(o) => o,
+                None => match self.outputs() {
+                    Ok(o) => all.insert(o),
+                    Err(e) => return Err(self.fail(CALL, format!("{}: cannot evaluate the outputs: {e}", v.name))),
+                },
+            };
+            value = get(computed);
+        }
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(self.fail(CALL, format!("{}: cannot evaluate the outputs: output {} = {value} is not finite", v.name, v.name)))
+        }
     }
 
     /// Checks that `v` may be set now to `value`: a fixed parameter only before
