@@ -167,14 +167,12 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// Outputs now: of the running joint, or, during initialisation, of the initial state.
-    /// Never non-finite: an output that overflows (absurd but finite start values or
-    /// parameters) is an error naming it, not a value handed to the importer.
-    /// The outputs now: the running joint's, or before initialisation those of the joint
-    /// the model would build.
+    /// They may be non-finite (absurd but finite start values or parameters):
+    /// `output_beyond_states` refuses such a value, naming it, rather than hand it over.
     fn outputs(&self) -> Result<M::Outputs, String> {
         match &self.model.joint {
             Some(joint) => Ok(joint.outputs()),
-            None => Ok(self.model.model.build(self.model.tolerance, self.model.start_time).map_err(|e| e.to_string())?.outputs()),
+            None => self.model.model.build(self.model.tolerance, self.model.start_time).map(|joint| joint.outputs()).map_err(|e| e.to_string()),
         }
     }
 
