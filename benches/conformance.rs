@@ -38,7 +38,8 @@ fn run(name: &str, table: &waterjoint::table::Table, rtol: f64) -> (f64, f64, u6
 /// pilot stage `pilot_model`: 10 s of a current sine with steps at 1 ms communication
 /// steps; returns simulated seconds per wall second.
 fn pressure_joint_speed(pilot_model: i32) -> f64 {
-    use waterjoint::joints::rotary_model::{RotaryModel, VALVE_PRESSURE};
+    use waterjoint::joints::JointDescriptor;
+use waterjoint::joints::rotary_model::{RotaryModel, VALVE_PRESSURE};
     let model = RotaryModel { valve_type: VALVE_PRESSURE, pilot_model, ..RotaryModel::default() };
     let runs = (0..5).map(|_| {
         let mut running = model.build(waterjoint::joints::DEFAULT_TOLERANCE, 0.0).unwrap();

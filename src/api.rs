@@ -3,19 +3,17 @@
 
 use crate::diagnose::pipeline::Effect as _;
 use crate::diagnose::linear::{self, effects::LinearEffect};
-use crate::diagnose::recording_reader::{GainRecording, Kind, LinearRecording, ReadOptions, RigRecording};
+use crate::diagnose::recording_reader::{GainRecording, LinearRecording, RecordingKind, ReadOptions, RigRecording};
 use crate::diagnose::report::PlotUnit;
 use crate::diagnose::rig::effects::Effect;
 use crate::diagnose::rig::generator::{record_preset, record_rig, Physics, RigTruth, Scenario, SetupError, SAMPLE_TIME_RANGE};
 use crate::diagnose::sensors::Truth;
-use crate::joints::JointModel;
-use crate::joints::flow_rotary::FlowRotary;
+use crate::joints::registry::{self, JointVisitor};
+use crate::joints::JointDescriptor;
 use crate::diagnose::valve::{self, effects::ValveEffect, ValveDiagnosis, VALVE_PRESET};
-use crate::joints::rotary::PRESETS;
-use crate::joints::rotary_model::{RotaryModel, VALVE_PRESSURE};
+use crate::joints::rotary_model::RotaryModel;
 use crate::physics::pressure_valve::PvParams;
 use crate::physics::{BoundRow, ParamError};
-use crate::joints::linear::LINEAR_PRESETS;
 use crate::joints::linear_model::LinearModel;
 use crate::joints::Running;
 use crate::simulate::{self as sim, INPUT_REQUIRED};
@@ -49,10 +47,10 @@ fn setting(setting: &str) -> Result<(&str, f64), String> {
     Ok((name.trim(), value))
 }
 
-/// A preset with `--set NAME=VALUE` applied: any variable of the FMU but an output, by
-/// its FMU name, through the same rows and ranges.
-pub fn configure(preset: &str, settings: &[String]) -> Result<RotaryModel, String> {
-    let mut model = RotaryModel::preset(preset)?;
+/// Joint `D`'s preset with `--set NAME=VALUE` applied: any variable of its FMU but an
+/// output, by its FMU name, through the same rows and ranges.
+pub fn configure<D: JointDescriptor>(preset: &str, settings: &[String]) -> Result<D, String> {
+    let mut model = D::preset_named(preset)?;
     for text in settings {
         let (name, value) = setting(text)?;
         model.set(name, value).map_err(|e: ParamError| format!("--set '{text}': {e}"))?;
@@ -185,14 +183,14 @@ pub fn record_table(a: &RecordRequest) -> Result<(Table, Concealed), ApiError> {
         let effect = a.effects.first().map_or("none", String::as_str);
         return record_valve_table(effect, &a.params, a.seed, a.duration);
     }
-    if LINEAR_PRESETS.contains(&a.preset.as_str()) {
-        let base = configure_linear(&a.preset, &a.settings).map_err(bad)?.params;
+    if LinearModel::PRESETS.contains(&a.preset.as_str()) {
+        let base = configure::<LinearModel>(&a.preset, &a.settings).map_err(bad)?.params;
         let scenario = rig_scenario(a, &LinearEffect::ALL, |e| e.typical(&base)).map_err(bad)?;
         let (table, truth) = linear::generator::record_linear(&base, &scenario).map_err(bad)?;
         return Ok((table, Concealed::Rig(RigTruth { preset: Some(a.preset.clone()), ..truth })));
     }
-    if FlowRotary::preset(&a.preset).is_none() {
-        return Err(bad(format!("unknown preset '{}'; known presets: {}, {}, {VALVE_PRESET}", a.preset, PRESETS.join(", "), LINEAR_PRESETS.join(", "))));
+    if !RotaryModel::PRESETS.contains(&a.preset.as_str()) {
+        return Err(bad(format!("{}, {VALVE_PRESET}", unknown_preset(&a.preset))));
     }
     let scenario = rig_scenario(a, &Effect::ALL, |e| e.typical()).map_err(bad)?;
     let recorded = if a.settings.is_empty() {
@@ -200,7 +198,7 @@ pub fn record_table(a: &RecordRequest) -> Result<(Table, Concealed), ApiError> {
     } else if scenario.setup.contains(&SetupError::OtherRig) {
         return Err(bad("--set changes the preset's rig; set-up error other_rig records another rig's: give one of them"));
     } else {
-        let base = configure(&a.preset, &a.settings).map_err(bad)?.params;
+        let base = configure::<RotaryModel>(&a.preset, &a.settings).map_err(bad)?.params;
         record_rig(&base, &scenario).map(|(table, truth)| (table, RigTruth { preset: Some(a.preset.clone()), ..truth }))
     };
     let (table, truth) = recorded.map_err(bad)?;
@@ -286,34 +284,34 @@ pub fn diagnose(recording: &Path, options: &ReadOptions, preset: Option<&str>, s
     if !(options.ambient >= lo && options.ambient <= hi) {
         return Err(bad(format!("--ambient {}: must be between {} and {} Pa", show(options.ambient), show(lo), show(hi))));
     }
-    let linear_preset = preset.filter(|p| LINEAR_PRESETS.contains(p));
-    match Kind::of_file(recording, options).map_err(bad)? {
-        Kind::ValveBench => return diagnose_valve(recording, options, preset, settings),
-        Kind::Linear if preset.is_some() && linear_preset.is_none() => {
+    let linear_preset = preset.filter(|p| LinearModel::PRESETS.contains(p));
+    match RecordingKind::of_file(recording, options).map_err(bad)? {
+        RecordingKind::ValveBench => return diagnose_valve(recording, options, preset, settings),
+        RecordingKind::Linear if preset.is_some() && linear_preset.is_none() => {
             return Err(bad(format!(
                 "{}: a linear joint recording (column x) is diagnosed against --preset {}, not {}",
                 recording.display(),
-                LINEAR_PRESETS.join(" or "),
+                LinearModel::PRESETS.join(" or "),
                 preset.unwrap_or_default()
             )));
         }
-        Kind::Linear => return diagnose_linear(recording, options, preset.unwrap_or(LINEAR_PRESETS[0]), settings),
-        Kind::Joint if linear_preset.is_some() => return diagnose_linear(recording, options, preset.unwrap_or_default(), settings),
-        Kind::Joint => {}
+        RecordingKind::Linear => return diagnose_linear(recording, options, preset.unwrap_or(LinearModel::PRESETS[0]), settings),
+        RecordingKind::Joint if linear_preset.is_some() => return diagnose_linear(recording, options, preset.unwrap_or_default(), settings),
+        RecordingKind::Joint => {}
     }
-    let model = configure(preset.unwrap_or("maestro_water"), settings).map_err(bad)?;
+    let model = configure::<RotaryModel>(preset.unwrap_or(RotaryModel::PRESETS[0]), settings).map_err(bad)?;
     let rec = RigRecording::read_with(recording, options).map_err(bad)?;
     let mut d = diagnose(&rec, &model.params, model.supply(), &Settings::default());
-    d.details.plot_units = PlotUnit::of_recording(Kind::Joint, recording, options).map_err(bad)?;
+    d.details.plot_units = PlotUnit::of_recording(RecordingKind::Joint, recording, options).map_err(bad)?;
     Ok(Diagnosed::Rig(d))
 }
 
 /// A linear joint's rig recording against a linear `preset` with `settings`.
 fn diagnose_linear(recording: &Path, options: &ReadOptions, preset: &str, settings: &[String]) -> Result<Diagnosed, ApiError> {
-    let model = configure_linear(preset, settings).map_err(bad)?;
+    let model = configure::<LinearModel>(preset, settings).map_err(bad)?;
     let rec = LinearRecording::read_with(recording, options, model.params.cylinder.stroke).map_err(bad)?;
     let mut d = linear::diagnose(&rec, &model.params, model.supply(), &crate::diagnose::rig::Settings::default());
-    d.details.plot_units = PlotUnit::of_recording(Kind::Linear, recording, options).map_err(bad)?;
+    d.details.plot_units = PlotUnit::of_recording(RecordingKind::Linear, recording, options).map_err(bad)?;
     Ok(Diagnosed::Rig(d))
 }
 
@@ -335,7 +333,7 @@ pub struct SimulateOptions {
 
 /// What a completed simulation did.
 #[derive(Debug, Clone, Copy)]
-pub struct Simulated {
+pub struct SimulationSummary {
     pub seconds: f64,
     pub rows: usize,
     pub accepted: u64,
@@ -385,39 +383,34 @@ fn cannot_write(path: &Path, e: impl std::fmt::Display) -> ApiError {
 
 /// Simulates the input CSV at `input` with zero-order hold into the CSV `out`
 /// (`waterjoint simulate`); `out` is replaced only by a complete result.
-pub fn simulate(options: &SimulateOptions, input: &Path, out: &Path) -> Result<Simulated, ApiError> {
+pub fn simulate(options: &SimulateOptions, input: &Path, out: &Path) -> Result<SimulationSummary, ApiError> {
     check_simulate_flags(options).map_err(bad)?;
-    if LINEAR_PRESETS.contains(&options.preset.as_str()) {
-        let model = configure_linear(&options.preset, &options.settings).map_err(bad)?;
-        return simulate_model(options, input, out, model, "u", String::new(), |m, rtol, t0| m.build(rtol, t0));
+    struct Simulate<'a> {
+        options: &'a SimulateOptions,
+        input: &'a Path,
+        out: &'a Path,
     }
-    let model = configure(&options.preset, &options.settings).map_err(bad)?;
-    let command = if model.valve_type == VALVE_PRESSURE { "i" } else { "u" };
-    let why = format!(" (the valve command of valve_type = {})", model.valve_type);
-    simulate_model(options, input, out, model, command, why, |m, rtol, t0| m.build(rtol, t0))
+    impl JointVisitor for Simulate<'_> {
+        type Answer = Result<SimulationSummary, ApiError>;
+        fn visit<D: JointDescriptor>(&mut self) -> Option<Self::Answer> {
+            let o = self.options;
+            D::PRESETS.contains(&o.preset.as_str()).then(|| {
+                let model = configure::<D>(&o.preset, &o.settings).map_err(bad)?;
+                simulate_model(o, self.input, self.out, model)
+            })
+        }
+    }
+    registry::find(&mut Simulate { options, input, out }).unwrap_or_else(|| Err(bad(unknown_preset(&options.preset))))
 }
 
-/// The linear joint's preset with `NAME=VALUE` settings applied, as [`configure`] does.
-pub fn configure_linear(preset: &str, settings: &[String]) -> Result<LinearModel, String> {
-    let mut model = LinearModel::preset(preset)?;
-    for text in settings {
-        let (name, value) = setting(text)?;
-        model.set(name, value).map_err(|e: ParamError| format!("--set '{text}': {e}"))?;
-    }
-    model.validate().map_err(|e| e.to_string())?;
-    Ok(model)
+/// The error of a preset no joint has.
+fn unknown_preset(name: &str) -> String {
+    format!("unknown preset '{name}'; known presets: {}", registry::all_presets().join(", "))
 }
 
-/// `simulate` on a configured model; `command` is the required command column, `why` says why.
-fn simulate_model<M: sim::Simulated, J: Running<M, M::Outputs>>(
-    options: &SimulateOptions,
-    input: &Path,
-    out: &Path,
-    mut model: M,
-    command: &str,
-    why: String,
-    build: impl FnOnce(&M, f64, f64) -> Result<J, ParamError>,
-) -> Result<Simulated, ApiError> {
+/// `simulate` on a configured model.
+fn simulate_model<M: JointDescriptor>(options: &SimulateOptions, input: &Path, out: &Path, mut model: M) -> Result<SimulationSummary, ApiError> {
+    let (command, why) = model.command_column();
     if crate::atomic_file::same_file(out, input) {
         return Err(bad(format!(
             "--out {} and --input {} are the same file: refusing to overwrite it; choose another --out",
@@ -430,9 +423,10 @@ fn simulate_model<M: sim::Simulated, J: Running<M, M::Outputs>>(
         return Err(bad(format!("{}:1: missing required column '{command}'{why}", input.display())));
     }
     let span = sim::check_inputs(&mut reader, &model).map_err(bad)?;
-    let rows = span.check_work(options.step, options.max_rows, options.max_time).map_err(|e| bad(format!("{}: {e}", input.display())))?;
-    let mut joint = build(&model, options.tolerance, span.t0).map_err(bad)?;
-    let mut writer = TableWriter::create(out, &sim::output_columns::<M>()).map_err(|e| cannot_write(out, e))?;
+    let columns = sim::output_columns::<M>();
+    let rows = span.check_work(options.step, options.max_rows, options.max_time, columns.len()).map_err(|e| bad(format!("{}: {e}", input.display())))?;
+    let mut joint = model.build(options.tolerance, span.t0).map_err(bad)?;
+    let mut writer = TableWriter::create(out, &columns).map_err(|e| cannot_write(out, e))?;
     match sim::simulate_stream(&mut model, &mut joint, &mut reader, &span, options.step, rows, &mut writer) {
         Ok(()) => {}
         Err(sim::SimError::Input(e)) => return Err(bad(e)),
@@ -443,5 +437,5 @@ fn simulate_model<M: sim::Simulated, J: Running<M, M::Outputs>>(
     }
     writer.commit().map_err(|e| cannot_write(out, e))?;
     let stats = joint.stats();
-    Ok(Simulated { seconds: joint.time() - span.t0, rows, accepted: stats.accepted, rejected: stats.rejected, rhs_evals: stats.rhs_evals })
+    Ok(SimulationSummary { seconds: joint.time() - span.t0, rows, accepted: stats.accepted, rejected: stats.rejected, rhs_evals: stats.rhs_evals })
 }

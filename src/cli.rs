@@ -113,13 +113,11 @@ enum Command {
         #[arg(long, default_value = "out/pressure_valve")]
         out: PathBuf,
     },
-    /// Package the FMI 2.0 Co-Simulation FMUs, the rotary and the linear joint (after cargo build --release).
+    /// Package every joint's FMI 2.0 Co-Simulation FMU (after cargo build --release).
     Package {
+        /// The default joint's FMU; every other joint's goes next to it as <modelIdentifier>.fmu.
         #[arg(long, default_value = "fmu/WaterJoint.fmu")]
         out: PathBuf,
-        /// The linear joint's FMU; default: WaterLinearJoint.fmu next to --out.
-        #[arg(long)]
-        linear_out: Option<PathBuf>,
         /// The shared library to ship; default: libwaterjoint.so next to this executable.
         #[arg(long)]
         library: Option<PathBuf>,
@@ -356,21 +354,23 @@ pub fn run(cli: Cli) -> ExitCode {
             let request = api::RecordRequest { preset, settings: vec![], effects, physics, setup, params, seed, duration, sample_time };
             record(&request, &out, truth.as_deref())
         }
-        Command::Package { out, linear_out, library } => {
+        Command::Package { out, library } => {
             let Some(library) = library.or_else(crate::package::default_library) else {
                 return bad_input("cannot locate libwaterjoint.so; pass --library");
             };
-            let linear_out = linear_out.unwrap_or_else(|| out.with_file_name("WaterLinearJoint.fmu"));
-            let (out_p, linear_p, library_p) = (out.as_path(), linear_out.as_path(), library.as_path());
-            for pair in [(("--out", out_p), ("--library", library_p)), (("--linear-out", linear_p), ("--library", library_p)), (("--out", out_p), ("--linear-out", linear_p))] {
-                if let Err(code) = distinct(pair.0, pair.1) {
+            // the default joint's FMU at --out, every other one's next to it
+            let identifiers = crate::package::identifiers();
+            let out_of = |identifier: &str| if identifier == identifiers[0] { out.clone() } else { out.with_file_name(format!("{identifier}.fmu")) };
+            let outs: Vec<PathBuf> = identifiers.iter().map(|id| out_of(id)).collect();
+            for (k, path) in outs.iter().enumerate() {
+                if let Err(code) = distinct(("--out", path), ("--library", &library)) {
                     return code;
                 }
+                if let Some(other) = outs[..k].iter().find(|other| same_file(path, other)) {
+                    return bad_input(format!("--out {} is where the FMU {} goes: choose another --out", out.display(), other.display()));
+                }
             }
-            let written = crate::package::write_fmu(&library, &out)
-                .map(|size| (out.as_path(), size))
-                .and_then(|rotary| crate::package::write_linear_fmu(&library, &linear_out).map(|size| [rotary, (linear_out.as_path(), size)]));
-            match written {
+            match crate::package::write_all(&library, out_of) {
                 Ok(fmus) => {
                     for (path, size) in fmus {
                         eprintln!("wrote {} ({size} bytes)", path.display());

@@ -2,12 +2,9 @@
 //! documentation and preset parameter files).
 
 use crate::fmi::model_description;
-use crate::fmi::FmuModel;
-use crate::joints::linear::LINEAR_PRESETS;
-use crate::joints::linear_model::LinearModel;
-use crate::joints::rotary::PRESETS;
-use crate::joints::rotary_model::RotaryModel;
-use crate::variables::{Causality, Kind, Variability};
+use crate::joints::registry::{self, JointVisitor};
+use crate::joints::JointDescriptor;
+use crate::variables::{Causality, ValueType, Variability};
 use std::io::{Seek, Write};
 use std::path::{Path, PathBuf};
 
@@ -21,21 +18,15 @@ fn escape(text: &str) -> String {
     text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
-/// A preset of the rotary joint as an SSP parameter set (.ssv), which OMSimulator and
-/// other SSP tools read: the supply and every element parameter of the flow joint.
-pub fn preset_ssv(name: &str) -> Option<String> {
-    let model = RotaryModel::preset(name).ok()?;
-    Some(ssv::<RotaryModel>(name, &model, |v| v.contains('.') && !v.starts_with("pvalve.")))
-}
-
-/// A preset of the linear joint as an SSP parameter set: the supply and every element parameter.
-pub fn linear_preset_ssv(name: &str) -> Option<String> {
-    let model = LinearModel::preset(name).ok()?;
-    Some(ssv::<LinearModel>(name, &model, |v| v.contains('.')))
+/// A preset of joint `D` as an SSP parameter set (.ssv), which OMSimulator and other SSP
+/// tools read: the supply and the parameters the joint puts in its preset files.
+pub fn preset_ssv<D: JointDescriptor>(name: &str) -> Option<String> {
+    let model = D::preset(name)?;
+    Some(ssv::<D>(name, &model, D::in_preset_file))
 }
 
 /// The supply and the parameters `element` picks, by FMU name.
-fn ssv<M: FmuModel>(name: &str, model: &M, element: impl Fn(&str) -> bool) -> String {
+fn ssv<M: JointDescriptor>(name: &str, model: &M, element: impl Fn(&str) -> bool) -> String {
     let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     s += &format!(
         "<ssv:ParameterSet xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" version=\"1.0\" name=\"{name}\">\n  <ssv:Parameters>\n"
@@ -52,7 +43,7 @@ fn ssv<M: FmuModel>(name: &str, model: &M, element: impl Fn(&str) -> bool) -> St
 }
 
 /// The variables as HTML table rows.
-fn variable_rows<M: FmuModel>() -> String {
+fn variable_rows<M: JointDescriptor>() -> String {
     let mut rows = String::new();
     for v in M::table().iter() {
         let causality = match v.causality {
@@ -65,9 +56,9 @@ fn variable_rows<M: FmuModel>() -> String {
             Variability::Tunable => "tunable",
             Variability::Continuous => "continuous",
         };
-        let start = match (v.kind(), v.start) {
-            (Kind::Boolean, Some(s)) => (if s != 0.0 { "true" } else { "false" }).to_string(),
-            (Kind::Integer, Some(s)) => format!("{}", s as i64),
+        let start = match (v.value_type(), v.start) {
+            (ValueType::Boolean, Some(s)) => (if s != 0.0 { "true" } else { "false" }).to_string(),
+            (ValueType::Integer, Some(s)) => format!("{}", s as i64),
             (_, Some(s)) => format!("{s:e}"),
             (_, None) => String::new(),
         };
@@ -83,11 +74,11 @@ fn variable_rows<M: FmuModel>() -> String {
 }
 
 /// The presets as HTML list items: what each changes from the first.
-fn preset_items<M: FmuModel>(names: &[&str], preset: impl Fn(&str) -> Result<M, String>) -> String {
+fn preset_items<M: JointDescriptor>() -> String {
     let mut presets = String::new();
-    let base = preset(names[0]).expect("default preset");
-    for name in names {
-        let model = preset(name).expect("listed preset");
+    let base = M::preset(M::PRESETS[0]).expect("default preset");
+    for name in M::PRESETS {
+        let model = M::preset(name).expect("listed preset");
         let mut diffs = vec![];
         for v in M::table().iter() {
             if let (Some(a), Some(b)) = (v.number(&model), v.number(&base)) {
@@ -102,181 +93,57 @@ fn preset_items<M: FmuModel>(names: &[&str], preset: impl Fn(&str) -> Result<M, 
     presets
 }
 
-/// documentation/index.html: what the model is, its equations, variables and presets, and fmpy usage.
-pub fn documentation() -> String {
-    let rows = variable_rows::<RotaryModel>();
-    let presets = preset_items(PRESETS, RotaryModel::preset);
-    format!(
-        r#"<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>WaterJoint FMU</title>
-<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}td,th{{border-bottom:1px solid #ccc;padding:2px 6px;text-align:left}}pre{{background:#f4f4f4;padding:8px}}</style></head>
-<body>
-<h1>WaterJoint</h1>
-<p>A water-hydraulic robot joint as an FMI 2.0 Co-Simulation FMU: a servovalve drives a rotary
-vane actuator carrying a load (the CEA LIST Maestro elbow on demineralised water; Conrad &amp; Roli's tap-water
-vane actuator). The Integer parameter <code>valve_type</code> chooses the valve: 0 (default) the four-way flow
-servovalve of spec v1, commanded by <code>u</code>; 1 CEA's pressure-control servovalve, commanded by the current
-<code>i</code> [mA]. The FMU integrates its own stiff ODE (Rosenbrock: ROS3P at relative tolerance 1e-6 and looser, RODAS5P below; error-controlled, relative tolerance from
-<code>fmi2SetupExperiment</code>, default 1e-6) exactly to each communication point, with the inputs held over the step.</p>
-
-<h2>Equations, valve_type = 0: flow servovalve (spec v1)</h2>
-<pre>
-Spool:      u_c = clamp(u + valve.u_0, -1, 1);  x_v'' = wn^2 (u_c - x_v) - 2 zeta wn x_v';  x = clamp(x_v, -1, 1)
-Metering:   K_v = Q_rated / sqrt(dp_rated/2)
-            a_PA = a_BT = max(x,0) + x_leak;   a_AT = a_PB = max(-x,0) + x_leak
-            Q_PA = K_v a_PA g(p_S - p_A),  Q_AT = K_v a_AT g(p_A - p_T),  Q_PB = K_v a_PB g(p_S - p_B),  Q_BT = K_v a_BT g(p_B - p_T)
-Orifice:    g(dp) = sign(dp) sqrt|dp|  for |dp| >= p_tr;  dp (3 p_tr - |dp|) / (2 p_tr^1.5) below (C1 blend)
-Chambers:   V_A = V_0 + D (theta - theta_min),  V_B = V_0 + D (theta_max - theta),  Q_L = C_L (p_A - p_B)
-            p_A' = beta/V_A (Q_PA - Q_AT - D omega - Q_L),  p_B' = beta/V_B (Q_PB - Q_BT + D omega + Q_L)
-            cavitation floor: no chamber pressure falls below p_vap
-Mechanics:  tau_f = b_v omega + tanh(omega/omega_reg) (b_c + (b_s - b_c) exp(-|omega|/omega_s))
-            tau_g = M_x sin(theta) + M_y cos(theta),  tau_hyd = D (p_A - p_B),  end stops: k, d beyond theta_min/max
-            J omega' = tau_hyd - tau_f - tau_g - tau_offset + tau_ext + tau_stop
-Extensions (off by default): valve.u_0 null bias, valve.x_d spool overlap (opening = sign(x) max(|x| - x_d, 0)),
-            fluid.alpha_air entrained air (1/beta_eff = 1/beta + alpha_air (1e5/p)^(1/1.4) / (1.4 p))
-</pre>
-
-<h2>Equations, valve_type = 1: pressure servovalve (seed 000 §4)</h2>
-<p>A torque motor moves the armature-flapper between two nozzles; the flapper-nozzle pilot sets the pressures P' and P''
-of two pilot chambers, which push the spool against its centring springs and the load-pressure feedback pistons
-(area A_2, acting on p_A - p_B): the spool settles where the pilot force balances the load pressure, so the current
-sets the chamber pressure difference (a torque source). With <code>pvalve.pilot_model = 0</code> (full), ten states: flapper x_f, v_f;
-pilot P', P''; spool x_s, v_s; chambers p_A, p_B; vane theta, omega. With <code>pvalve.pilot_model = 1</code> (reduced, the default,
-about twice as fast) the flapper, the spool's inertia and the pilot pressure difference are quasi-static: the flapper follows its force
-balance, the spool's force balance (M_s = 0, no speed-dependent forces) gives P' - P'', and six states remain: the mean pilot
-pressure, x_s, p_A, p_B, theta, omega. The static figures are the same; trajectories differ by about 1 % of the pressure swing.</p>
-<pre>
-Amplifier:  i_c = clamp(i, -pvalve.i_rated, pvalve.i_rated)
-Flapper:    M_f x_f'' + B_f x_f' + (K_f - K_m) x_f = A_n (P'' - P') + pvalve.k_g (i_c + pvalve.i_0)
-Pilot:      P' ' = beta/V' (Q_or' - Q_noz' - Q_sl' + Q_op' - A_1 x_s'),  and alike for P''
-Spool:      M_s x_s'' = A_1 (P' - P'') - A_2 (p_A - p_B) - 2 K_s x_s - F_visc - F_flow,steady - F_flow,transient
-Ports:      Q_A = Q_1S - Q_1R - Q_op'' + A_2 x_s',  Q_B = Q_2S - Q_2R - Q_op' - A_2 x_s'
-            metering edges with the leakage opening pvalve.x_o; outlet-to-pilot leakage through the feedback
-            pistons' clearance pvalve.c_fb (grows with its cube)
-Chambers:   each is the port cavity pvalve.V_port plus the actuator chamber: p_A' = beta_eff/(V_port + V_A) (Q_A - D omega - Q_L)
-Mechanics:  as for valve_type = 0
-</pre>
-<p>The valve's other values are its design's (docs/pressure-valve.md in the project): 205 bar blocked-port pressure
-difference at 10 mA, about 152 bar with the prototype's clearance c_fb = 6.5e-6 m.</p>
-
-<h2>Start pressures</h2>
-<p>With <code>explicit_start_pressures = false</code> (default) both chambers start at the null-valve balance
-(p_S + p_T)/2 of whatever supply is set; with <code>true</code> they start at <code>p_A_0</code> and <code>p_B_0</code>.</p>
-
-<h2>Couplings: torque or motion</h2>
-<p>The Integer parameter <code>coupling</code> (fixed; set it before <code>fmi2ExitInitializationMode</code>) chooses who
-integrates the joint's mechanics.</p>
-<ul>
-<li><code>coupling = 0</code>, <b>torque</b> (default): the FMU integrates J omega' = tau_hyd - tau_f - tau_g - tau_offset
-+ tau_ext + tau_stop together with the hydraulics; a connected arm model supplies <code>tau_ext</code> and reads
-<code>theta</code>, <code>omega</code>. <code>theta_in</code>, <code>omega_in</code> are ignored.</li>
-<li><code>coupling = 1</code>, <b>motion</b>: an arm model integrates the mechanics (inertia, gravity, friction of the
-link); each <code>fmi2DoStep</code> starts from <code>theta_in</code> and holds <code>omega_in</code> over the step
-(theta advances as theta_in + omega_in t), while the valve and chamber pressures evolve. The arm reads
-<code>tau_hyd</code> = D (p_A - p_B). <code>tau_ext</code>, <code>load.*</code>, <code>friction.*</code> and
-<code>stop.*</code> do not act (tau_fric is still reported for omega_in). No output depends directly on
-<code>theta_in</code>/<code>omega_in</code>: they take effect in the next step, so there is no algebraic loop.
-Hand over the step's mean speed (theta_{{k+1}} - theta_k)/h when the arm knows it; the sampled speed lags by half a step.
-Set <code>theta_0</code> to the arm's start angle.</li>
-</ul>
-<p>Which to choose. Torque coupling is stable at any communication step when the arm is light or its
-inertia is lumped into <code>load.J</code>: the stiff hydraulic-mechanical mode (12.9 Hz at mid stroke for the Maestro,
-higher with less inertia) stays inside the FMU's implicit integrator, and only the slow arm torque crosses the interface.
-It needs the arm's reaction torque, which for a multi-link arm is an acceleration-dependent (inertial) coupling: split
-across the interface it is explicit and can go unstable when the arm's inertia reflected on the joint is large against
-<code>load.J</code>. Motion coupling is the choice for multi-link arms whose mass matrix couples the joints (the arm model
-owns D(theta)): the interface carries the stiff hydraulic spring explicitly, so the communication step must resolve the
-hydraulic natural frequency: h well below 1/(2 pi f_h) with f_h = sqrt(beta D^2 (1/V_A + 1/V_B) / J_arm) / (2 pi);
-the project's scenarios use 1 ms (f_h of 4-13 Hz). See docs/coupling.md in the project.</p>
-
-<h2>Presets</h2>
-<ul>
-{presets}</ul>
-<p>Apply one by setting its values as start values (the .ssv files are SSP parameter sets).</p>
-
-<h2>Variables</h2>
-<table><tr><th>name</th><th>value reference</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>
-{rows}</table>
-
-<h2>Use from fmpy</h2>
-<pre>
-from fmpy import simulate_fmu
-result = simulate_fmu("WaterJoint.fmu", stop_time=2.0, output_interval=1e-3,
-                      start_values={{"u": 0.2, "load.M_x": 0.0}})
-print(result["theta"][-1])
-</pre>
-<p>Stepping it yourself with <code>fmpy.fmi2.FMU2Slave</code>: instantiate, <code>setupExperiment(tolerance=1e-8)</code>,
-<code>enterInitializationMode</code>, <code>exitInitializationMode</code>, then per step <code>setReal</code> the inputs and
-<code>doStep(t, h)</code>. A step the integrator cannot finish returns fmi2Discard with the state at the last good time
-(<code>fmi2GetRealStatus(fmi2LastSuccessfulTime)</code>).</p>
-</body></html>
-"#
-    )
+/// Joint `D`'s FMU: modelDescription, documentation and preset files around the shared
+/// library at `library`, written to `out`; its size in bytes.
+pub fn write_fmu<D: JointDescriptor>(library: &Path, out: &Path) -> Result<u64, String> {
+    let presets = D::PRESETS.iter().map(|name| (*name, preset_ssv::<D>(name).expect("listed preset"))).collect();
+    write_archive::<D>(library, out, D::documentation(&variable_rows::<D>(), &preset_items::<D>()), presets)
 }
 
-/// WaterLinearJoint.fmu's documentation/index.html.
-pub fn linear_documentation() -> String {
-    let rows = variable_rows::<LinearModel>();
-    let presets = preset_items(LINEAR_PRESETS, LinearModel::preset);
-    format!(
-        r#"<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>WaterLinearJoint FMU</title>
-<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}td,th{{border-bottom:1px solid #ccc;padding:2px 6px;text-align:left}}pre{{background:#f4f4f4;padding:8px}}</style></head>
-<body>
-<h1>WaterLinearJoint</h1>
-<p>The water-hydraulic linear joint of CEA LIST (seed 000 §5) as an FMI 2.0 Co-Simulation FMU: a flow servovalve,
-fed from the power pack through the supply passive jack, drives a single-rod primary jack that moves the joint's
-section; two passive jacks carry supply and return through the joint and move with it. x = 0 at full retraction;
-positive u extends. Seven states (spool x_v, v_v; chambers p_A, p_B; supply node p_Sv; section x, v), integrated by
-the project's Rosenbrock methods to each communication point, inputs held over the step.</p>
-<h2>Equations</h2>
-<pre>
-Spool, metering: as the rotary joint's flow servovalve, supplied at p_Sv (not p_S)
-Primary jack:    V_A = V_0A + A_A x,  V_B = V_0B + A_B (stroke - x),  Q_L = C_L (p_A - p_B)
-                 p_A' = beta/V_A (Q_A - A_A v - Q_L),  p_B' = beta/V_B (Q_B + A_B v + Q_L)
-Supply node:     V_S = V_line + V_0 + A_S x  (line and supply passive jack)
-                 Q_S = K r(dp) g(dp), dp = p_S - p_Sv > 0 (check valve: no flow back; r rises 0..1 over p_crack)
-                 p_Sv' = (Q_S - Q_P - Q_relief - A_S v) / (V_S/beta + C_acc(p_Sv)),  C_acc = V_acc p_acc / p_Sv^2 above p_acc
-                 Q_relief = G_relief (p_Sv - p_relief)^2 / (2 dp_relief) over the opening, then linear
-Section:         m v' = A_A p_A - A_B p_B + A_S p_Sv + A_R p_T - F_f(v) - F_pf(v) - m g sin(incline) - F_offset + F_ext + F_stop
-                 F_f = b_v v + tanh(v/v_reg) (F_c + (F_s - F_c) exp(-|v|/v_s)),  F_pf = passive.b_v v + tanh(v/v_reg) passive.F_c
-</pre>
-<h2>Couplings</h2>
-<p><code>coupling = 0</code> (force, default): the FMU integrates the section's motion; an arm model supplies
-<code>F_ext</code> and reads <code>x</code>, <code>v</code>. <code>coupling = 1</code> (motion): each step starts
-from <code>x_in</code> and holds <code>v_in</code>; the arm reads <code>F_hyd</code>.</p>
-<h2>Presets</h2>
-<ul>
-{presets}</ul>
-<p>Apply one by setting its values as start values (the .ssv files are SSP parameter sets). Sources of every value:
-docs/linear-joint.md in the project.</p>
-<h2>Variables</h2>
-<table><tr><th>name</th><th>value reference</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>
-{rows}</table>
-<h2>Use from fmpy</h2>
-<pre>
-from fmpy import simulate_fmu
-result = simulate_fmu("WaterLinearJoint.fmu", stop_time=1.0, output_interval=1e-3, start_values={{"u": 0.5}})
-print(result["x"][-1])
-</pre>
-</body></html>
-"#
-    )
+/// Every registered joint's FMU identifier, in registry order (the default joint's first).
+pub fn identifiers() -> Vec<&'static str> {
+    struct Identifiers(Vec<&'static str>);
+    impl JointVisitor for Identifiers {
+        type Answer = ();
+        fn visit<D: JointDescriptor>(&mut self) -> Option<()> {
+            self.0.push(D::IDENTIFIER);
+            None
+        }
+    }
+    let mut all = Identifiers(vec![]);
+    registry::for_each(&mut all);
+    all.0
 }
 
-/// Writes WaterJoint.fmu to `out` from the shared library at `library`.
-pub fn write_fmu(library: &Path, out: &Path) -> Result<u64, String> {
-    let presets = PRESETS.iter().map(|name| (*name, preset_ssv(name).expect("listed preset"))).collect();
-    write_archive::<RotaryModel>(library, out, documentation(), presets)
+/// Writes every registered joint's FMU, `<identifier>.fmu` at the path `out_of` gives it;
+/// the paths and sizes written. Stops at the first failure.
+pub fn write_all(library: &Path, out_of: impl Fn(&'static str) -> PathBuf) -> Result<Vec<(PathBuf, u64)>, String> {
+    struct Write<'a, F> {
+        library: &'a Path,
+        out_of: F,
+        written: Vec<(PathBuf, u64)>,
+    }
+    impl<F: Fn(&'static str) -> PathBuf> JointVisitor for Write<'_, F> {
+        type Answer = String;
+        fn visit<D: JointDescriptor>(&mut self) -> Option<String> {
+            let out = (self.out_of)(D::IDENTIFIER);
+            match write_fmu::<D>(self.library, &out) {
+                Ok(size) => {
+                    self.written.push((out, size));
+                    None
+                }
+                Err(e) => Some(e),
+            }
+        }
+    }
+    let mut write = Write { library, out_of, written: vec![] };
+    match registry::find(&mut write) {
+        Some(e) => Err(e),
+        None => Ok(write.written),
+    }
 }
 
-/// Writes WaterLinearJoint.fmu to `out` from the same shared library.
-pub fn write_linear_fmu(library: &Path, out: &Path) -> Result<u64, String> {
-    let presets = LINEAR_PRESETS.iter().map(|name| (*name, linear_preset_ssv(name).expect("listed preset"))).collect();
-    write_archive::<LinearModel>(library, out, linear_documentation(), presets)
-}
-
-fn write_archive<M: FmuModel>(library: &Path, out: &Path, documentation: String, presets: Vec<(&str, String)>) -> Result<u64, String> {
+fn write_archive<M: JointDescriptor>(library: &Path, out: &Path, documentation: String, presets: Vec<(&str, String)>) -> Result<u64, String> {
     let binary = std::fs::read(library).map_err(|e| format!("cannot read {}: {e} (run cargo build --release first)", library.display()))?;
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;

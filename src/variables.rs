@@ -3,6 +3,8 @@
 //! documentation and the CLI's `--set` are all generated from a model's rows.
 
 use crate::physics::param::{BoundRow, ParamError};
+use std::sync::atomic::{AtomicPtr, Ordering};
+use std::sync::OnceLock;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Causality {
@@ -27,8 +29,9 @@ pub enum Access<M, O> {
     Output { get: fn(&O) -> f64 },
 }
 
+/// The FMI type of a variable: each has its own value-reference space.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
+pub enum ValueType {
     Real,
     Integer,
     Boolean,
@@ -57,11 +60,11 @@ pub struct Variable<M, O> {
 }
 
 impl<M: 'static, O> Variable<M, O> {
-    pub fn kind(&self) -> Kind {
+    pub fn value_type(&self) -> ValueType {
         match self.access {
-            Access::Real { .. } | Access::Output { .. } => Kind::Real,
-            Access::Integer { .. } => Kind::Integer,
-            Access::Boolean { .. } => Kind::Boolean,
+            Access::Real { .. } | Access::Output { .. } => ValueType::Real,
+            Access::Integer { .. } => ValueType::Integer,
+            Access::Boolean { .. } => ValueType::Boolean,
         }
     }
 
@@ -265,5 +268,112 @@ impl<M: 'static, O> Variable<M, O> {
             step_deps,
             init_deps,
         }
+    }
+}
+
+impl ValueType {
+    pub const fn name(self) -> &'static str {
+        match self {
+            ValueType::Real => "Real",
+            ValueType::Integer => "Integer",
+            ValueType::Boolean => "Boolean",
+        }
+    }
+
+    const fn slot(self) -> usize {
+        self as usize
+    }
+}
+
+/// A model's variables, in modelDescription order, and per type the position of each value
+/// reference (a lookup per value of every fmi2Get/Set call: no scan). The GUID is the FMI
+/// layer's, computed once from the variables.
+pub struct Table<M, O> {
+    pub vars: Vec<Variable<M, O>>,
+    pub guid: OnceLock<String>,
+    by_vr: [Vec<Option<usize>>; 3],
+}
+
+impl<M: 'static, O> Table<M, O> {
+    fn new(vars: Vec<Variable<M, O>>) -> Table<M, O> {
+        let mut by_vr: [Vec<Option<usize>>; 3] = Default::default();
+        for (k, v) in vars.iter().enumerate() {
+            let slots = &mut by_vr[v.value_type().slot()];
+            let vr = v.vr as usize;
+            if slots.len() <= vr {
+                slots.resize(vr + 1, None);
+            }
+            assert!(slots[vr].is_none(), "value reference {vr} used twice in one type");
+            slots[vr] = Some(k);
+        }
+        Table { vars, guid: OnceLock::new(), by_vr }
+    }
+
+    pub fn find(&self, value_type: ValueType, vr: u32) -> Option<&Variable<M, O>> {
+        let k = (*self.by_vr[value_type.slot()].get(vr as usize)?)?;
+        Some(&self.vars[k])
+    }
+}
+
+impl<M, O> std::ops::Deref for Table<M, O> {
+    type Target = [Variable<M, O>];
+    fn deref(&self) -> &[Variable<M, O>] {
+        &self.vars
+    }
+}
+
+/// A lazily built table of a model's variables, one static per joint (its descriptor's
+/// `table()`). Unlike a `LazyLock`, it is freed when the shared library is unloaded
+/// (`dlclose`, as fmpy does after fmi2FreeInstance) or the process ends (the FMI layer's
+/// `.fini_array` entry), so that loading and unloading the FMU repeatedly leaks nothing.
+pub struct VariableTable<M: crate::joints::JointModel> {
+    table: AtomicPtr<Table<M, M::Outputs>>,
+}
+
+impl<M: crate::joints::JointModel> Default for VariableTable<M> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<M: crate::joints::JointModel> VariableTable<M> {
+    pub const fn new() -> Self {
+        VariableTable { table: AtomicPtr::new(std::ptr::null_mut()) }
+    }
+
+    /// Frees the table; only when no call can be using it (library unload, exit).
+    pub fn free(&self) {
+        let table = self.table.swap(std::ptr::null_mut(), Ordering::AcqRel);
+        if !table.is_null() {
+            drop(unsafe { Box::from_raw(table) });
+        }
+    }
+
+    #[cold]
+    fn build(&self) -> &Table<M, M::Outputs> {
+        let built = Box::into_raw(Box::new(Table::new(M::variables())));
+        match self.table.compare_exchange(std::ptr::null_mut(), built, Ordering::AcqRel, Ordering::Acquire) {
+            Ok(_) => unsafe { &*built },
+            Err(other) => {
+                // Another thread was first: use its table, drop ours.
+                drop(unsafe { Box::from_raw(built) });
+                unsafe { &*other }
+            }
+        }
+    }
+}
+
+impl<M: crate::joints::JointModel> std::ops::Deref for VariableTable<M> {
+    type Target = Table<M, M::Outputs>;
+
+    // Every variable look-up comes here: the built table's path is inlined, building is not.
+    #[inline]
+    fn deref(&self) -> &Table<M, M::Outputs> {
+        let current = self.table.load(Ordering::Acquire);
+        if !current.is_null() {
+            // SAFETY: set in build from Box::into_raw, freed only when the library is unloaded.
+            return unsafe { &*current };
+        }
+        self.build()
     }
 }

@@ -683,48 +683,48 @@ fn cases() -> Vec<Case> {
         }),
         case(StepComplete, "fmi2DeSerializeFMUstate", "well-formed but invalid content", s(Error), &["valve.f_n", "out of range"], |f| {
             let mut snap = Snapshot::<RotaryModel>::from_bytes(&valid_state_bytes()).unwrap();
-            let Some(RunningJoint::Flow(joint)) = snap.model.joint.as_mut() else { panic!("a flow joint") };
+            let Some(RunningJoint::Flow(joint)) = snap.state.joint.as_mut() else { panic!("a flow joint") };
             joint.params.valve.f_n = -1.0;
             deserialize_expect(f, &snap.to_bytes())
         }).rotary(),
         case(StepComplete, "fmi2DeSerializeFMUstate", "forged: theta 10 rad, beyond the stops", s(Error), &["theta = 10", "chamber volume"], |f| {
             let mut snap = Snapshot::<RotaryModel>::from_bytes(&valid_state_bytes()).unwrap();
-            let Some(RunningJoint::Flow(joint)) = snap.model.joint.as_mut() else { panic!("a flow joint") };
+            let Some(RunningJoint::Flow(joint)) = snap.state.joint.as_mut() else { panic!("a flow joint") };
             joint.state.y[4] = 10.0;
             deserialize_expect(f, &snap.to_bytes())
         }).rotary(),
         case(StepComplete, "fmi2DeSerializeFMUstate", "forged: p_A 1e12 Pa", s(Error), &["p_A = 1000000000000", "outside"], |f| {
             let mut snap = Snapshot::<RotaryModel>::from_bytes(&valid_state_bytes()).unwrap();
-            let Some(RunningJoint::Flow(joint)) = snap.model.joint.as_mut() else { panic!("a flow joint") };
+            let Some(RunningJoint::Flow(joint)) = snap.state.joint.as_mut() else { panic!("a flow joint") };
             joint.state.y[2] = 1e12;
             deserialize_expect(f, &snap.to_bytes())
         }).rotary(),
         case(StepComplete, "fmi2DeSerializeFMUstate", "forged: p_S below p_T", s(Error), &["p_S = 50000", "> p_T"], |f| {
             let mut snap = Snapshot::<RotaryModel>::from_bytes(&valid_state_bytes()).unwrap();
-            snap.model.model.inputs.p_s = 5e4;
-            let Some(RunningJoint::Flow(joint)) = snap.model.joint.as_mut() else { panic!("a flow joint") };
+            snap.state.model.inputs.p_s = 5e4;
+            let Some(RunningJoint::Flow(joint)) = snap.state.joint.as_mut() else { panic!("a flow joint") };
             joint.inputs.p_s = 5e4;
             deserialize_expect(f, &snap.to_bytes())
         }).rotary(),
         case(StepComplete, "fmi2DeSerializeFMUstate", "well-formed but invalid content", s(Error), &["valve.f_n", "out of range"], |f| {
             let mut snap = Snapshot::<LinearModel>::from_bytes(&valid_state_bytes()).unwrap();
-            snap.model.joint.as_mut().expect("a running joint").params.valve.f_n = -1.0;
+            snap.state.joint.as_mut().expect("a running joint").params.valve.f_n = -1.0;
             deserialize_expect(f, &snap.to_bytes())
         }).linear(),
         case(StepComplete, "fmi2DeSerializeFMUstate", "forged: x 10 m, beyond the stroke", s(Error), &["x = 10", "chamber volume"], |f| {
             let mut snap = Snapshot::<LinearModel>::from_bytes(&valid_state_bytes()).unwrap();
-            snap.model.joint.as_mut().expect("a running joint").state.y[LinearAssembly::X] = 10.0;
+            snap.state.joint.as_mut().expect("a running joint").state.y[LinearAssembly::X] = 10.0;
             deserialize_expect(f, &snap.to_bytes())
         }).linear(),
         case(StepComplete, "fmi2DeSerializeFMUstate", "forged: p_Sv 1e12 Pa", s(Error), &["p_Sv = 1000000000000", "outside"], |f| {
             let mut snap = Snapshot::<LinearModel>::from_bytes(&valid_state_bytes()).unwrap();
-            snap.model.joint.as_mut().expect("a running joint").state.y[LinearAssembly::P_SV] = 1e12;
+            snap.state.joint.as_mut().expect("a running joint").state.y[LinearAssembly::P_SV] = 1e12;
             deserialize_expect(f, &snap.to_bytes())
         }).linear(),
         case(StepComplete, "fmi2DeSerializeFMUstate", "forged: p_S below p_T", s(Error), &["p_S = 50000", "> p_T"], |f| {
             let mut snap = Snapshot::<LinearModel>::from_bytes(&valid_state_bytes()).unwrap();
-            snap.model.model.inputs.p_s = 5e4;
-            snap.model.joint.as_mut().expect("a running joint").inputs.p_s = 5e4;
+            snap.state.model.inputs.p_s = 5e4;
+            snap.state.joint.as_mut().expect("a running joint").inputs.p_s = 5e4;
             deserialize_expect(f, &snap.to_bytes())
         }).linear(),
         case(StepComplete, "fmi2DeSerializeFMUstate", "a state of the other FMU's model", s(Error), &["unreadable"], |f| {

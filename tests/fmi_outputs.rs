@@ -6,6 +6,7 @@
 mod fmi_support;
 
 use fmi_support::*;
+use waterjoint::joints::JointDescriptor;
 use waterjoint::fmi::exports::*;
 use waterjoint::fmi::types::*;
 use waterjoint::joints::linear_model::{self, LinearModel};

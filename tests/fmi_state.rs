@@ -214,7 +214,7 @@ fn integrator_failure_discards_at_the_last_good_point() {
     let now = f.get_state();
     let snap = Snapshot::<RotaryModel>::from_bytes(&f.serialize(now)).unwrap();
     f.free_state(now);
-    let Some(RunningJoint::Flow(joint)) = snap.model.joint.as_ref() else { panic!("a flow-valve joint") };
+    let Some(RunningJoint::Flow(joint)) = snap.state.joint.as_ref() else { panic!("a flow-valve joint") };
     assert_eq!(joint.state.t, lst);
     assert_eq!(f.get("theta"), joint.state.y[4]);
     // fmi2DoStep is not allowed in StepFailed; restoring the saved state recovers.

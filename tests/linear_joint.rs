@@ -2,6 +2,7 @@
 //! valve closed (passive-jack volume and accumulator included), mirror symmetry, the
 //! supply-side compensation, the valve's speed saturation, presets and validation.
 
+use waterjoint::joints::JointDescriptor;
 use waterjoint::joints::linear::{LinearAssembly as L, LinearInitial, LinearInputs, LinearJoint, LinearParams, LINEAR_PRESETS};
 use waterjoint::joints::{Assembly, Joint, Motion};
 use waterjoint::physics::Parameters;

@@ -4,11 +4,12 @@
 //! `WATERJOINT_BLESS=1 cargo test --release --test model_description`.
 
 use waterjoint::fmi::model_description::xml_of;
-use waterjoint::fmi::{guid_of, FmuModel};
+use waterjoint::fmi::guid_of;
+use waterjoint::joints::JointDescriptor;
 use waterjoint::joints::linear_model::LinearModel;
 use waterjoint::joints::rotary_model::RotaryModel;
 
-fn check_committed<M: FmuModel>(file: &str) {
+fn check_committed<M: JointDescriptor>(file: &str) {
     let generated = xml_of::<M>();
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("model_description").join(file);
     if std::env::var_os("WATERJOINT_BLESS").is_some() {

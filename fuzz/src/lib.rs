@@ -24,7 +24,8 @@ use waterjoint::fmi::exports::*;
 use waterjoint::fmi::saved_state::{Snapshot, STATE_FORMAT_VERSION};
 use waterjoint::fmi::state_machine::Phase;
 use waterjoint::fmi::types::*;
-use waterjoint::fmi::{guid_of, FmuModel};
+use waterjoint::fmi::guid_of;
+use waterjoint::joints::JointDescriptor;
 use waterjoint::joints::linear_model::LinearModel;
 use waterjoint::joints::rotary_model::RotaryModel;
 use waterjoint::variables::{Causality, Variability};
@@ -53,7 +54,7 @@ pub struct VarInfo {
     output: bool,
 }
 
-fn summary<M: FmuModel>() -> Vec<VarInfo> {
+fn summary<M: JointDescriptor>() -> Vec<VarInfo> {
     M::table()
         .iter()
         .map(|v| VarInfo {
@@ -252,7 +253,7 @@ fn check_round_trip(c: Fmi2Component, state: Fmi2FmuState) -> Option<Vec<u8>> {
     }
     let mut bytes = vec![0u8; size];
     assert_eq!(fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr() as *mut c_char, size), Status::Ok);
-    fn again<M: FmuModel>(bytes: &[u8]) -> Vec<u8> {
+    fn again<M: JointDescriptor>(bytes: &[u8]) -> Vec<u8> {
         Snapshot::<M>::from_bytes(bytes).unwrap_or_else(|e| panic!("a state this FMU serialized does not deserialize: {e}")).to_bytes()
     }
     let again = if linear() { again::<LinearModel>(&bytes) } else { again::<RotaryModel>(&bytes) };
@@ -606,11 +607,11 @@ pub fn csv_cleanup() {
 
 /// (3) Bytes as the CLI's CSV input file.
 pub fn csv_input(data: &[u8]) {
-    use waterjoint::simulate::{INPUT_OPTIONAL, INPUT_REQUIRED};
+    use waterjoint::simulate::INPUT_REQUIRED;
     use waterjoint::table::Table;
     CSV_PATH.with(|path| {
         std::fs::write(path, data).expect("write the temporary CSV");
-        match Table::read(path, INPUT_REQUIRED, INPUT_OPTIONAL) {
+        match Table::read(path, INPUT_REQUIRED, RotaryModel::INPUT_COLUMNS) {
             Ok(table) => {
                 assert_eq!(table.columns.first().map(String::as_str), Some("time"));
                 assert!(!table.rows.is_empty());

@@ -219,7 +219,7 @@ pub(super) fn located(path: &Path, table: &Table, row: usize, column: &str, mess
 
 /// The kinds of recording `diagnose` reads.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
+pub enum RecordingKind {
     /// A joint on its rig: `time,u,theta[,omega][,p_A][,p_B][,p_S][,p_T][,tau_ext]`.
     Joint,
     /// The pressure servovalve on its blocked-port bench: `time,i,p_1,p_2[,p_S][,p_T]`.
@@ -228,23 +228,23 @@ pub enum Kind {
     Linear,
 }
 
-impl Kind {
-    const ALL: [Kind; 3] = [Kind::Joint, Kind::ValveBench, Kind::Linear];
+impl RecordingKind {
+    const ALL: [RecordingKind; 3] = [RecordingKind::Joint, RecordingKind::ValveBench, RecordingKind::Linear];
 
     fn columns(self) -> (&'static [&'static str], &'static [&'static str]) {
         match self {
-            Kind::Joint => (RIG_REQUIRED, RIG_OPTIONAL),
-            Kind::ValveBench => (GAIN_REQUIRED, GAIN_OPTIONAL),
-            Kind::Linear => (LINEAR_REQUIRED, LINEAR_OPTIONAL),
+            RecordingKind::Joint => (RIG_REQUIRED, RIG_OPTIONAL),
+            RecordingKind::ValveBench => (GAIN_REQUIRED, GAIN_OPTIONAL),
+            RecordingKind::Linear => (LINEAR_REQUIRED, LINEAR_OPTIONAL),
         }
     }
 
     fn describe(self) -> String {
         let (required, optional) = self.columns();
         let what = match self {
-            Kind::Joint => "a joint rig recording",
-            Kind::ValveBench => "a pressure-valve bench recording",
-            Kind::Linear => "a linear joint rig recording",
+            RecordingKind::Joint => "a joint rig recording",
+            RecordingKind::ValveBench => "a pressure-valve bench recording",
+            RecordingKind::Linear => "a linear joint rig recording",
         };
         format!("{what} has the columns {}[,{}]", required.join(","), optional.join("][,"))
     }
@@ -252,25 +252,25 @@ impl Kind {
     /// The kind whose own columns (those the other kind lacks) the header names most;
     /// a tie is a (rotary) joint recording, the usual kind. Column errors then name what that kind
     /// misses rather than what the other does not know.
-    pub fn of_header(header: &[&str]) -> Kind {
-        let names = |kind: Kind| {
+    pub fn of_header(header: &[&str]) -> RecordingKind {
+        let names = |kind: RecordingKind| {
             let (r, o) = kind.columns();
             [r, o].concat()
         };
-        let own = |kind: Kind| {
-            let others: Vec<&str> = Kind::ALL.into_iter().filter(|&k| k != kind).flat_map(names).collect();
+        let own = |kind: RecordingKind| {
+            let others: Vec<&str> = RecordingKind::ALL.into_iter().filter(|&k| k != kind).flat_map(names).collect();
             header.iter().filter(|c| names(kind).contains(c) && !others.contains(c)).count()
         };
         // the first of the most is the joint's on a tie (max_by_key keeps the last)
-        Kind::ALL.into_iter().rev().max_by_key(|&k| own(k)).expect("kinds")
+        RecordingKind::ALL.into_iter().rev().max_by_key(|&k| own(k)).expect("kinds")
     }
 
     /// The kind of the recording at `path`, from its header line read with `options`' column map.
-    pub fn of_file(path: &Path, options: &ReadOptions) -> Result<Kind, InputError> {
+    pub fn of_file(path: &Path, options: &ReadOptions) -> Result<RecordingKind, InputError> {
         let first = header_line(path)?;
         let header: Vec<&str> = first.split(',').map(str::trim).collect();
         let names = super::recording_units::expected_names(&header, options);
-        Ok(Kind::of_header(&names.iter().map(String::as_str).collect::<Vec<_>>()))
+        Ok(RecordingKind::of_header(&names.iter().map(String::as_str).collect::<Vec<_>>()))
     }
 
     /// The columns of this kind that the recording at `path` gives in a unit of its own, with
@@ -318,7 +318,7 @@ fn check_interval(dt: f64) -> Result<(), String> {
 /// `pressures` columns present absolute and in Pa, and a supply above the tank. The header's
 /// units and `options` are applied first, so the checks see SI, absolute values.
 pub(super) fn read_checked(path: &Path, required: &[&str], optional: &[&str], pressures: &[&str], options: &ReadOptions) -> Result<Table, InputError> {
-    let kind = Kind::ALL.into_iter().find(|k| k.columns() == (required, optional));
+    let kind = RecordingKind::ALL.into_iter().find(|k| k.columns() == (required, optional));
     let with_kind = |mut e: InputError| {
         if let Some(kind) = kind.filter(|_| e.line == 1 && e.message.contains("column")) {
             e.message += &format!(" ({})", kind.describe());

@@ -1,7 +1,7 @@
 //! The one report writer: a Markdown page with SVG figures, written as report.md and
 //! index.html. Each bench says what its page holds.
 
-use super::recording_reader::{Conversion, Kind, ReadOptions};
+use super::recording_reader::{Conversion, RecordingKind, ReadOptions};
 use crate::table::InputError;
 use plotters::prelude::*;
 use std::path::Path;
@@ -21,7 +21,7 @@ pub struct PlotUnit {
 
 impl PlotUnit {
     /// The units `kind`'s recording at `path` gives its signals in.
-    pub fn of_recording(kind: Kind, path: &Path, options: &ReadOptions) -> Result<Vec<PlotUnit>, InputError> {
+    pub fn of_recording(kind: RecordingKind, path: &Path, options: &ReadOptions) -> Result<Vec<PlotUnit>, InputError> {
         Ok(kind.units_given(path, options)?.into_iter().map(|(signal, unit, to_si)| PlotUnit { signal, unit, to_si }).collect())
     }
 

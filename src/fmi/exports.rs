@@ -7,29 +7,40 @@
 // pointers (NULL, magic) before it dereferences them, as far as a C ABI allows.
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
-use super::instance::FmuInstance;
+use super::instance::Instance;
 use super::logging::log_raw;
-use super::model::{instantiate, resolve, served};
 use super::saved_state::STATE_FORMAT_VERSION;
+use super::served::{instantiate, served};
 use super::state_machine::{Call, Phase};
 use super::types::*;
+use crate::joints::JointDescriptor;
 use std::any::Any;
 use std::ffi::{c_char, c_int, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-/// Runs `body` on the instance behind `c` if the call is allowed in its state.
+/// `$body` on the instance behind `$c` as the `Instance<M>` of the joint whose magic it
+/// carries (`$serve::<M>($c, $call, |$instance| $body)`), or `$otherwise` for NULL or an
+/// unknown magic: one arm per registered joint.
+macro_rules! dispatch_by_magic {
+    ($c:expr, $call:expr, $serve:ident, $otherwise:expr, |$instance:ident| $body:expr ; $($joint:ty),*) => {{
+        let (c, call) = ($c, $call);
+        // SAFETY: a non-NULL component is one returned by fmi2Instantiate and not yet freed (FMI contract).
+        match unsafe { $crate::fmi::served::magic_of(c) } {
+            $(Some(magic) if magic == <$joint as $crate::joints::JointDescriptor>::INSTANCE_MAGIC => $serve::<$joint>(c, call, |$instance| $body),)*
+            _ => $otherwise,
+        }
+    }};
+}
+
+/// Runs `body` on the instance behind `c`, joint `M`'s, if the call is allowed in its state.
 ///
-/// Every entry point goes through here. A NULL (or unrecognised) component gives
-/// fmi2Error without any dereference beyond the magic check; a panic in `body`
-/// is caught and turned into fmi2Fatal with a log message, so that it never
-/// unwinds into the importer. Public (hidden) only so that tests can inject a panic.
-#[doc(hidden)]
-pub fn with_instance(c: Fmi2Component, call: Call, body: impl FnOnce(&mut dyn FmuInstance) -> Status) -> Status {
-    // SAFETY: a non-NULL component is one returned by fmi2Instantiate and not yet freed (FMI contract).
-    let Some(instance) = (unsafe { resolve(c) }) else {
-        return Status::Error;
-    };
+/// Every entry point comes here through [`on_instance!`]. The instance takes `call` as the
+/// call it serves (its messages name it); a panic in `body` is caught and turned into
+/// fmi2Fatal with a log message, so that it never unwinds into the importer.
+fn serve<M: JointDescriptor>(c: Fmi2Component, call: Call, body: impl FnOnce(&mut Instance<M>) -> Status) -> Status {
+    let instance = c as *mut Instance<M>;
     let result = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: the magic says this is a live Instance<M> (FMI contract: not yet freed).
         let instance = unsafe { &mut *instance };
         match instance.allowed(call) {
             Ok(()) => body(instance),
@@ -44,14 +55,27 @@ pub fn with_instance(c: Fmi2Component, call: Call, body: impl FnOnce(&mut dyn Fm
             .unwrap_or_else(|| "unknown panic".into());
         let instance = unsafe { &mut *instance };
         // Reporting must not unwind either: if it panics too, the instance is still marked Fatal.
-        let reported = catch_unwind(AssertUnwindSafe(|| {
-            instance.fatal(call, format!("internal error (panic: {what}); the instance must be freed"))
-        }));
+        let reported = catch_unwind(AssertUnwindSafe(|| instance.fatal(format!("internal error (panic: {what}); the instance must be freed"))));
         if reported.is_err() {
             instance.force_fatal();
         }
         Status::Fatal
     })
+}
+
+/// `$body` on the instance behind `$c` (`|$instance|`: its joint's `Instance<M>`) through
+/// [`serve`]; a NULL or unrecognised component gives fmi2Error without any dereference
+/// beyond the magic check.
+macro_rules! on_instance {
+    ($c:expr, $call:expr, |$instance:ident| $body:expr) => {
+        $crate::each_joint!(dispatch_by_magic!($c, $call, serve, Status::Error, |$instance| $body))
+    };
+}
+
+/// [`serve`] on any joint's instance with a body that needs no joint (tests inject a panic).
+#[doc(hidden)]
+pub fn with_instance(c: Fmi2Component, call: Call, body: impl FnOnce(Phase) -> Status) -> Status {
+    on_instance!(c, call, |instance| body(instance.phase))
 }
 
 /// Borrows `n` elements at `ptr`; NULL is accepted only for n = 0.
@@ -144,31 +168,30 @@ pub extern "C" fn fmi2Instantiate(
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
-    // SAFETY: as for with_instance.
-    let Some(instance) = (unsafe { resolve(c) }) else {
-        return;
-    };
-    // SAFETY: created by Box::into_raw in fmi2Instantiate as this model's type; the importer frees it once.
+    // SAFETY: created by Box::into_raw in fmi2Instantiate as this joint's type; the importer frees it once.
     // The magic is cleared first so that a stale pointer is not taken for a live instance
     // while the memory has not been reused.
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        let mut boxed = unsafe { Box::from_raw(instance) };
-        boxed.invalidate();
-        drop(boxed);
-    }));
+    fn free<M: JointDescriptor>(c: Fmi2Component, _: (), _: impl FnOnce(())) {
+        let _ = catch_unwind(AssertUnwindSafe(|| {
+            let mut boxed = unsafe { Box::from_raw(c as *mut Instance<M>) };
+            boxed.invalidate();
+            drop(boxed);
+        }));
+    }
+    crate::each_joint!(dispatch_by_magic!(c, (), free, (), |_unused| ()))
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetDebugLogging(c: Fmi2Component, logging_on: Fmi2Boolean, n: usize, categories: *const Fmi2String) -> Status {
-    with_instance(c, Call::SetDebugLogging, |inst| {
+    on_instance!(c, Call::SetDebugLogging, |inst| {
         let Some(ptrs) = (unsafe { slice(categories, n) }) else {
-            return inst.fail(Call::SetDebugLogging, "categories is NULL with nCategories > 0");
+            return inst.fail("categories is NULL with nCategories > 0");
         };
         let mut names = Vec::with_capacity(n);
         for &p in ptrs {
             match unsafe { string(p) } {
                 Some(s) => names.push(s),
-                None => return inst.fail(Call::SetDebugLogging, "a category name is NULL"),
+                None => return inst.fail("a category name is NULL"),
             }
         }
         inst.set_debug_logging(logging_on != FMI2_FALSE, &names)
@@ -184,7 +207,7 @@ pub extern "C" fn fmi2SetupExperiment(
     stop_time_defined: Fmi2Boolean,
     stop_time: f64,
 ) -> Status {
-    with_instance(c, Call::SetupExperiment, |inst| {
+    on_instance!(c, Call::SetupExperiment, |inst| {
         inst.setup_experiment(
             (tolerance_defined != FMI2_FALSE).then_some(tolerance),
             start_time,
@@ -195,78 +218,74 @@ pub extern "C" fn fmi2SetupExperiment(
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Status {
-    with_instance(c, Call::EnterInitializationMode, |inst| inst.enter_initialization_mode())
+    on_instance!(c, Call::EnterInitializationMode, |inst| inst.enter_initialization_mode())
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Status {
-    with_instance(c, Call::ExitInitializationMode, |inst| inst.exit_initialization_mode())
+    on_instance!(c, Call::ExitInitializationMode, |inst| inst.exit_initialization_mode())
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2Terminate(c: Fmi2Component) -> Status {
-    with_instance(c, Call::Terminate, |inst| inst.terminate())
+    on_instance!(c, Call::Terminate, |inst| inst.terminate())
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2Reset(c: Fmi2Component) -> Status {
-    with_instance(c, Call::Reset, |inst| inst.reset())
+    on_instance!(c, Call::Reset, |inst| inst.reset())
 }
 
-/// Shared shape of the typed get/set calls: check both arrays, then run.
-fn values_call<T>(
-    c: Fmi2Component,
-    call: Call,
-    vr: *const Fmi2ValueReference,
-    n: usize,
-    values: *mut T,
-    body: impl FnOnce(&mut dyn FmuInstance, &[u32], &mut [T]) -> Status,
-) -> Status {
-    with_instance(c, call, |inst| match unsafe { (slice(vr, n), slice_mut(values, n)) } {
-        (Some(vrs), Some(vals)) => body(inst, vrs, vals),
-        _ => inst.fail(call, "vr or value array is NULL with nvr > 0"),
-    })
+/// Shared shape of the typed get/set calls: check both arrays, then run `$body`.
+macro_rules! values_call {
+    ($c:expr, $call:expr, $vr:expr, $n:expr, $values:expr, |$inst:ident, $vrs:pat_param, $vals:pat_param| $body:expr) => {{
+        let (vr, n, values) = ($vr, $n, $values);
+        on_instance!($c, $call, |$inst| match unsafe { (slice(vr, n), slice_mut(values, n)) } {
+            (Some($vrs), Some($vals)) => $body,
+            _ => $inst.fail("vr or value array is NULL with nvr > 0"),
+        })
+    }};
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, values: *mut f64) -> Status {
-    values_call(c, Call::GetReal, vr, n, values, |inst, vrs, vals| inst.get_real(vrs, vals))
+    values_call!(c, Call::GetReal, vr, n, values, |inst, vrs, vals| inst.get_real(vrs, vals))
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, values: *const f64) -> Status {
-    values_call(c, Call::SetReal, vr, n, values as *mut f64, |inst, vrs, vals| inst.set_real(vrs, vals))
+    values_call!(c, Call::SetReal, vr, n, values as *mut f64, |inst, vrs, vals| inst.set_real(vrs, vals))
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, values: *mut Fmi2Boolean) -> Status {
-    values_call(c, Call::GetBoolean, vr, n, values, |inst, vrs, vals| inst.get_boolean(vrs, vals))
+    values_call!(c, Call::GetBoolean, vr, n, values, |inst, vrs, vals| inst.get_boolean(vrs, vals))
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, values: *const Fmi2Boolean) -> Status {
-    values_call(c, Call::SetBoolean, vr, n, values as *mut Fmi2Boolean, |inst, vrs, vals| inst.set_boolean(vrs, vals))
+    values_call!(c, Call::SetBoolean, vr, n, values as *mut Fmi2Boolean, |inst, vrs, vals| inst.set_boolean(vrs, vals))
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, values: *mut Fmi2Integer) -> Status {
-    values_call(c, Call::GetInteger, vr, n, values, |inst, vrs, vals| inst.get_integer(vrs, vals))
+    values_call!(c, Call::GetInteger, vr, n, values, |inst, vrs, vals| inst.get_integer(vrs, vals))
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, values: *const Fmi2Integer) -> Status {
-    values_call(c, Call::SetInteger, vr, n, values as *mut Fmi2Integer, |inst, vrs, vals| inst.set_integer(vrs, vals))
+    values_call!(c, Call::SetInteger, vr, n, values as *mut Fmi2Integer, |inst, vrs, vals| inst.set_integer(vrs, vals))
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetString(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, values: *mut Fmi2String) -> Status {
-    values_call(c, Call::GetString, vr, n, values, |inst, vrs, _| inst.no_such_variables(Call::GetString, vrs))
+    values_call!(c, Call::GetString, vr, n, values, |inst, vrs, _| inst.no_such_variables(vrs))
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, values: *const Fmi2String) -> Status {
-    values_call(c, Call::SetString, vr, n, values as *mut Fmi2String, |inst, vrs, _| {
-        inst.no_such_variables(Call::SetString, vrs)
+    values_call!(c, Call::SetString, vr, n, values as *mut Fmi2String, |inst, vrs, _| {
+        inst.no_such_variables(vrs)
     })
 }
 
@@ -296,9 +315,9 @@ fn new_state(snapshot: Box<dyn Any>) -> Fmi2FmuState {
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Status {
-    with_instance(c, Call::GetFmuState, |inst| {
+    on_instance!(c, Call::GetFmuState, |inst| {
         if state.is_null() {
-            return inst.fail(Call::GetFmuState, "FMUstate pointer is NULL");
+            return inst.fail("FMUstate pointer is NULL");
         }
         let snapshot = inst.snapshot();
         let existing = unsafe { *state };
@@ -307,7 +326,7 @@ pub extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) ->
         } else {
             match unsafe { state_ref(existing) } {
                 Some(boxed) => boxed.snapshot = snapshot,
-                None => return inst.fail(Call::GetFmuState, "*FMUstate is not NULL and not a state of this FMU"),
+                None => return inst.fail("*FMUstate is not NULL and not a state of this FMU"),
             }
         }
         Status::Ok
@@ -316,20 +335,20 @@ pub extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) ->
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Status {
-    with_instance(c, Call::SetFmuState, |inst| match unsafe { state_ref(state) }.and_then(|boxed| inst.restore(&*boxed.snapshot)) {
+    on_instance!(c, Call::SetFmuState, |inst| match unsafe { state_ref(state) }.and_then(|boxed| inst.restore(&*boxed.snapshot)) {
         Some(status) => status,
-        None => inst.fail(Call::SetFmuState, "FMUstate is NULL or not a state of this FMU"),
+        None => inst.fail("FMUstate is NULL or not a state of this FMU"),
     })
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Status {
-    with_instance(c, Call::FreeFmuState, |inst| {
+    on_instance!(c, Call::FreeFmuState, |inst| {
         if state.is_null() || unsafe { *state }.is_null() {
             return Status::Ok;
         }
         if unsafe { state_ref(*state) }.is_none() {
-            return inst.fail(Call::FreeFmuState, "FMUstate is not a state of this FMU");
+            return inst.fail("FMUstate is not a state of this FMU");
         }
         // SAFETY: checked above to be a StateBox made by new_state.
         let mut boxed = unsafe { Box::from_raw(*state as *mut StateBox) };
@@ -342,45 +361,43 @@ pub extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Status {
-    with_instance(c, Call::SerializedFmuStateSize, |inst| match unsafe { state_ref(state) }.and_then(|boxed| inst.state_bytes(&*boxed.snapshot)) {
-        Some(_) if size.is_null() => inst.fail(Call::SerializedFmuStateSize, "size pointer is NULL"),
+    on_instance!(c, Call::SerializedFmuStateSize, |inst| match unsafe { state_ref(state) }.and_then(|boxed| inst.state_bytes(&*boxed.snapshot)) {
+        Some(_) if size.is_null() => inst.fail("size pointer is NULL"),
         Some(data) => {
             unsafe { *size = data.len() };
             Status::Ok
         }
-        None => inst.fail(Call::SerializedFmuStateSize, "FMUstate is NULL or not a state of this FMU"),
+        None => inst.fail("FMUstate is NULL or not a state of this FMU"),
     })
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuState, bytes: *mut Fmi2Byte, size: usize) -> Status {
-    const CALL: Call = Call::SerializeFmuState;
-    with_instance(c, CALL, |inst| {
+    on_instance!(c, Call::SerializeFmuState, |inst| {
         let Some(data) = unsafe { state_ref(state) }.and_then(|boxed| inst.state_bytes(&*boxed.snapshot)) else {
-            return inst.fail(CALL, "FMUstate is NULL or not a state of this FMU");
+            return inst.fail("FMUstate is NULL or not a state of this FMU");
         };
         if size < data.len() {
-            return inst.fail(CALL, format!("buffer of {size} bytes is smaller than the state's {} bytes", data.len()));
+            return inst.fail(format!("buffer of {size} bytes is smaller than the state's {} bytes", data.len()));
         }
         match unsafe { slice_mut(bytes as *mut u8, data.len()) } {
             Some(out) => {
                 out.copy_from_slice(&data);
                 Status::Ok
             }
-            None => inst.fail(CALL, "serializedState is NULL"),
+            None => inst.fail("serializedState is NULL"),
         }
     })
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2DeSerializeFMUstate(c: Fmi2Component, bytes: *const Fmi2Byte, size: usize, state: *mut Fmi2FmuState) -> Status {
-    const CALL: Call = Call::DeSerializeFmuState;
-    with_instance(c, CALL, |inst| {
+    on_instance!(c, Call::DeSerializeFmuState, |inst| {
         if state.is_null() {
-            return inst.fail(CALL, "FMUstate pointer is NULL");
+            return inst.fail("FMUstate pointer is NULL");
         }
         let Some(data) = (unsafe { slice(bytes as *const u8, size) }) else {
-            return inst.fail(CALL, "serializedState is NULL");
+            return inst.fail("serializedState is NULL");
         };
         match inst.state_from_bytes(data) {
             Ok(snapshot) => {
@@ -392,7 +409,7 @@ pub extern "C" fn fmi2DeSerializeFMUstate(c: Fmi2Component, bytes: *const Fmi2By
                 }
                 Status::Ok
             }
-            Err(e) => inst.fail(CALL, format!("{e} (this FMU writes format version {STATE_FORMAT_VERSION})")),
+            Err(e) => inst.fail(format!("{e} (this FMU writes format version {STATE_FORMAT_VERSION})")),
         }
     })
 }
@@ -407,8 +424,8 @@ pub extern "C" fn fmi2GetDirectionalDerivative(
     _dv_known: *const f64,
     _dv_unknown: *mut f64,
 ) -> Status {
-    with_instance(c, Call::GetDirectionalDerivative, |inst| {
-        inst.unsupported(Call::GetDirectionalDerivative, "providesDirectionalDerivative is false")
+    on_instance!(c, Call::GetDirectionalDerivative, |inst| {
+        inst.unsupported("providesDirectionalDerivative is false")
     })
 }
 
@@ -420,8 +437,8 @@ pub extern "C" fn fmi2SetRealInputDerivatives(
     _order: *const Fmi2Integer,
     _values: *const f64,
 ) -> Status {
-    with_instance(c, Call::SetRealInputDerivatives, |inst| {
-        inst.unsupported(Call::SetRealInputDerivatives, "canInterpolateInputs is false; inputs are held over each step")
+    on_instance!(c, Call::SetRealInputDerivatives, |inst| {
+        inst.unsupported("canInterpolateInputs is false; inputs are held over each step")
     })
 }
 
@@ -433,76 +450,83 @@ pub extern "C" fn fmi2GetRealOutputDerivatives(
     _order: *const Fmi2Integer,
     _values: *mut f64,
 ) -> Status {
-    with_instance(c, Call::GetRealOutputDerivatives, |inst| {
-        inst.unsupported(Call::GetRealOutputDerivatives, "maxOutputDerivativeOrder is 0")
+    on_instance!(c, Call::GetRealOutputDerivatives, |inst| {
+        inst.unsupported("maxOutputDerivativeOrder is 0")
     })
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2DoStep(c: Fmi2Component, current: f64, h: f64, no_set_prior: Fmi2Boolean) -> Status {
-    with_instance(c, Call::DoStep, |inst| inst.do_step(current, h, no_set_prior != FMI2_FALSE))
+    on_instance!(c, Call::DoStep, |inst| inst.do_step(current, h, no_set_prior != FMI2_FALSE))
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Status {
-    with_instance(c, Call::CancelStep, |inst| inst.unsupported(Call::CancelStep, "steps are never asynchronous"))
+    on_instance!(c, Call::CancelStep, |inst| inst.unsupported("steps are never asynchronous"))
 }
 
 /// Shared shape of the status queries: check the output pointer, then answer.
 /// A status this FMU cannot give returns fmi2Discard (FMI 2.0, fmi2GetStatus) and
 /// leaves the instance's state alone.
-fn status_call<T>(c: Fmi2Component, call: Call, kind: c_int, out: *mut T, answer: impl FnOnce(&dyn FmuInstance, c_int) -> Option<T>) -> Status {
-    with_instance(c, call, |inst| {
-        if out.is_null() {
-            return inst.fail(call, "value pointer is NULL");
-        }
-        match answer(inst, kind) {
-            Some(value) => {
-                unsafe { *out = value };
-                Status::Ok
+macro_rules! status_call {
+    ($c:expr, $call:expr, $kind:expr, $out:expr, |$inst:pat_param, $k:pat_param| $answer:expr) => {{
+        let (kind, out) = ($kind, $out);
+        on_instance!($c, $call, |instance| {
+            if out.is_null() {
+                return instance.fail("value pointer is NULL");
             }
-            None => inst.status_unavailable(call, &format!("status kind {kind} is not available here: steps are never asynchronous")),
-        }
-    })
+            let answer = |$inst: &Instance<_>, $k: c_int| $answer;
+            match answer(instance, kind) {
+                Some(value) => {
+                    unsafe { *out = value };
+                    Status::Ok
+                }
+                None => instance.status_unavailable(&format!("status kind {kind} is not available here: steps are never asynchronous")),
+            }
+        })
+    }};
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: c_int, value: *mut Status) -> Status {
-    status_call(c, Call::GetStatus, kind, value, |_, _| None)
+    status_call!(c, Call::GetStatus, kind, value, |_, _| None)
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value: *mut f64) -> Status {
-    status_call(c, Call::GetRealStatus, kind, value, |inst, kind| {
+    status_call!(c, Call::GetRealStatus, kind, value, |inst, kind| {
         (kind == FMI2_LAST_SUCCESSFUL_TIME).then(|| inst.last_successful_time())
     })
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Integer) -> Status {
-    status_call(c, Call::GetIntegerStatus, kind, value, |_, _| None)
+    status_call!(c, Call::GetIntegerStatus, kind, value, |_, _| None)
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Status {
     // The FMU never asks the master to end the simulation.
-    status_call(c, Call::GetBooleanStatus, kind, value, |_, kind| (kind == FMI2_TERMINATED).then_some(FMI2_FALSE))
+    status_call!(c, Call::GetBooleanStatus, kind, value, |_, kind| (kind == FMI2_TERMINATED).then_some(FMI2_FALSE))
 }
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetStringStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2String) -> Status {
-    status_call(c, Call::GetStringStatus, kind, value, |_, _| None)
+    status_call!(c, Call::GetStringStatus, kind, value, |_, _| None)
 }
 
-/// Phase names, for tests and messages outside this module.
+/// The state of the instance behind `c` (None for NULL or no instance), for tests.
 pub fn phase_of(c: Fmi2Component) -> Option<Phase> {
-    unsafe { resolve(c) }.map(|instance| unsafe { &*instance }.phase())
+    fn phase<M: JointDescriptor>(c: Fmi2Component, _: (), _: impl FnOnce(())) -> Option<Phase> {
+        // SAFETY: the magic says this is a live Instance<M>.
+        Some(unsafe { &*(c as *const Instance<M>) }.phase)
+    }
+    crate::each_joint!(dispatch_by_magic!(c, (), phase, None, |_unused| ()))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi::instance::Instance;
     use crate::joints::rotary_model::RotaryModel;
 
     #[test]

@@ -3,27 +3,29 @@
 //! machine, then call these.
 
 use super::logging::{Logger, CAT_ALL, CAT_EVENTS};
-use super::model::FmuModel;
-use super::saved_state::{ModelData, Snapshot};
+use super::saved_state::{InstanceState, Snapshot};
 use super::state_machine::{Call, Phase};
 use super::types::*;
 use super::variables::{find, unknown_vr};
-use crate::joints::{Running, DEFAULT_TOLERANCE};
-use crate::variables::{Access, Causality, Kind, Variability, Variable};
+use crate::joints::{JointDescriptor, Running, DEFAULT_TOLERANCE};
+use crate::variables::{Access, Causality, ValueType, Variability, Variable};
 use std::any::Any;
 
-/// An instance of model `M`. repr(C): the magic (the model's) is the first 8 bytes, all
+/// An instance of joint `M`. repr(C): the magic (the joint's) is the first 8 bytes, all
 /// that the entry points read of a pointer before they trust it.
 #[repr(C)]
-pub struct Instance<M: FmuModel> {
+pub struct Instance<M: JointDescriptor> {
     magic: u64,
+    /// The call being served: set by the entry point's dispatch once the call is allowed,
+    /// so that its body's messages name it without naming it again.
+    call: Call,
     pub logger: Logger,
     pub phase: Phase,
-    pub model: ModelData<M>,
+    pub state: InstanceState<M>,
 }
 
-fn start_values<M: FmuModel>() -> ModelData<M> {
-    ModelData {
+fn start_values<M: JointDescriptor>() -> InstanceState<M> {
+    InstanceState {
         model: M::default(),
         tolerance: DEFAULT_TOLERANCE,
         start_time: 0.0,
@@ -33,9 +35,15 @@ fn start_values<M: FmuModel>() -> ModelData<M> {
     }
 }
 
-impl<M: FmuModel> Instance<M> {
+impl<M: JointDescriptor> Instance<M> {
     pub fn new(name: String, logger: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment, logging_on: bool) -> Self {
-        Instance { magic: M::INSTANCE_MAGIC, logger: Logger::new(name, logger, environment, logging_on), phase: Phase::Instantiated, model: start_values() }
+        Instance {
+            magic: M::INSTANCE_MAGIC,
+            call: Call::SetDebugLogging,
+            logger: Logger::new(name, logger, environment, logging_on),
+            phase: Phase::Instantiated,
+            state: start_values(),
+        }
     }
 
     pub fn is_valid(&self) -> bool {
@@ -47,75 +55,81 @@ impl<M: FmuModel> Instance<M> {
         self.magic = 0;
     }
 
-    /// Logs an error and moves the instance to the error state, as FMI 2.0 prescribes.
-    pub fn fail(&mut self, call: Call, message: impl AsRef<str>) -> Status {
-        self.logger.log_status(Status::Error, &format!("{}: {}", call.name(), message.as_ref()));
+    /// Marks the instance Fatal without logging (when reporting itself failed).
+    pub fn force_fatal(&mut self) {
+        self.phase = Phase::Fatal;
+    }
+
+    /// Logs an error of the call being served and moves the instance to the error state, as
+    /// FMI 2.0 prescribes.
+    pub fn fail(&mut self, message: impl AsRef<str>) -> Status {
+        self.logger.log_status(Status::Error, &format!("{}: {}", self.call.name(), message.as_ref()));
         if self.phase != Phase::Fatal {
             self.phase = Phase::Error;
         }
         Status::Error
     }
 
-    pub fn fatal(&mut self, call: Call, message: impl AsRef<str>) -> Status {
-        self.logger.log_status(Status::Fatal, &format!("{}: {}", call.name(), message.as_ref()));
+    pub fn fatal(&mut self, message: impl AsRef<str>) -> Status {
+        self.logger.log_status(Status::Fatal, &format!("{}: {}", self.call.name(), message.as_ref()));
         self.phase = Phase::Fatal;
         Status::Fatal
     }
 
-    /// Checks the call against its allowed-state mask. An illegal call returns
-    /// fmi2Error and moves the instance to Error; in Fatal it returns fmi2Fatal
-    /// (the instance stays Fatal: only fmi2FreeInstance is left).
+    /// Takes `call` as the call being served and checks it against its allowed-state mask.
+    /// An illegal call returns fmi2Error and moves the instance to Error; in Fatal it
+    /// returns fmi2Fatal (the instance stays Fatal: only fmi2FreeInstance is left).
     pub fn allowed(&mut self, call: Call) -> Result<(), Status> {
+        self.call = call;
         if self.logger.enabled(CAT_ALL) {
             self.logger.log(Status::Ok, CAT_ALL, &format!("{} in state {:?}", call.name(), self.phase));
         }
         if call.allowed_in(self.phase) {
             Ok(())
         } else if self.phase == Phase::Fatal {
-            Err(self.fatal(call, "illegal call sequence: not allowed in state Fatal; the instance must be freed"))
+            Err(self.fatal("illegal call sequence: not allowed in state Fatal; the instance must be freed"))
         } else {
-            Err(self.fail(call, format!("illegal call sequence: not allowed in state {:?}", self.phase)))
+            Err(self.fail(format!("illegal call sequence: not allowed in state {:?}", self.phase)))
         }
     }
 
     /// A status inquiry the FMU cannot answer: fmi2Discard, as FMI 2.0 prescribes for
     /// fmi2GetXXXStatus; the instance's state does not change.
-    pub fn status_unavailable(&self, call: Call, message: &str) -> Status {
-        self.logger.log_status(Status::Discard, &format!("{}: {message}", call.name()));
+    pub fn status_unavailable(&self, message: &str) -> Status {
+        self.logger.log_status(Status::Discard, &format!("{}: {message}", self.call.name()));
         Status::Discard
     }
 
-    pub fn unsupported(&mut self, call: Call, why: &str) -> Status {
-        self.fail(call, format!("not supported: {why}"))
+    pub fn unsupported(&mut self, why: &str) -> Status {
+        self.fail(format!("not supported: {why}"))
     }
 
     pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Status {
         match self.logger.set_categories(on, categories) {
             Ok(()) => Status::Ok,
-            Err(e) => self.fail(Call::SetDebugLogging, e),
+            Err(e) => self.fail(e),
         }
     }
 
     pub fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>) -> Status {
-        const CALL: Call = Call::SetupExperiment;
         if let Some(tol) = tolerance {
             if !(tol.is_finite() && tol > 0.0 && tol < 1.0) {
-                return self.fail(CALL, format!("tolerance {tol} must be in (0, 1)"));
+                return self.fail(format!("tolerance {tol} must be in (0, 1)"));
             }
         }
         if !start_time.is_finite() {
-            return self.fail(CALL, format!("startTime {start_time} is not finite"));
+            return self.fail(format!("startTime {start_time} is not finite"));
         }
         if let Some(stop) = stop_time {
             if !(stop.is_finite() && stop >= start_time) {
-                return self.fail(CALL, format!("stopTime {stop} must be finite and >= startTime {start_time}"));
+                return self.fail(format!("stopTime {stop} must be finite and >= startTime {start_time}"));
             }
         }
         if let Some(tol) = tolerance {
-            self.model.tolerance = tol;
+            self.state.tolerance = tol;
         }
-        self.model.start_time = start_time;
-        self.model.last_successful_time = start_time;
+        self.state.start_time = start_time;
+        self.state.last_successful_time = start_time;
         Status::Ok
     }
 
@@ -126,28 +140,27 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn exit_initialization_mode(&mut self) -> Status {
-        const CALL: Call = Call::ExitInitializationMode;
-        let m = &self.model;
+        let m = &self.state;
         match m.model.build(m.tolerance, m.start_time) {
             Ok(joint) => {
                 if !M::outputs_finite(&joint) {
-                    return self.fail(CALL, format!("the start values and parameters give a non-finite output at t = {} s", m.start_time));
+                    return self.fail(format!("the start values and parameters give a non-finite output at t = {} s", m.start_time));
                 }
-                self.model.joint = Some(joint);
-                self.model.last_successful_time = self.model.start_time;
+                self.state.joint = Some(joint);
+                self.state.last_successful_time = self.state.start_time;
                 self.phase = Phase::StepComplete;
-                let message = format!("initialised at t = {} s, tolerance {}", self.model.start_time, self.model.tolerance);
+                let message = format!("initialised at t = {} s, tolerance {}", self.state.start_time, self.state.tolerance);
                 self.logger.log(Status::Ok, CAT_EVENTS, &message);
                 Status::Ok
             }
-            Err(e) => self.fail(CALL, e.to_string()),
+            Err(e) => self.fail(e.to_string()),
         }
     }
 
     pub fn terminate(&mut self) -> Status {
         self.phase = Phase::Terminated;
         // The work counters, for benches/fmu_step_bench.c (a master sees no other way to them).
-        if let Some(joint) = &self.model.joint {
+        if let Some(joint) = &self.state.joint {
             let s = joint.stats();
             let message = format!(
                 "integrator statistics: accepted={} rejected={} rhs={} jacobians={} factorizations={} solves={}",
@@ -160,7 +173,7 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn reset(&mut self) -> Status {
-        self.model = start_values();
+        self.state = start_values();
         self.phase = Phase::Instantiated;
         self.logger.log(Status::Ok, CAT_EVENTS, "reset to start values");
         Status::Ok
@@ -170,9 +183,9 @@ impl<M: FmuModel> Instance<M> {
     /// They may be non-finite (absurd but finite start values or parameters):
     /// `output_beyond_states` refuses such a value, naming it, rather than hand it over.
     fn outputs(&self) -> Result<M::Outputs, String> {
-        match &self.model.joint {
+        match &self.state.joint {
             Some(joint) => Ok(joint.outputs()),
-            None => self.model.model.build(self.model.tolerance, self.model.start_time).map(|joint| joint.outputs()).map_err(|e| e.to_string()),
+            None => self.state.model.build(self.state.tolerance, self.state.start_time).map(|joint| joint.outputs()).map_err(|e| e.to_string()),
         }
     }
 
@@ -180,15 +193,15 @@ impl<M: FmuModel> Instance<M> {
         // The outputs that are states first; all of them only if a variable asked for is
         // not among those (NaN there): a master that reads the states each step does not
         // pay for the valve's and the load's evaluation.
-        let of_states = self.model.joint.as_ref().map(|joint| joint.state_outputs());
+        let of_states = self.state.joint.as_ref().map(|joint| joint.state_outputs());
         let mut all = None;
         let table = M::table();
         for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
-            let Some(v) = table.find(Kind::Real, vr) else {
-                return self.fail(Call::GetReal, unknown_vr::<M>("Real", vr));
+            let Some(v) = table.find(ValueType::Real, vr) else {
+                return self.fail(unknown_vr::<M>("Real", vr));
             };
             *out = match &v.access {
-                Access::Real { get, .. } => get(&self.model.model),
+                Access::Real { get, .. } => get(&self.state.model),
                 Access::Output { get } => match of_states.as_ref().map_or(f64::NAN, get) {
                     value if value.is_finite() => value,
                     value => match self.output_beyond_states(&mut all, v, *get, value) {
@@ -207,14 +220,13 @@ impl<M: FmuModel> Instance<M> {
     /// checked, not every output.
     #[cold]
     fn output_beyond_states(&mut self, all: &mut Option<M::Outputs>, v: &Variable<M, M::Outputs>, get: fn(&M::Outputs) -> f64, of_states: f64) -> Result<f64, Status> {
-        const CALL: Call = Call::GetReal;
         let mut value = of_states;
         if value.is_nan() {
             let computed = match all {
                 Some(o) => o,
                 None => match self.outputs() {
                     Ok(o) => all.insert(o),
-                    Err(e) => return Err(self.fail(CALL, format!("{}: cannot evaluate the outputs: {e}", v.name))),
+                    Err(e) => return Err(self.fail(format!("{}: cannot evaluate the outputs: {e}", v.name))),
                 },
             };
             value = get(computed);
@@ -222,7 +234,7 @@ impl<M: FmuModel> Instance<M> {
         if value.is_finite() {
             Ok(value)
         } else {
-            Err(self.fail(CALL, format!("{}: cannot evaluate the outputs: output {} = {value} is not finite", v.name, v.name)))
+            Err(self.fail(format!("{}: cannot evaluate the outputs: output {} = {value} is not finite", v.name, v.name)))
         }
     }
 
@@ -247,55 +259,55 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// Sets all values or none: every value is checked before any is written.
-    fn set_values(&mut self, call: Call, kind: Kind, type_name: &str, vrs: &[u32], values: &[f64]) -> Status {
+    fn set_values(&mut self, value_type: ValueType, vrs: &[u32], values: &[f64]) -> Status {
         let table = M::table();
         for (&vr, &value) in vrs.iter().zip(values) {
-            let Some(v) = table.find(kind, vr) else {
-                return self.fail(call, unknown_vr::<M>(type_name, vr));
+            let Some(v) = table.find(value_type, vr) else {
+                return self.fail(unknown_vr::<M>(value_type.name(), vr));
             };
             if let Err(e) = self.settable(v, value) {
-                return self.fail(call, e);
+                return self.fail(e);
             }
-            if kind == Kind::Integer && !v.admits(value) {
-                return self.fail(call, v.out_of_range(value).to_string());
+            if value_type == ValueType::Integer && !v.admits(value) {
+                return self.fail(v.out_of_range(value).to_string());
             }
         }
         let mut parameters = false;
         for (&vr, &value) in vrs.iter().zip(values) {
-            let v = table.find(kind, vr).expect("checked above");
+            let v = table.find(value_type, vr).expect("checked above");
             parameters |= v.causality == Causality::Parameter;
             match &v.access {
-                Access::Real { set, .. } => set(&mut self.model.model, value),
-                Access::Integer { set, .. } => set(&mut self.model.model, value as i32),
-                Access::Boolean { set, .. } => set(&mut self.model.model, value != 0.0),
+                Access::Real { set, .. } => set(&mut self.state.model, value),
+                Access::Integer { set, .. } => set(&mut self.state.model, value as i32),
+                Access::Boolean { set, .. } => set(&mut self.state.model, value != 0.0),
                 Access::Output { .. } => unreachable!("refused by settable"),
             }
         }
-        if let Some(joint) = &mut self.model.joint {
-            joint.hold(&self.model.model, parameters);
+        if let Some(joint) = &mut self.state.joint {
+            joint.hold(&self.state.model, parameters);
         }
         Status::Ok
     }
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
-        self.set_values(Call::SetReal, Kind::Real, "Real", vrs, values)
+        self.set_values(ValueType::Real, vrs, values)
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[Fmi2Integer]) -> Status {
         let values: Vec<f64> = values.iter().map(|&v| v as f64).collect();
-        self.set_values(Call::SetInteger, Kind::Integer, "Integer", vrs, &values)
+        self.set_values(ValueType::Integer, vrs, &values)
     }
 
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[Fmi2Boolean]) -> Status {
         let values: Vec<f64> = values.iter().map(|&v| if v != FMI2_FALSE { 1.0 } else { 0.0 }).collect();
-        self.set_values(Call::SetBoolean, Kind::Boolean, "Boolean", vrs, &values)
+        self.set_values(ValueType::Boolean, vrs, &values)
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], values: &mut [Fmi2Integer]) -> Status {
         for (k, &vr) in vrs.iter().enumerate() {
-            match find::<M>(Kind::Integer, vr).map(|v| &v.access) {
-                Some(Access::Integer { get, .. }) => values[k] = get(&self.model.model),
-                _ => return self.fail(Call::GetInteger, unknown_vr::<M>("Integer", vr)),
+            match find::<M>(ValueType::Integer, vr).map(|v| &v.access) {
+                Some(Access::Integer { get, .. }) => values[k] = get(&self.state.model),
+                _ => return self.fail(unknown_vr::<M>("Integer", vr)),
             }
         }
         Status::Ok
@@ -303,40 +315,39 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [Fmi2Boolean]) -> Status {
         for (k, &vr) in vrs.iter().enumerate() {
-            match find::<M>(Kind::Boolean, vr).map(|v| &v.access) {
-                Some(Access::Boolean { get, .. }) => values[k] = if get(&self.model.model) { FMI2_TRUE } else { FMI2_FALSE },
-                _ => return self.fail(Call::GetBoolean, unknown_vr::<M>("Boolean", vr)),
+            match find::<M>(ValueType::Boolean, vr).map(|v| &v.access) {
+                Some(Access::Boolean { get, .. }) => values[k] = if get(&self.state.model) { FMI2_TRUE } else { FMI2_FALSE },
+                _ => return self.fail(unknown_vr::<M>("Boolean", vr)),
             }
         }
         Status::Ok
     }
 
     /// The model has no String variables: every reference is unknown.
-    pub fn no_such_variables(&mut self, call: Call, vrs: &[u32]) -> Status {
+    pub fn no_such_variables(&mut self, vrs: &[u32]) -> Status {
         match vrs.first() {
-            Some(&vr) => self.fail(call, format!("{} (the model has no String variables)", unknown_vr::<M>("String", vr))),
+            Some(&vr) => self.fail(format!("{} (the model has no String variables)", unknown_vr::<M>("String", vr))),
             None => Status::Ok,
         }
     }
 
     pub fn do_step(&mut self, current: f64, h: f64, no_set_prior: bool) -> Status {
-        const CALL: Call = Call::DoStep;
-        let time = self.model.time();
+        let time = self.state.time();
         if !(h.is_finite() && h > 0.0) {
-            return self.fail(CALL, format!("communicationStepSize {h} must be finite and > 0"));
+            return self.fail(format!("communicationStepSize {h} must be finite and > 0"));
         }
         if !current.is_finite() || (current - time).abs() > 1e-9 * time.abs().max(1.0) {
-            return self.fail(CALL, format!("currentCommunicationPoint {current} differs from the FMU's time {time}"));
+            return self.fail(format!("currentCommunicationPoint {current} differs from the FMU's time {time}"));
         }
-        if let Err(e) = self.model.model.check_step(h) {
-            return self.fail(CALL, e.to_string());
+        if let Err(e) = self.state.model.check_step(h) {
+            return self.fail(e.to_string());
         }
         if no_set_prior {
-            self.model.no_restore_before = Some(current);
+            self.state.no_restore_before = Some(current);
         }
-        let ModelData { model, joint, .. } = &mut self.model;
+        let InstanceState { model, joint, .. } = &mut self.state;
         let Some(joint) = joint.as_mut() else {
-            return self.fatal(CALL, "internal error: no integrator state in StepComplete; the instance must be freed");
+            return self.fatal("internal error: no integrator state in StepComplete; the instance must be freed");
         };
         let before = joint.checkpoint();
         let failure = match joint.advance_to(current + h) {
@@ -345,7 +356,7 @@ impl<M: FmuModel> Instance<M> {
             Err(e) => Some(e.to_string()),
         };
         let Some(why) = failure else {
-            self.model.last_successful_time = joint.time();
+            self.state.last_successful_time = joint.time();
             return Status::Ok;
         };
         let context = model.explain_failure(joint);
@@ -354,11 +365,11 @@ impl<M: FmuModel> Instance<M> {
             joint.rollback(&before);
         }
         let reached = joint.time();
-        self.model.last_successful_time = reached;
+        self.state.last_successful_time = reached;
         self.phase = Phase::StepFailed;
         let message = format!(
             "{}: cannot reach t = {} s: {why}; the state is kept at the last good point t = {reached} s (fmi2LastSuccessfulTime)\n{context}",
-            CALL.name(),
+            self.call.name(),
             current + h
         );
         self.logger.log_status(Status::Discard, &message);
@@ -366,160 +377,42 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn last_successful_time(&self) -> f64 {
-        self.model.last_successful_time
+        self.state.last_successful_time
     }
 
-    pub fn snapshot(&self) -> Snapshot<M> {
-        Snapshot { phase: self.phase, model: self.model.clone() }
+    /// A saved state; it travels as `dyn Any` (see [`Instance::restore`]).
+    pub fn snapshot(&self) -> Box<dyn Any> {
+        Box::new(Snapshot { phase: self.phase, state: self.state.clone() })
     }
 
-    pub fn restore(&mut self, snapshot: &Snapshot<M>) -> Status {
+    /// Restores a saved state; None: `snapshot` is a state of another joint (refused, never misread).
+    pub fn restore(&mut self, snapshot: &dyn Any) -> Option<Status> {
+        snapshot.downcast_ref::<Snapshot<M>>().map(|s| self.restore_snapshot(s))
+    }
+
+    /// None: `snapshot` is a state of another joint.
+    pub fn state_bytes(&self, snapshot: &dyn Any) -> Option<Vec<u8>> {
+        snapshot.downcast_ref::<Snapshot<M>>().map(Snapshot::to_bytes)
+    }
+
+    pub fn state_from_bytes(&self, bytes: &[u8]) -> Result<Box<dyn Any>, String> {
+        Snapshot::<M>::from_bytes(bytes).map(|s| Box::new(s) as Box<dyn Any>)
+    }
+
+    fn restore_snapshot(&mut self, snapshot: &Snapshot<M>) -> Status {
         let mut status = Status::Ok;
-        if let Some(limit) = self.model.no_restore_before {
-            if snapshot.model.time() < limit {
+        if let Some(limit) = self.state.no_restore_before {
+            if snapshot.state.time() < limit {
                 status = Status::Warning;
                 self.logger.log_status(status, &format!(
                     "fmi2SetFMUstate: restoring t = {} s although doStep was told noSetFMUStatePriorToCurrentPoint at t = {limit} s",
-                    snapshot.model.time()
+                    snapshot.state.time()
                 ));
             }
         }
-        self.model = snapshot.model.clone();
+        self.state = snapshot.state.clone();
         self.phase = snapshot.phase;
-        self.logger.log(Status::Ok, CAT_EVENTS, &format!("FMU state restored at t = {} s", self.model.time()));
+        self.logger.log(Status::Ok, CAT_EVENTS, &format!("FMU state restored at t = {} s", self.state.time()));
         status
-    }
-}
-
-/// An instance of any model, as the C entry points see it (`model::resolve`). Saved states
-/// travel as `dyn Any`: a state of another model is refused, never misread.
-pub trait FmuInstance {
-    fn phase(&self) -> Phase;
-    /// Marks the instance Fatal without logging (when reporting itself failed).
-    fn force_fatal(&mut self);
-    fn is_valid(&self) -> bool;
-    fn invalidate(&mut self);
-    fn fail_with(&mut self, call: Call, message: &str) -> Status;
-    fn fatal_with(&mut self, call: Call, message: &str) -> Status;
-    fn allowed(&mut self, call: Call) -> Result<(), Status>;
-    fn status_unavailable(&self, call: Call, message: &str) -> Status;
-    fn unsupported(&mut self, call: Call, why: &str) -> Status;
-    fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Status;
-    fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>) -> Status;
-    fn enter_initialization_mode(&mut self) -> Status;
-    fn exit_initialization_mode(&mut self) -> Status;
-    fn terminate(&mut self) -> Status;
-    fn reset(&mut self) -> Status;
-    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Status;
-    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status;
-    fn get_integer(&mut self, vrs: &[u32], values: &mut [Fmi2Integer]) -> Status;
-    fn set_integer(&mut self, vrs: &[u32], values: &[Fmi2Integer]) -> Status;
-    fn get_boolean(&mut self, vrs: &[u32], values: &mut [Fmi2Boolean]) -> Status;
-    fn set_boolean(&mut self, vrs: &[u32], values: &[Fmi2Boolean]) -> Status;
-    fn no_such_variables(&mut self, call: Call, vrs: &[u32]) -> Status;
-    fn do_step(&mut self, current: f64, h: f64, no_set_prior: bool) -> Status;
-    fn last_successful_time(&self) -> f64;
-    fn snapshot(&self) -> Box<dyn Any>;
-    /// None: `snapshot` is a state of another model.
-    fn restore(&mut self, snapshot: &dyn Any) -> Option<Status>;
-    /// None: `snapshot` is a state of another model.
-    fn state_bytes(&self, snapshot: &dyn Any) -> Option<Vec<u8>>;
-    fn state_from_bytes(&self, bytes: &[u8]) -> Result<Box<dyn Any>, String>;
-}
-
-impl dyn FmuInstance + '_ {
-    pub fn fail(&mut self, call: Call, message: impl AsRef<str>) -> Status {
-        self.fail_with(call, message.as_ref())
-    }
-
-    pub fn fatal(&mut self, call: Call, message: impl AsRef<str>) -> Status {
-        self.fatal_with(call, message.as_ref())
-    }
-}
-
-impl<M: FmuModel> FmuInstance for Instance<M> {
-    fn phase(&self) -> Phase {
-        self.phase
-    }
-    fn force_fatal(&mut self) {
-        self.phase = Phase::Fatal;
-    }
-    fn is_valid(&self) -> bool {
-        Instance::is_valid(self)
-    }
-    fn invalidate(&mut self) {
-        Instance::invalidate(self)
-    }
-    fn fail_with(&mut self, call: Call, message: &str) -> Status {
-        self.fail(call, message)
-    }
-    fn fatal_with(&mut self, call: Call, message: &str) -> Status {
-        self.fatal(call, message)
-    }
-    fn allowed(&mut self, call: Call) -> Result<(), Status> {
-        Instance::allowed(self, call)
-    }
-    fn status_unavailable(&self, call: Call, message: &str) -> Status {
-        Instance::status_unavailable(self, call, message)
-    }
-    fn unsupported(&mut self, call: Call, why: &str) -> Status {
-        Instance::unsupported(self, call, why)
-    }
-    fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Status {
-        Instance::set_debug_logging(self, on, categories)
-    }
-    fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>) -> Status {
-        Instance::setup_experiment(self, tolerance, start_time, stop_time)
-    }
-    fn enter_initialization_mode(&mut self) -> Status {
-        Instance::enter_initialization_mode(self)
-    }
-    fn exit_initialization_mode(&mut self) -> Status {
-        Instance::exit_initialization_mode(self)
-    }
-    fn terminate(&mut self) -> Status {
-        Instance::terminate(self)
-    }
-    fn reset(&mut self) -> Status {
-        Instance::reset(self)
-    }
-    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Status {
-        Instance::get_real(self, vrs, values)
-    }
-    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
-        Instance::set_real(self, vrs, values)
-    }
-    fn get_integer(&mut self, vrs: &[u32], values: &mut [Fmi2Integer]) -> Status {
-        Instance::get_integer(self, vrs, values)
-    }
-    fn set_integer(&mut self, vrs: &[u32], values: &[Fmi2Integer]) -> Status {
-        Instance::set_integer(self, vrs, values)
-    }
-    fn get_boolean(&mut self, vrs: &[u32], values: &mut [Fmi2Boolean]) -> Status {
-        Instance::get_boolean(self, vrs, values)
-    }
-    fn set_boolean(&mut self, vrs: &[u32], values: &[Fmi2Boolean]) -> Status {
-        Instance::set_boolean(self, vrs, values)
-    }
-    fn no_such_variables(&mut self, call: Call, vrs: &[u32]) -> Status {
-        Instance::no_such_variables(self, call, vrs)
-    }
-    fn do_step(&mut self, current: f64, h: f64, no_set_prior: bool) -> Status {
-        Instance::do_step(self, current, h, no_set_prior)
-    }
-    fn last_successful_time(&self) -> f64 {
-        Instance::last_successful_time(self)
-    }
-    fn snapshot(&self) -> Box<dyn Any> {
-        Box::new(Instance::snapshot(self))
-    }
-    fn restore(&mut self, snapshot: &dyn Any) -> Option<Status> {
-        snapshot.downcast_ref::<Snapshot<M>>().map(|s| Instance::restore(self, s))
-    }
-    fn state_bytes(&self, snapshot: &dyn Any) -> Option<Vec<u8>> {
-        snapshot.downcast_ref::<Snapshot<M>>().map(Snapshot::to_bytes)
-    }
-    fn state_from_bytes(&self, bytes: &[u8]) -> Result<Box<dyn Any>, String> {
-        Snapshot::<M>::from_bytes(bytes).map(|s| Box::new(s) as Box<dyn Any>)
     }
 }

@@ -1,6 +1,7 @@
-//! FMI 2.0 Co-Simulation layer, split by concern; it knows no physics, only each model's
-//! variables table and its running joint ([`model::FmuModel`]; one library serves both
-//! FMUs, the model chosen by the GUID given to fmi2Instantiate):
+//! FMI 2.0 Co-Simulation layer, split by concern; it knows no physics, only each joint's
+//! descriptor (`joints::JointDescriptor`: its variables table and its running joint; one
+//! library serves every registered joint's FMU, the joint chosen by the GUID given to
+//! fmi2Instantiate, [`served`]):
 //! - [`state_machine`]: the states and each call's allowed-state mask;
 //! - [`variables`]: the table, looked up by value reference; [`model_description`]: its XML and GUID;
 //! - [`instance`]: the calls' semantics; [`saved_state`]: FMU states and their serialized form;
@@ -9,12 +10,12 @@
 pub mod exports;
 pub mod instance;
 pub mod logging;
-pub mod model;
 pub mod model_description;
 pub mod saved_state;
+pub mod served;
 pub mod state_machine;
 pub mod types;
 pub mod variables;
 
-pub use model::FmuModel;
-pub use variables::{guid, guid_of};
+pub use model_description::guid;
+pub use variables::guid_of;

@@ -2,29 +2,48 @@
 //! derived from it (so a change of any variable changes the GUID).
 
 use super::logging::LOG_CATEGORIES;
-use super::model::FmuModel;
-use crate::joints::rotary_model::RotaryModel;
-use crate::variables::{has_unit, Causality, Kind, Variability, Variable, UNITS};
+use super::variables::guid_of;
+use crate::joints::registry::{self, JointVisitor};
+use crate::joints::JointDescriptor;
+use crate::variables::{has_unit, Causality, ValueType, Variability, Variable, UNITS};
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 use std::io::Cursor;
 
 const GUID_PLACEHOLDER: &str = "{00000000-0000-0000-0000-000000000000}";
 
-/// WaterJoint.fmu's model description with its GUID.
+/// The default (first registered) joint's model description with its GUID.
 pub fn xml() -> String {
-    xml_of::<RotaryModel>()
+    struct First;
+    impl JointVisitor for First {
+        type Answer = String;
+        fn visit<D: JointDescriptor>(&mut self) -> Option<String> {
+            Some(xml_of::<D>())
+        }
+    }
+    registry::find(&mut First).expect("a registered joint")
+}
+
+/// The default (first registered) joint's GUID.
+pub fn guid() -> &'static str {
+    struct First;
+    impl JointVisitor for First {
+        type Answer = &'static str;
+        fn visit<D: JointDescriptor>(&mut self) -> Option<&'static str> {
+            Some(guid_of::<D>())
+        }
+    }
+    registry::find(&mut First).expect("a registered joint")
 }
 
 /// Model `M`'s description with its GUID.
-pub fn xml_of<M: FmuModel>() -> String {
-    let table = M::table();
-    write_description::<M>(table, &table.guid)
+pub fn xml_of<M: JointDescriptor>() -> String {
+    write_description::<M>(M::table(), guid_of::<M>())
 }
 
 /// The GUID of a variables table: a hash of its description.
-pub fn guid_for<M: FmuModel>(vars: &[Variable<M, M::Outputs>]) -> String {
-    guid_of(&write_description::<M>(vars, GUID_PLACEHOLDER))
+pub fn guid_for<M: JointDescriptor>(vars: &[Variable<M, M::Outputs>]) -> String {
+    hash_guid(&write_description::<M>(vars, GUID_PLACEHOLDER))
 }
 
 fn number(v: f64) -> String {
@@ -39,7 +58,7 @@ fn element(name: &str, attrs: &[(&str, String)]) -> BytesStart<'static> {
     e
 }
 
-fn write_description<M: FmuModel>(vars: &[Variable<M, M::Outputs>], guid: &str) -> String {
+fn write_description<M: JointDescriptor>(vars: &[Variable<M, M::Outputs>], guid: &str) -> String {
     let mut w = Writer::new_with_indent(Cursor::new(Vec::new()), b' ', 2);
     let mut put = |ev: Event| w.write_event(ev).expect("writing to memory");
     put(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
@@ -119,8 +138,8 @@ fn write_description<M: FmuModel>(vars: &[Variable<M, M::Outputs>], guid: &str) 
         }.into()));
         put(Event::Start(element("ScalarVariable", &attrs)));
         let mut type_attrs: Vec<(&str, String)> = vec![];
-        match v.kind() {
-            Kind::Real => {
+        match v.value_type() {
+            ValueType::Real => {
                 if has_unit(v.unit) {
                     type_attrs.push(("unit", v.unit.into()));
                     if let Some(display) = UNITS.iter().find(|u| u.name == v.unit).and_then(|u| u.display.first()) {
@@ -141,11 +160,11 @@ fn write_description<M: FmuModel>(vars: &[Variable<M, M::Outputs>], guid: &str) 
                 }
                 put(Event::Empty(element("Real", &type_attrs)));
             }
-            Kind::Boolean => {
+            ValueType::Boolean => {
                 let start = v.start.map(|s| if s != 0.0 { "true" } else { "false" });
                 put(Event::Empty(element("Boolean", &start.map(|s| vec![("start", s.to_string())]).unwrap_or_default())));
             }
-            Kind::Integer => {
+            ValueType::Integer => {
                 let int = |x: f64| (x as i64).to_string();
                 for (key, value) in [("start", v.start), ("min", v.min), ("max", v.max)] {
                     if let Some(x) = value {
@@ -182,7 +201,7 @@ fn write_description<M: FmuModel>(vars: &[Variable<M, M::Outputs>], guid: &str) 
 }
 
 /// 128-bit FNV-1a of the description, formatted as a GUID.
-pub fn guid_of(text: &str) -> String {
+pub fn hash_guid(text: &str) -> String {
     let mut hash: u128 = 0x6c62272e07bb014262b821756295c58d;
     for byte in text.bytes() {
         hash ^= byte as u128;

@@ -2,28 +2,26 @@
 //! document (magic, format version, payload length, JSON payload, checksum), so that
 //! tools can read and check it and a state of another format is refused, never misread.
 
-use super::model::FmuModel;
 use super::state_machine::Phase;
-use crate::joints::rotary_model::RotaryModel;
-use crate::joints::Running;
+use crate::joints::{JointDescriptor, Running};
 use serde::{Deserialize, Serialize};
 
 /// The part of an instance that an FMU state saves and restores.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(bound = "")]
-pub struct ModelData<M: FmuModel = RotaryModel> {
+pub struct InstanceState<M: JointDescriptor> {
     /// Every variable's value: parameters, inputs, start values, switches.
     pub model: M,
     pub tolerance: f64,
     pub start_time: f64,
     /// The running joint, from fmi2ExitInitializationMode on.
-    pub joint: Option<M::Joint>,
+    pub joint: Option<M::Running>,
     pub last_successful_time: f64,
     /// Set by doStep's noSetFMUStatePriorToCurrentPoint: the master promised not to go back before it.
     pub no_restore_before: Option<f64>,
 }
 
-impl<M: FmuModel> ModelData<M> {
+impl<M: JointDescriptor> InstanceState<M> {
     pub fn time(&self) -> f64 {
         self.joint.as_ref().map_or(self.start_time, |j| j.time())
     }
@@ -32,9 +30,11 @@ impl<M: FmuModel> ModelData<M> {
 /// A saved FMU state (fmi2FMUstate points to one of these).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(bound = "")]
-pub struct Snapshot<M: FmuModel = RotaryModel> {
+pub struct Snapshot<M: JointDescriptor> {
     pub phase: Phase,
-    pub model: ModelData<M>,
+    /// "model" in the serialized form (format 3).
+    #[serde(rename = "model")]
+    pub state: InstanceState<M>,
 }
 
 const STATE_MAGIC: &[u8; 8] = b"WJFMUST\0";
@@ -83,7 +83,7 @@ fn unframe(bytes: &[u8]) -> Result<&[u8], String> {
     Ok(payload)
 }
 
-impl<M: FmuModel> Snapshot<M> {
+impl<M: JointDescriptor> Snapshot<M> {
     pub fn to_bytes(&self) -> Vec<u8> {
         frame_state(STATE_FORMAT_VERSION, &serde_json::to_vec(self).expect("a snapshot always serializes"))
     }
@@ -97,7 +97,7 @@ impl<M: FmuModel> Snapshot<M> {
 
     /// A restored state must be one this FMU could have produced.
     fn check(&self) -> Result<(), String> {
-        let m = &self.model;
+        let m = &self.state;
         let finite = [m.tolerance, m.start_time, m.last_successful_time].iter().all(|v| v.is_finite());
         if !finite || !m.no_restore_before.is_none_or(f64::is_finite) {
             return Err("serialized state holds non-finite values".into());

@@ -5,7 +5,9 @@
 use super::linear::{LinearAssembly, LinearInitial, LinearInputs, LinearJoint, LinearOutputs, LinearParams, LINEAR_PRESETS};
 use super::rotary::Supply;
 use super::model::{self, JointModel, ModelAssembly, OutputRow, Rows, PARAM_VR_BASE};
+use super::descriptor::JointDescriptor;
 use super::{Assembly, Joint, Motion, Running};
+use crate::variables::VariableTable;
 use crate::physics::param::{ParamError, Parameters};
 use crate::variables::{Causality, Variable};
 use serde::{Deserialize, Serialize};
@@ -72,16 +74,6 @@ impl Default for LinearModel {
 }
 
 impl LinearModel {
-    /// A preset (supply included); the start is mid-stroke at rest (x_0's default).
-    pub fn preset(name: &str) -> Result<Self, String> {
-        let (params, supply) =
-            LinearAssembly::preset(name).ok_or_else(|| format!("unknown preset '{name}'; known presets: {}", LINEAR_PRESETS.join(", ")))?;
-        let mut model = LinearModel { params, ..LinearModel::default() };
-        model.inputs.p_s = supply.p_s;
-        model.inputs.p_t = supply.p_t;
-        Ok(model)
-    }
-
     pub fn supply(&self) -> Supply {
         self.inputs.supply()
     }
@@ -96,9 +88,34 @@ impl LinearModel {
         let explicit = |v: f64| self.explicit_start_pressures.then_some(v);
         LinearInitial { x_v: s.x_v_0, p_a: explicit(s.p_a_0), p_b: explicit(s.p_b_0), p_sv: explicit(s.p_sv_0), x: s.x_0, v: s.v_0 }
     }
+}
 
-    /// Every check of a model before it runs, shared by the FMU and the CLI.
-    pub fn validate(&self) -> Result<(), ParamError> {
+/// The linear joint: WaterLinearJoint.fmu.
+impl JointDescriptor for LinearModel {
+    type Running = LinearJoint;
+    type Inputs = LinearInputs;
+    const IDENTIFIER: &'static str = "WaterLinearJoint";
+    const DESCRIPTION: &'static str = "Water-hydraulic linear joint (seed 000 §5): a flow servovalve fed through a passive jack drives a single-rod primary jack moving the joint's section";
+    const INSTANCE_MAGIC: u64 = 0x5741_5445_524c_494e; // "WATERLIN"
+    const PRESETS: &'static [&'static str] = LINEAR_PRESETS;
+    const INPUT_COLUMNS: &'static [&'static str] = &["u", "F_ext", "p_S", "p_T"];
+
+    fn table() -> &'static VariableTable<Self> {
+        static TABLE: VariableTable<LinearModel> = VariableTable::new();
+        &TABLE
+    }
+
+    /// A preset (supply included); the start is mid-stroke at rest (x_0's default).
+    fn preset(name: &str) -> Option<Self> {
+        let (params, supply) = LinearAssembly::preset(name)?;
+        let mut model = LinearModel { params, ..LinearModel::default() };
+        model.inputs.p_s = supply.p_s;
+        model.inputs.p_t = supply.p_t;
+        Some(model)
+    }
+
+    /// Ranges, geometry, supply, the start inside the stroke and above the vapour pressure.
+    fn validate(&self) -> Result<(), ParamError> {
         self.check_ranges()?;
         self.params.check_geometry()?;
         self.supply().validate(self.params.fluid.p_vap)?;
@@ -115,21 +132,20 @@ impl LinearModel {
 
     /// What a step of length `h` needs of the inputs held now: a supply above the tank, and
     /// in motion coupling an imposed extension that keeps both chamber volumes positive.
-    pub fn check_step(&self, h: f64) -> Result<(), ParamError> {
+    fn check_step(&self, h: f64) -> Result<(), ParamError> {
         self.supply().validate(self.params.fluid.p_vap)?;
         model::check_motion(self.motion(), h, self.params.cylinder.volume_limits(), ["x_in", "v_in"], ["m", "m/s"])
     }
 
-    /// The running joint in its initial state at `t0`.
-    pub fn build(&self, rtol: f64, t0: f64) -> Result<LinearJoint, ParamError> {
+    fn build(&self, rtol: f64, t0: f64) -> Result<LinearJoint, ParamError> {
         self.validate()?;
         let mut joint = Joint::new(self.params.clone(), self.inputs, &self.initial(), rtol, t0)?;
         joint.hold(self, true);
         Ok(joint)
     }
 
-    /// Where a failed integration stopped and what most likely made the model unsolvable.
-    pub fn explain_failure(&self, joint: &dyn Running<LinearModel, LinearOutputs>) -> String {
+    /// The causes looked for: a load beyond what the primary jack pushes, the section beyond its stroke.
+    fn explain_failure(&self, joint: &dyn Running<LinearModel, LinearOutputs>) -> String {
         let show = crate::table::show;
         let (p, i) = (&self.params, &self.inputs);
         let point = joint.checkpoint();
@@ -157,6 +173,37 @@ impl LinearModel {
         }
         let inputs = format!("u = {}, F_ext = {} N, p_S = {} Pa, p_T = {} Pa", show(i.u), show(i.f_ext), show(i.p_s), show(i.p_t));
         model::failure_context(joint.state_names(), y, &inputs, causes)
+    }
+
+    /// The supply and every element parameter.
+    fn in_preset_file(name: &str) -> bool {
+        name.contains('.')
+    }
+
+    fn documentation(variable_rows: &str, preset_items: &str) -> String {
+        super::linear_documentation::documentation(variable_rows, preset_items)
+    }
+
+    fn inputs(&self) -> LinearInputs {
+        self.inputs
+    }
+    fn set_inputs(&mut self, inputs: LinearInputs) {
+        self.inputs = inputs;
+    }
+    fn input_values(i: &LinearInputs) -> Vec<f64> {
+        vec![i.u, i.f_ext, i.p_s, i.p_t]
+    }
+    fn inputs_from(v: &[f64]) -> LinearInputs {
+        LinearInputs { u: v[0], f_ext: v[1], p_s: v[2], p_t: v[3] }
+    }
+    fn supply_of(i: &LinearInputs) -> (f64, f64) {
+        (i.p_s, i.p_t)
+    }
+    fn p_vap(&self) -> f64 {
+        self.params.fluid.p_vap
+    }
+    fn command_column(&self) -> (&'static str, String) {
+        ("u", String::new())
     }
 }
 

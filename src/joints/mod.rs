@@ -2,12 +2,16 @@
 //! a joint being simulated (parameters, held inputs, integrator state), whatever its
 //! assembly. The FMI layer, the CLI and the diagnosis drive joints through this type.
 
+pub mod descriptor;
 pub mod flow_rotary;
 pub mod linear;
+mod linear_documentation;
 pub mod linear_model;
 pub mod model;
 pub mod pressure_rotary;
+pub mod registry;
 pub mod rotary;
+mod rotary_documentation;
 pub mod rotary_model;
 
 use crate::integrator::{self, IntegrationError, IntegratorState, Method, OdeSystem, Stats, Tolerances};
@@ -18,6 +22,7 @@ use std::fmt::Debug;
 
 pub use flow_rotary::{FlowJoint, FlowRotary};
 pub use linear::{LinearAssembly, LinearJoint};
+pub use descriptor::JointDescriptor;
 pub use model::JointModel;
 pub use pressure_rotary::{PressureJoint, PressureRotary};
 

@@ -6,7 +6,9 @@ use super::flow_rotary::{FlowJoint, FlowJointParams, FlowRotary};
 use super::pressure_rotary::{PressureJoint, PressureJointParams, PressureRotary, PressureRotaryReduced, ReducedPressureJoint};
 use super::rotary::{RotaryInitial, RotaryInputs, RotaryOutputs, RotaryParams, Supply, PRESETS};
 use super::model::{self, JointModel, ModelAssembly, OutputRow, Rows, PARAM_VR_BASE};
-use super::{Assembly, Joint, Motion};
+use super::descriptor::JointDescriptor;
+use super::{Assembly, Joint, Motion, Running};
+use crate::variables::VariableTable;
 use crate::integrator::{IntegrationError, Stats};
 use crate::physics::flow_valve::FlowValveParams;
 use crate::physics::param::{BoundRow, ParamError, ParamGroup, Parameters};
@@ -65,14 +67,8 @@ pub enum RunningJoint {
     ReducedPressure(ReducedPressureJoint),
 }
 
-/// What the FMU and the CLI need of a running rotary joint.
-pub trait Running: super::Running<RotaryModel, RotaryOutputs> {
-    fn outputs_finite(&self) -> bool {
-        RotaryModel::first_non_finite(&self.outputs()).is_none()
-    }
-}
-
-impl<T: super::Running<RotaryModel, RotaryOutputs> + ?Sized> Running for T {}
+/// A running rotary joint of any assembly.
+pub type RunningRotary = dyn Running<RotaryModel, RotaryOutputs>;
 
 pub use super::Checkpoint;
 
@@ -132,7 +128,7 @@ fn pressure_params(model: &RotaryModel) -> PressureJointParams {
 }
 
 /// The running joint of either valve type is itself a running rotary joint.
-impl super::Running<RotaryModel, RotaryOutputs> for RunningJoint {
+impl Running<RotaryModel, RotaryOutputs> for RunningJoint {
     fn time(&self) -> f64 {
         self.get().time()
     }
@@ -169,7 +165,7 @@ impl super::Running<RotaryModel, RotaryOutputs> for RunningJoint {
 }
 
 impl RunningJoint {
-    pub fn get(&self) -> &dyn Running {
+    pub fn get(&self) -> &RunningRotary {
         match self {
             RunningJoint::Flow(j) => j,
             RunningJoint::Pressure(j) => j,
@@ -177,7 +173,7 @@ impl RunningJoint {
         }
     }
 
-    pub fn get_mut(&mut self) -> &mut dyn Running {
+    pub fn get_mut(&mut self) -> &mut RunningRotary {
         match self {
             RunningJoint::Flow(j) => j,
             RunningJoint::Pressure(j) => j,
@@ -211,16 +207,6 @@ impl Default for RotaryModel {
 }
 
 impl RotaryModel {
-    /// A preset of the flow joint (supply included); the pressure servovalve keeps its design.
-    pub fn preset(name: &str) -> Result<Self, String> {
-        let (params, supply) =
-            FlowRotary::preset(name).ok_or_else(|| format!("unknown preset '{name}'; known presets: {}", PRESETS.join(", ")))?;
-        let mut model = RotaryModel { params, ..RotaryModel::default() };
-        model.inputs.p_s = supply.p_s;
-        model.inputs.p_t = supply.p_t;
-        Ok(model)
-    }
-
     pub fn supply(&self) -> Supply {
         self.inputs.supply()
     }
@@ -236,8 +222,38 @@ impl RotaryModel {
         RotaryInitial { x_v: s.x_v_0, p_a, p_b, theta: s.theta_0, omega: s.omega_0 }
     }
 
-    /// Every check of a model before it runs, shared by the FMU, the CLI and the diagnosis.
-    pub fn validate(&self) -> Result<(), ParamError> {
+    /// The flow joint alone (the CLI's simulate and the diagnosis).
+    pub fn build_flow(&self, rtol: f64, t0: f64) -> Result<FlowJoint, ParamError> {
+        self.validate()?;
+        Joint::new(self.params.clone(), self.inputs, &self.initial(), rtol, t0)
+    }
+}
+
+/// The rotary joint: WaterJoint.fmu.
+impl JointDescriptor for RotaryModel {
+    type Running = RunningJoint;
+    type Inputs = RotaryInputs;
+    const IDENTIFIER: &'static str = "WaterJoint";
+    const DESCRIPTION: &'static str = "Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load";
+    const INSTANCE_MAGIC: u64 = 0x5741_5445_524a_4f49; // "WATERJOI"
+    const PRESETS: &'static [&'static str] = PRESETS;
+    const INPUT_COLUMNS: &'static [&'static str] = &["u", "i", "tau_ext", "p_S", "p_T"];
+
+    fn table() -> &'static VariableTable<Self> {
+        static TABLE: VariableTable<RotaryModel> = VariableTable::new();
+        &TABLE
+    }
+
+    /// A preset of the flow joint (supply included); the pressure servovalve keeps its design.
+    fn preset(name: &str) -> Option<Self> {
+        let (params, supply) = FlowRotary::preset(name)?;
+        let mut model = RotaryModel { params, ..RotaryModel::default() };
+        model.inputs.p_s = supply.p_s;
+        model.inputs.p_t = supply.p_t;
+        Some(model)
+    }
+
+    fn validate(&self) -> Result<(), ParamError> {
         self.check_ranges()?;
         // what remains are the cross-checks
         self.params.check_stroke()?;
@@ -261,15 +277,15 @@ impl RotaryModel {
 
     /// What a step of length `h` needs of the inputs held now: a supply above the tank, and
     /// in motion coupling an imposed angle that keeps both chamber volumes positive.
-    pub fn check_step(&self, h: f64) -> Result<(), ParamError> {
+    fn check_step(&self, h: f64) -> Result<(), ParamError> {
         self.supply().validate(self.params.fluid.p_vap)?;
         model::check_motion(self.motion(), h, self.params.actuator.volume_limits(), ["theta_in", "omega_in"], ["rad", "rad/s"])
     }
 
-    /// Where a failed integration stopped and what most likely made the model unsolvable:
-    /// the states, the inputs and the causes found in them (`theta_start`: the angle the run
-    /// started from). The CLI and the FMU's fmi2Discard give the same context.
-    pub fn explain_failure(&self, joint: &dyn super::Running<RotaryModel, RotaryOutputs>, theta_start: f64) -> String {
+    /// The causes looked for: a load beyond what the vane holds, the vane beyond an end stop
+    /// (compared with theta_0, the angle the run started from).
+    fn explain_failure(&self, joint: &dyn Running<RotaryModel, RotaryOutputs>) -> String {
+        let theta_start = self.start.theta_0;
         let show = crate::table::show;
         let (p, i) = (&self.params, &self.inputs);
         let point = joint.checkpoint();
@@ -305,8 +321,8 @@ impl RotaryModel {
         model::failure_context(names, point.states(), &inputs, causes)
     }
 
-    /// The running joint of the chosen valve type, in its initial state at `t0`.
-    pub fn build(&self, rtol: f64, t0: f64) -> Result<RunningJoint, ParamError> {
+    /// Of the chosen valve type (and pilot model).
+    fn build(&self, rtol: f64, t0: f64) -> Result<RunningJoint, ParamError> {
         self.validate()?;
         let mut joint = match self.valve_type {
             VALVE_PRESSURE if self.pilot_model == PILOT_REDUCED => {
@@ -319,10 +335,36 @@ impl RotaryModel {
         Ok(joint)
     }
 
-    /// The flow joint alone (the CLI's simulate and the diagnosis).
-    pub fn build_flow(&self, rtol: f64, t0: f64) -> Result<FlowJoint, ParamError> {
-        self.validate()?;
-        Joint::new(self.params.clone(), self.inputs, &self.initial(), rtol, t0)
+    /// The supply and every element parameter of the flow joint (the pressure servovalve keeps its design).
+    fn in_preset_file(name: &str) -> bool {
+        name.contains('.') && !name.starts_with("pvalve.")
+    }
+
+    fn documentation(variable_rows: &str, preset_items: &str) -> String {
+        super::rotary_documentation::documentation(variable_rows, preset_items)
+    }
+
+    fn inputs(&self) -> RotaryInputs {
+        self.inputs
+    }
+    fn set_inputs(&mut self, inputs: RotaryInputs) {
+        self.inputs = inputs;
+    }
+    fn input_values(i: &RotaryInputs) -> Vec<f64> {
+        vec![i.u, i.i_ma, i.tau_ext, i.p_s, i.p_t]
+    }
+    fn inputs_from(v: &[f64]) -> RotaryInputs {
+        RotaryInputs { u: v[0], i_ma: v[1], tau_ext: v[2], p_s: v[3], p_t: v[4] }
+    }
+    fn supply_of(i: &RotaryInputs) -> (f64, f64) {
+        (i.p_s, i.p_t)
+    }
+    fn p_vap(&self) -> f64 {
+        self.params.fluid.p_vap
+    }
+    fn command_column(&self) -> (&'static str, String) {
+        let command = if self.valve_type == VALVE_PRESSURE { "i" } else { "u" };
+        (command, format!(" (the valve command of valve_type = {})", self.valve_type))
     }
 }
 

@@ -4,6 +4,7 @@
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use waterjoint::joints::JointDescriptor;
 use waterjoint::joints::flow_rotary::FlowJoint as Joint;
 use waterjoint::joints::rotary_model::RotaryModel;
 use waterjoint::joints::{Assembly, JointModel};

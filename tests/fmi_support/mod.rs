@@ -9,7 +9,8 @@ use waterjoint::fmi::exports::*;
 use waterjoint::fmi::state_machine::Phase;
 use std::cell::Cell;
 use waterjoint::fmi::types::*;
-use waterjoint::fmi::{guid_of, FmuModel};
+use waterjoint::fmi::guid_of;
+use waterjoint::joints::JointDescriptor;
 use waterjoint::joints::linear_model::LinearModel;
 use waterjoint::joints::rotary_model::RotaryModel;
 use waterjoint::variables::Causality;
@@ -82,7 +83,7 @@ pub fn localize(text: &str) -> String {
     out
 }
 
-fn start_of<M: FmuModel>(name: &str) -> f64 {
+fn start_of<M: JointDescriptor>(name: &str) -> f64 {
     M::table().iter().find(|v| v.name == name).and_then(|v| v.start).unwrap_or_else(|| panic!("no start value of {name}"))
 }
 
@@ -94,7 +95,7 @@ pub fn start(rotary: &str) -> f64 {
     }
 }
 
-fn names_and_vrs<M: FmuModel>(outputs_only: bool) -> Vec<(String, u32)> {
+fn names_and_vrs<M: JointDescriptor>(outputs_only: bool) -> Vec<(String, u32)> {
     M::table().iter().filter(|v| !outputs_only || v.causality == Causality::Output).map(|v| (v.name.clone(), v.vr)).collect()
 }
 
