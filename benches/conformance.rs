@@ -34,13 +34,15 @@ fn run(name: &str, table: &waterjoint::table::Table, rtol: f64) -> (f64, f64, u6
     (wall, joint.time(), joint.stats.rhs_evals)
 }
 
+use waterjoint::joints::rotary_model::PilotModel;
+
 /// The pressure servovalve driving the Maestro joint (valve_type 1 in the FMU) with the
 /// pilot stage `pilot_model`: 10 s of a current sine with steps at 1 ms communication
 /// steps; returns simulated seconds per wall second.
-fn pressure_joint_speed(pilot_model: i32) -> f64 {
+fn pressure_joint_speed(pilot_model: PilotModel) -> f64 {
+    use waterjoint::joints::rotary_model::{RotaryModel, ValveType};
     use waterjoint::joints::JointDescriptor;
-use waterjoint::joints::rotary_model::{RotaryModel, VALVE_PRESSURE};
-    let model = RotaryModel { valve_type: VALVE_PRESSURE, pilot_model, ..RotaryModel::default() };
+    let model = RotaryModel { valve_type: ValveType::Pressure, pilot_model, ..RotaryModel::default() };
     let runs = (0..5).map(|_| {
         let mut running = model.build(waterjoint::joints::DEFAULT_TOLERANCE, 0.0).unwrap();
         let start = Instant::now();
@@ -83,7 +85,7 @@ fn main() {
         "slowest: {:.0}x real time at default tolerance (target 1000x), {:.0}x at 1e-8 (target 100x)",
         worst[0], worst[1]
     );
-    for (pilot_model, name) in [(0, "full"), (1, "reduced")] {
+    for (pilot_model, name) in [(PilotModel::Full, "full"), (PilotModel::Reduced, "reduced")] {
         println!("pressure servovalve joint, {name} pilot stage (10 s, default tolerance): {:.0}x real time", pressure_joint_speed(pilot_model));
     }
 }

@@ -4,7 +4,7 @@ use crate::api;
 use crate::atomic_file::{self, is_within, same_file, AtomicDir};
 use crate::diagnose::recording_reader::ReadOptions;
 use crate::diagnose::recording_units::DEFAULT_AMBIENT;
-use crate::joints::DEFAULT_TOLERANCE;
+use crate::joints::{registry, DEFAULT_TOLERANCE};
 use crate::simulate as sim;
 use crate::table::Table;
 use clap::{Parser, Subcommand};
@@ -20,10 +20,9 @@ pub struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Simulate an input CSV (time,u[,i][,tau_ext][,p_S][,p_T]; the linear joint's presets: time,u[,F_ext][,p_S][,p_T]) with zero-order hold.
+    /// Simulate an input CSV (time and the preset's joint's inputs, the FMU's names: time,u[,i][,tau_ext][,p_S][,p_T] or time,u[,F_ext][,p_S][,p_T]) with zero-order hold.
     Simulate {
-        /// maestro_water, iha_tapwater, or the linear joint's cea_linear_with_passive, cea_linear_without_passive.
-        #[arg(long, default_value = "maestro_water")]
+        #[arg(long, default_value_t = registry::all_presets()[0].to_string(), help = preset_help())]
         preset: String,
         #[arg(long)]
         input: PathBuf,
@@ -122,6 +121,11 @@ enum Command {
         #[arg(long)]
         library: Option<PathBuf>,
     },
+}
+
+/// The presets of every registered joint, for `simulate --preset`'s help.
+fn preset_help() -> String {
+    format!("Joint preset: {}", registry::all_presets().join(", "))
 }
 
 /// Exit code for bad input (files, arguments, parameters), as clap uses for usage errors.

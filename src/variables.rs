@@ -377,3 +377,42 @@ impl<M: crate::joints::JointModel> std::ops::Deref for VariableTable<M> {
         self.build()
     }
 }
+
+/// An enum of an Integer switch (`valve_type`, `coupling`, ...): its variants inside the
+/// crate, the FMI Integer on the wire and in saved states (`serde` as that integer), its
+/// values consecutive from the first (the row's range, `WIRE_RANGE`).
+#[macro_export]
+macro_rules! integer_switch {
+    ($(#[$meta:meta])* pub enum $name:ident { $($(#[$variant_meta:meta])* $variant:ident = $value:literal),+ $(,)? }) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+        #[serde(into = "i32", try_from = "i32")]
+        pub enum $name {
+            $($(#[$variant_meta])* $variant = $value),+
+        }
+
+        impl $name {
+            const ALL: &'static [$name] = &[$($name::$variant),+];
+            /// The first and last value on the wire.
+            pub const WIRE_RANGE: [i32; 2] = [Self::ALL[0] as i32, Self::ALL[Self::ALL.len() - 1] as i32];
+
+            /// The variant of a value inside the row's range (the FMI layer and `--set` check it first).
+            pub fn from_wire(value: i32) -> Self {
+                Self::try_from(value).expect("a value checked against the switch's range")
+            }
+        }
+
+        impl From<$name> for i32 {
+            fn from(value: $name) -> i32 {
+                value as i32
+            }
+        }
+
+        impl TryFrom<i32> for $name {
+            type Error = String;
+            fn try_from(value: i32) -> Result<Self, String> {
+                Self::ALL.iter().copied().find(|v| *v as i32 == value).ok_or_else(|| format!("{} {value} is not one of {:?}", stringify!($name), Self::WIRE_RANGE))
+            }
+        }
+    };
+}

@@ -11,7 +11,7 @@ use fmi_support::*;
 use waterjoint::fmi::exports::*;
 use waterjoint::fmi::state_machine::Phase;
 use waterjoint::fmi::types::*;
-use waterjoint::joints::rotary_model::{COUPLING_MOTION, COUPLING_TORQUE, COUPLING_VR};
+use waterjoint::joints::rotary_model::{COUPLING_VR, RotaryCoupling};
 
 const H: f64 = 1e-3;
 const STEPS: usize = 2000;
@@ -58,7 +58,7 @@ fn run(name: &str, motion: bool, inputs: impl Fn(usize) -> Vec<(u32, f64)>) -> T
     let mut f = Fmu::new(name);
     assert_eq!(f.setup(Some(1e-9), 0.0), Status::Ok);
     if motion {
-        assert_eq!(set_int(&mut f, COUPLING_VR, COUPLING_MOTION), Status::Ok);
+        assert_eq!(set_int(&mut f, COUPLING_VR, RotaryCoupling::Motion as i32), Status::Ok);
     }
     assert_eq!(f.set("theta_0", 0.2), Status::Ok);
     assert_eq!(f.enter(), Status::Ok);
@@ -130,14 +130,14 @@ fn motion_coupling_reproduces_the_torque_coupled_pressures_and_torque() {
 #[test]
 fn motion_coupling_ignores_tau_ext_and_moves_as_imposed() {
     let mut f = Fmu::new("imposed");
-    assert_eq!(set_int(&mut f, COUPLING_VR, COUPLING_MOTION), Status::Ok);
+    assert_eq!(set_int(&mut f, COUPLING_VR, RotaryCoupling::Motion as i32), Status::Ok);
     f.initialize();
-    assert_eq!(get_int(&mut f, COUPLING_VR), (Status::Ok, COUPLING_MOTION));
+    assert_eq!(get_int(&mut f, COUPLING_VR), (Status::Ok, RotaryCoupling::Motion as i32));
     let mut t = 0.0;
     let mut runs = vec![];
     for tau_ext in [0.0, 5000.0] {
         let mut g = Fmu::new("imposed2");
-        assert_eq!(set_int(&mut g, COUPLING_VR, COUPLING_MOTION), Status::Ok);
+        assert_eq!(set_int(&mut g, COUPLING_VR, RotaryCoupling::Motion as i32), Status::Ok);
         g.initialize();
         assert_eq!(g.set_real(&[(vr("theta_in"), 0.3), (vr("omega_in"), 0.5), (vr("u"), 0.2), (vr("tau_ext"), tau_ext)]), Status::Ok);
         assert_eq!(g.step(0.0, 0.01), Status::Ok);
@@ -162,12 +162,12 @@ fn coupling_defaults_to_torque_and_is_reset() {
     let mut f = Fmu::new("default");
     assert_eq!(f.setup(None, 0.0), Status::Ok);
     assert_eq!(f.enter(), Status::Ok);
-    assert_eq!(get_int(&mut f, COUPLING_VR), (Status::Ok, COUPLING_TORQUE));
-    assert_eq!(set_int(&mut f, COUPLING_VR, COUPLING_MOTION), Status::Ok, "settable in initialisation mode");
-    assert_eq!(get_int(&mut f, COUPLING_VR), (Status::Ok, COUPLING_MOTION));
+    assert_eq!(get_int(&mut f, COUPLING_VR), (Status::Ok, RotaryCoupling::Torque as i32));
+    assert_eq!(set_int(&mut f, COUPLING_VR, RotaryCoupling::Motion as i32), Status::Ok, "settable in initialisation mode");
+    assert_eq!(get_int(&mut f, COUPLING_VR), (Status::Ok, RotaryCoupling::Motion as i32));
     assert_eq!(fmi2Reset(f.c), Status::Ok);
     assert_eq!(f.enter(), Status::Ok);
-    assert_eq!(get_int(&mut f, COUPLING_VR), (Status::Ok, COUPLING_TORQUE), "reset restores the start value");
+    assert_eq!(get_int(&mut f, COUPLING_VR), (Status::Ok, RotaryCoupling::Torque as i32), "reset restores the start value");
     // theta_in/omega_in do nothing in torque coupling.
     assert_eq!(f.exit(), Status::Ok);
     assert_eq!(f.set_real(&[(vr("theta_in"), 1.0), (vr("omega_in"), 3.0)]), Status::Ok);
@@ -186,7 +186,7 @@ fn coupling_misuse() {
     // A fixed parameter: not after initialisation.
     let mut f = Fmu::new("fixed");
     f.initialize();
-    assert_eq!(set_int(&mut f, COUPLING_VR, COUPLING_MOTION), Status::Error);
+    assert_eq!(set_int(&mut f, COUPLING_VR, RotaryCoupling::Motion as i32), Status::Error);
     assert!(f.find_log(&["coupling", "fixed parameter"]).is_some(), "{:?}", f.logs());
 
     // Unknown Integer reference, and a Real one asked as Integer.
@@ -201,7 +201,7 @@ fn coupling_misuse() {
 
     // An imposed angle that would empty a chamber: fmi2Error, naming theta_in.
     let mut f = Fmu::new("stroke");
-    assert_eq!(set_int(&mut f, COUPLING_VR, COUPLING_MOTION), Status::Ok);
+    assert_eq!(set_int(&mut f, COUPLING_VR, RotaryCoupling::Motion as i32), Status::Ok);
     f.initialize();
     assert_eq!(f.set("theta_in", 4.0), Status::Ok);
     assert_eq!(f.step(0.0, H), Status::Error);
@@ -216,7 +216,7 @@ fn coupling_misuse() {
 #[test]
 fn motion_coupled_state_round_trips() {
     let mut f = Fmu::new("state");
-    assert_eq!(set_int(&mut f, COUPLING_VR, COUPLING_MOTION), Status::Ok);
+    assert_eq!(set_int(&mut f, COUPLING_VR, RotaryCoupling::Motion as i32), Status::Ok);
     f.initialize();
     let step = |f: &mut Fmu, k: usize| {
         let t = k as f64 * H;
@@ -234,7 +234,7 @@ fn motion_coupled_state_round_trips() {
     let (status, restored) = g.deserialize(&bytes);
     assert_eq!(status, Status::Ok, "{:?}", g.logs());
     assert_eq!(fmi2SetFMUstate(g.c, restored), Status::Ok);
-    assert_eq!(get_int(&mut g, COUPLING_VR), (Status::Ok, COUPLING_MOTION));
+    assert_eq!(get_int(&mut g, COUPLING_VR), (Status::Ok, RotaryCoupling::Motion as i32));
     let again: Vec<_> = (100..200).map(|k| step(&mut g, k)).collect();
     assert_eq!(ahead, again);
     g.free_state(restored);

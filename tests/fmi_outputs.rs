@@ -10,7 +10,7 @@ use waterjoint::joints::JointDescriptor;
 use waterjoint::fmi::exports::*;
 use waterjoint::fmi::types::*;
 use waterjoint::joints::linear_model::{self, LinearModel};
-use waterjoint::joints::rotary_model::{self, RotaryModel, PILOT_FULL, PILOT_MODEL_VR, PILOT_REDUCED, VALVE_PRESSURE, VALVE_TYPE_VR};
+use waterjoint::joints::rotary_model::{self, RotaryModel, PILOT_MODEL_VR, VALVE_TYPE_VR, PilotModel, ValveType};
 use waterjoint::joints::Running;
 
 const H: f64 = 1e-3;
@@ -57,10 +57,10 @@ fn flow_valve_outputs_agree_read_alone_or_together() {
 
 #[test]
 fn pressure_valve_outputs_agree_read_alone_or_together() {
-    for pilot in [PILOT_FULL, PILOT_REDUCED] {
+    for pilot in [PilotModel::Full as i32, PilotModel::Reduced as i32] {
         let mut f = Fmu::new("outputs_pressure");
         assert_eq!(f.setup(Some(1e-6), 0.0), Status::Ok);
-        for (vr, value) in [(VALVE_TYPE_VR, VALVE_PRESSURE), (PILOT_MODEL_VR, pilot)] {
+        for (vr, value) in [(VALVE_TYPE_VR, ValveType::Pressure as i32), (PILOT_MODEL_VR, pilot)] {
             assert_eq!(fmi2SetInteger(f.c, &vr, 1, &value), Status::Ok);
         }
         started(&mut f);
@@ -96,7 +96,7 @@ fn state_outputs_are_outputs<M, O>(joint: &mut dyn Running<M, O>, rows: &[waterj
 #[test]
 fn each_assembly_state_outputs_are_its_outputs() {
     const ROTARY_STATES: [&str; 4] = ["theta", "omega", "p_A", "p_B"];
-    for (valve_type, pilot_model) in [(0, PILOT_FULL), (VALVE_PRESSURE, PILOT_FULL), (VALVE_PRESSURE, PILOT_REDUCED)] {
+    for (valve_type, pilot_model) in [(ValveType::Flow, PilotModel::Full), (ValveType::Pressure, PilotModel::Full), (ValveType::Pressure, PilotModel::Reduced)] {
         let model = RotaryModel { valve_type, pilot_model, ..RotaryModel::default() };
         let mut joint = model.build(1e-6, 0.0).unwrap();
         let mut command = |joint: &mut dyn Running<RotaryModel, _>, s: f64| {

@@ -7,7 +7,7 @@ mod fmi_support;
 use fmi_support::*;
 use waterjoint::fmi::exports::*;
 use waterjoint::fmi::types::*;
-use waterjoint::joints::rotary_model::{COUPLING_MOTION, COUPLING_VR, PILOT_FULL, PILOT_MODEL_VR, PILOT_REDUCED, VALVE_PRESSURE, VALVE_TYPE_VR};
+use waterjoint::joints::rotary_model::{COUPLING_VR, PILOT_MODEL_VR, VALVE_TYPE_VR, PilotModel, RotaryCoupling, ValveType};
 use waterjoint::physics::ParamGroup;
 use waterjoint::physics::pressure_valve::PvParams;
 use waterjoint::pressure_valve::analysis;
@@ -28,12 +28,12 @@ fn pressure_fmu(name: &str, held: bool, settings: &[(&str, f64)]) -> Fmu {
 fn pressure_fmu_with(name: &str, pilot_model: Option<i32>, held: bool, settings: &[(&str, f64)]) -> Fmu {
     let mut f = Fmu::new(name);
     assert_eq!(f.setup(Some(1e-6), 0.0), Status::Ok);
-    set_int(&mut f, VALVE_TYPE_VR, VALVE_PRESSURE);
+    set_int(&mut f, VALVE_TYPE_VR, ValveType::Pressure as i32);
     if let Some(pilot) = pilot_model {
         set_int(&mut f, PILOT_MODEL_VR, pilot);
     }
     if held {
-        set_int(&mut f, COUPLING_VR, COUPLING_MOTION);
+        set_int(&mut f, COUPLING_VR, RotaryCoupling::Motion as i32);
     }
     assert_eq!(f.set("actuator.C_L", 0.0), Status::Ok);
     for &(name, value) in settings {
@@ -53,7 +53,7 @@ fn run(f: &mut Fmu, from: usize, steps: usize) {
 #[test]
 fn current_input_gives_the_blocked_port_pressure_gain() {
     let cases = [(None, PvParams::design()), (Some(6.5e-6), PvParams::leaky_prototype())];
-    for ((c_fb, expected), pilot) in cases.iter().flat_map(|case| [PILOT_FULL, PILOT_REDUCED].map(|pilot| (case.clone(), pilot))) {
+    for ((c_fb, expected), pilot) in cases.iter().flat_map(|case| [PilotModel::Full as i32, PilotModel::Reduced as i32].map(|pilot| (case.clone(), pilot))) {
         let settings: Vec<(&str, f64)> = c_fb.map(|c| ("pvalve.c_fb", c)).into_iter().collect();
         let mut f = pressure_fmu_with("pv_gain", Some(pilot), true, &settings);
         assert_eq!(f.set("i", 10.0), Status::Ok);
@@ -103,7 +103,7 @@ fn u_does_nothing_to_a_pressure_valve_and_i_nothing_to_a_flow_valve() {
 
 #[test]
 fn free_vane_turns_towards_the_commanded_torque_and_restores_bit_identically() {
-    for pilot in [PILOT_FULL, PILOT_REDUCED] {
+    for pilot in [PilotModel::Full as i32, PilotModel::Reduced as i32] {
         free_vane_restores(pilot);
     }
 }
@@ -153,9 +153,9 @@ fn unequal_start_pressures_start_the_pilot_stage_at_its_balance() {
     // reduced one has no pilot dynamics of its own, its dp_pilot is the spool's force balance.)
     let mut f = Fmu::new("pv_start");
     assert_eq!(f.setup(Some(1e-8), 0.0), Status::Ok);
-    set_int(&mut f, VALVE_TYPE_VR, VALVE_PRESSURE);
-    set_int(&mut f, PILOT_MODEL_VR, PILOT_FULL);
-    set_int(&mut f, COUPLING_VR, COUPLING_MOTION);
+    set_int(&mut f, VALVE_TYPE_VR, ValveType::Pressure as i32);
+    set_int(&mut f, PILOT_MODEL_VR, PilotModel::Full as i32);
+    set_int(&mut f, COUPLING_VR, RotaryCoupling::Motion as i32);
     assert_eq!(fmi2SetBoolean(f.c, &0, 1, &FMI2_TRUE), Status::Ok);
     assert_eq!(f.set("p_A_0", 150e5), Status::Ok);
     assert_eq!(f.set("p_B_0", 60e5), Status::Ok);
@@ -191,16 +191,16 @@ fn the_reduced_pilot_stage_is_the_default_and_a_state_must_match_it() {
     let mut f = pressure_fmu("pv_pilot", true, &[]);
     let mut pilot = -1;
     assert_eq!(fmi2GetInteger(f.c, &PILOT_MODEL_VR, 1, &mut pilot), Status::Ok);
-    assert_eq!(pilot, PILOT_REDUCED);
+    assert_eq!(pilot, PilotModel::Reduced as i32);
     run(&mut f, 0, 10);
     let state = f.get_state();
     let bytes = f.serialize(state);
     f.free_state(state);
     let payload = std::str::from_utf8(&bytes[20..bytes.len() - 8]).unwrap();
-    let field = format!("\"pilot_model\":{PILOT_REDUCED}");
+    let field = format!("\"pilot_model\":{}", PilotModel::Reduced as i32);
     assert!(payload.contains(&field), "{payload}");
     // the reduced joint's states under a model that says full
-    let forged = frame_state(STATE_FORMAT_VERSION, payload.replace(&field, &format!("\"pilot_model\":{PILOT_FULL}")).as_bytes());
+    let forged = frame_state(STATE_FORMAT_VERSION, payload.replace(&field, &format!("\"pilot_model\":{}", PilotModel::Full as i32)).as_bytes());
     let (status, _) = f.deserialize(&forged);
     assert_eq!(status, Status::Error);
     assert!(f.find_log(&["pvalve.pilot_model"]).is_some(), "{:?}", f.logs());

@@ -12,9 +12,13 @@ use crate::physics::param::{ParamError, Parameters};
 use crate::variables::{Causality, Variable};
 use serde::{Deserialize, Serialize};
 
-/// Values of `coupling`, as for the rotary joint.
-pub const COUPLING_FORCE: i32 = 0;
-pub const COUPLING_MOTION: i32 = 1;
+crate::integer_switch! {
+    /// The linear joint's `coupling`: the FMU integrates the section's motion (force) or the arm does (motion).
+    pub enum LinearCoupling {
+        Force = 0,
+        Motion = 1,
+    }
+}
 
 /// Start values as the FMU and `--set` name them.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -37,7 +41,7 @@ pub struct LinearModel {
     pub start: LinearStart,
     /// false: p_Sv at p_S, p_B at (p_S + p_T)/2, p_A holding the section at rest; true: p_A_0, p_B_0, p_Sv_0.
     pub explicit_start_pressures: bool,
-    pub coupling: i32,
+    pub coupling: LinearCoupling,
 }
 
 pub type LinearVariable = Variable<LinearModel, LinearOutputs>;
@@ -67,7 +71,7 @@ impl Default for LinearModel {
             motion_in: Motion { position: 0.0, velocity: 0.0 },
             start: LinearStart { x_v_0: 0.0, p_a_0: 0.0, p_b_0: 0.0, p_sv_0: 0.0, x_0: 0.0, v_0: 0.0 },
             explicit_start_pressures: false,
-            coupling: COUPLING_FORCE,
+            coupling: LinearCoupling::Force,
         }
         .at_row_starts()
     }
@@ -80,7 +84,7 @@ impl LinearModel {
 
     /// The imposed motion the next step starts from: `Some` in motion coupling.
     pub fn motion(&self) -> Option<Motion> {
-        (self.coupling == COUPLING_MOTION).then_some(self.motion_in)
+        (self.coupling == LinearCoupling::Motion).then_some(self.motion_in)
     }
 
     pub fn initial(&self) -> LinearInitial {
@@ -309,7 +313,7 @@ impl JointModel for LinearModel {
             switches: vec![
                 LinearVariable::flag(EXPLICIT, EXPLICIT_START_PRESSURES_VR, |m| m.explicit_start_pressures, |m, v| m.explicit_start_pressures = v,
                     "false: p_Sv starts at p_S, p_B at (p_S+p_T)/2 and p_A where it holds the section at rest; true: at p_A_0, p_B_0, p_Sv_0"),
-                LinearVariable::switch("coupling", COUPLING_VR, [COUPLING_FORCE, COUPLING_MOTION], COUPLING_FORCE, |m| m.coupling, |m, v| m.coupling = v,
+                LinearVariable::switch("coupling", COUPLING_VR, LinearCoupling::WIRE_RANGE, LinearCoupling::Force as i32, |m| m.coupling as i32, |m, v| m.coupling = LinearCoupling::from_wire(v),
                     "0 = force coupling (the FMU integrates the section's motion; the arm supplies F_ext); \
                      1 = motion coupling (the arm integrates the motion and supplies x_in, v_in; the FMU returns F_hyd)"),
             ],

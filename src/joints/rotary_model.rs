@@ -16,16 +16,30 @@ use crate::physics::pressure_valve::PvParams;
 use crate::variables::{Causality, Variable};
 use serde::{Deserialize, Serialize};
 
-/// Values of `valve_type`.
-pub const VALVE_FLOW: i32 = 0;
-pub const VALVE_PRESSURE: i32 = 1;
-/// Values of `coupling`.
-pub const COUPLING_TORQUE: i32 = 0;
-pub const COUPLING_MOTION: i32 = 1;
-/// Values of `pvalve.pilot_model`: the pressure servovalve's pilot stage in full (eqs. 2-13)
-/// or reduced (`physics::pressure_valve::reduced`).
-pub const PILOT_FULL: i32 = 0;
-pub const PILOT_REDUCED: i32 = 1;
+crate::integer_switch! {
+    /// `valve_type`: which servovalve drives the vane.
+    pub enum ValveType {
+        Flow = 0,
+        Pressure = 1,
+    }
+}
+
+crate::integer_switch! {
+    /// The rotary joint's `coupling`: the FMU integrates the mechanics (torque) or the arm does (motion).
+    pub enum RotaryCoupling {
+        Torque = 0,
+        Motion = 1,
+    }
+}
+
+crate::integer_switch! {
+    /// `pvalve.pilot_model`: the pressure servovalve's pilot stage in full (eqs. 2-13) or
+    /// reduced (`physics::pressure_valve::reduced`).
+    pub enum PilotModel {
+        Full = 0,
+        Reduced = 1,
+    }
+}
 
 /// Start values as the FMU and `--set` name them.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -50,14 +64,19 @@ pub struct RotaryModel {
     pub start: StartValues,
     /// false: both chambers start at the null-valve balance; true: at p_A_0 and p_B_0.
     pub explicit_start_pressures: bool,
-    pub valve_type: i32,
-    pub coupling: i32,
+    pub valve_type: ValveType,
+    pub coupling: RotaryCoupling,
     /// `pvalve.pilot_model`; states saved before it existed ran the full pilot stage (0).
-    #[serde(default)]
-    pub pilot_model: i32,
+    #[serde(default = "full_pilot")]
+    pub pilot_model: PilotModel,
 }
 
 pub type RotaryVariable = Variable<RotaryModel, RotaryOutputs>;
+
+/// States saved before `pvalve.pilot_model` existed ran the full pilot stage.
+fn full_pilot() -> PilotModel {
+    PilotModel::Full
+}
 
 /// A running rotary joint of either valve type.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -110,10 +129,10 @@ macro_rules! rotary_assembly {
     };
 }
 
-rotary_assembly!(FlowRotary, FlowValveParams, |m: &RotaryModel| m.params.clone(), |m: &RotaryModel| m.valve_type == VALVE_FLOW);
-rotary_assembly!(PressureRotary, PvParams, pressure_params, |m: &RotaryModel| m.valve_type == VALVE_PRESSURE && m.pilot_model == PILOT_FULL);
-rotary_assembly!(PressureRotaryReduced, PvParams, pressure_params, |m: &RotaryModel| m.valve_type == VALVE_PRESSURE
-    && m.pilot_model == PILOT_REDUCED);
+rotary_assembly!(FlowRotary, FlowValveParams, |m: &RotaryModel| m.params.clone(), |m: &RotaryModel| m.valve_type == ValveType::Flow);
+rotary_assembly!(PressureRotary, PvParams, pressure_params, |m: &RotaryModel| m.valve_type == ValveType::Pressure && m.pilot_model == PilotModel::Full);
+rotary_assembly!(PressureRotaryReduced, PvParams, pressure_params, |m: &RotaryModel| m.valve_type == ValveType::Pressure
+    && m.pilot_model == PilotModel::Reduced);
 
 fn pressure_params(model: &RotaryModel) -> PressureJointParams {
     let p = &model.params;
@@ -181,10 +200,10 @@ impl RunningJoint {
         }
     }
 
-    pub fn valve_type(&self) -> i32 {
+    pub fn valve_type(&self) -> ValveType {
         match self {
-            RunningJoint::Flow(_) => VALVE_FLOW,
-            RunningJoint::Pressure(_) | RunningJoint::ReducedPressure(_) => VALVE_PRESSURE,
+            RunningJoint::Flow(_) => ValveType::Flow,
+            RunningJoint::Pressure(_) | RunningJoint::ReducedPressure(_) => ValveType::Pressure,
         }
     }
 }
@@ -198,9 +217,9 @@ impl Default for RotaryModel {
             motion_in: Motion { position: 0.0, velocity: 0.0 },
             start: StartValues { x_v_0: 0.0, p_a_0: 106e5, p_b_0: 106e5, theta_0: 0.0, omega_0: 0.0 },
             explicit_start_pressures: false,
-            valve_type: VALVE_FLOW,
-            coupling: COUPLING_TORQUE,
-            pilot_model: PILOT_REDUCED,
+            valve_type: ValveType::Flow,
+            coupling: RotaryCoupling::Torque,
+            pilot_model: PilotModel::Reduced,
         }
         .at_row_starts()
     }
@@ -213,7 +232,7 @@ impl RotaryModel {
 
     /// The imposed motion the next step starts from: `Some` in motion coupling.
     pub fn motion(&self) -> Option<Motion> {
-        (self.coupling == COUPLING_MOTION).then_some(self.motion_in)
+        (self.coupling == RotaryCoupling::Motion).then_some(self.motion_in)
     }
 
     pub fn initial(&self) -> RotaryInitial {
@@ -325,11 +344,11 @@ impl JointDescriptor for RotaryModel {
     fn build(&self, rtol: f64, t0: f64) -> Result<RunningJoint, ParamError> {
         self.validate()?;
         let mut joint = match self.valve_type {
-            VALVE_PRESSURE if self.pilot_model == PILOT_REDUCED => {
+            ValveType::Pressure if self.pilot_model == PilotModel::Reduced => {
                 RunningJoint::ReducedPressure(Joint::new(PressureRotaryReduced::params_of(self), self.inputs, &self.initial(), rtol, t0)?)
             }
-            VALVE_PRESSURE => RunningJoint::Pressure(Joint::new(PressureRotary::params_of(self), self.inputs, &self.initial(), rtol, t0)?),
-            _ => RunningJoint::Flow(Joint::new(FlowRotary::params_of(self), self.inputs, &self.initial(), rtol, t0)?),
+            ValveType::Pressure => RunningJoint::Pressure(Joint::new(PressureRotary::params_of(self), self.inputs, &self.initial(), rtol, t0)?),
+            ValveType::Flow => RunningJoint::Flow(Joint::new(FlowRotary::params_of(self), self.inputs, &self.initial(), rtol, t0)?),
         };
         joint.get_mut().hold(self, true);
         Ok(joint)
@@ -363,8 +382,8 @@ impl JointDescriptor for RotaryModel {
         self.params.fluid.p_vap
     }
     fn command_column(&self) -> (&'static str, String) {
-        let command = if self.valve_type == VALVE_PRESSURE { "i" } else { "u" };
-        (command, format!(" (the valve command of valve_type = {})", self.valve_type))
+        let command = if self.valve_type == ValveType::Pressure { "i" } else { "u" };
+        (command, format!(" (the valve command of valve_type = {})", self.valve_type as i32))
     }
 }
 
@@ -471,13 +490,13 @@ impl JointModel for RotaryModel {
             switches: vec![
                 RotaryVariable::flag("explicit_start_pressures", EXPLICIT_START_PRESSURES_VR, |m| m.explicit_start_pressures, |m, v| m.explicit_start_pressures = v,
                     "false: both chambers start at the null-valve balance (p_S+p_T)/2; true: at p_A_0 and p_B_0"),
-                switch("valve_type", VALVE_TYPE_VR, [VALVE_FLOW, VALVE_PRESSURE], VALVE_FLOW, |m| m.valve_type, |m, v| m.valve_type = v,
+                switch("valve_type", VALVE_TYPE_VR, ValveType::WIRE_RANGE, ValveType::Flow as i32, |m| m.valve_type as i32, |m, v| m.valve_type = ValveType::from_wire(v),
                     "0 = four-way flow servovalve (spec v1; command u); \
                      1 = CEA pressure-control servovalve (seed 000 4; command i in mA, parameters pvalve.*)"),
-                switch("coupling", COUPLING_VR, [COUPLING_TORQUE, COUPLING_MOTION], COUPLING_TORQUE, |m| m.coupling, |m, v| m.coupling = v,
+                switch("coupling", COUPLING_VR, RotaryCoupling::WIRE_RANGE, RotaryCoupling::Torque as i32, |m| m.coupling as i32, |m, v| m.coupling = RotaryCoupling::from_wire(v),
                     "0 = torque coupling (the FMU integrates the joint mechanics; the arm supplies tau_ext); \
                      1 = motion coupling (the arm integrates the mechanics and supplies theta_in, omega_in; the FMU returns tau_hyd)"),
-                switch("pvalve.pilot_model", PILOT_MODEL_VR, [PILOT_FULL, PILOT_REDUCED], PILOT_REDUCED, |m| m.pilot_model, |m, v| m.pilot_model = v,
+                switch("pvalve.pilot_model", PILOT_MODEL_VR, PilotModel::WIRE_RANGE, PilotModel::Reduced as i32, |m| m.pilot_model as i32, |m, v| m.pilot_model = PilotModel::from_wire(v),
                     "Fidelity of the pressure servovalve's pilot stage: 0 = full (flapper, pilot chambers and spool dynamics, seed 000 eqs. 2-13); \
                      1 = reduced, the default (flapper, spool inertia and differential pilot pressure quasi-static: static figures unchanged, \
                      about twice as fast; see docs/pressure-valve.md); used only when valve_type = 1"),
