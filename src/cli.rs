@@ -287,7 +287,7 @@ fn pressure_valve(out: &Path) -> ExitCode {
         Ok(b) => b,
         Err(e) => return cannot_write(out, e),
     };
-    let summary = match crate::pressure_valve::run_scenarios(built.path()) {
+    let summary = match crate::valve_study::run_scenarios(built.path()) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e} ({} is left as it was)", out.display());

@@ -14,7 +14,7 @@ pub mod joints;
 pub mod least_squares;
 pub mod package;
 pub mod physics;
-pub mod pressure_valve;
+pub mod valve_study;
 pub mod simulate;
 pub mod variables;
 pub mod table;

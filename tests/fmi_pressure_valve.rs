@@ -10,7 +10,7 @@ use waterjoint::fmi::types::*;
 use waterjoint::joints::rotary_model::{COUPLING_MOTION, COUPLING_VR, PILOT_FULL, PILOT_MODEL_VR, PILOT_REDUCED, VALVE_PRESSURE, VALVE_TYPE_VR};
 use waterjoint::physics::ParamGroup;
 use waterjoint::physics::pressure_valve::PvParams;
-use waterjoint::pressure_valve::analysis;
+use waterjoint::valve_study::analysis;
 
 const H: f64 = 1e-3;
 

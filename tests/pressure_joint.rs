@@ -6,7 +6,7 @@ use waterjoint::joints::pressure_rotary::{PressureJoint, PressureJointParams, Pr
 use waterjoint::joints::rotary::{RotaryInitial, RotaryInputs, Supply};
 use waterjoint::joints::Motion;
 use waterjoint::physics::pressure_valve::PvParams;
-use waterjoint::pressure_valve::analysis;
+use waterjoint::valve_study::analysis;
 
 fn joint(valve: PvParams) -> PressureJoint {
     let supply = Supply { p_s: valve.p_s, p_t: valve.p_t };

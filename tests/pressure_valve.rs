@@ -1,11 +1,13 @@
 //! The CEA pressure-control servovalve (seed 000 §4): requirements of §4.1, the prototype's
 //! leakage shortfall of §4.2-4.3, Fig. 12's bandwidths and the eq. 30 reduction.
 
-use waterjoint::pressure_valve::analysis::{self, PA_PER_A_TO_BAR_PER_MA, M3S_TO_LPM};
-use waterjoint::physics::pressure_valve::{self as model, PvInputs};
-use waterjoint::pressure_valve::scenarios::{self, OPEN_PORT_AREA};
+use waterjoint::joints::blocked_ports::BlockedPorts;
+use waterjoint::joints::Assembly;
 use waterjoint::physics::pressure_valve::*;
-use waterjoint::pressure_valve::*;
+use waterjoint::physics::pressure_valve::{self as model, PvInputs};
+use waterjoint::valve_study::analysis::{self, M3S_TO_LPM, PA_PER_A_TO_BAR_PER_MA};
+use waterjoint::valve_study::scenarios::{self, OPEN_PORT_AREA};
+use waterjoint::valve_study::*;
 
 fn bar(pa: f64) -> f64 {
     pa * 1e-5
@@ -145,7 +147,7 @@ fn null_is_a_symmetric_equilibrium() {
     let y = analysis::null_state(&p).unwrap();
     assert!(analysis::delta_p(&y).abs() < 1.0);
     assert!((y[model::P_R] - y[model::P_L]).abs() < 1.0);
-    let f = model::rhs(&p, &PvInputs::default(), &y);
+    let f = BlockedPorts::rhs(&p, &PvInputs::default(), &y);
     let scales = model::state_scales(&p);
     for i in 0..model::N {
         assert!((f[i] / scales[i]).abs() < 1e-3, "{}: {}", model::STATE_NAMES[i], f[i]);
@@ -153,6 +155,55 @@ fn null_is_a_symmetric_equilibrium() {
     assert!(p.validate().is_ok());
     assert!(PvParams { d_fb: p.d_s, ..p.clone() }.validate().is_err());
     assert!(PvParams { x_o: -1.0, ..p }.validate().is_err());
+}
+
+/// The bench's analytic Jacobian against central differences of its right-hand side, at
+/// random states on both sides of null (flapper and spool across their openings, pressures
+/// across the supply range), on blocked ports, with open ports and with cross-vane leakage.
+#[test]
+fn bench_jacobian_matches_central_differences() {
+    let design = PvParams { v_dead: 1e-5, ..PvParams::design() };
+    let valves = [design.clone(), PvParams { a_out: OPEN_PORT_AREA, ..PvParams::leaky_prototype() }, PvParams { a_f: 2e-7, i_0: 1e-3, ..design }];
+    let mut seed = 4242u64;
+    let mut uniform = |lo: f64, hi: f64| {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        lo + (hi - lo) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
+    };
+    let (mut worst, mut checked) = (0.0f64, 0);
+    for case in 0..1500 {
+        let p = &valves[case % valves.len()];
+        let inputs = PvInputs { current: uniform(-12e-3, 12e-3), f_ext: uniform(-0.3, 0.3) };
+        // pressures off the kinks at p_T and p_S (flow-force and jet-root clamps)
+        let pressure = |u: &mut dyn FnMut(f64, f64) -> f64| u(3e5, 205e5);
+        let y = [
+            uniform(-25e-6, 25e-6),
+            uniform(-0.05, 0.05),
+            pressure(&mut uniform),
+            pressure(&mut uniform),
+            uniform(-40e-6, 40e-6),
+            uniform(-0.02, 0.02),
+            pressure(&mut uniform),
+            pressure(&mut uniform),
+        ];
+        let analytic = BlockedPorts::rhs_and_jacobian(p, &inputs, &y).1;
+        let scales = model::state_scales(p);
+        for j in 0..model::N {
+            let h = 1e-5 * scales[j];
+            let (mut yp, mut ym) = (y, y);
+            yp[j] += h;
+            ym[j] -= h;
+            let (fp, fm) = (BlockedPorts::rhs(p, &inputs, &yp), BlockedPorts::rhs(p, &inputs, &ym));
+            for i in 0..model::N {
+                let row_scale: f64 = (0..model::N).map(|k| (analytic[i][k] * scales[k]).abs()).fold(1e-300, f64::max);
+                let numeric = (fp[i] - fm[i]) / (2.0 * h);
+                let error = (analytic[i][j] - numeric).abs() * scales[j] / row_scale;
+                assert!(error < 1e-6, "case {case}: d f{i} / d y{j} at {y:?}: analytic {} vs central {numeric}", analytic[i][j]);
+                worst = worst.max(error);
+                checked += 1;
+            }
+        }
+    }
+    eprintln!("worst scaled Jacobian error {worst:.1e} over {checked} entries");
 }
 
 #[test]

@@ -171,17 +171,31 @@ pub trait Parameters: Sized + 'static {
 ///     }
 /// }
 /// ```
+///
+/// A row may show its field in milli-units (`"mA" (milli)`: the field holds amperes, the
+/// row, its default and its range milliamperes). Fields an element keeps to itself (no row:
+/// not a parameter of any joint) follow in `internal { /// doc  field: default; }`.
 #[macro_export]
 macro_rules! element_params {
     ($(#[$meta:meta])* pub struct $ty:ident = $prefix:literal {
-        $($field:ident : $name:literal, $unit:literal, $default:expr, [$min:expr, $max:expr], $tun:ident, $desc:literal;)*
-    }) => {
-        $(#[$meta])*
+        $($field:ident : $name:literal, $unit:literal $(($scale:ident))?, $default:expr, [$min:expr, $max:expr], $tun:ident, $desc:literal;)*
+    } $(internal {
+        $($(#[$imeta:meta])* $ifield:ident : $idefault:expr;)*
+    })?) => {
         #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-        pub struct $ty { $(#[doc = $desc] pub $field: f64,)* }
+        $(#[$meta])*
+        pub struct $ty {
+            $(#[doc = $desc] pub $field: f64,)*
+            $($($(#[$imeta])* pub $ifield: f64,)*)?
+        }
 
         impl Default for $ty {
-            fn default() -> Self { $ty { $($field: $default,)* } }
+            fn default() -> Self {
+                $ty {
+                    $($field: $crate::element_params!(@field $($scale)?, $default),)*
+                    $($($ifield: $idefault,)*)?
+                }
+            }
         }
 
         impl $crate::physics::param::ParamGroup for $ty {
@@ -195,12 +209,17 @@ macro_rules! element_params {
                     max: $max,
                     tunable: $crate::element_params!(@tunable $tun),
                     description: $desc,
-                    get: |g: &Self| g.$field,
-                    set: |g: &mut Self, v| g.$field = v,
+                    get: |g: &Self| $crate::element_params!(@row $($scale)?, g.$field),
+                    set: |g: &mut Self, v| g.$field = $crate::element_params!(@field $($scale)?, v),
                 },)*
             ];
         }
     };
     (@tunable tunable) => { true };
     (@tunable fixed) => { false };
+    // a row's value in the field's unit, and back
+    (@field , $v:expr) => { $v };
+    (@field milli, $v:expr) => { $v * 1e-3 };
+    (@row , $v:expr) => { $v };
+    (@row milli, $v:expr) => { $v * 1e3 };
 }

@@ -17,8 +17,10 @@ use super::locate::spans;
 use super::pipeline::{self, measure, Bench, Effect as _, Outcome, Part, Plan, Signal, Traces, MAX_EFFECTS, TRAIN_FRACTION, UNEXPLAINED};
 use super::recording_reader::GainRecording;
 use crate::integrator::{integrate_to, IntegratorState, OdeSystem, Stats, Tolerances};
+use crate::joints::blocked_ports::{self, BlockedPorts, HeldBench};
+use crate::joints::Assembly;
 use crate::least_squares::{Block, LeastSquares, Options, Solution, Stop};
-use crate::pressure_valve::analysis::{null_state, steady_state};
+use crate::valve_study::analysis::{null_state, steady_state};
 use crate::physics::pressure_valve::{self as model, PvInputs, P_1, P_2};
 use crate::physics::pressure_valve::{maestro_chamber_volume, PvParams};
 use effects::ValveEffect;
@@ -52,48 +54,67 @@ pub const STRIDE: usize = 4;
 const FIT_RTOL: f64 = 1e-5;
 pub(super) const RIG_RTOL: f64 = 1e-8;
 
-/// The bench as an autonomous ODE: the valve's eight states and time, the recorded current
-/// interpolated linearly between samples (the rig's command is continuous; a step is a
-/// jump within one sample).
-struct BlockedPorts<'a> {
-    valve: &'a PvParams,
+/// The bench run on a recording, as an autonomous ODE: the valve's eight states and time,
+/// the recorded current interpolated linearly between samples (the rig's command is
+/// continuous; a step is a jump within one sample).
+struct RecordedCurrent<'a> {
+    bench: HeldBench<'a>,
     t0: f64,
     dt: f64,
     current_ma: &'a [f64],
 }
 
-impl BlockedPorts<'_> {
-    fn current(&self, t: f64) -> f64 {
+impl RecordedCurrent<'_> {
+    /// The current [A] at `t` and its rate [A/s].
+    fn current(&self, t: f64) -> (f64, f64) {
         let x = ((t - self.t0) / self.dt).max(0.0);
         let k = (x.floor() as usize).min(self.current_ma.len() - 1);
         let next = self.current_ma[(k + 1).min(self.current_ma.len() - 1)];
         let frac = (x - k as f64).clamp(0.0, 1.0);
-        (self.current_ma[k] + frac * (next - self.current_ma[k])) * 1e-3
+        ((self.current_ma[k] + frac * (next - self.current_ma[k])) * 1e-3, (next - self.current_ma[k]) / self.dt * 1e-3)
+    }
+
+    fn held(&self, t: f64) -> HeldBench<'_> {
+        self.bench.holding(PvInputs { current: self.current(t).0, f_ext: 0.0 })
     }
 
     fn scales(&self) -> [f64; model::N + 1] {
-        let s = model::state_scales(self.valve);
+        let s = model::state_scales(self.bench.params());
         let mut out = [self.dt; model::N + 1];
         out[..model::N].copy_from_slice(&s);
         out
     }
 }
 
-impl OdeSystem<{ model::N + 1 }> for BlockedPorts<'_> {
+fn valve_states(y: &[f64; model::N + 1]) -> model::State {
+    y[..model::N].try_into().expect("valve states")
+}
+
+impl OdeSystem<{ model::N + 1 }> for RecordedCurrent<'_> {
     fn rhs(&self, y: &[f64; model::N + 1]) -> [f64; model::N + 1] {
-        let valve_state: model::State = y[..model::N].try_into().expect("valve states");
-        let f = model::rhs(self.valve, &PvInputs { current: self.current(y[model::N]), f_ext: 0.0 }, &valve_state);
+        let f = BlockedPorts::rhs_prepared(&self.held(y[model::N]), &valve_states(y));
         let mut out = [1.0; model::N + 1];
         out[..model::N].copy_from_slice(&f);
         out
     }
+    /// The bench's analytic Jacobian; time drives the current, which enters the flapper alone.
     fn jacobian(&self, y: &[f64; model::N + 1]) -> [[f64; model::N + 1]; model::N + 1] {
-        model::fd_jacobian(|y| self.rhs(y), y, &self.scales(), None)
+        let valve = blocked_ports::jacobian(&self.bench, &valve_states(y));
+        let mut jac = [[0.0; model::N + 1]; model::N + 1];
+        for (row, valve_row) in jac.iter_mut().zip(valve) {
+            row[..model::N].copy_from_slice(&valve_row);
+        }
+        let input = model::input_column(self.bench.params());
+        let rate = self.current(y[model::N]).1;
+        for (row, b) in jac.iter_mut().zip(input) {
+            row[model::N] = b * rate;
+        }
+        jac
     }
     fn project(&self, y: &mut [f64; model::N + 1]) {
-        for i in [model::P_R, model::P_L, P_1, P_2] {
-            y[i] = y[i].max(1e3);
-        }
+        let mut valve = valve_states(y);
+        self.bench.project(&mut valve);
+        y[..model::N].copy_from_slice(&valve);
     }
 }
 
@@ -101,7 +122,7 @@ impl OdeSystem<{ model::N + 1 }> for BlockedPorts<'_> {
 /// valve's steady state at the first sample's current.
 pub fn simulate_outlets(valve: &PvParams, rec: &GainRecording, stride: usize, rtol: f64) -> Result<[Vec<f64>; 2], String> {
     let y0 = steady_state(valve, PvInputs { current: rec.current_ma[0] * 1e-3, f_ext: 0.0 }, null_state(valve)?, 0.1)?;
-    let bench = BlockedPorts { valve, t0: rec.time[0], dt: rec.dt(), current_ma: &rec.current_ma };
+    let bench = RecordedCurrent { bench: HeldBench::new(valve, PvInputs::default()), t0: rec.time[0], dt: rec.dt(), current_ma: &rec.current_ma };
     let mut y = [rec.time[0]; model::N + 1];
     y[..model::N].copy_from_slice(&y0);
     let atol = bench.scales().map(|v| v * rtol * 0.1);

@@ -13,7 +13,6 @@ pub mod reduced;
 
 pub use params::{maestro_chamber_volume, PvParams, DEAD_VOLUME_FRACTIONS, LEAKY_C_FB};
 
-use crate::integrator::OdeSystem;
 use crate::physics::chamber::continuity;
 use crate::physics::orifice::orifice;
 
@@ -31,7 +30,7 @@ pub const STATE_NAMES: [&str; N] = ["x_f", "v_f", "P'", "P''", "x_s", "v_s", "P_
 pub type State = [f64; N];
 
 /// Inputs held over an interval.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct PvInputs {
     /// Torque-motor current [A].
     pub current: f64,
@@ -297,17 +296,6 @@ pub fn valve_rhs(p: &PvParams, c: &PvConsts, inp: &PvInputs, y: &State) -> ([f64
     ([v_f, a_f, dpr, dpl, v_s, a_s], q_ports, fl)
 }
 
-/// Right-hand side dy/dt of the valve on its blocked-port test load (dead volumes).
-pub fn rhs(p: &PvParams, inp: &PvInputs, y: &State) -> State {
-    let (valve, q_ports, fl) = valve_rhs(p, &PvConsts::of(p), inp, y);
-    // ports + dead volumes (eqs. 14-17 and 22-23 combined, one pressure per side)
-    let (fluid, volume) = (p.pilot_fluid(), p.v_port + p.v_dead);
-    let dp1 = continuity(&fluid, y[P_1], volume, q_ports[0] - fl.q_f - fl.q_out[0]).rate;
-    let dp2 = continuity(&fluid, y[P_2], volume, q_ports[1] + fl.q_f - fl.q_out[1]).rate;
-    let [d0, d1, d2, d3, d4, d5] = valve;
-    [d0, d1, d2, d3, d4, d5, dp1, dp2]
-}
-
 /// Typical magnitudes of the states, for finite-difference steps and tolerances.
 pub fn state_scales(p: &PvParams) -> State {
     let press = p.p_s - p.p_t;
@@ -338,37 +326,96 @@ pub fn fd_jacobian<const M: usize>(f: impl Fn(&[f64; M]) -> [f64; M], y: &[f64; 
     jac
 }
 
-/// Finite-difference Jacobian d(rhs)/dy of the blocked-port valve.
-pub fn jacobian(p: &PvParams, inp: &PvInputs, y: &State) -> [[f64; N]; N] {
-    fd_jacobian(|y| rhs(p, inp, y), y, &state_scales(p), None)
-}
-
-/// d(rhs)/d(current), the input column of the linearisation.
-pub fn input_column(p: &PvParams, inp: &PvInputs, y: &State) -> State {
+/// d(rates)/d(current), the input column of the linearisation: the current enters only
+/// the flapper equation, linearly.
+pub fn input_column(p: &PvParams) -> State {
     let mut col = [0.0; N];
-    col[V_F] = p.k_g / p.m_f; // the current enters only the flapper equation, linearly
-    let _ = (inp, y);
+    col[V_F] = p.k_g / p.m_f;
     col
 }
 
-/// The valve as an ODE for the crate's Rosenbrock integrators.
-pub struct PvSystem<'a> {
-    pub params: &'a PvParams,
-    pub inputs: PvInputs,
+/// Partial derivatives, in the eight states, of what [`valve_rhs`] returns and of the
+/// load-side flows of `PvFlows` (cross-vane and outlet vents). The inputs enter additively
+/// (the current the flapper, f_ext the spool), so none of them depends on the inputs.
+pub struct ValveJacobian {
+    /// Rows of the valve's six rates (states X_F..V_S).
+    pub rates: [State; 6],
+    /// Rows of the net flows into ports 1 and 2.
+    pub q_ports: [State; 2],
+    /// Q_F in P_1 and in P_2.
+    pub q_f: [f64; 2],
+    /// Each outlet's vent flow in its own pressure (q_out[0] in P_1, q_out[1] in P_2).
+    pub q_out: [f64; 2],
 }
 
-impl OdeSystem<N> for PvSystem<'_> {
-    fn rhs(&self, y: &State) -> State {
-        rhs(self.params, &self.inputs, y)
+/// The chain rule through the steps of [`valve_rhs`] (a test compares it with central differences).
+pub fn valve_jacobian(p: &PvParams, c: &PvConsts, y: &State) -> ValveJacobian {
+    let (x_f, x_s, v_s) = (y[X_F], y[X_S], y[V_S]);
+    let (pr, pl, p1, p2) = (y[P_R], y[P_L], y[P_1], y[P_2]);
+    let mut fl = load_flows::<true>(p, c, x_s, v_s, p1, p2);
+    pilot_flows::<true>(p, c, x_f, x_s, pr, pl, p1, p2, &mut fl);
+    let (a1, a2, g_op) = (c.a1, c.a2, c.g_op);
+    let mut rates = [[0.0; N]; 6];
+
+    rates[X_F][V_F] = 1.0;
+    let row = &mut rates[V_F];
+    (row[X_F], row[V_F], row[P_R], row[P_L]) = (-c.k_net / p.m_f, -p.b_f / p.m_f, -c.a_n / p.m_f, c.a_n / p.m_f);
+
+    // pilot chambers: each volume moves with the spool until its floor; chamber ' takes the
+    // leak from port 2, chamber '' from port 1
+    let fluid = p.pilot_fluid();
+    let floor = 0.05 * p.v_p0;
+    for (chamber, pressure, side, volume, p_leak) in [(0, P_R, -1.0, p.v_p0 + a1 * x_s, P_2), (1, P_L, 1.0, p.v_p0 - a1 * x_s, P_1)] {
+        let inflow = fl.q_or[chamber] - fl.q_noz[chamber] - fl.q_sl[chamber] + fl.q_op[chamber] + side * a1 * v_s;
+        let k = continuity(&fluid, y[pressure], volume.max(floor), inflow);
+        let d_volume_xs = if volume > floor { -side * a1 } else { 0.0 };
+        let row = &mut rates[pressure];
+        row[X_F] = k.d_inflow * fl.dq_pilot_xf[chamber];
+        row[pressure] = k.d_pressure + k.d_inflow * fl.dq_pilot[chamber];
+        row[X_S] = k.d_inflow * fl.dq_pilot_xs[chamber] + k.d_volume * d_volume_xs;
+        row[V_S] = k.d_inflow * side * a1;
+        row[p_leak] = k.d_inflow * g_op;
     }
-    fn jacobian(&self, y: &State) -> [[f64; N]; N] {
-        jacobian(self.params, &self.inputs, y)
-    }
-    fn project(&self, y: &mut State) {
-        for i in [P_R, P_L, P_1, P_2] {
-            y[i] = y[i].max(1e3);
-        }
-    }
+
+    rates[X_S][V_S] = 1.0;
+    let [fss_xs, fss_p1, fss_p2] = fl.d_load[0];
+    let [tr_xs, tr_vs, tr_p1, tr_p2] = transient_force_derivatives(p, c, x_s, v_s, p1, p2);
+    let row = &mut rates[V_S];
+    (row[P_R], row[P_L]) = (a1 / p.m_s, -a1 / p.m_s);
+    row[X_S] = (-2.0 * p.k_s - fss_xs - tr_xs) / p.m_s;
+    row[V_S] = (-c.c_visc - tr_vs) / p.m_s;
+    row[P_1] = (-a2 - fss_p1 - tr_p1) / p.m_s;
+    row[P_2] = (a2 - fss_p2 - tr_p2) / p.m_s;
+
+    let mut q_ports = [[0.0; N]; 2];
+    let [m1_xs, m1_p1, _] = fl.d_load[1];
+    let [m2_xs, _, m2_p2] = fl.d_load[2];
+    (q_ports[0][X_S], q_ports[0][P_1], q_ports[0][P_L], q_ports[0][V_S]) = (m1_xs, m1_p1 - g_op, g_op, a2);
+    (q_ports[1][X_S], q_ports[1][P_2], q_ports[1][P_R], q_ports[1][V_S]) = (m2_xs, m2_p2 - g_op, g_op, -a2);
+
+    let cross = p.c_df * p.a_f * c.k2 * orifice(p1 - p2, p.p_tr).1;
+    let vent = p.c_d * p.a_out * c.k2;
+    let q_out = [vent * orifice(p1 - p.p_t, p.p_tr).1, vent * orifice(p2 - p.p_t, p.p_tr).1];
+    ValveJacobian { rates, q_ports, q_f: [cross, -cross], q_out }
+}
+
+/// Partial derivatives of the transient flow force `f_tr` of [`load_flows`] in x_s, v_s, P_1, P_2.
+fn transient_force_derivatives(p: &PvParams, c: &PvConsts, x_s: f64, v_s: f64, p1: f64, p2: f64) -> [f64; 4] {
+    // each edge's root max(sq(dp), 0) and its slope in dp
+    let root = |dp: f64| match orifice(dp, p.p_tr) {
+        (r, slope) if r > 0.0 => (r, slope),
+        _ => (0.0, 0.0),
+    };
+    let (s_1s, s_1r, s_2s, s_2r) = (root(p.p_s - p1), root(p1 - p.p_t), root(p.p_s - p2), root(p2 - p.p_t));
+    let ((_, dh_pos), (_, dh_neg)) = soft_open_both(x_s, p.c_r);
+    // d(dh_pos)/dx_s = c^2 / (2 r^3) = -d(dh_neg)/dx_s
+    let r = (x_s * x_s + p.c_r * p.c_r).sqrt();
+    let curvature = 0.5 * p.c_r * p.c_r / (r * r * r);
+    let bracket = (s_1s.0 * dh_pos + s_1r.0 * dh_neg) - (s_2r.0 * dh_pos + s_2s.0 * dh_neg);
+    let d_xs = (s_1s.0 - s_1r.0 - s_2r.0 + s_2s.0) * curvature;
+    let d_p1 = -s_1s.1 * dh_pos + s_1r.1 * dh_neg;
+    let d_p2 = -s_2r.1 * dh_pos + s_2s.1 * dh_neg;
+    [c.kt * v_s * d_xs, c.kt * bracket, c.kt * v_s * d_p1, c.kt * v_s * d_p2]
 }
 
 /// The state at null before the pilot pressures have settled: everything centred,

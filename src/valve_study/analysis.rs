@@ -1,8 +1,9 @@
 //! Steady states, pressure-gain curve, small-signal frequency response, bandwidth and
 //! the eq. 30 reduction of the pressure servovalve model.
 
-use crate::physics::pressure_valve::{self as model, PvInputs, PvParams, PvSystem, State, N, P_1, P_2, X_S};
-use crate::integrator::{integrate_to, IntegratorState, Stats, Tolerances};
+use crate::integrator::{integrate_to, IntegratorState, OdeSystem, Stats, Tolerances};
+use crate::joints::blocked_ports::{self as bench, HeldBench};
+use crate::physics::pressure_valve::{self as model, PvInputs, PvParams, State, N, P_1, P_2, X_S};
 use crate::least_squares::{minimise, Block, LeastSquares, Options, Stop};
 use nalgebra::{Complex, DMatrix, DVector};
 use serde::{Deserialize, Serialize};
@@ -20,7 +21,7 @@ fn tolerances(p: &PvParams) -> Tolerances<N> {
 
 /// Integrates from `y0` over `duration` with held inputs.
 pub fn simulate(p: &PvParams, inp: PvInputs, y0: State, duration: f64) -> Result<State, String> {
-    let sys = PvSystem { params: p, inputs: inp };
+    let sys = HeldBench::new(p, inp);
     let mut st = IntegratorState { t: 0.0, y: y0, h: 1e-6 };
     let mut stats = Stats::default();
     integrate_to(&sys, &mut st, duration, &tolerances(p), &mut stats).map_err(|e| e.to_string())?;
@@ -35,7 +36,7 @@ pub fn simulate_signal(
     t_end: f64,
     dt: f64,
 ) -> Result<Vec<(f64, State)>, String> {
-    let mut sys = PvSystem { params: p, inputs: PvInputs { current: current(0.0), f_ext: 0.0 } };
+    let mut sys = HeldBench::new(p, PvInputs { current: current(0.0), f_ext: 0.0 });
     let mut st = IntegratorState { t: 0.0, y: y0, h: 1e-6 };
     let mut stats = Stats::default();
     let tol = tolerances(p);
@@ -54,9 +55,9 @@ pub fn simulate_signal(
 /// Newton polish of a steady state (rhs = 0), with the step limited in scaled units.
 fn newton(p: &PvParams, inp: &PvInputs, mut y: State) -> Result<State, String> {
     let scales = model::state_scales(p);
+    let sys = HeldBench::new(p, *inp);
     for _ in 0..40 {
-        let f = model::rhs(p, inp, &y);
-        let jac = model::jacobian(p, inp, &y);
+        let (f, jac) = sys.rhs_and_jacobian(&y);
         let a = DMatrix::from_fn(N, N, |i, j| jac[i][j] * scales[j]);
         let b = DVector::from_fn(N, |i, _| -f[i]);
         let dz = a.lu().solve(&b).ok_or("singular Jacobian in the steady-state solve")?;
@@ -64,9 +65,6 @@ fn newton(p: &PvParams, inp: &PvInputs, mut y: State) -> Result<State, String> {
         let damp = if big > 0.05 { 0.05 / big } else { 1.0 };
         for j in 0..N {
             y[j] += damp * dz[j] * scales[j];
-        }
-        if std::env::var("PV_DEBUG").is_ok() {
-            eprintln!("newton step {big:e}");
         }
         if big < 1e-9 {
             return Ok(y);
@@ -179,9 +177,8 @@ pub struct Linear {
 /// The current and f_ext enter the model additively, so the Jacobian at a state does not
 /// depend on them: `y` may be the steady state of any current.
 pub fn linearise(p: &PvParams, y: &State) -> Linear {
-    let inp = PvInputs::default();
-    let jac = model::jacobian(p, &inp, y);
-    let bcol = model::input_column(p, &inp, y);
+    let jac = bench::jacobian(&HeldBench::new(p, PvInputs::default()), y);
+    let bcol = model::input_column(p);
     // in scaled states z = y / scale: the raw matrix spans twenty decades
     let s = model::state_scales(p);
     let mut c = DVector::zeros(N);
