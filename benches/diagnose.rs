@@ -7,7 +7,7 @@
 use std::time::Instant;
 use waterjoint::diagnose::recording_reader::RigRecording;
 use waterjoint::diagnose::rig::generator::{record_rig, Physics, Scenario};
-use waterjoint::diagnose::rig::{diagnose, effects::Effect, Settings};
+use waterjoint::diagnose::rig::{diagnose, effects::RotaryEffect, Settings};
 use waterjoint::joints::flow_rotary::FlowRotary;
 
 /// CPU time of this process, user and system [s].
@@ -25,11 +25,11 @@ fn main() {
     let clean = Scenario::clean(11, 12.0);
     let cases = [
         ("none", "none", clean.clone()),
-        ("valve_offset", "valve_offset", Scenario { effects: vec![(Effect::ValveOffset, vec![0.03])], ..clean.clone() }),
+        ("valve_offset", "valve_offset", Scenario { effects: vec![(RotaryEffect::ValveOffset, vec![0.03])], ..clean.clone() }),
         (
             "leakage+offset",
             "internal_leakage+valve_offset",
-            Scenario { effects: vec![(Effect::InternalLeakage, vec![2e-12]), (Effect::ValveOffset, vec![0.03])], ..clean.clone() },
+            Scenario { effects: vec![(RotaryEffect::InternalLeakage, vec![2e-12]), (RotaryEffect::ValveOffset, vec![0.03])], ..clean.clone() },
         ),
         ("seal_friction", "unexplained", Scenario { physics: vec![(Physics::SealFriction, Physics::SealFriction.typical())], ..clean.clone() }),
     ];

@@ -5,7 +5,7 @@ use crate::diagnose::pipeline::Effect as _;
 use crate::diagnose::linear::{self, effects::LinearEffect};
 use crate::diagnose::recording_reader::{GainRecording, Kind, LinearRecording, ReadOptions, RigRecording};
 use crate::diagnose::report::PlotUnit;
-use crate::diagnose::rig::effects::Effect;
+use crate::diagnose::rig::effects::RotaryEffect;
 use crate::diagnose::rig::generator::{record_preset, record_rig, Physics, RigTruth, Scenario, SetupError, SAMPLE_TIME_RANGE};
 use crate::diagnose::sensors::Truth;
 use crate::joints::JointModel;
@@ -83,9 +83,9 @@ fn effect_by_id<E: Copy>(id: &str, all: &[E], id_of: impl Fn(E) -> &'static str)
 }
 
 fn record_valve_table(effect: &str, params: &[String], seed: u64, duration: f64) -> Result<(Table, Concealed), ApiError> {
-    let effect = effect_by_id(effect, &ValveEffect::ALL, |e| e.id())
+    let effect = effect_by_id(effect, ValveEffect::ALL, |e| e.id())
         .map_err(|known| bad(format!("unknown effect '{effect}' for cea_pressure_valve; known: {known}")))?;
-    let mut value = effect.map(|e| e.typical());
+    let mut value = effect.map(|e| e.typical(&valve::bench_valve())[0]);
     for text in params {
         let (name, v) = effect_setting(text).map_err(bad)?;
         match effect.map(|e| (e, e.param())) {
@@ -187,14 +187,14 @@ pub fn record_table(a: &RecordRequest) -> Result<(Table, Concealed), ApiError> {
     }
     if LINEAR_PRESETS.contains(&a.preset.as_str()) {
         let base = configure_linear(&a.preset, &a.settings).map_err(bad)?.params;
-        let scenario = rig_scenario(a, &LinearEffect::ALL, |e| e.typical(&base)).map_err(bad)?;
+        let scenario = rig_scenario(a, LinearEffect::ALL, |e| e.typical(&base)).map_err(bad)?;
         let (table, truth) = linear::generator::record_linear(&base, &scenario).map_err(bad)?;
         return Ok((table, Concealed::Rig(RigTruth { preset: Some(a.preset.clone()), ..truth })));
     }
-    if FlowRotary::preset(&a.preset).is_none() {
+    let Some((preset, _)) = FlowRotary::preset(&a.preset) else {
         return Err(bad(format!("unknown preset '{}'; known presets: {}, {}, {VALVE_PRESET}", a.preset, PRESETS.join(", "), LINEAR_PRESETS.join(", "))));
-    }
-    let scenario = rig_scenario(a, &Effect::ALL, |e| e.typical()).map_err(bad)?;
+    };
+    let scenario = rig_scenario(a, RotaryEffect::ALL, |e| e.typical(&preset)).map_err(bad)?;
     let recorded = if a.settings.is_empty() {
         record_preset(&a.preset, &scenario)
     } else if scenario.setup.contains(&SetupError::OtherRig) {

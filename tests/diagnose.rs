@@ -1,10 +1,12 @@
 //! Diagnosis building blocks: the rig recordings, the candidate library, and one
 //! end-to-end diagnosis.
 
-use waterjoint::diagnose::pipeline::Effect as _;
-use waterjoint::diagnose::rig::JointEffect as _;
+use waterjoint::diagnose::pipeline::Effect;
 use waterjoint::diagnose::recording_reader::RigRecording;
-use waterjoint::diagnose::rig::effects::Effect;
+use waterjoint::diagnose::rig::effects::RotaryEffect;
+use waterjoint::diagnose::valve::{bench_valve, effects::ValveEffect};
+use waterjoint::diagnose::linear::effects::LinearEffect;
+use waterjoint::joints::linear::LinearAssembly;
 use waterjoint::diagnose::rig::generator::record;
 use waterjoint::diagnose::rig::{diagnose, Settings};
 use waterjoint::joints::flow_rotary::FlowRotary;
@@ -17,24 +19,59 @@ fn maestro() -> waterjoint::joints::flow_rotary::FlowJointParams {
 fn every_effect_is_off_at_its_neutral_values() {
     for preset in ["maestro_water", "iha_tapwater"] {
         let base = FlowRotary::preset(preset).unwrap().0;
-        for effect in Effect::ALL {
+        for &effect in RotaryEffect::ALL {
             let mut p = base.clone();
             effect.apply(&base, &effect.neutral(&base), &mut p);
             assert_eq!(p, base, "{} at neutral changes {preset}", effect.id());
             // And a typical magnitude does change the model.
-            effect.apply(&base, &effect.typical(), &mut p);
+            effect.apply(&base, &effect.typical(&base), &mut p);
             assert_ne!(p, base, "{} at typical values changes nothing", effect.id());
-            assert_eq!(Effect::from_id(effect.id()), Some(effect));
         }
+        rows_are_consistent::<RotaryEffect>(&base);
+    }
+}
+
+/// A bench's rows: one row per effect found by its id, parameter names unique in the bench,
+/// every parameter of an effect with as many starts (at least one), its starts and typical
+/// size inside its bounds.
+fn rows_are_consistent<E: Effect>(base: &E::Params) {
+    assert_eq!(E::ALL.len(), E::TABLE.len());
+    let mut names = vec![];
+    for &effect in E::ALL {
+        assert_eq!(E::from_id(effect.id()), Some(effect));
+        let params = effect.params();
+        let starts = params[0].starts.len();
+        assert!(starts >= 1, "{} has no start", effect.id());
+        for p in params {
+            assert_eq!(p.starts.len(), starts, "{}: {} has {} starts, its effect {starts}", effect.id(), p.name, p.starts.len());
+            assert!(!names.contains(&p.name), "parameter {} twice", p.name);
+            names.push(p.name);
+        }
+        for values in effect.starts(base).into_iter().chain([effect.typical(base)]) {
+            for (v, p) in values.iter().zip(params) {
+                assert!((p.lower..=p.upper).contains(v), "{}: {} = {v} outside its bounds", effect.id(), p.name);
+            }
+        }
+    }
+}
+
+#[test]
+fn every_bench_declares_consistent_effect_rows() {
+    rows_are_consistent::<LinearEffect>(&LinearAssembly::preset(waterjoint::joints::linear::LINEAR_PRESETS[0]).expect("a linear preset").0);
+    let valve = bench_valve();
+    rows_are_consistent::<ValveEffect>(&valve);
+    for &effect in ValveEffect::ALL {
+        assert_eq!(effect.applied(&valve, effect.neutral(&valve)[0]), valve, "{} at neutral changes the bench valve", effect.id());
+        assert_ne!(effect.applied(&valve, effect.typical(&valve)[0]), valve, "{} at its typical size changes nothing", effect.id());
     }
 }
 
 #[test]
 fn recordings_are_reproducible_and_name_nothing() {
     let base = maestro();
-    let (a, truth) = record(&base, Some((Effect::GravityLoad, &[200.0])), 4, 3.0).unwrap();
-    let (b, _) = record(&base, Some((Effect::GravityLoad, &[200.0])), 4, 3.0).unwrap();
-    let (c, _) = record(&base, Some((Effect::GravityLoad, &[200.0])), 5, 3.0).unwrap();
+    let (a, truth) = record(&base, Some((RotaryEffect::GravityLoad, &[200.0])), 4, 3.0).unwrap();
+    let (b, _) = record(&base, Some((RotaryEffect::GravityLoad, &[200.0])), 4, 3.0).unwrap();
+    let (c, _) = record(&base, Some((RotaryEffect::GravityLoad, &[200.0])), 5, 3.0).unwrap();
     assert_eq!(a, b);
     assert_ne!(a, c);
     assert_eq!(a.columns, ["time", "u", "theta", "p_A", "p_B", "p_S", "p_T"]);
@@ -53,7 +90,7 @@ fn recordings_are_reproducible_and_name_nothing() {
 fn a_concealed_valve_offset_is_found_and_sized() {
     let base = maestro();
     let u0 = -0.025;
-    let (table, _) = record(&base, Some((Effect::ValveOffset, &[u0])), 21, 12.0).unwrap();
+    let (table, _) = record(&base, Some((RotaryEffect::ValveOffset, &[u0])), 21, 12.0).unwrap();
     let path = std::env::temp_dir().join(format!("waterjoint-offset-{}.csv", std::process::id()));
     table.write(&path).unwrap();
     let rec = RigRecording::read(&path).unwrap();
@@ -104,7 +141,7 @@ fn a_recording_of_another_rig_is_unexplained_with_a_warning() {
 fn the_wrong_preset_is_answered_within_bounded_work_and_says_so() {
     let (iha, iha_supply) = FlowRotary::preset("iha_tapwater").unwrap();
     let (maestro, maestro_supply) = FlowRotary::preset("maestro_water").unwrap();
-    let (table, _) = record(&iha, Some((Effect::CoulombFriction, &Effect::CoulombFriction.typical())), 10, 12.0).unwrap();
+    let (table, _) = record(&iha, Some((RotaryEffect::CoulombFriction, &RotaryEffect::CoulombFriction.typical(&iha))), 10, 12.0).unwrap();
     let path = std::env::temp_dir().join(format!("waterjoint-wrong-preset-{}.csv", std::process::id()));
     table.write(&path).unwrap();
     let rec = RigRecording::read(&path).unwrap();

@@ -4,7 +4,6 @@
 
 use waterjoint::diagnose::linear::{self, effects::LinearEffect};
 use waterjoint::diagnose::pipeline::Effect as _;
-use waterjoint::diagnose::rig::JointEffect as _;
 use waterjoint::diagnose::recording_reader::{LinearRecording, ReadOptions};
 use waterjoint::diagnose::rig::generator::{RigTruth, Scenario};
 use waterjoint::diagnose::rig::{Diagnosis, Settings};
@@ -124,7 +123,7 @@ fn a_clean_recording_names_nothing() {
 fn every_effect_is_off_at_its_neutral_values_and_starts_inside_its_bounds() {
     for name in waterjoint::joints::linear::LINEAR_PRESETS {
         let base = preset(name);
-        for e in LinearEffect::ALL {
+        for &e in LinearEffect::ALL {
             let mut p = base.clone();
             e.apply(&base, &e.neutral(&base), &mut p);
             assert_eq!(p, base, "{name}: {} at its neutral values changes the model", e.id());

@@ -2,7 +2,7 @@
 //! physics outside the library, set-up errors and other sample rates. Each must change the
 //! recording the way it claims, and only that way.
 
-use waterjoint::diagnose::rig::effects::Effect;
+use waterjoint::diagnose::rig::effects::RotaryEffect;
 use waterjoint::diagnose::rig::generator::{record_preset, Physics, RigTruth, Scenario, SetupError};
 use waterjoint::table::Table;
 
@@ -137,9 +137,9 @@ fn a_supply_line_resistance_lowers_the_pressure_the_valve_can_deliver() {
 
 #[test]
 fn several_effects_are_all_in_the_recording_and_in_the_truth() {
-    let scenario = |effects: Vec<(Effect, Vec<f64>)>| Scenario { effects, ..Scenario::clean(SEED, DURATION) };
-    let coulomb = (Effect::CoulombFriction, vec![40.0, 70.0, 0.04]);
-    let leakage = (Effect::InternalLeakage, vec![3e-12]);
+    let scenario = |effects: Vec<(RotaryEffect, Vec<f64>)>| Scenario { effects, ..Scenario::clean(SEED, DURATION) };
+    let coulomb = (RotaryEffect::CoulombFriction, vec![40.0, 70.0, 0.04]);
+    let leakage = (RotaryEffect::InternalLeakage, vec![3e-12]);
     let (both, truth) = rec("maestro_water", scenario(vec![coulomb.clone(), leakage.clone()]));
     let (alone_c, _) = rec("maestro_water", scenario(vec![coulomb.clone()]));
     let (alone_l, _) = rec("maestro_water", scenario(vec![leakage.clone()]));
@@ -179,7 +179,7 @@ fn the_recorder_samples_at_its_own_rate() {
 
 #[test]
 fn bad_scenarios_are_refused_with_the_reason() {
-    let twice = Scenario { effects: vec![(Effect::ValveOffset, vec![0.01]), (Effect::ValveOffset, vec![0.02])], ..Scenario::clean(SEED, DURATION) };
+    let twice = Scenario { effects: vec![(RotaryEffect::ValveOffset, vec![0.01]), (RotaryEffect::ValveOffset, vec![0.02])], ..Scenario::clean(SEED, DURATION) };
     assert!(record_preset("maestro_water", &twice).unwrap_err().contains("valve_offset is given twice"));
     let range = Scenario { physics: vec![(Physics::DeadTime, vec![0.5])], ..Scenario::clean(SEED, DURATION) };
     assert!(record_preset("maestro_water", &range).unwrap_err().contains("delay = 0.5"));

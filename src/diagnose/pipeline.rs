@@ -22,9 +22,10 @@ pub fn measure(name: &'static str, values: &[f64], floor: f64) -> Signal {
     Signal { name, values: values.to_vec(), sigma: white_noise_sigma(values).max(floor) }
 }
 
-/// One fitted parameter of a candidate effect.
-#[derive(Debug, Clone, Copy)]
-pub struct EffectParam {
+/// One fitted parameter of a candidate effect on a model's parameter set `P`: its row, with
+/// everything the search, the generator and the report take of it, bound to the model
+/// parameter it sets (as `physics::ParamRow` binds an element's parameter to its field).
+pub struct EffectParam<P: 'static> {
     /// Name in reports and in `waterjoint record --param`.
     pub name: &'static str,
     pub unit: &'static str,
@@ -32,32 +33,38 @@ pub struct EffectParam {
     pub step: f64,
     pub lower: f64,
     pub upper: f64,
+    /// The value that leaves the model as it is ("no effect").
+    pub neutral: fn(&P) -> f64,
+    /// Where the fits start it, one value per start from its neutral value: the effect's k-th
+    /// start takes the k-th of each of its parameters (each has as many).
+    pub starts: &'static [fn(f64, &P) -> f64],
+    /// A typical size, for generated recordings (`waterjoint record` without `--param`).
+    pub typical: fn(&P) -> f64,
+    /// Puts the value into `out`, a parameter set built on `base`.
+    pub apply: fn(&P, f64, &mut P),
 }
 
-impl EffectParam {
-    pub const fn new(name: &'static str, unit: &'static str, step: f64, lower: f64, upper: f64) -> EffectParam {
-        EffectParam { name, unit, step, lower, upper }
-    }
-}
-
-/// One row of a bench's table of candidate effects.
-#[derive(Debug)]
-pub struct EffectRow<E: 'static> {
+/// One row of a bench's table of candidate effects on its model's parameters `P`.
+pub struct EffectRow<E: 'static, P: 'static> {
     pub effect: E,
     /// Its id in results and in `waterjoint record --effect`.
     pub id: &'static str,
     /// What the effect is, in words for the report.
     pub describe: &'static str,
-    pub params: &'static [EffectParam],
+    pub params: &'static [EffectParam<P>],
 }
 
-/// Physics a bench's model may be missing: a parametrised extension, off by default, named
-/// and parametrised by its row of the bench's table.
+/// Physics a bench's model may be missing: a parametrised extension, off by default,
+/// declared by its row (`candidate_effects!`); everything about it is read from the row.
 pub trait Effect: Copy + PartialEq + Send + Sync + 'static {
+    /// The parameter set of the model the effect acts on.
+    type Params: 'static;
+    /// Every effect of the bench, in its table's order: the search's candidates.
+    const ALL: &'static [Self];
     /// One row per effect.
-    const TABLE: &'static [EffectRow<Self>];
+    const TABLE: &'static [EffectRow<Self, Self::Params>];
 
-    fn row(self) -> &'static EffectRow<Self> {
+    fn row(self) -> &'static EffectRow<Self, Self::Params> {
         Self::TABLE.iter().find(|r| r.effect == self).expect("every effect has its row")
     }
     fn id(self) -> &'static str {
@@ -66,12 +73,57 @@ pub trait Effect: Copy + PartialEq + Send + Sync + 'static {
     fn describe(self) -> &'static str {
         self.row().describe
     }
-    fn params(self) -> &'static [EffectParam] {
+    fn params(self) -> &'static [EffectParam<Self::Params>] {
         self.row().params
     }
     fn from_id(id: &str) -> Option<Self> {
         Self::TABLE.iter().find(|r| r.id == id).map(|r| r.effect)
     }
+    /// Values of its parameters that leave the model `base` as it is.
+    fn neutral(self, base: &Self::Params) -> Vec<f64> {
+        self.params().iter().map(|p| (p.neutral)(base)).collect()
+    }
+    /// Starting points of a fit on `base`: one vector of its parameters per start.
+    fn starts(self, base: &Self::Params) -> Vec<Vec<f64>> {
+        let params = self.params();
+        (0..params[0].starts.len()).map(|k| params.iter().map(|p| (p.starts[k])((p.neutral)(base), base)).collect()).collect()
+    }
+    /// Typical values of its parameters on `base`, for generated recordings.
+    fn typical(self, base: &Self::Params) -> Vec<f64> {
+        self.params().iter().map(|p| (p.typical)(base)).collect()
+    }
+    /// Puts its parameters' `values` into `out`, a parameter set built on `base`.
+    fn apply(self, base: &Self::Params, values: &[f64], out: &mut Self::Params) {
+        for (p, &v) in self.params().iter().zip(values) {
+            (p.apply)(base, v, out);
+        }
+    }
+}
+
+/// A bench's candidate effects, one row each: the enum, its `ALL` and its table of rows
+/// (`pipeline::Effect`) from one list. A row is `Variant = "id", "words": [params]`, each
+/// parameter an `EffectParam` on the parameter set named after `on`.
+#[macro_export]
+macro_rules! candidate_effects {
+    (
+        $(#[$attr:meta])*
+        pub enum $name:ident on $params:ty {
+            $($(#[$vattr:meta])* $variant:ident = $id:literal, $describe:literal: [$($param:expr),+ $(,)?];)+
+        }
+    ) => {
+        $(#[$attr])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+        pub enum $name {
+            $($(#[$vattr])* $variant,)+
+        }
+
+        impl $crate::diagnose::pipeline::Effect for $name {
+            type Params = $params;
+            const ALL: &'static [$name] = &[$($name::$variant),+];
+            const TABLE: &'static [$crate::diagnose::pipeline::EffectRow<$name, $params>] =
+                &[$($crate::diagnose::pipeline::EffectRow { effect: $name::$variant, id: $id, describe: $describe, params: &[$($param),+] }),+];
+        }
+    };
 }
 
 /// The fitted part of a recording (its start) and the held-out rest.
@@ -114,7 +166,6 @@ pub trait Bench: Sync {
     fn time(&self) -> &[f64];
     /// First held-out sample.
     fn split(&self) -> usize;
-    fn candidates(&self) -> &'static [Self::Effect];
     /// Names of the nuisance parameters: the first globals of every model.
     fn nuisance_names(&self) -> Vec<&'static str>;
     /// The least-squares problem of the model with `effects` (none: the baseline) on `part`;
@@ -123,10 +174,8 @@ pub trait Bench: Sync {
     /// Nominal nuisance values: where every fit starts them (the baseline may push them to
     /// their bounds to stand in for missing physics, so no fit starts from its values).
     fn nominal(&self) -> Vec<f64>;
-    /// Starting values of an effect's parameters: one vector per start.
-    fn effect_starts(&self, effect: Self::Effect) -> Vec<Vec<f64>>;
-    /// Values of an effect's parameters that leave the model as it is ("no effect").
-    fn neutral(&self, effect: Self::Effect) -> Vec<f64>;
+    /// The parameter set the effects act on: their neutral values and starts are read on it.
+    fn base(&self) -> &<Self::Effect as Effect>::Params;
     /// Some nuisance value is at the end of its recalibration range.
     fn nuisance_at_bound(&self, nuisance: &[f64]) -> bool;
     /// Initial guesses of each block's locals on `part`.
@@ -216,7 +265,7 @@ impl<E: Effect> Fitted<E> {
             .iter()
             .map(|&effect| {
                 let (mut params, mut ci95, mut excludes_neutral) = (BTreeMap::new(), BTreeMap::new(), false);
-                for (p, neutral) in effect.params().iter().zip(bench.neutral(effect)) {
+                for (p, neutral) in effect.params().iter().zip(effect.neutral(bench.base())) {
                     let value = train.globals[g];
                     let ci = interval(value, covariance[(g, g)], robust[(g, g)], inflation);
                     excludes_neutral |= !(ci[0] <= neutral && neutral <= ci[1]);
@@ -365,7 +414,7 @@ fn starts<B: Bench>(bench: &B, effects: &[B::Effect], known: Option<&Fitted<B::E
     for &e in effects {
         let options = match known.and_then(|k| k.values(nuisance, e)) {
             Some(values) => vec![values.to_vec()],
-            None => bench.effect_starts(e),
+            None => e.starts(bench.base()),
         };
         out = out.iter().flat_map(|head| options.iter().map(move |o| [head.clone(), o.clone()].concat())).collect();
     }
@@ -436,10 +485,11 @@ fn judge<B: Bench>(bench: &B, bigger: &Fitted<B::Effect>, smaller: &Fitted<B::Ef
     let evidence = B::RULE.weigh(bigger.tested.chi2(), smaller.tested.chi2(), k, misfit);
     let worse = worse_signals(bench, &bigger.tested, &smaller.tested);
     let excludes = bigger.estimates(bench).iter().filter(|e| new.contains(&e.effect)).all(|e| e.excludes_neutral);
-    // A smaller model that fits only with a nuisance at its bound (a low beta standing in for
-    // entrained air) may predict the held-out part as well as the right one: there the new
-    // effect counts when it is significant on the fitted part and explains the recording with
-    // every nuisance inside its range (and, as always, no held-out signal is worse).
+    // A smaller model that fits only with a nuisance at its bound (the nuisance standing in
+    // for the missing effect: the bench's `nuisance_at_bound` says when) may predict the
+    // held-out part as well as the right one: there the new effect counts when it is
+    // significant on the fitted part and explains the recording with every nuisance inside its
+    // range (and, as always, no held-out signal is worse).
     let n = bench.nuisance_names().len();
     let frees_nuisance = bench.nuisance_at_bound(smaller.tested.nuisance(n)) && !bench.nuisance_at_bound(bigger.tested.nuisance(n)) && explains::<B>(&bigger.tested);
     let significant = evidence.significant || (frees_nuisance && evidence.delta_bic < B::RULE.max_delta_bic);
@@ -463,98 +513,150 @@ fn explains<B: Bench>(tested: &Tested) -> bool {
     B::RULE.explains(tested.chi2().per_value()) && tested.per_signal.iter().all(|&c| B::RULE.explains(c))
 }
 
-/// Stages 3 to 5 on a bench: the baseline, each candidate alone, then forward selection with
-/// a joint refit of every retained effect, a backward check that each is still needed, the
-/// verdict, and the traces the locate and report stages read.
+/// Stages 3 to 5 on a bench: the baseline and each candidate alone, then forward selection
+/// with a joint refit of every retained effect, a backward check that each is still needed,
+/// the final model polished, the verdict, and the traces the locate and report stages read.
 pub fn run<B: Bench>(bench: &B) -> Result<Outcome<B::Effect>, String> {
-    let plan = bench.plan();
-    let effects = bench.candidates();
-    let guess = bench.guess_locals(Part::Train);
-    let singles_models: Vec<Vec<B::Effect>> = effects.iter().map(|&e| vec![e]).collect();
-    let (baseline, singles) = if plan.candidates_from_baseline {
-        let fit = fit_from_starts(bench, &[], None, &guess, &plan.lm)?;
-        let converged = fit.iterations < plan.lm.max_iterations;
-        let baseline = Fitted { effects: vec![], tested: test(bench, &[], fit)?, converged };
-        let singles = fit_all(bench, &singles_models, None, &baseline.tested.train.locals, plan.refined)?;
-        (baseline, singles)
-    } else {
-        let mut all = fit_all(bench, &[vec![]].into_iter().chain(singles_models.iter().cloned()).collect::<Vec<_>>(), None, &guess, plan.refined)?;
-        (all.remove(0), all)
-    };
+    let mut search = Search::baseline_and_singles(bench)?;
+    search.forward()?;
+    search.backward()?;
+    search.polish()?;
+    Ok(search.conclude())
+}
 
-    // The table of candidates: each alone against the baseline.
-    let misfit = B::RULE.misfit(misfit_of(singles.iter().chain(std::iter::once(&baseline))));
-    let mut candidates: Vec<Candidate<B::Effect>> = singles
-        .iter()
-        .map(|f| {
-            let judged = judge(bench, f, &baseline, misfit);
-            let estimate = f.estimates(bench).remove(0);
-            Candidate {
-                effect: f.effects[0],
-                tested: f.tested.clone(),
-                evidence: judged.evidence,
-                params: estimate.params,
-                ci95: estimate.ci95,
-                worse: judged.worse,
-                significant: judged.accepted,
-            }
+/// The state of the model search over sets of candidates, which every stage of `run` reads
+/// and moves on. A model is a list of effects (in the order they joined it); the search
+/// knows nothing of an effect but its row (`Effect`: id, parameters, starts, neutral values).
+struct Search<'b, B: Bench> {
+    bench: &'b B,
+    plan: Plan,
+    baseline: Fitted<B::Effect>,
+    /// Each candidate alone against the baseline, best first (the candidates table).
+    candidates: Vec<Candidate<B::Effect>>,
+    /// The candidates in the table's order: the order extensions are tried in.
+    pool: Vec<B::Effect>,
+    /// The model the search holds: first the baseline, at the end the final model.
+    current: Fitted<B::Effect>,
+    /// The models fitted for the next forward step, judged against `current`: first the
+    /// candidates alone, then the extensions of `current`.
+    tried: Vec<Fitted<B::Effect>>,
+    /// Every model fitted so far, in the order fitted: the backward check reuses those that
+    /// converged.
+    history: Vec<Fitted<B::Effect>>,
+    /// Per effect of the checked final model, in its order: the final model without it.
+    without: Vec<Tested>,
+    /// Other sets of effects that explain the recording as well as `current`.
+    alternatives: Vec<String>,
+    steps: Vec<Step>,
+}
+
+impl<'b, B: Bench> Search<'b, B> {
+    /// Stages "baseline" and "single candidates": the baseline, each candidate alone on it
+    /// (from the baseline's locals, or fitted alongside it, as the plan says) and the
+    /// candidates table, each judged against the baseline.
+    fn baseline_and_singles(bench: &'b B) -> Result<Self, String> {
+        let plan = bench.plan();
+        let guess = bench.guess_locals(Part::Train);
+        let singles_models: Vec<Vec<B::Effect>> = B::Effect::ALL.iter().map(|&e| vec![e]).collect();
+        let (baseline, singles) = if plan.candidates_from_baseline {
+            let fit = fit_from_starts(bench, &[], None, &guess, &plan.lm)?;
+            let converged = fit.iterations < plan.lm.max_iterations;
+            let baseline = Fitted { effects: vec![], tested: test(bench, &[], fit)?, converged };
+            let singles = fit_all(bench, &singles_models, None, &baseline.tested.train.locals, plan.refined)?;
+            (baseline, singles)
+        } else {
+            let mut all = fit_all(bench, &[vec![]].into_iter().chain(singles_models.iter().cloned()).collect::<Vec<_>>(), None, &guess, plan.refined)?;
+            (all.remove(0), all)
+        };
+        let misfit = B::RULE.misfit(misfit_of(singles.iter().chain(std::iter::once(&baseline))));
+        let mut candidates: Vec<Candidate<B::Effect>> = singles
+            .iter()
+            .map(|f| {
+                let judged = judge(bench, f, &baseline, misfit);
+                let estimate = f.estimates(bench).remove(0);
+                Candidate {
+                    effect: f.effects[0],
+                    tested: f.tested.clone(),
+                    evidence: judged.evidence,
+                    params: estimate.params,
+                    ci95: estimate.ci95,
+                    worse: judged.worse,
+                    significant: judged.accepted,
+                }
+            })
+            .collect();
+        candidates.sort_by(|a, b| B::RULE.rank_key(&a.evidence).total_cmp(&B::RULE.rank_key(&b.evidence)));
+        Ok(Search {
+            bench,
+            plan,
+            steps: vec![Step { model: "baseline".into(), heldout_chi2_per_value: baseline.tested.chi2().per_value()[1], kept: true, note: String::new() }],
+            pool: candidates.iter().map(|c| c.effect).collect(),
+            current: baseline.clone(),
+            history: singles.clone(),
+            tried: singles,
+            baseline,
+            candidates,
+            without: vec![],
+            alternatives: vec![],
         })
-        .collect();
-    candidates.sort_by(|a, b| B::RULE.rank_key(&a.evidence).total_cmp(&B::RULE.rank_key(&b.evidence)));
+    }
 
-    // Forward selection: at each step the extension that lowers the held-out chi-square most
-    // among the promising ones. An effect that does harm alone may be needed next to another
-    // (a valve offset beside a leakage), so every candidate is tried at every step; a gravity
-    // load without the valve offset beside it may still worsen theta, so the forward steps
-    // do not ask that no signal gets worse: the backward check asks it of the final model.
-    let mut steps = vec![Step { model: "baseline".into(), heldout_chi2_per_value: baseline.tested.chi2().per_value()[1], kept: true, note: String::new() }];
-    let pool: Vec<B::Effect> = candidates.iter().map(|c| c.effect).collect();
-    let mut current = baseline.clone();
-    let mut alternatives: Vec<String> = vec![];
-    // Every model fitted so far: the backward check reuses those that converged.
-    let mut history: Vec<Fitted<B::Effect>> = singles.clone();
-    let mut tried = singles;
-    let settled = |m: &Fitted<B::Effect>| explains::<B>(&m.tested) && !bench.nuisance_at_bound(m.tested.nuisance(bench.nuisance_names().len()));
-    while current.effects.len() < plan.max_effects && !settled(&current) {
-        if !current.effects.is_empty() {
-            let extensions: Vec<Vec<B::Effect>> =
-                pool.iter().filter(|e| !current.effects.contains(e)).map(|&e| [current.effects.clone(), vec![e]].concat()).collect();
-            if extensions.is_empty() {
+    /// The model explains the recording with no nuisance at its bound: nothing left to add.
+    fn settled(&self, model: &Fitted<B::Effect>) -> bool {
+        explains::<B>(&model.tested) && !self.bench.nuisance_at_bound(model.tested.nuisance(self.bench.nuisance_names().len()))
+    }
+
+    /// `model` with each candidate it does not hold added, in the pool's order.
+    fn extensions(&self, model: &Fitted<B::Effect>) -> Vec<Vec<B::Effect>> {
+        self.pool.iter().filter(|e| !model.effects.contains(e)).map(|&e| [model.effects.clone(), vec![e]].concat()).collect()
+    }
+
+    /// Stage "forward selection": from the baseline, the current model is extended by one
+    /// effect a step until it is settled, nothing promising is left or it holds the plan's
+    /// most effects. Every candidate is tried at every step (an effect that does harm alone
+    /// may be needed next to another), and the forward steps do not ask that no signal gets
+    /// worse: the backward check asks it of the final model.
+    fn forward(&mut self) -> Result<(), String> {
+        while self.current.effects.len() < self.plan.max_effects && !self.settled(&self.current) {
+            if !self.current.effects.is_empty() {
+                let extensions = self.extensions(&self.current);
+                if extensions.is_empty() {
+                    break;
+                }
+                // Only the most promising extension is fitted to convergence: the others need
+                // only show they are not better.
+                self.tried = fit_all(self.bench, &extensions, Some(&self.current), &self.current.tested.train.locals, 1)?;
+                self.history.extend(self.tried.iter().cloned());
+            }
+            if !self.forward_step()? {
                 break;
             }
-            // Only the most promising extension is fitted to convergence: the others need only
-            // show they are not better.
-            tried = fit_all(bench, &extensions, Some(&current), &current.tested.train.locals, 1)?;
-            history.extend(tried.iter().cloned());
         }
-        let misfit = B::RULE.misfit(misfit_of(tried.iter().chain(std::iter::once(&current))));
-        let mut judged: Vec<(Fitted<B::Effect>, Judged)> = tried.drain(..).map(|f| {
-            let j = judge(bench, &f, &current, misfit);
+        Ok(())
+    }
+
+    /// One forward step over the models `tried` (and, from the baseline, the look-ahead's
+    /// pairs): of the promising ones, the one with the lowest held-out chi-square becomes the
+    /// current model. False when none is promising.
+    fn forward_step(&mut self) -> Result<bool, String> {
+        let bench = self.bench;
+        let tried = std::mem::take(&mut self.tried);
+        let misfit = B::RULE.misfit(misfit_of(tried.iter().chain(std::iter::once(&self.current))));
+        let mut judged: Vec<(Fitted<B::Effect>, Judged)> = tried.into_iter().map(|f| {
+            let j = judge(bench, &f, &self.current, misfit);
             (f, j)
         }).collect();
-        // Two effects may each worsen the held-out fit alone and remove the mismatch together
-        // (a gravity load and a valve offset): when no extension is promising, the one that
-        // fits the training part best is extended once more and judged as a pair (from the
-        // baseline only: later steps already hold an effect that helped).
-        let look_ahead = current.effects.is_empty() && !judged.iter().any(|(_, j)| j.promising);
-        let seed = judged
-            .iter()
-            .map(|(f, _)| f)
-            .filter(|f| look_ahead && f.tested.train.chi2 < current.tested.train.chi2)
-            .min_by(|a, b| a.tested.train.chi2.total_cmp(&b.tested.train.chi2))
-            .cloned();
-        if let Some(seed) = seed {
-            let extensions: Vec<Vec<B::Effect>> = pool.iter().filter(|e| !seed.effects.contains(e)).map(|&e| [seed.effects.clone(), vec![e]].concat()).collect();
-            let pairs = fit_all(bench, &extensions, Some(&seed), &seed.tested.train.locals, 1)?;
-            history.extend(pairs.iter().cloned());
+        if let Some(seed) = self.look_ahead_seed(&judged) {
+            let pairs = fit_all(bench, &self.extensions(&seed), Some(&seed), &seed.tested.train.locals, 1)?;
+            self.history.extend(pairs.iter().cloned());
             judged.extend(pairs.into_iter().map(|f| {
-                let j = judge(bench, &f, &current, misfit);
+                let j = judge(bench, &f, &self.current, misfit);
                 (f, j)
             }));
         }
         let mut accepted: Vec<(Fitted<B::Effect>, Judged)> = vec![];
         for (f, judged) in judged {
-            steps.push(Step {
+            self.steps.push(Step {
                 model: f.ids(),
                 heldout_chi2_per_value: f.tested.chi2().per_value()[1],
                 kept: false,
@@ -569,98 +671,132 @@ pub fn run<B: Bench>(bench: &B) -> Result<Outcome<B::Effect>, String> {
             }
         }
         accepted.sort_by(|a, b| a.0.tested.heldout.chi2.total_cmp(&b.0.tested.heldout.chi2));
-        let Some((best, best_judged)) = accepted.first() else { break };
-        alternatives = accepted[1..]
+        let Some((best, best_judged)) = accepted.first() else { return Ok(false) };
+        self.alternatives = accepted[1..]
             .iter()
             .filter(|(f, j)| j.accepted && explains::<B>(&f.tested) && B::RULE.ambiguous_within.is_none_or(|m| j.evidence.delta_bic - best_judged.evidence.delta_bic < m))
             .map(|(f, _)| f.ids())
             .collect();
-        if let Some(s) = steps.iter_mut().rev().find(|s| s.model == best.ids()) {
+        if let Some(s) = self.steps.iter_mut().rev().find(|s| s.model == best.ids()) {
             s.kept = true;
         }
-        current = best.clone();
+        self.current = best.clone();
+        Ok(true)
     }
 
-    // Backward check: each retained effect must still be needed next to the others, with no
-    // held-out signal worse for it; the model without it also says what it explains and where.
-    let mut without: Vec<Tested>;
-    history.push(baseline.clone());
-    loop {
-        without = vec![];
-        if current.effects.is_empty() {
-            break;
+    /// Look-ahead: two effects may each worsen the held-out fit alone and remove the mismatch
+    /// together. When no model of the first step is promising, the one that fits the training
+    /// part best (better than the baseline) is extended once more and its pairs judged
+    /// against the baseline (later steps already hold an effect that helped).
+    fn look_ahead_seed(&self, judged: &[(Fitted<B::Effect>, Judged)]) -> Option<Fitted<B::Effect>> {
+        if !self.current.effects.is_empty() || judged.iter().any(|(_, j)| j.promising) {
+            return None;
         }
-        let reduced: Vec<Vec<B::Effect>> = (0..current.effects.len()).map(|i| current.effects.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &e)| e).collect()).collect();
-        let known: Vec<Option<Fitted<B::Effect>>> =
-            reduced.iter().map(|r| history.iter().find(|h| (h.converged || h.effects.is_empty()) && same_set(&h.effects, r)).cloned()).collect();
-        let missing: Vec<Vec<B::Effect>> = reduced.iter().zip(&known).filter(|(_, k)| k.is_none()).map(|(r, _)| r.clone()).collect();
-        let mut fitted = fit_all(bench, &missing, Some(&current), &current.tested.train.locals, missing.len())?.into_iter();
-        history.extend(fitted.clone());
-        let fits: Vec<Fitted<B::Effect>> = known.into_iter().map(|k| k.unwrap_or_else(|| fitted.next().expect("one fit per missing model"))).collect();
-        let misfit = B::RULE.misfit(misfit_of(fits.iter().chain(std::iter::once(&current))));
-        let unneeded = fits.iter().position(|f| !judge(bench, &current, f, misfit).accepted);
-        match unneeded {
-            Some(i) => {
-                steps.push(Step { model: fits[i].ids(), heldout_chi2_per_value: fits[i].tested.chi2().per_value()[1], kept: true, note: format!("{} no longer needed", current.effects[i].id()) });
-                current = fits[i].clone();
-                alternatives.clear();
-            }
-            None => {
-                without = fits.into_iter().map(|f| f.tested).collect();
-                break;
-            }
-        }
-    }
-
-    // The search compares models by chi-squares its stopping rule knows well enough; the
-    // final model's values, intervals and nuisance are reported, so it is fitted on to the
-    // strict rule (a nuisance creeping towards its bound reaches it).
-    let strict = plan.lm.strict();
-    let polished = minimise(&bench.model(&current.effects, Part::Train), current.tested.train.globals.clone(), current.tested.train.locals.clone(), true, &strict)?;
-    if polished.chi2 < current.tested.train.chi2 {
-        current = Fitted { converged: polished.iterations < strict.max_iterations, tested: test(bench, &current.effects, polished)?, effects: current.effects };
-    }
-
-    // Most important first: the effect whose removal costs the held-out fit most.
-    let mut order: Vec<usize> = (0..current.effects.len()).collect();
-    order.sort_by(|&a, &b| without[b].heldout.chi2.total_cmp(&without[a].heldout.chi2));
-    let all_estimates = current.estimates(bench);
-    let effects_ranked: Vec<Estimate<B::Effect>> = order.iter().map(|&i| all_estimates[i].clone()).collect();
-    let without: Vec<Tested> = order.iter().map(|&i| without[i].clone()).collect();
-
-    let verdict = if current.effects.is_empty() {
-        if explains::<B>(&baseline.tested) && !candidates.iter().any(|c| c.significant) { Verdict::Nothing } else { Verdict::Unexplained }
-    } else if explains::<B>(&current.tested) {
-        Verdict::Named
-    } else {
-        Verdict::Unexplained
-    };
-
-    let n = bench.time().len();
-    let baseline_pred = predictions(bench, &[], &baseline.tested);
-    let best_pred = if current.effects.is_empty() { vec![vec![f64::NAN; n]; bench.signals().len()] } else { predictions(bench, &current.effects, &current.tested) };
-    let traces = Traces {
-        time: bench.time().to_vec(),
-        signals: bench
-            .signals()
+        judged
             .iter()
-            .zip(baseline_pred.into_iter().zip(best_pred))
-            .map(|(s, (baseline, best))| Trace { name: s.name.to_string(), measured: s.values.clone(), baseline, best })
-            .collect(),
-    };
-    Ok(Outcome {
-        noise: bench.signals().iter().map(|s| (s.name.to_string(), s.sigma)).collect(),
-        split_time: bench.time()[bench.split()],
-        baseline: baseline.tested,
-        candidates,
-        model: current,
-        effects: effects_ranked,
-        without,
-        verdict,
-        alternatives,
-        steps,
-        traces,
-    })
+            .map(|(f, _)| f)
+            .filter(|f| f.tested.train.chi2 < self.current.tested.train.chi2)
+            .min_by(|a, b| a.tested.train.chi2.total_cmp(&b.tested.train.chi2))
+            .cloned()
+    }
+
+    /// Stage "backward check": each effect of the current model must still be accepted
+    /// against the model without it (refitted, or taken from the search where it converged),
+    /// with no held-out signal worse for it; one that is not is dropped and the check repeats.
+    /// The models without each effect are kept: they say what each effect explains, and where.
+    fn backward(&mut self) -> Result<(), String> {
+        let bench = self.bench;
+        self.history.push(self.baseline.clone());
+        loop {
+            self.without = vec![];
+            if self.current.effects.is_empty() {
+                return Ok(());
+            }
+            let current = &self.current;
+            let reduced: Vec<Vec<B::Effect>> = (0..current.effects.len()).map(|i| current.effects.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &e)| e).collect()).collect();
+            let known: Vec<Option<Fitted<B::Effect>>> =
+                reduced.iter().map(|r| self.history.iter().find(|h| (h.converged || h.effects.is_empty()) && same_set(&h.effects, r)).cloned()).collect();
+            let missing: Vec<Vec<B::Effect>> = reduced.iter().zip(&known).filter(|(_, k)| k.is_none()).map(|(r, _)| r.clone()).collect();
+            let mut fitted = fit_all(bench, &missing, Some(current), &current.tested.train.locals, missing.len())?.into_iter();
+            self.history.extend(fitted.clone());
+            let fits: Vec<Fitted<B::Effect>> = known.into_iter().map(|k| k.unwrap_or_else(|| fitted.next().expect("one fit per missing model"))).collect();
+            let misfit = B::RULE.misfit(misfit_of(fits.iter().chain(std::iter::once(&self.current))));
+            match fits.iter().position(|f| !judge(bench, &self.current, f, misfit).accepted) {
+                Some(i) => {
+                    self.steps.push(Step { model: fits[i].ids(), heldout_chi2_per_value: fits[i].tested.chi2().per_value()[1], kept: true, note: format!("{} no longer needed", self.current.effects[i].id()) });
+                    self.current = fits[i].clone();
+                    self.alternatives.clear();
+                }
+                None => {
+                    self.without = fits.into_iter().map(|f| f.tested).collect();
+                    return Ok(());
+                }
+            }
+        }
+    }
+
+    /// Stage "polish": the search compares models by chi-squares its stopping rule knows well
+    /// enough; the final model's values, intervals and nuisance are reported, so it is fitted
+    /// on to the strict rule (a nuisance creeping towards its bound reaches it).
+    fn polish(&mut self) -> Result<(), String> {
+        let strict = self.plan.lm.strict();
+        let current = &self.current;
+        let polished = minimise(&self.bench.model(&current.effects, Part::Train), current.tested.train.globals.clone(), current.tested.train.locals.clone(), true, &strict)?;
+        if polished.chi2 < current.tested.train.chi2 {
+            let effects = current.effects.clone();
+            self.current = Fitted { converged: polished.iterations < strict.max_iterations, tested: test(self.bench, &effects, polished)?, effects };
+        }
+        Ok(())
+    }
+
+    /// Stage "verdict": nothing only when the baseline explains the recording and no
+    /// candidate is significant; the final model's effects when it explains it.
+    fn verdict(&self) -> Verdict {
+        if self.current.effects.is_empty() {
+            if explains::<B>(&self.baseline.tested) && !self.candidates.iter().any(|c| c.significant) { Verdict::Nothing } else { Verdict::Unexplained }
+        } else if explains::<B>(&self.current.tested) {
+            Verdict::Named
+        } else {
+            Verdict::Unexplained
+        }
+    }
+
+    /// The outcome: the verdict, the final model's effects most important first (the one
+    /// whose removal costs the held-out fit most), and the traces.
+    fn conclude(self) -> Outcome<B::Effect> {
+        let (bench, current) = (self.bench, &self.current);
+        let verdict = self.verdict();
+        let mut order: Vec<usize> = (0..current.effects.len()).collect();
+        order.sort_by(|&a, &b| self.without[b].heldout.chi2.total_cmp(&self.without[a].heldout.chi2));
+        let all_estimates = current.estimates(bench);
+        let effects = order.iter().map(|&i| all_estimates[i].clone()).collect();
+        let without = order.iter().map(|&i| self.without[i].clone()).collect();
+        let n = bench.time().len();
+        let baseline_pred = predictions(bench, &[], &self.baseline.tested);
+        let best_pred = if current.effects.is_empty() { vec![vec![f64::NAN; n]; bench.signals().len()] } else { predictions(bench, &current.effects, &current.tested) };
+        let traces = Traces {
+            time: bench.time().to_vec(),
+            signals: bench
+                .signals()
+                .iter()
+                .zip(baseline_pred.into_iter().zip(best_pred))
+                .map(|(s, (baseline, best))| Trace { name: s.name.to_string(), measured: s.values.clone(), baseline, best })
+                .collect(),
+        };
+        Outcome {
+            noise: bench.signals().iter().map(|s| (s.name.to_string(), s.sigma)).collect(),
+            split_time: bench.time()[bench.split()],
+            baseline: self.baseline.tested,
+            candidates: self.candidates,
+            model: self.current,
+            effects,
+            without,
+            verdict,
+            alternatives: self.alternatives,
+            steps: self.steps,
+            traces,
+        }
+    }
 }
 
 /// Window-wise predictions of a tested model over both parts.

@@ -7,7 +7,7 @@
 use super::effects::LinearEffect;
 use super::LinearRig;
 use crate::diagnose::recording_reader::Linear;
-use crate::diagnose::rig::{Nuisance, RigJoint, Simulated, Stopped};
+use crate::diagnose::rig::{Nuisance, RigJoint, WindowSimulation, Stopped};
 use crate::joints::linear::{LinearAssembly, LinearInitial, LinearInputs, LinearJoint, LinearParams as Params};
 
 impl RigJoint for Linear {
@@ -20,7 +20,6 @@ impl RigJoint for Linear {
     /// weight together, so a mass recalibration would be the very candidate `gravity_load` (an
     /// unmodelled payload) and leave it no interval of its own.
     const NUISANCE: &'static [Nuisance] = &[Nuisance { name: "beta", unit: "Pa", band: 0.15, scale: 1e6 }];
-    const CANDIDATES: &'static [LinearEffect] = &LinearEffect::ALL;
 
     fn nuisance(p: &Params) -> Vec<f64> {
         vec![p.fluid.beta]
@@ -68,13 +67,13 @@ impl RigJoint for Linear {
         local: &[f64],
         budget: u64,
         visit: &mut dyn FnMut(usize, &dyn Fn(usize) -> f64),
-    ) -> Simulated {
+    ) -> WindowSimulation {
         let rec = rig.rec;
         let supply = rig.supply;
         let init = LinearInitial { x_v: spool[a][0], p_a: Some(local[2]), p_b: Some(local[3]), p_sv: Some(supply.p_s), x: local[0], v: local[1] };
         let inputs = LinearInputs { u: 0.0, f_ext: 0.0, p_s: supply.p_s, p_t: supply.p_t };
         let Ok(mut joint) = LinearJoint::new(params.clone(), inputs, &init, rig.settings.rtol, rec.time[a]) else {
-            return Simulated { steps: 0, stopped: Some(Stopped::Failed) };
+            return WindowSimulation { steps: 0, stopped: Some(Stopped::Failed) };
         };
         joint.state.y[LinearAssembly::V_V] = spool[a][1];
         let steps = |joint: &LinearJoint| joint.stats.accepted + joint.stats.rejected;
@@ -83,13 +82,13 @@ impl RigJoint for Linear {
                 let failed = joint.advance_to(rec.time[k]).is_err();
                 let over = steps(&joint) > budget;
                 if failed || over {
-                    return Simulated { steps: steps(&joint), stopped: Some(if failed { Stopped::Failed } else { Stopped::OverBudget }) };
+                    return WindowSimulation { steps: steps(&joint), stopped: Some(if failed { Stopped::Failed } else { Stopped::OverBudget }) };
                 }
             }
             visit(k, &|index| joint.state.y[index]);
             joint.inputs.u = rec.u[k];
             joint.inputs.f_ext = rec.load.as_ref().map_or(0.0, |f| f[k]);
         }
-        Simulated { steps: steps(&joint), stopped: None }
+        WindowSimulation { steps: steps(&joint), stopped: None }
     }
 }

@@ -5,7 +5,7 @@
 //! the same multiple shooting with the nuisance and the retained effects, with intervals,
 //! and validated on the held-out part.
 
-use super::effects::Effect;
+use super::effects::RotaryEffect;
 use super::equations;
 use super::model;
 use super::shooting::Shooting;
@@ -371,14 +371,14 @@ struct Trained {
 }
 
 impl Rig<'_> {
-    fn closed_model(&self, effects: &[Effect], part: Part, term: &Term) -> Shooting<'_, Rotary> {
+    fn closed_model(&self, effects: &[RotaryEffect], part: Part, term: &Term) -> Shooting<'_, Rotary> {
         Shooting { rig: self, effects: effects.to_vec(), part, closure: Some(term.clone()) }
     }
 }
 
 /// Fits `term` (its coefficients the last globals) together with the nuisance and `effects`,
 /// from `globals` (theirs) and the term's coefficients.
-fn train(rig: &Rig, effects: &[Effect], term: &Term, globals: &[f64], locals: &[Vec<f64>], options: &Options) -> Option<Trained> {
+fn train(rig: &Rig, effects: &[RotaryEffect], term: &Term, globals: &[f64], locals: &[Vec<f64>], options: &Options) -> Option<Trained> {
     let start = [globals, &term.coefs].concat();
     let train = minimise(&rig.closed_model(effects, Part::Train, term), start, locals.to_vec(), true, options).ok()?;
     let n = term.coefs.len();
@@ -386,7 +386,7 @@ fn train(rig: &Rig, effects: &[Effect], term: &Term, globals: &[f64], locals: &[
 }
 
 /// The held-out test, as the pipeline's: globals frozen, the windows' states fitted.
-fn test(rig: &Rig, effects: &[Effect], trained: &Trained) -> Option<Solution> {
+fn test(rig: &Rig, effects: &[RotaryEffect], trained: &Trained) -> Option<Solution> {
     let model = rig.closed_model(effects, Part::Heldout, &trained.term);
     minimise(&model, trained.train.globals.clone(), rig.guess_locals(Part::Heldout), false, &rig.plan().lm).ok()
 }
@@ -402,7 +402,7 @@ fn intervals(rig: &Rig, trained: &Trained) -> Vec<[f64; 2]> {
 
 /// The candidate terms on the final model's equation residuals and prediction errors, on the
 /// training part, best explained first.
-fn proposals(rig: &Rig, final_model: &Fitted<Effect>) -> Vec<Proposal> {
+fn proposals(rig: &Rig, final_model: &Fitted<RotaryEffect>) -> Vec<Proposal> {
     let rec = rig.rec;
     let params = rig.model(&final_model.effects, Part::Train).params_of(&final_model.tested.train.globals);
     let env = Env { omega_reg: model::scales(&params).omega_reg, p_s: rig.supply.p_s, p_t: rig.supply.p_t };
@@ -442,7 +442,7 @@ fn proposals(rig: &Rig, final_model: &Fitted<Effect>) -> Vec<Proposal> {
 /// A closure of what the final model leaves: the best of the sparse terms proposed on its
 /// residuals, fitted inside the model, pruned to the terms whose interval leaves out 0, and
 /// kept only if it lowers the held-out chi-square (by the rig rule's least drop).
-pub fn close(rig: &Rig, final_model: &Fitted<Effect>) -> Option<Closure> {
+pub fn close(rig: &Rig, final_model: &Fitted<RotaryEffect>) -> Option<Closure> {
     let before = &final_model.tested;
     let effects = &final_model.effects;
     let plan = rig.plan();

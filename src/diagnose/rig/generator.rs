@@ -8,10 +8,10 @@ mod faults;
 
 pub use faults::{Physics, PhysicsParam, SetupError};
 
-use super::effects::Effect;
+use super::effects::RotaryEffect;
 use super::closure::{held_after, Term};
 use super::model::{ClosedParams, Simulation};
-use super::{JointEffect, RigJoint};
+use super::RigJoint;
 use crate::diagnose::recording_reader::Rotary;
 use crate::diagnose::pipeline::Effect as _;
 use crate::diagnose::sensors::{quantise, PRESSURE_FULL_SCALE, PRESSURE_NOISE, PRESSURE_QUANTUM, SAMPLE_TIME};
@@ -36,7 +36,7 @@ pub const SAMPLE_TIME_RANGE: [f64; 2] = [5e-4, 1e-2];
 /// What a generated recording holds besides the rig's baseline; `E` is the bench's effects
 /// (the rotary joint's by default, `linear::effects::LinearEffect` for the linear joint).
 #[derive(Debug, Clone)]
-pub struct Scenario<E = Effect> {
+pub struct Scenario<E = RotaryEffect> {
     /// Library effects with their parameter values (in the order of `params()`).
     pub effects: Vec<(E, Vec<f64>)>,
     /// Physics outside the library, with values in the order of `Physics::params()`.
@@ -148,7 +148,7 @@ pub fn instants(reference_len: usize, sample_time: f64, mut at: impl FnMut(&Inst
 }
 
 /// Simulates `duration` s of the rig with one library effect (if any) at `values`, at 1 kHz.
-pub fn record(base: &Params, effect: Option<(Effect, &[f64])>, seed: u64, duration: f64) -> Result<(Table, RigTruth), String> {
+pub fn record(base: &Params, effect: Option<(RotaryEffect, &[f64])>, seed: u64, duration: f64) -> Result<(Table, RigTruth), String> {
     let scenario = Scenario { effects: effect.map(|(e, v)| (e, v.to_vec())).into_iter().collect(), ..Scenario::clean(seed, duration) };
     record_rig(base, &scenario)
 }

@@ -17,7 +17,7 @@ use super::pipeline::{self, measure, predictions, Bench, Effect as _, Outcome, P
 use super::recording_reader::{JointKind, JointRecording, RigRecording, Rotary};
 use crate::least_squares::{Options, Solution, Stop};
 use crate::joints::rotary::Supply;
-use effects::Effect;
+use effects::RotaryEffect;
 use crate::joints::flow_rotary::FlowJointParams as Params;
 use serde::Serialize;
 use shooting::{spool_states, Shooting};
@@ -165,30 +165,18 @@ pub struct Nuisance {
     pub scale: f64,
 }
 
-/// A candidate effect of a joint's rig bench on the joint's parameters `P`.
-pub trait JointEffect<P>: pipeline::Effect {
-    /// Values of the effect's parameters that leave the model as it is.
-    fn neutral(self, base: &P) -> Vec<f64>;
-    /// Starting points of a fit: neutral values pushed off a boundary where the effect's
-    /// gradient vanishes there.
-    fn starts(self, base: &P) -> Vec<Vec<f64>>;
-    /// Puts the effect's parameter values into a parameter set built on `base`.
-    fn apply(self, base: &P, values: &[f64], out: &mut P);
-}
-
 /// What a joint's rig bench has of its own: the joint's physics, its parameters and candidate
 /// effects. The bench (`JointRig`), its windows and their multiple shooting
 /// (`shooting::Shooting`) are written once over it.
 pub trait RigJoint: JointKind + Sync + 'static {
     type Params: Clone + PartialEq + Send + Sync;
-    type Effect: JointEffect<Self::Params>;
+    type Effect: pipeline::Effect<Params = Self::Params>;
     /// What a window is simulated with: the parameters and what the bench adds to them.
     type Model: Send + Sync;
     /// What a model may carry beyond effects, its coefficients the last globals (the rotary
     /// rig's closure term; the linear rig has none yet).
     type Closure: Clone + Default + Send + Sync;
     const NUISANCE: &'static [Nuisance];
-    const CANDIDATES: &'static [Self::Effect];
 
     fn nuisance(p: &Self::Params) -> Vec<f64>;
     fn set_nuisance(p: &mut Self::Params, values: &[f64]);
@@ -215,13 +203,13 @@ pub trait RigJoint: JointKind + Sync + 'static {
         local: &[f64],
         budget: u64,
         visit: &mut dyn FnMut(usize, &dyn Fn(usize) -> f64),
-    ) -> Simulated;
+    ) -> WindowSimulation;
 }
 
 /// A window's simulation: the integrator's steps (accepted and rejected), and why it stopped
 /// short of the window's end, if it did.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Simulated {
+pub struct WindowSimulation {
     pub steps: u64,
     pub stopped: Option<Stopped>,
 }
@@ -412,10 +400,6 @@ impl<J: RigJoint> Bench for JointRig<'_, J> {
         self.split
     }
 
-    fn candidates(&self) -> &'static [J::Effect] {
-        J::CANDIDATES
-    }
-
     fn nuisance_names(&self) -> Vec<&'static str> {
         J::NUISANCE.iter().map(|n| n.name).collect()
     }
@@ -428,12 +412,8 @@ impl<J: RigJoint> Bench for JointRig<'_, J> {
         J::nuisance(&self.base)
     }
 
-    fn effect_starts(&self, effect: J::Effect) -> Vec<Vec<f64>> {
-        effect.starts(&self.base)
-    }
-
-    fn neutral(&self, effect: J::Effect) -> Vec<f64> {
-        effect.neutral(&self.base)
+    fn base(&self) -> &J::Params {
+        &self.base
     }
 
     fn nuisance_at_bound(&self, nuisance: &[f64]) -> bool {
@@ -497,7 +477,7 @@ pub fn diagnose(rec: &RigRecording, base: &Params, preset_supply: Supply, settin
 impl Rig<'_> {
     /// Stages 6 and 7: where the baseline misses, where each effect acts and where the final
     /// model still misses (each with its equation and regime), the verdict and the result.
-    fn conclude(&self, outcome: Outcome<Effect>, setup_warnings: Vec<String>) -> Diagnosis {
+    fn conclude(&self, outcome: Outcome<RotaryEffect>, setup_warnings: Vec<String>) -> Diagnosis {
         let nuisance = Rotary::NUISANCE.len();
         let baseline_params = self.model(&[], Part::Train).params_of(&outcome.baseline.train.globals);
         let baseline_pred: Vec<Vec<f64>> = outcome.traces.signals.iter().map(|t| t.baseline.clone()).collect();

@@ -4,8 +4,8 @@
 //! layer is met here.
 
 use super::closure::{self, Equation, Held, Term};
-use super::effects::Effect;
-use super::{Nuisance, Rig, RigJoint, Simulated, Stopped};
+use super::effects::RotaryEffect;
+use super::{Nuisance, Rig, RigJoint, WindowSimulation, Stopped};
 use crate::diagnose::recording_reader::Rotary;
 use crate::joints::flow_rotary::{FlowJointParams as Params, FlowRotary};
 use crate::joints::rotary::{RotaryInitial, RotaryInputs, RotaryOutputs, Supply};
@@ -16,12 +16,11 @@ use crate::physics::flow_valve::metered_flows;
 
 impl RigJoint for Rotary {
     type Params = Params;
-    type Effect = Effect;
+    type Effect = RotaryEffect;
     type Model = ClosedParams;
     type Closure = Option<Term>;
     /// Load inertia J (within 10 %) and bulk modulus beta (within 15 %).
     const NUISANCE: &'static [Nuisance] = &[Nuisance { name: "J", unit: "kg.m2", band: 0.10, scale: 1e-3 }, Nuisance { name: "beta", unit: "Pa", band: 0.15, scale: 1e6 }];
-    const CANDIDATES: &'static [Effect] = &Effect::ALL;
 
     fn nuisance(p: &Params) -> Vec<f64> {
         vec![p.load.j, p.fluid.beta]
@@ -71,17 +70,17 @@ impl RigJoint for Rotary {
         local: &[f64],
         budget: u64,
         visit: &mut dyn FnMut(usize, &dyn Fn(usize) -> f64),
-    ) -> Simulated {
+    ) -> WindowSimulation {
         let rec = rig.rec;
         let Some(mut sim) = Simulation::from_state(model, rig.supply, spool[a], local, rig.settings.rtol, rec.time[a]) else {
-            return Simulated { steps: 0, stopped: Some(Stopped::Failed) };
+            return WindowSimulation { steps: 0, stopped: Some(Stopped::Failed) };
         };
         for k in a..b {
             if k > a {
                 let failed = sim.advance_to(rec.time[k]).is_err();
                 let over = sim.steps() > budget;
                 if failed || over {
-                    return Simulated { steps: sim.steps(), stopped: Some(if failed { Stopped::Failed } else { Stopped::OverBudget }) };
+                    return WindowSimulation { steps: sim.steps(), stopped: Some(if failed { Stopped::Failed } else { Stopped::OverBudget }) };
                 }
             }
             visit(k, &|index| sim.measured(index));
@@ -90,7 +89,7 @@ impl RigJoint for Rotary {
                 sim.hold_context(closure::held_at(rec, k));
             }
         }
-        Simulated { steps: sim.steps(), stopped: None }
+        WindowSimulation { steps: sim.steps(), stopped: None }
     }
 }
 

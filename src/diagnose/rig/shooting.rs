@@ -5,7 +5,7 @@
 //! crate's least squares (arrow structure). Written once for every joint's rig bench
 //! (`RigJoint`): the joint gives its physics, this its windowed model.
 
-use super::{JointEffect, JointRig, RigJoint, Stopped};
+use super::{JointRig, RigJoint, Stopped};
 use crate::diagnose::pipeline::{Effect as _, Part};
 use crate::integrator::{integrate_to, IntegratorState, OdeSystem, Stats, Tolerances};
 use crate::least_squares::{cores, par_map, Block, LeastSquares};

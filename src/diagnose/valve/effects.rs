@@ -1,92 +1,38 @@
-//! Physics the pressure servovalve's baseline model may be missing on its bench.
+//! Physics the pressure servovalve's baseline model may be missing on its bench: one
+//! parameter each (the design's value at a bound or inside), its finite-difference step 1e-4
+//! of its bounds' span.
 
-use crate::diagnose::pipeline::{self, EffectParam, EffectRow};
+use crate::diagnose::pipeline::{Effect as _, EffectParam};
 use crate::physics::pressure_valve::PvParams;
 
-/// Physics the baseline valve model may be missing.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ValveEffect {
-    /// Leakage from the outlets toward the pilot chambers along the feedback pistons.
-    PilotLeakage,
-    /// A null bias of the torque motor.
-    CurrentOffset,
-    /// A weaker (or stronger) torque motor than designed.
-    MotorGain,
-}
-
-/// Bounds of a parameter; the finite-difference step is 1e-4 of their span.
-const fn p(name: &'static str, unit: &'static str, lower: f64, upper: f64) -> EffectParam {
-    EffectParam::new(name, unit, 1e-4 * (upper - lower), lower, upper)
-}
-
-/// One parameter each (the design's value is at a bound or inside).
-impl pipeline::Effect for ValveEffect {
-    const TABLE: &'static [EffectRow<ValveEffect>] = &[
-        EffectRow {
-            effect: ValveEffect::PilotLeakage,
-            id: "pilot_leakage",
-            describe: "leakage from the outlets toward the pilot chambers along the feedback pistons (clearance c_fb)",
-            params: &[p("c_fb", "m", 2e-6, 15e-6)],
-        },
-        EffectRow {
-            effect: ValveEffect::CurrentOffset,
-            id: "current_offset",
-            describe: "null bias of the torque motor, a current i_0 added to the command",
-            params: &[p("i_0", "mA", -3.0, 3.0)],
-        },
-        EffectRow {
-            effect: ValveEffect::MotorGain,
-            id: "torque_motor_gain",
-            describe: "torque-motor force per current differs from the design (ratio k_g / k_g,design)",
-            params: &[p("k_g_ratio", "1", 0.3, 1.5)],
-        },
-    ];
+crate::candidate_effects! {
+    /// Physics the baseline valve model may be missing.
+    pub enum ValveEffect on PvParams {
+        /// Leakage from the outlets toward the pilot chambers along the feedback pistons.
+        PilotLeakage = "pilot_leakage", "leakage from the outlets toward the pilot chambers along the feedback pistons (clearance c_fb)": [
+            EffectParam { name: "c_fb", unit: "m", step: 1e-4 * (15e-6 - 2e-6), lower: 2e-6, upper: 15e-6, neutral: |b| b.c_fb, starts: &[|_, _| 5e-6], typical: |_| 6.5e-6, apply: |_, v, out| out.c_fb = v },
+        ];
+        /// A null bias of the torque motor.
+        CurrentOffset = "current_offset", "null bias of the torque motor, a current i_0 added to the command": [
+            EffectParam { name: "i_0", unit: "mA", step: 1e-4 * (3.0 - -3.0), lower: -3.0, upper: 3.0, neutral: |b| b.i_0 * 1e3, starts: &[|_, _| 0.0], typical: |_| 0.5, apply: |_, v, out| out.i_0 = v * 1e-3 },
+        ];
+        /// A weaker (or stronger) torque motor than designed.
+        MotorGain = "torque_motor_gain", "torque-motor force per current differs from the design (ratio k_g / k_g,design)": [
+            EffectParam { name: "k_g_ratio", unit: "1", step: 1e-4 * (1.5 - 0.3), lower: 0.3, upper: 1.5, neutral: |_| 1.0, starts: &[|_, _| 0.9], typical: |_| 0.8, apply: |_, v, out| out.k_g *= v },
+        ];
+    }
 }
 
 impl ValveEffect {
-    pub const ALL: [ValveEffect; 3] = [ValveEffect::PilotLeakage, ValveEffect::CurrentOffset, ValveEffect::MotorGain];
-
     /// The effect's one parameter.
-    pub fn param(self) -> EffectParam {
-        pipeline::Effect::params(self)[0]
-    }
-
-    /// A typical magnitude, for generated recordings.
-    pub fn typical(self) -> f64 {
-        match self {
-            ValveEffect::PilotLeakage => 6.5e-6,
-            ValveEffect::CurrentOffset => 0.5,
-            ValveEffect::MotorGain => 0.8,
-        }
-    }
-
-    /// The value at which the effect leaves `base` as it is.
-    pub fn neutral(self, base: &PvParams) -> f64 {
-        match self {
-            ValveEffect::PilotLeakage => base.c_fb,
-            ValveEffect::CurrentOffset => base.i_0 * 1e3,
-            ValveEffect::MotorGain => 1.0,
-        }
-    }
-
-    /// Starting points of the fit.
-    pub fn starts(self) -> &'static [f64] {
-        match self {
-            ValveEffect::PilotLeakage => &[5e-6],
-            ValveEffect::CurrentOffset => &[0.0],
-            ValveEffect::MotorGain => &[0.9],
-        }
+    pub fn param(self) -> &'static EffectParam<PvParams> {
+        &self.params()[0]
     }
 
     /// `base` with this effect at `value`.
-    pub fn apply(self, base: &PvParams, value: f64) -> PvParams {
-        let mut p = base.clone();
-        match self {
-            ValveEffect::PilotLeakage => p.c_fb = value,
-            ValveEffect::CurrentOffset => p.i_0 = value * 1e-3,
-            ValveEffect::MotorGain => p.k_g *= value,
-        }
-        p
+    pub fn applied(self, base: &PvParams, value: f64) -> PvParams {
+        let mut out = base.clone();
+        self.apply(base, &[value], &mut out);
+        out
     }
 }
-

@@ -59,7 +59,7 @@ pub fn record_valve(effect: Option<(ValveEffect, f64)>, seed: u64, duration: f64
         if !(value >= p.lower && value <= p.upper) {
             return Err(format!("{} = {value} is outside [{}, {}] {}", p.name, p.lower, p.upper, p.unit));
         }
-        valve = e.apply(&valve, value);
+        valve = e.applied(&valve, value);
         truth.effect = e.id().into();
         truth.effect_params.insert(p.name.into(), value);
     }

@@ -137,7 +137,7 @@ pub struct ValveModel<'a> {
 impl ValveModel<'_> {
     fn valve(&self, g: &[f64]) -> PvParams {
         let p = with_compliance(&self.bench.base, g[0]);
-        self.effects.iter().zip(&g[1..]).fold(p, |p, (e, &value)| e.apply(&p, value))
+        self.effects.iter().zip(&g[1..]).fold(p, |p, (e, &value)| e.applied(&p, value))
     }
 
     fn bounds(&self) -> Vec<[f64; 2]> {
@@ -256,10 +256,6 @@ impl Bench for ValveBench<'_> {
         self.split
     }
 
-    fn candidates(&self) -> &'static [ValveEffect] {
-        &ValveEffect::ALL
-    }
-
     fn nuisance_names(&self) -> Vec<&'static str> {
         vec!["compliance_scale"]
     }
@@ -272,12 +268,8 @@ impl Bench for ValveBench<'_> {
         vec![1.0]
     }
 
-    fn effect_starts(&self, effect: ValveEffect) -> Vec<Vec<f64>> {
-        effect.starts().iter().map(|&s| vec![s]).collect()
-    }
-
-    fn neutral(&self, effect: ValveEffect) -> Vec<f64> {
-        vec![effect.neutral(&self.base)]
+    fn base(&self) -> &PvParams {
+        &self.base
     }
 
     fn nuisance_at_bound(&self, nuisance: &[f64]) -> bool {
