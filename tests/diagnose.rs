@@ -34,7 +34,7 @@ fn every_effect_is_off_at_its_neutral_values() {
 /// A bench's rows: one row per effect found by its id, parameter names unique in the bench,
 /// every parameter of an effect with as many starts (at least one), its starts and typical
 /// size inside its bounds.
-fn rows_are_consistent<E: Effect>(base: &E::Params) {
+fn rows_are_consistent<E: Effect + std::fmt::Debug>(base: &E::Params) {
     assert_eq!(E::ALL.len(), E::TABLE.len());
     let mut names = vec![];
     for &effect in E::ALL {
