@@ -2,20 +2,15 @@
 //! one code path, so both give the same results and the same error messages.
 
 use crate::diagnose::pipeline::Effect as _;
-use crate::diagnose::linear::{self, effects::LinearEffect};
-use crate::diagnose::recording_reader::{GainRecording, LinearRecording, RecordingKind, ReadOptions, RigRecording};
-use crate::diagnose::report::PlotUnit;
-use crate::diagnose::rig::effects::RotaryEffect;
-use crate::diagnose::rig::generator::{record_preset, record_rig, Physics, RigTruth, Scenario, SetupError, SAMPLE_TIME_RANGE};
+use crate::diagnose::joint_bench::{self, effect_by_id, BenchVisitor, JointBench, ScenarioRequest};
+use crate::diagnose::recording_reader::{GainRecording, RecordingKind, ReadOptions};
+use crate::diagnose::rig::generator::{RigTruth, SAMPLE_TIME_RANGE};
 use crate::diagnose::sensors::Truth;
 use crate::joints::registry::{self, JointVisitor};
 use crate::joints::JointDescriptor;
 use crate::diagnose::valve::{self, effects::ValveEffect, ValveDiagnosis, VALVE_PRESET};
-use crate::joints::flow_rotary::FlowRotary;
-use crate::joints::rotary_model::RotaryModel;
 use crate::physics::pressure_valve::PvParams;
 use crate::physics::{BoundRow, ParamError};
-use crate::joints::linear_model::LinearModel;
 use crate::joints::Running;
 use crate::simulate::{self as sim, INPUT_REQUIRED};
 use crate::table::{show, InputError, Table, TableReader, TableWriter};
@@ -70,19 +65,8 @@ fn effect_setting(setting: &str) -> Result<(&str, f64), String> {
     }
 }
 
-/// The effect named `id` among `all`, or None for "none"; Err lists the known ids.
-fn effect_by_id<E: Copy>(id: &str, all: &[E], id_of: impl Fn(E) -> &'static str) -> Result<Option<E>, String> {
-    if id == "none" {
-        return Ok(None);
-    }
-    all.iter().copied().find(|&e| id_of(e) == id).map(Some).ok_or_else(|| {
-        let ids: Vec<&str> = all.iter().map(|&e| id_of(e)).collect();
-        format!("none, {}", ids.join(", "))
-    })
-}
-
 fn record_valve_table(effect: &str, params: &[String], seed: u64, duration: f64) -> Result<(Table, Concealed), ApiError> {
-    let effect = effect_by_id(effect, ValveEffect::ALL, |e| e.id())
+    let effect = effect_by_id(effect, ValveEffect::ALL)
         .map_err(|known| bad(format!("unknown effect '{effect}' for cea_pressure_valve; known: {known}")))?;
     let mut value = effect.map(|e| e.typical(&valve::bench_valve())[0]);
     for text in params {
@@ -122,52 +106,6 @@ pub enum Concealed {
     Valve(Truth),
 }
 
-/// The rig scenario of `waterjoint record` among the effects `all` (the rotary or the linear
-/// joint's): each effect and physics at its `typical` magnitudes, then every `--param` by
-/// its name, which is one effect's or physics' only.
-fn rig_scenario<E: crate::diagnose::pipeline::Effect>(a: &RecordRequest, all: &[E], typical: impl Fn(E) -> Vec<f64>) -> Result<Scenario<E>, String> {
-    let mut effects = vec![];
-    for id in a.effects.iter().filter(|id| *id != "none") {
-        let effect = effect_by_id(id, all, |e| e.id()).map_err(|known| format!("unknown effect '{id}'; known: {known}"))?;
-        effects.extend(effect.map(|e| (e, typical(e))));
-    }
-    let mut physics = vec![];
-    for id in &a.physics {
-        let kind = Physics::from_id(id).ok_or_else(|| {
-            let ids: Vec<&str> = Physics::ALL.iter().map(|k| k.id()).collect();
-            format!("unknown physics '{id}'; known: {}", ids.join(", "))
-        })?;
-        physics.push((kind, kind.typical()));
-    }
-    let mut setup = vec![];
-    for id in &a.setup {
-        setup.push(SetupError::from_id(id).ok_or_else(|| {
-            let ids: Vec<&str> = SetupError::ALL.iter().map(|k| k.id()).collect();
-            format!("unknown set-up error '{id}'; known: {}", ids.join(", "))
-        })?);
-    }
-    for text in &a.params {
-        let (name, value) = effect_setting(text)?;
-        let slot = effects
-            .iter_mut()
-            .find_map(|(e, v)| e.params().iter().position(|p| p.name == name).map(|i| &mut v[i]))
-            .or_else(|| physics.iter_mut().find_map(|(k, v)| k.params().iter().position(|p| p.name == name).map(|i| &mut v[i])));
-        match slot {
-            Some(slot) => *slot = value,
-            None => {
-                let names: Vec<&str> = effects
-                    .iter()
-                    .flat_map(|(e, _)| e.params().iter().map(|p| p.name))
-                    .chain(physics.iter().flat_map(|(k, _)| k.params().iter().map(|p| p.name)))
-                    .collect();
-                let takes = if names.is_empty() { "nothing given takes parameters".to_string() } else { format!("the effects and physics given take {}", names.join(", ")) };
-                return Err(format!("--param '{text}': {takes}"));
-            }
-        }
-    }
-    Ok(Scenario { effects, physics, setup, seed: a.seed, duration: a.duration, sample_time: a.sample_time })
-}
-
 /// A test-rig-like recording (`waterjoint record`) and what it conceals.
 pub fn record_table(a: &RecordRequest) -> Result<(Table, Concealed), ApiError> {
     if !(a.duration.is_finite() && a.duration >= 1.0 && a.duration <= 3600.0) {
@@ -184,26 +122,28 @@ pub fn record_table(a: &RecordRequest) -> Result<(Table, Concealed), ApiError> {
         let effect = a.effects.first().map_or("none", String::as_str);
         return record_valve_table(effect, &a.params, a.seed, a.duration);
     }
-    if LinearModel::PRESETS.contains(&a.preset.as_str()) {
-        let base = configure::<LinearModel>(&a.preset, &a.settings).map_err(bad)?.params;
-        let scenario = rig_scenario(a, LinearEffect::ALL, |e| e.typical(&base)).map_err(bad)?;
-        let (table, truth) = linear::generator::record_linear(&base, &scenario).map_err(bad)?;
-        return Ok((table, Concealed::Rig(RigTruth { preset: Some(a.preset.clone()), ..truth })));
+    struct Record<'a>(&'a RecordRequest);
+    impl BenchVisitor for Record<'_> {
+        type Answer = Result<(Table, Concealed), ApiError>;
+        fn visit<D: JointBench>(&mut self) -> Option<Self::Answer> {
+            let a = self.0;
+            D::PRESETS.contains(&a.preset.as_str()).then(|| {
+                let joint = configure::<D>(&a.preset, &a.settings).map_err(bad)?;
+                let request = ScenarioRequest {
+                    effects: &a.effects,
+                    physics: &a.physics,
+                    setup: &a.setup,
+                    params: &a.params,
+                    seed: a.seed,
+                    duration: a.duration,
+                    sample_time: a.sample_time,
+                };
+                let (table, truth) = joint.record(&a.preset, a.settings.is_empty(), &request).map_err(bad)?;
+                Ok((table, Concealed::Rig(truth)))
+            })
+        }
     }
-    let Some((preset, _)) = FlowRotary::preset(&a.preset) else {
-        return Err(bad(format!("{}, {VALVE_PRESET}", unknown_preset(&a.preset))));
-    };
-    let scenario = rig_scenario(a, RotaryEffect::ALL, |e| e.typical(&preset)).map_err(bad)?;
-    let recorded = if a.settings.is_empty() {
-        record_preset(&a.preset, &scenario)
-    } else if scenario.setup.contains(&SetupError::OtherRig) {
-        return Err(bad("--set changes the preset's rig; set-up error other_rig records another rig's: give one of them"));
-    } else {
-        let base = configure::<RotaryModel>(&a.preset, &a.settings).map_err(bad)?.params;
-        record_rig(&base, &scenario).map(|(table, truth)| (table, RigTruth { preset: Some(a.preset.clone()), ..truth }))
-    };
-    let (table, truth) = recorded.map_err(bad)?;
-    Ok((table, Concealed::Rig(truth)))
+    joint_bench::find(&mut Record(a)).unwrap_or_else(|| Err(bad(format!("{}, {VALVE_PRESET}", unknown_preset(&a.preset)))))
 }
 
 /// The bench valve with `--set pvalve.NAME=VALUE` (the FMU's names) or `bench.V_dead=VALUE` [m3].
@@ -280,40 +220,50 @@ fn diagnose_valve(recording: &Path, options: &ReadOptions, preset: Option<&str>,
 /// against `preset` (default maestro_water) with `settings`, or a blocked-port recording
 /// of the pressure servovalve.
 pub fn diagnose(recording: &Path, options: &ReadOptions, preset: Option<&str>, settings: &[String]) -> Result<Diagnosed, ApiError> {
-    use crate::diagnose::rig::{diagnose, Settings};
     let [lo, hi] = AMBIENT_RANGE;
     if !(options.ambient >= lo && options.ambient <= hi) {
         return Err(bad(format!("--ambient {}: must be between {} and {} Pa", show(options.ambient), show(lo), show(hi))));
     }
-    let linear_preset = preset.filter(|p| LinearModel::PRESETS.contains(p));
-    match RecordingKind::of_file(recording, options).map_err(bad)? {
-        RecordingKind::ValveBench => return diagnose_valve(recording, options, preset, settings),
-        RecordingKind::Linear if preset.is_some() && linear_preset.is_none() => {
-            return Err(bad(format!(
-                "{}: a linear joint recording (column x) is diagnosed against --preset {}, not {}",
-                recording.display(),
-                LinearModel::PRESETS.join(" or "),
-                preset.unwrap_or_default()
-            )));
-        }
-        RecordingKind::Linear => return diagnose_linear(recording, options, preset.unwrap_or(LinearModel::PRESETS[0]), settings),
-        RecordingKind::Joint if linear_preset.is_some() => return diagnose_linear(recording, options, preset.unwrap_or_default(), settings),
-        RecordingKind::Joint => {}
+    let kind = RecordingKind::of_file(recording, options).map_err(bad)?;
+    if kind == RecordingKind::ValveBench {
+        return diagnose_valve(recording, options, preset, settings);
     }
-    let model = configure::<RotaryModel>(preset.unwrap_or(RotaryModel::PRESETS[0]), settings).map_err(bad)?;
-    let rec = RigRecording::read_with(recording, options).map_err(bad)?;
-    let mut d = diagnose(&rec, &model.params, model.supply(), &Settings::default());
-    d.details.plot_units = PlotUnit::of_recording(RecordingKind::Joint, recording, options).map_err(bad)?;
-    Ok(Diagnosed::Rig(d))
-}
-
-/// A linear joint's rig recording against a linear `preset` with `settings`.
-fn diagnose_linear(recording: &Path, options: &ReadOptions, preset: &str, settings: &[String]) -> Result<Diagnosed, ApiError> {
-    let model = configure::<LinearModel>(preset, settings).map_err(bad)?;
-    let rec = LinearRecording::read_with(recording, options, model.params.cylinder.stroke).map_err(bad)?;
-    let mut d = linear::diagnose(&rec, &model.params, model.supply(), &crate::diagnose::rig::Settings::default());
-    d.details.plot_units = PlotUnit::of_recording(RecordingKind::Linear, recording, options).map_err(bad)?;
-    Ok(Diagnosed::Rig(d))
+    struct Diagnose<'a> {
+        kind: RecordingKind,
+        recording: &'a Path,
+        options: &'a ReadOptions,
+        preset: Option<&'a str>,
+        settings: &'a [String],
+    }
+    impl BenchVisitor for Diagnose<'_> {
+        type Answer = Result<Diagnosed, ApiError>;
+        fn visit<D: JointBench>(&mut self) -> Option<Self::Answer> {
+            let preset = match self.preset {
+                Some(p) => D::PRESETS.contains(&p).then_some(p)?,
+                None => (D::RECORDING == Some(self.kind)).then_some(D::PRESETS[0])?,
+            };
+            Some(configure::<D>(preset, self.settings).map_err(bad).and_then(|joint| {
+                joint.diagnose_recording(self.recording, self.options).map(Diagnosed::Rig).map_err(bad)
+            }))
+        }
+    }
+    // A header that is clearly another joint's recording is not read against this preset.
+    // The first joint's kind is also what an unclear header falls to, so its recordings
+    // go to the preset's own reader, whose column errors say what is missing.
+    struct OwnerOf(RecordingKind);
+    impl BenchVisitor for OwnerOf {
+        type Answer = (&'static [&'static str], bool);
+        fn visit<D: JointBench>(&mut self) -> Option<Self::Answer> {
+            (D::RECORDING == Some(self.0)).then_some((D::PRESETS, D::RECORDING == Some(RecordingKind::TIE)))
+        }
+    }
+    if let (Some(p), Some((presets, fallback))) = (preset, joint_bench::find(&mut OwnerOf(kind))) {
+        if !fallback && !presets.contains(&p) && registry::all_presets().contains(&p) {
+            return Err(bad(format!("{}: {} is diagnosed against --preset {}, not {p}", recording.display(), kind.called(), presets.join(" or "))));
+        }
+    }
+    let unknown = || bad(format!("{}, {VALVE_PRESET}", unknown_preset(preset.unwrap_or_default())));
+    joint_bench::find(&mut Diagnose { kind, recording, options, preset, settings }).unwrap_or_else(|| Err(unknown()))
 }
 
 /// [`diagnose`]'s machine-readable result, as JSON text.

@@ -9,6 +9,7 @@
 //! describes the stages, the bench trait, and how to add a candidate or a bench.
 
 pub mod evidence;
+pub mod joint_bench;
 pub mod linear;
 pub mod locate;
 pub mod noise;

@@ -230,6 +230,17 @@ pub enum RecordingKind {
 
 impl RecordingKind {
     const ALL: [RecordingKind; 3] = [RecordingKind::Joint, RecordingKind::ValveBench, RecordingKind::Linear];
+    /// What a header that names no kind's own columns more than another's is taken for.
+    pub const TIE: RecordingKind = RecordingKind::Joint;
+
+    /// The kind in a message, by the column that tells it.
+    pub fn called(self) -> &'static str {
+        match self {
+            RecordingKind::Joint => "a joint rig recording (column theta)",
+            RecordingKind::ValveBench => "a blocked-port recording (columns i, p_1, p_2)",
+            RecordingKind::Linear => "a linear joint recording (column x)",
+        }
+    }
 
     fn columns(self) -> (&'static [&'static str], &'static [&'static str]) {
         match self {
@@ -261,8 +272,8 @@ impl RecordingKind {
             let others: Vec<&str> = RecordingKind::ALL.into_iter().filter(|&k| k != kind).flat_map(names).collect();
             header.iter().filter(|c| names(kind).contains(c) && !others.contains(c)).count()
         };
-        // the first of the most is the joint's on a tie (max_by_key keeps the last)
-        RecordingKind::ALL.into_iter().rev().max_by_key(|&k| own(k)).expect("kinds")
+        let most = RecordingKind::ALL.into_iter().map(own).max().expect("kinds");
+        if own(RecordingKind::TIE) == most { RecordingKind::TIE } else { RecordingKind::ALL.into_iter().rev().max_by_key(|&k| own(k)).expect("kinds") }
     }
 
     /// The kind of the recording at `path`, from its header line read with `options`' column map.

@@ -18,7 +18,11 @@ pub trait JointVisitor {
     fn visit<D: super::JointDescriptor>(&mut self) -> Option<Self::Answer>;
 }
 
-macro_rules! visit_in_order {
+/// `$visitor.visit::<D>()` for each joint `D` of an [`each_joint!`] expansion, returning the
+/// first answer: for the registry's visitor and for visitors of what a joint adds above
+/// `joints` (its rig bench), which the same list serves.
+#[macro_export]
+macro_rules! visit_each_joint {
     ($visitor:expr ; $($descriptor:ty),*) => {{
         let visitor = $visitor;
         $(if let Some(answer) = visitor.visit::<$descriptor>() {
@@ -30,7 +34,7 @@ macro_rules! visit_in_order {
 
 /// The first answer of `visitor` over the registered joints, in order.
 pub fn find<V: JointVisitor>(visitor: &mut V) -> Option<V::Answer> {
-    crate::each_joint!(visit_in_order!(visitor))
+    crate::each_joint!(visit_each_joint!(visitor))
 }
 
 /// `visit` over every joint, for its effect: (unit answers are never an answer).

@@ -9,7 +9,14 @@ pub mod generator;
 pub mod shooting;
 
 use super::pipeline;
-use super::recording_reader::{Linear, LinearRecording};
+use super::joint_bench::{self, JointBench, ScenarioRequest};
+use super::pipeline::Effect as _;
+use super::recording_reader::{Linear, LinearRecording, ReadOptions, RecordingKind};
+use super::report::PlotUnit;
+use super::rig::generator::RigTruth;
+use crate::joints::linear_model::LinearModel;
+use crate::table::Table;
+use std::path::Path;
 use super::rig::equations::{flagged_spans, missed};
 use super::rig::{self, Concluded, Diagnosis, JointRig, MismatchWindow, RigJoint, Settings};
 use crate::joints::linear::LinearParams as Params;
@@ -107,4 +114,21 @@ pub fn identify_table4(rec: &LinearRecording, base: &Params, preset_supply: Supp
 pub fn table4_offset(p: &Params) -> f64 {
     let s = crate::joints::linear::LINEAR_SUPPLY;
     p.resisting_force_at_rest(s.p_s, s.p_t) - p.load.gravity()
+}
+
+impl JointBench for LinearModel {
+    const RECORDING: Option<RecordingKind> = Some(RecordingKind::Linear);
+
+    fn diagnose_recording(&self, recording: &Path, options: &ReadOptions) -> Result<Diagnosis, String> {
+        let rec = LinearRecording::read_with(recording, options, self.params.cylinder.stroke).map_err(|e| e.to_string())?;
+        let mut d = diagnose(&rec, &self.params, self.supply(), &Settings::default());
+        d.details.plot_units = PlotUnit::of_recording(RecordingKind::Linear, recording, options).map_err(|e| e.to_string())?;
+        Ok(d)
+    }
+
+    fn record(&self, preset: &str, _nominal: bool, request: &ScenarioRequest) -> Result<(Table, RigTruth), String> {
+        let scenario = joint_bench::scenario(request, LinearEffect::ALL, |e| e.typical(&self.params))?;
+        let (table, truth) = generator::record_linear(&self.params, &scenario)?;
+        Ok((table, RigTruth { preset: Some(preset.to_string()), ..truth }))
+    }
 }

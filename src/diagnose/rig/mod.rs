@@ -14,7 +14,14 @@ pub mod shooting;
 
 use super::evidence::Rule;
 use super::pipeline::{self, measure, predictions, Bench, Effect as _, Outcome, Part, Plan, Signal, Step, Traces, Verdict, MAX_EFFECTS, TRAIN_FRACTION, UNEXPLAINED};
-use super::recording_reader::{JointKind, JointRecording, RigRecording, Rotary};
+use super::joint_bench::{self, JointBench, ScenarioRequest};
+use super::recording_reader::{JointKind, JointRecording, ReadOptions, RecordingKind, RigRecording, Rotary};
+use super::report::PlotUnit;
+use crate::joints::flow_rotary::FlowRotary;
+use crate::joints::rotary_model::RotaryModel;
+use crate::table::Table;
+use generator::RigTruth;
+use std::path::Path;
 use crate::least_squares::{Options, Solution, Stop};
 use crate::joints::rotary::Supply;
 use effects::RotaryEffect;
@@ -653,4 +660,29 @@ pub fn joint_diagnosis<B: Bench>(bench: &B, outcome: Outcome<B::Effect>, c: Conc
     };
     diagnosis.details.summary = report::in_words(&diagnosis, B::RULE);
     diagnosis
+}
+
+impl JointBench for RotaryModel {
+    const RECORDING: Option<RecordingKind> = Some(RecordingKind::Joint);
+
+    fn diagnose_recording(&self, recording: &Path, options: &ReadOptions) -> Result<Diagnosis, String> {
+        let rec = RigRecording::read_with(recording, options).map_err(|e| e.to_string())?;
+        let mut d = diagnose(&rec, &self.params, self.supply(), &Settings::default());
+        d.details.plot_units = PlotUnit::of_recording(RecordingKind::Joint, recording, options).map_err(|e| e.to_string())?;
+        Ok(d)
+    }
+
+    fn record(&self, preset: &str, nominal: bool, request: &ScenarioRequest) -> Result<(Table, RigTruth), String> {
+        // Effects take their typical sizes from the preset's rig, whatever --set changed.
+        let (preset_rig, _) = FlowRotary::preset(preset).ok_or_else(|| format!("unknown preset '{preset}'"))?;
+        let scenario = joint_bench::scenario(request, RotaryEffect::ALL, |e| e.typical(&preset_rig))?;
+        if nominal {
+            generator::record_preset(preset, &scenario)
+        } else if scenario.setup.contains(&generator::SetupError::OtherRig) {
+            Err("--set changes the preset's rig; set-up error other_rig records another rig's: give one of them".into())
+        } else {
+            let (table, truth) = generator::record_rig(&self.params, &scenario)?;
+            Ok((table, RigTruth { preset: Some(preset.to_string()), ..truth }))
+        }
+    }
 }
