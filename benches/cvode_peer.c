@@ -1,5 +1,5 @@
 /* The CVODE peer: spec v1's joint with the four-way flow servovalve (baseline
- * configuration, shared/spec/model-v1.md), written out in C with its analytic
+ * configuration, docs/spec.md), written out in C with its analytic
  * Jacobian, and advanced the way a Modelica tool's Co-Simulation FMU with CVODE
  * advances its model: the inputs change at every 1 ms communication point, so each
  * fmi2DoStep re-initialises CVODE there (CVodeReInit) and integrates to exactly

@@ -1,7 +1,7 @@
 /* Speed of the packaged FMU through the FMI 2.0 C ABI, as a master sees it.
  *
  * Each FMU (an unzipped WaterJoint.fmu) is dlopened and stepped at 1 ms on the
- * spec's four conformance scenarios (inputs from the CSVs in shared/conformance/, the
+ * spec's four conformance scenarios (inputs from the CSVs in data/conformance/, the
  * position loop closed here on the FMU's outputs) and on a pressure-valve scenario
  * (valve_type = 1, i = 5 sin 2πt + 2 sin 14πt mA held per step), once with the full pilot
  * stage and once with the reduced one (pvalve.pilot_model = 1; skipped for an FMU without

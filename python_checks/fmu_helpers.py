@@ -14,7 +14,7 @@ from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFr
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
 from fmpy.logging import addLoggerProxy
 
-from conftest import FMU, ROOT, SHARED
+from conftest import FMU, DATA, ROOT
 
 OUTPUTS = ["theta", "omega", "p_A", "p_B", "x_v", "tau_hyd", "tau_fric", "Q_A", "Q_B", "Q_S", "Q_T", "Q_L",
            "x_s", "dp_pilot"]
@@ -147,7 +147,7 @@ def read_ssv(path):
 
 
 def load_vector(name):
-    return np.genfromtxt(SHARED / "conformance" / f"{name}.csv", delimiter=",", names=True)
+    return np.genfromtxt(DATA / "conformance" / f"{name}.csv", delimiter=",", names=True)
 
 
 def replay(fmu, name, tolerance=1e-8):

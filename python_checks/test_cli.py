@@ -3,11 +3,11 @@ import subprocess
 
 import numpy as np
 
-from conftest import BINARY, SHARED
+from conftest import BINARY, DATA
 
 
 def test_simulate_reproduces_iha_valve_step(tmp_path):
-    ref = np.genfromtxt(SHARED / "conformance" / "iha_valve_step.csv", delimiter=",", names=True)
+    ref = np.genfromtxt(DATA / "conformance" / "iha_valve_step.csv", delimiter=",", names=True)
     inp = tmp_path / "in.csv"
     np.savetxt(inp, np.column_stack([ref["time"], ref["u"], ref["tau_ext"]]), delimiter=",",
                header="time,u,tau_ext", comments="", fmt="%.17g")

@@ -6,11 +6,11 @@ import warnings
 
 import pytest
 
-from conftest import BINARY, ROOT, SHARED
+from conftest import BINARY, DATA, ROOT
 
-PRACTICE = SHARED / "recordings" / "practice"
+PRACTICE = DATA / "recordings" / "practice"
 TRUTH = json.loads((PRACTICE / "truth.json").read_text())
-PRACTICE2 = SHARED / "recordings" / "practice2"
+PRACTICE2 = DATA / "recordings" / "practice2"
 TRUTH2 = json.loads((PRACTICE2 / "truth.json").read_text())
 # The keys the diagnosis issues added to the first version's.
 ADDED_KEYS = {"warnings", "effects", "remaining", "closure", "alternatives", "remaining_windows"}

@@ -12,7 +12,7 @@ import pytest
 from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
-from conftest import ROOT, SHARED
+from conftest import ROOT
 from fmu_helpers import INITIALS, INPUTS, OUTPUTS, Fmu, LogCapture, require_fmu
 
 DEG = 180.0 / math.pi
@@ -132,7 +132,7 @@ def test_guid_in_xml_is_the_one_the_binary_accepts(fmu):
 
 def _spec_parameters():
     """(name, default, unit) rows of the spec's parameter table."""
-    text = (SHARED / "spec" / "model-v1.md").read_text()
+    text = (ROOT / "docs" / "spec.md").read_text()
     section = text.split("## Parameters and their defaults", 1)[1].split("\n## ", 1)[0]
     rows = []
     for line in section.splitlines():

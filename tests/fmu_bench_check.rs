@@ -25,7 +25,7 @@ fn c_bench_check_mode_finds_plausible_counts() {
     let out = Command::new(&exe)
         .arg("--check")
         .arg("--vectors")
-        .arg(common::shared_dir().join("conformance"))
+        .arg(common::data_dir().join("conformance"))
         .arg(format!("fmu={}", unzipped.display()))
         .output()
         .unwrap();

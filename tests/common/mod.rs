@@ -9,14 +9,15 @@ use waterjoint::joints::rotary_model::RotaryModel;
 use waterjoint::joints::{Assembly, JointModel};
 use waterjoint::table::Table;
 
-pub fn shared_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared")
+/// The repository's reference data (data/README.md): conformance vectors, practice recordings.
+pub fn data_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data")
 }
 
 pub const VECTOR_COLUMNS: &[&str] = &["time", "u", "tau_ext", "x_v", "p_A", "p_B", "theta", "omega", "tau_hyd"];
 
 pub fn load_vector(name: &str) -> Table {
-    let path = shared_dir().join("conformance").join(format!("{name}.csv"));
+    let path = data_dir().join("conformance").join(format!("{name}.csv"));
     Table::read(&path, VECTOR_COLUMNS, &[]).expect("conformance vector readable")
 }
 
