@@ -2,7 +2,7 @@
 //! one code path, so both give the same results and the same error messages.
 
 use crate::diagnose::pipeline::Effect as _;
-use crate::diagnose::joint_bench::{self, effect_by_id, BenchVisitor, JointBench, ScenarioRequest};
+use crate::diagnose::joint_bench::{self, effect_by_id, effect_setting, BenchVisitor, JointBench, ScenarioRequest};
 use crate::diagnose::recording_reader::{GainRecording, RecordingKind, ReadOptions};
 use crate::diagnose::rig::generator::{RigTruth, SAMPLE_TIME_RANGE};
 use crate::diagnose::sensors::Truth;
@@ -53,16 +53,6 @@ pub fn configure<D: JointDescriptor>(preset: &str, settings: &[String]) -> Resul
     }
     model.validate().map_err(|e| e.to_string())?;
     Ok(model)
-}
-
-/// `NAME=VALUE` of an effect parameter.
-fn effect_setting(setting: &str) -> Result<(&str, f64), String> {
-    let (name, value) = setting.split_once('=').ok_or_else(|| format!("--param '{setting}': expected NAME=VALUE"))?;
-    match value.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok((name.trim(), v)),
-        Ok(_) => Err(format!("--param '{setting}': not finite")),
-        Err(_) => Err(format!("--param '{setting}': '{value}' is not a number")),
-    }
 }
 
 fn record_valve_table(effect: &str, params: &[String], seed: u64, duration: f64) -> Result<(Table, Concealed), ApiError> {

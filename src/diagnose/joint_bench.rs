@@ -48,7 +48,7 @@ pub fn find<V: BenchVisitor>(visitor: &mut V) -> Option<V::Answer> {
 }
 
 /// `NAME=VALUE` of `--param`.
-fn effect_setting(setting: &str) -> Result<(&str, f64), String> {
+pub fn effect_setting(setting: &str) -> Result<(&str, f64), String> {
     let (name, value) = setting.split_once('=').ok_or_else(|| format!("--param '{setting}': expected NAME=VALUE"))?;
     match value.trim().parse::<f64>() {
         Ok(v) if v.is_finite() => Ok((name.trim(), v)),
