@@ -2,6 +2,8 @@
 //! two chambers, with the vane's load. Six states.
 
 use super::rotary::{apply_preset, vane_motion, RotaryInitial, RotaryInputs, RotaryOutputs, RotaryParams, Supply, DEFAULT_SUPPLY};
+use super::continuous::{Continuous, Layout, MAX_INPUTS};
+use super::rotary::{self, states};
 use super::{Assembly, Joint};
 use crate::physics::chamber::{self, continuity};
 use crate::physics::flow_valve::{metered_flows, FlowValveParams};
@@ -166,6 +168,102 @@ impl Assembly<{ FlowRotary::N }> for FlowRotary {
             x_s: 0.0,
             dp_pilot: 0.0,
             ..Self::state_outputs(p, inp, y)
+        }
+    }
+}
+
+impl FlowValveParams {
+    /// The flow at full opening with no load, supply to tank over both lands.
+    pub fn no_load_flow(&self, p_s: f64, p_t: f64) -> f64 {
+        self.q_rated * ((p_s - p_t).max(0.0) / self.dp_rated).sqrt()
+    }
+}
+
+impl Continuous<{ FlowRotary::N }> for FlowRotary {
+    const LAYOUT: &'static Layout = &states::LAYOUT;
+    const SLOTS: [usize; FlowRotary::N] = [states::X_V, states::V_V, states::P_A, states::P_B, states::THETA, states::OMEGA];
+    const INPUTS: &'static [&'static str] = rotary::INPUTS;
+    const FLOORS: &'static [usize] = &[FlowRotary::P_A, FlowRotary::P_B];
+
+    fn input_values(inputs: &RotaryInputs) -> [f64; MAX_INPUTS] {
+        inputs.values()
+    }
+    fn with_input_values(_: &RotaryInputs, values: &[f64; MAX_INPUTS]) -> RotaryInputs {
+        RotaryInputs::from_values(values)
+    }
+    fn nominals(p: &FlowJointParams, inputs: &RotaryInputs) -> State {
+        let [p_a, p_b, theta, omega] = p.vane_nominals(inputs.p_s, p.valve.no_load_flow(inputs.p_s, inputs.p_t) / p.actuator.d);
+        [1.0, p.valve.omega_n(), p_a, p_b, theta, omega]
+    }
+    fn vapour_pressure(p: &FlowJointParams) -> f64 {
+        p.fluid.p_vap
+    }
+    fn stops(p: &FlowJointParams) -> (f64, f64) {
+        p.stops()
+    }
+    fn position_limits(p: &FlowJointParams) -> (f64, f64) {
+        p.actuator.volume_limits()
+    }
+
+    /// Analytic: the command through the spool, the supply and tank through the lands, the
+    /// external torque through the vane.
+    fn input_jacobian(p: &FlowJointParams, inp: &RotaryInputs, y: &State) -> [[f64; MAX_INPUTS]; FlowRotary::N] {
+        use FlowRotary as S;
+        // columns, in Continuous::INPUTS order
+        const U: usize = 0;
+        const TAU_EXT: usize = 1;
+        const P_S: usize = 2;
+        const P_T: usize = 3;
+        let ev = evaluate(p, inp, y);
+        let mut jac = [[0.0; MAX_INPUTS]; S::N];
+        let wn = p.valve.omega_n();
+        if (inp.u + p.valve.u_0).abs() < 1.0 {
+            jac[S::V_V][U] = wn * wn;
+        }
+        let (ca, cb, f) = (&ev.chamber_a, &ev.chamber_b, &ev.flows);
+        jac[S::P_A][P_S] = ca.d_inflow * f.dq_a_dps;
+        jac[S::P_A][P_T] = ca.d_inflow * f.dq_a_dpt;
+        jac[S::P_B][P_S] = cb.d_inflow * f.dq_b_dps;
+        jac[S::P_B][P_T] = cb.d_inflow * f.dq_b_dpt;
+        jac[S::OMEGA][TAU_EXT] = 1.0 / p.load.j;
+        jac
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::joints::continuous::tests::jacobian_error;
+    use crate::joints::Motion;
+    use rand::Rng;
+
+    /// Random states across the spool's travel, both chambers' pressure range (the floor
+    /// excluded) and the stroke with its stops; random inputs.
+    fn joint(seed: u64, motion: bool) -> FlowJoint {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        use rand::SeedableRng;
+        let (params, supply) = FlowRotary::preset("maestro_water").unwrap();
+        let inputs = RotaryInputs { u: rng.random_range(-1.2..1.2), i_ma: 0.0, tau_ext: rng.random_range(-500.0..500.0), ..RotaryInputs::new(0.0, 0.0, supply) };
+        let mut j = Joint::new(params, inputs, &RotaryInitial::default(), 1e-6, 0.0).unwrap();
+        if motion {
+            j.motion = Some(Motion { position: rng.random_range(-2.0..2.0), velocity: rng.random_range(-3.0..3.0) });
+        }
+        j
+    }
+
+    #[test]
+    fn jacobian_matches_central_differences() {
+        for (seed, motion) in [(1, false), (2, true)] {
+            let j = joint(seed, motion);
+            let error = jacobian_error(&j, 1000, seed, |rng, x| {
+                x[states::X_V] = rng.random_range(-1.3..1.3);
+                x[states::V_V] = rng.random_range(-300.0..300.0);
+                x[states::P_A] = rng.random_range(1e4..3e7);
+                x[states::P_B] = rng.random_range(1e4..3e7);
+                x[states::THETA] = rng.random_range(-2.5..2.5);
+                x[states::OMEGA] = rng.random_range(-5.0..5.0);
+            });
+            assert!(error < 1e-5, "motion {motion}: relative error {error:e}");
         }
     }
 }

@@ -5,6 +5,7 @@
 //! section (x, v). x = 0 at full retraction; positive u extends.
 
 use super::rotary::Supply;
+use super::continuous::{Continuous, Layout, MAX_INPUTS};
 use super::{Assembly, Joint};
 use crate::physics::chamber::{self, continuity, continuity_with_store, FluidParams};
 use crate::physics::cylinder::CylinderParams;
@@ -383,6 +384,95 @@ impl Assembly<{ LinearAssembly::N }> for LinearAssembly {
             q_l: p.cylinder.leakage(y[Self::P_A], y[Self::P_B]),
             q_relief: ev.relief.0,
             ..Self::state_outputs(p, inp, y)
+        }
+    }
+}
+
+/// The linear FMU's continuous states: the assembly's own.
+pub const LINEAR_LAYOUT: Layout = Layout {
+    states: &LinearAssembly::STATE_NAMES,
+    floors: &[LinearAssembly::P_A, LinearAssembly::P_B, LinearAssembly::P_SV],
+};
+
+impl Continuous<{ LinearAssembly::N }> for LinearAssembly {
+    const LAYOUT: &'static Layout = &LINEAR_LAYOUT;
+    const SLOTS: [usize; LinearAssembly::N] = [0, 1, 2, 3, 4, 5, 6];
+    const INPUTS: &'static [&'static str] = &["u", "F_ext", "p_S", "p_T"];
+    const FLOORS: &'static [usize] = &[LinearAssembly::P_A, LinearAssembly::P_B, LinearAssembly::P_SV];
+
+    fn input_values(i: &LinearInputs) -> [f64; MAX_INPUTS] {
+        [i.u, i.f_ext, i.p_s, i.p_t, 0.0]
+    }
+    fn with_input_values(_: &LinearInputs, &[u, f_ext, p_s, p_t, _]: &[f64; MAX_INPUTS]) -> LinearInputs {
+        LinearInputs { u, f_ext, p_s, p_t }
+    }
+    /// Pressures about p_S, the extension about the stroke, the speed about the valve's
+    /// no-load speed on the cap side.
+    fn nominals(p: &LinearParams, i: &LinearInputs) -> State {
+        let speed = p.valve.no_load_flow(i.p_s, i.p_t) / p.cylinder.a_a;
+        [1.0, p.valve.omega_n(), i.p_s, i.p_s, i.p_s, p.cylinder.stroke, speed]
+    }
+    fn vapour_pressure(p: &LinearParams) -> f64 {
+        p.fluid.p_vap
+    }
+    fn stops(p: &LinearParams) -> (f64, f64) {
+        (0.0, p.cylinder.stroke)
+    }
+    fn position_limits(p: &LinearParams) -> (f64, f64) {
+        p.cylinder.volume_limits()
+    }
+
+    /// Analytic: the command through the spool, the supply through the check valve, the
+    /// tank through the lands and the return jack, the external force through the section.
+    fn input_jacobian(p: &LinearParams, inp: &LinearInputs, y: &State) -> [[f64; MAX_INPUTS]; LinearAssembly::N] {
+        use LinearAssembly as S;
+        // columns, in Continuous::INPUTS order
+        const U: usize = 0;
+        const F_EXT: usize = 1;
+        const P_S: usize = 2;
+        const P_T: usize = 3;
+        let ev = evaluate(p, inp, y);
+        let mut jac = [[0.0; MAX_INPUTS]; S::N];
+        let wn = p.valve.omega_n();
+        if (inp.u + p.valve.u_0).abs() < 1.0 {
+            jac[S::V_V][U] = wn * wn;
+        }
+        let q_in_dps = p.supply.inflow(inp.p_s, y[S::P_SV]).1;
+        jac[S::P_SV][P_S] = ev.node.d_inflow * q_in_dps;
+        jac[S::P_A][P_T] = ev.chamber_a.d_inflow * ev.flows.dq_a_dpt;
+        jac[S::P_B][P_T] = ev.chamber_b.d_inflow * ev.flows.dq_b_dpt;
+        let m = p.load.m;
+        jac[S::V][P_T] = p.passive.a_r / m;
+        jac[S::V][F_EXT] = 1.0 / m;
+        jac
+    }
+}
+
+#[cfg(test)]
+mod continuous_tests {
+    use super::*;
+    use crate::joints::continuous::tests::jacobian_error;
+    use crate::joints::Motion;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn jacobian_matches_central_differences() {
+        for (preset, seed, motion) in [("cea_linear_with_passive", 7, false), ("cea_linear_without_passive", 8, false), ("cea_linear_with_passive", 9, true)] {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let (params, supply) = LinearAssembly::preset(preset).unwrap();
+            let inputs = LinearInputs { u: rng.random_range(-1.2..1.2), f_ext: rng.random_range(-5e3..5e3), p_s: supply.p_s, p_t: supply.p_t };
+            let mut j = LinearJoint::new(params, inputs, &LinearInitial { x: 0.6, ..LinearInitial::default() }, 1e-6, 0.0).unwrap();
+            j.motion = motion.then(|| Motion { position: rng.random_range(0.0..1.2), velocity: rng.random_range(-0.5..0.5) });
+            let error = jacobian_error(&j, 1000, seed, |rng, x| {
+                x[LinearAssembly::X_V] = rng.random_range(-1.3..1.3);
+                x[LinearAssembly::V_V] = rng.random_range(-300.0..300.0);
+                x[LinearAssembly::P_A] = rng.random_range(1e4..3e7);
+                x[LinearAssembly::P_B] = rng.random_range(1e4..3e7);
+                x[LinearAssembly::P_SV] = rng.random_range(1e6..2.6e7);
+                x[LinearAssembly::X] = rng.random_range(-0.01..1.21);
+                x[LinearAssembly::V] = rng.random_range(-1.0..1.0);
+            });
+            assert!(error < 1e-5, "{preset}, motion {motion}: relative error {error:e}");
         }
     }
 }

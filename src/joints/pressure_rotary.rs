@@ -6,6 +6,8 @@
 //! (`physics::pressure_valve::reduced`, six states), run when `pvalve.pilot_model` = 1.
 
 use super::rotary::{vane_motion, VaneMotion, RotaryInitial, RotaryInputs, RotaryOutputs, RotaryParams};
+use super::continuous::{Continuous, Layout, MAX_INPUTS};
+use super::rotary::{self, states};
 use super::{Assembly, Joint};
 use crate::physics::chamber::{self, continuity, Continuity};
 use crate::physics::pressure_valve::reduced::{reduced_valve, ReducedValve};
@@ -299,5 +301,133 @@ impl Assembly<{ PressureRotaryReduced::N }> for PressureRotaryReduced {
         let ReducedEval { valve: rv, flows, vane, .. } = evaluate_reduced::<false>(&prepare(p, inp), y);
         let [p_a, p_b, theta, omega] = [y[Self::P_A], y[Self::P_B], y[Self::THETA], y[Self::OMEGA]];
         joint_outputs(p, &flows, rv.q_ports, vane.tau_fric, [p_a, p_b, theta, omega], y[Self::X_S], rv.p_pilot[0] - rv.p_pilot[1])
+    }
+}
+
+/// The pressure joints' nominals: the valve's state scales with its pressures about p_S,
+/// the vane's about the stroke and 1 rad/s (a pressure-control valve has no no-load speed
+/// of its own).
+fn pressure_nominals(p: &PressureJointParams, inputs: &RotaryInputs) -> (valve::State, [f64; 4]) {
+    let mut s = valve::state_scales(&joint_valve(p, inputs));
+    for k in [valve::P_R, valve::P_L, valve::P_1, valve::P_2] {
+        s[k] = inputs.p_s;
+    }
+    (s, p.vane_nominals(inputs.p_s, 1.0))
+}
+
+/// What the pressure joints take of the rotary layout alike.
+macro_rules! pressure_continuous {
+    ($assembly:ty, $slots:expr, $floors:expr, $nominals:expr $(, $extra:item)*) => {
+        impl Continuous<{ <$assembly>::N }> for $assembly {
+            const LAYOUT: &'static Layout = &states::LAYOUT;
+            const SLOTS: [usize; <$assembly>::N] = $slots;
+            const INPUTS: &'static [&'static str] = rotary::INPUTS;
+            const FLOORS: &'static [usize] = $floors;
+
+            fn input_values(inputs: &RotaryInputs) -> [f64; MAX_INPUTS] {
+                inputs.values()
+            }
+            fn with_input_values(_: &RotaryInputs, values: &[f64; MAX_INPUTS]) -> RotaryInputs {
+                RotaryInputs::from_values(values)
+            }
+            fn nominals(p: &PressureJointParams, inputs: &RotaryInputs) -> [f64; <$assembly>::N] {
+                let (valve, vane) = pressure_nominals(p, inputs);
+                $nominals(valve, vane)
+            }
+            fn vapour_pressure(p: &PressureJointParams) -> f64 {
+                p.fluid.p_vap
+            }
+            fn stops(p: &PressureJointParams) -> (f64, f64) {
+                p.stops()
+            }
+            fn position_limits(p: &PressureJointParams) -> (f64, f64) {
+                p.actuator.volume_limits()
+            }
+            $($extra)*
+        }
+    };
+}
+
+pressure_continuous!(
+    PressureRotary,
+    [states::X_F, states::V_F, states::P_R, states::P_L, states::X_S, states::V_S, states::P_A, states::P_B, states::THETA, states::OMEGA],
+    &[PressureRotary::P_R, PressureRotary::P_L, PressureRotary::P_A, PressureRotary::P_B],
+    |s: valve::State, [_, _, theta, omega]: [f64; 4]| [s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], theta, omega],
+    /// Central differences: an importer's directional derivatives need more digits than the
+    /// forward ones the own integrator's Newton iteration does with.
+    fn state_jacobian(jv: &JointValve, y: &State) -> [State; PressureRotary::N] {
+        let s = &jv.scales;
+        valve::fd_jacobian(|y| evaluate(jv, y).dy, y, &[s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], 1.0, 1.0], None)
+    }
+);
+pressure_continuous!(
+    PressureRotaryReduced,
+    [states::P_MEAN, states::X_S, states::P_A, states::P_B, states::THETA, states::OMEGA],
+    &[PressureRotaryReduced::P_MEAN, PressureRotaryReduced::P_A, PressureRotaryReduced::P_B],
+    |s: valve::State, [_, _, theta, omega]: [f64; 4]| [s[valve::P_R], s[valve::X_S], s[valve::P_1], s[valve::P_2], theta, omega]
+);
+
+#[cfg(test)]
+mod continuous_tests {
+    use super::*;
+    use crate::joints::continuous::tests::jacobian_error;
+    use crate::joints::model::ModelAssembly;
+    use crate::joints::rotary_model::RotaryModel;
+    use crate::joints::Motion;
+    use rand::{Rng, SeedableRng};
+
+    fn inputs(rng: &mut impl Rng) -> RotaryInputs {
+        RotaryInputs { u: 0.0, i_ma: rng.random_range(-12.0..12.0), tau_ext: rng.random_range(-500.0..500.0), p_s: 211e5, p_t: 1e5 }
+    }
+
+    fn motion(rng: &mut impl Rng, on: bool) -> Option<Motion> {
+        on.then(|| Motion { position: rng.random_range(-2.0..2.0), velocity: rng.random_range(-3.0..3.0) })
+    }
+
+    fn vane(rng: &mut impl Rng, x: &mut [f64]) {
+        x[states::P_A] = rng.random_range(1e5..2.1e7);
+        x[states::P_B] = rng.random_range(1e5..2.1e7);
+        x[states::THETA] = rng.random_range(-2.5..2.5);
+        x[states::OMEGA] = rng.random_range(-5.0..5.0);
+    }
+
+    /// Random states about the start (the pilot stage near its balance, the spool inside
+    /// its travel), the chambers over the supply range.
+    #[test]
+    fn reduced_jacobian_matches_central_differences() {
+        for (seed, on) in [(3, false), (4, true)] {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let params = PressureRotaryReduced::params_of(&RotaryModel::default());
+            let mut j = ReducedPressureJoint::new(params, inputs(&mut rng), &RotaryInitial::default(), 1e-6, 0.0).unwrap();
+            j.motion = motion(&mut rng, on);
+            let (x_o, p_mean) = (j.params.valve.x_o, j.state.y[PressureRotaryReduced::P_MEAN]);
+            let error = jacobian_error(&j, 1000, seed, |rng, x| {
+                x[states::P_MEAN] = p_mean * rng.random_range(0.8..1.2);
+                x[states::X_S] = x_o * rng.random_range(-3.0..3.0);
+                vane(rng, x);
+            });
+            assert!(error < 1e-5, "motion {on}: relative error {error:e}");
+        }
+    }
+
+    #[test]
+    fn full_jacobian_matches_central_differences() {
+        for (seed, on) in [(5, false), (6, true)] {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let model = RotaryModel { pilot_model: crate::joints::rotary_model::PILOT_FULL, ..RotaryModel::default() };
+            let mut j = PressureJoint::new(PressureRotary::params_of(&model), inputs(&mut rng), &RotaryInitial::default(), 1e-6, 0.0).unwrap();
+            j.motion = motion(&mut rng, on);
+            let (x_fo, x_o, y0) = (j.params.valve.x_fo, j.params.valve.x_o, j.state.y);
+            let error = jacobian_error(&j, 1000, seed, |rng, x| {
+                x[states::X_F] = x_fo * rng.random_range(-0.5..0.5);
+                x[states::V_F] = x_fo * rng.random_range(-100.0..100.0);
+                x[states::P_R] = y0[PressureRotary::P_R] * rng.random_range(0.8..1.2);
+                x[states::P_L] = y0[PressureRotary::P_L] * rng.random_range(0.8..1.2);
+                x[states::X_S] = x_o * rng.random_range(-3.0..3.0);
+                x[states::V_S] = x_o * rng.random_range(-100.0..100.0);
+                vane(rng, x);
+            });
+            assert!(error < 1e-5, "motion {on}: relative error {error:e}");
+        }
     }
 }

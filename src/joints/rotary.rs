@@ -209,3 +209,53 @@ pub fn apply_preset<V>(name: &str, params: &mut RotaryParams<V>, supply: &mut Su
 
 /// The supply of every preset before `apply_preset`.
 pub const DEFAULT_SUPPLY: Supply = Supply { p_s: 211e5, p_t: 1e5 };
+
+/// The continuous states of the rotary FMU: those of every rotary assembly (the flow
+/// servovalve's spool, the pressure servovalve's full and reduced pilot stages, the
+/// chambers and the vane), each once.
+pub mod states {
+    pub const X_V: usize = 0;
+    pub const V_V: usize = 1;
+    pub const X_F: usize = 2;
+    pub const V_F: usize = 3;
+    pub const P_R: usize = 4;
+    pub const P_L: usize = 5;
+    pub const P_MEAN: usize = 6;
+    pub const X_S: usize = 7;
+    pub const V_S: usize = 8;
+    pub const P_A: usize = 9;
+    pub const P_B: usize = 10;
+    pub const THETA: usize = 11;
+    pub const OMEGA: usize = 12;
+    pub const LAYOUT: crate::joints::continuous::Layout = crate::joints::continuous::Layout {
+        states: &["x_v", "v_v", "x_f", "v_f", "P'", "P''", "P_mean", "x_s", "v_s", "p_A", "p_B", "theta", "omega"],
+        floors: &[P_R, P_L, P_MEAN, P_A, P_B],
+    };
+}
+
+/// The inputs of the rotary assemblies as numbers, in the order of the FMU's inputs.
+pub const INPUTS: &[&str] = &["u", "tau_ext", "p_S", "p_T", "i"];
+
+impl RotaryInputs {
+    pub fn values(&self) -> [f64; crate::joints::continuous::MAX_INPUTS] {
+        [self.u, self.tau_ext, self.p_s, self.p_t, self.i_ma]
+    }
+
+    pub fn from_values([u, tau_ext, p_s, p_t, i_ma]: &[f64; crate::joints::continuous::MAX_INPUTS]) -> Self {
+        RotaryInputs { u: *u, i_ma: *i_ma, tau_ext: *tau_ext, p_s: *p_s, p_t: *p_t }
+    }
+}
+
+impl<V> RotaryParams<V> {
+    /// Nominals of the chambers and the vane: pressures about p_S, the angle about the
+    /// stroke, the speed about `speed` (the valve's no-load speed).
+    pub fn vane_nominals(&self, p_s: f64, speed: f64) -> [f64; 4] {
+        let a = &self.actuator;
+        [p_s, p_s, 0.5 * (a.theta_max - a.theta_min), speed]
+    }
+
+    /// Where the end stops engage.
+    pub fn stops(&self) -> (f64, f64) {
+        (self.actuator.theta_min + self.stop.cushion, self.actuator.theta_max - self.stop.cushion)
+    }
+}

@@ -58,6 +58,9 @@ pub struct MeteredFlows {
     /// d(q_pa - q_at)/dp_S and d(q_pb - q_bt)/dp_S: for a supply pressure that is a state.
     pub dq_a_dps: f64,
     pub dq_b_dps: f64,
+    /// d(q_pa - q_at)/dp_T and d(q_pb - q_bt)/dp_T: for the tank pressure as an input.
+    pub dq_a_dpt: f64,
+    pub dq_b_dpt: f64,
     /// d(q_pa + q_pb)/d(x_v, p_S, p_A, p_B): the flow drawn from the supply.
     pub dq_s: [f64; 4],
 }
@@ -111,6 +114,8 @@ pub fn metered_flows(p: &FlowValveParams, x_v: f64, p_s: f64, p_t: f64, p_a: f64
         dq_b: [(k_v * da_pb * g_pb - k_v * da_bt * g_bt) * dx_dxv, -k_v * a_pb * dg_pb - k_v * a_bt * dg_bt],
         dq_a_dps: k_v * a_pa * dg_pa,
         dq_b_dps: k_v * a_pb * dg_pb,
+        dq_a_dpt: k_v * a_at * dg_at,
+        dq_b_dpt: k_v * a_bt * dg_bt,
         dq_s: [k_v * (da_pa * g_pa + da_pb * g_pb) * dx_dxv, k_v * (a_pa * dg_pa + a_pb * dg_pb), -k_v * a_pa * dg_pa, -k_v * a_pb * dg_pb],
     }
 }
