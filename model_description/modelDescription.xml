@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{8862164c-203e-d064-4b43-cb056de4261d}" description="Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load" author="WaterJoint" version="0.1.0" generationTool="WaterJoint" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{3420952c-b16a-cd35-4398-dcae9be44f2b}" description="Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load" author="WaterJoint" version="0.1.0" generationTool="WaterJoint" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="WaterJoint" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -154,8 +154,8 @@
     <ScalarVariable name="theta_0" valueReference="33" description="Initial vane angle; must lie inside the end stops" causality="parameter" variability="fixed">
       <Real unit="rad" displayUnit="deg" start="0" min="-100" max="100" nominal="1"/>
     </ScalarVariable>
-    <ScalarVariable name="omega_0" valueReference="34" description="Initial angular velocity" causality="parameter" variability="fixed">
-      <Real unit="rad/s" displayUnit="deg/s" start="0" min="-10000" max="10000" nominal="1"/>
+    <ScalarVariable name="omega_0" valueReference="34" description="Initial angular velocity (100 rad/s, some 40 times the Maestro&apos;s no-load speed, into an end stop is what the stop still takes: beyond, a solver fails)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" displayUnit="deg/s" start="0" min="-100" max="100" nominal="1"/>
     </ScalarVariable>
     <ScalarVariable name="valve.Q_rated" valueReference="100" description="Rated flow of the servovalve at dp_rated (5.5 L/min)" causality="parameter" variability="fixed">
       <Real unit="m3/s" displayUnit="L/min" start="9.166666666666667e-5" min="1e-9" max="1" nominal="9.166666666666667e-5"/>
@@ -208,14 +208,14 @@
     <ScalarVariable name="load.J" valueReference="116" description="Inertia of joint and link" causality="parameter" variability="fixed">
       <Real unit="kg.m2" start="10" min="1e-9" max="1e9" nominal="10"/>
     </ScalarVariable>
-    <ScalarVariable name="load.M_x" valueReference="117" description="Gravity torque amplitude, sin(theta) term" causality="parameter" variability="tunable">
-      <Real unit="N.m" start="260" min="-1e9" max="1e9" nominal="260"/>
+    <ScalarVariable name="load.M_x" valueReference="117" description="Gravity torque amplitude, sin(theta) term (1e5 N.m, some 80 times what the Maestro&apos;s vane holds, is what the end stops still hold: beyond, a solver fails)" causality="parameter" variability="tunable">
+      <Real unit="N.m" start="260" min="-100000" max="100000" nominal="260"/>
     </ScalarVariable>
-    <ScalarVariable name="load.M_y" valueReference="118" description="Gravity torque amplitude, cos(theta) term" causality="parameter" variability="tunable">
-      <Real unit="N.m" start="0" min="-1e9" max="1e9"/>
+    <ScalarVariable name="load.M_y" valueReference="118" description="Gravity torque amplitude, cos(theta) term (range as M_x)" causality="parameter" variability="tunable">
+      <Real unit="N.m" start="0" min="-100000" max="100000"/>
     </ScalarVariable>
-    <ScalarVariable name="load.tau_offset" valueReference="119" description="Constant load torque offset" causality="parameter" variability="tunable">
-      <Real unit="N.m" start="0" min="-1e9" max="1e9"/>
+    <ScalarVariable name="load.tau_offset" valueReference="119" description="Constant load torque offset (range as M_x)" causality="parameter" variability="tunable">
+      <Real unit="N.m" start="0" min="-100000" max="100000"/>
     </ScalarVariable>
     <ScalarVariable name="friction.b_v" valueReference="120" description="Viscous friction coefficient" causality="parameter" variability="fixed">
       <Real unit="N.m.s/rad" start="60.1" min="0" max="1e9" nominal="60.1"/>

@@ -448,7 +448,7 @@ impl JointModel for RotaryModel {
                     Parameter, |m| m.start.p_b_0, |m, v| m.start.p_b_0 = v),
                 value(("theta_0", "rad", 0.0, [-100.0, 100.0], 1.0, "Initial vane angle; must lie inside the end stops"),
                     Parameter, |m| m.start.theta_0, |m, v| m.start.theta_0 = v),
-                value(("omega_0", "rad/s", 0.0, [-1e4, 1e4], 1.0, "Initial angular velocity"), Parameter, |m| m.start.omega_0, |m, v| m.start.omega_0 = v),
+                value(("omega_0", "rad/s", 0.0, [-100.0, 100.0], 1.0, "Initial angular velocity (100 rad/s, some 40 times the Maestro's no-load speed, into an end stop is what the stop still takes: beyond, a solver fails)"), Parameter, |m| m.start.omega_0, |m, v| m.start.omega_0 = v),
             ],
             params: vec![(PARAM_VR_BASE, params.collect()), (PVALVE_VR_BASE, pvalve.collect())],
         }

@@ -5,9 +5,9 @@ crate::element_params! {
     /// The load's parameters (`load.*`).
     pub struct LoadParams = "load" {
         j: "J", "kg.m2", 10.0, [1e-9, 1e9], fixed, "Inertia of joint and link";
-        m_x: "M_x", "N.m", 260.0, [-1e9, 1e9], tunable, "Gravity torque amplitude, sin(theta) term";
-        m_y: "M_y", "N.m", 0.0, [-1e9, 1e9], tunable, "Gravity torque amplitude, cos(theta) term";
-        tau_offset: "tau_offset", "N.m", 0.0, [-1e9, 1e9], tunable, "Constant load torque offset";
+        m_x: "M_x", "N.m", 260.0, [-1e5, 1e5], tunable, "Gravity torque amplitude, sin(theta) term (1e5 N.m, some 80 times what the Maestro's vane holds, is what the end stops still hold: beyond, a solver fails)";
+        m_y: "M_y", "N.m", 0.0, [-1e5, 1e5], tunable, "Gravity torque amplitude, cos(theta) term (range as M_x)";
+        tau_offset: "tau_offset", "N.m", 0.0, [-1e5, 1e5], tunable, "Constant load torque offset (range as M_x)";
     }
 }
 
