@@ -21,7 +21,10 @@ pub const FLOOR_HYSTERESIS: f64 = 1e-2;
 /// pressures with a cavitation floor; the event indicators are one per floor (in this order),
 /// then the lower and the upper end stop.
 pub struct Layout {
+    /// The assemblies' names of the states.
     pub states: &'static [&'static str],
+    /// Their FMU variables' names (without quotes or primes) and units.
+    pub variables: &'static [(&'static str, &'static str)],
     /// Indices into `states`.
     pub floors: &'static [usize],
 }
@@ -108,6 +111,18 @@ pub trait ContinuousJoint {
     /// At an event: a chamber below its floor is clamped onto it and latched, a latched one
     /// risen past the hysteresis is released. True when a state changed.
     fn update_at_event(&mut self, latches: &mut u32) -> bool;
+}
+
+/// A running joint of an FMU as a continuous-time system, whichever assembly runs: the
+/// FMU's layout and inputs (known without a running joint, for its modelDescription), and
+/// the running assembly's view.
+pub trait AsContinuous {
+    const LAYOUT: &'static Layout;
+    /// The FMU's inputs in the Jacobian's columns after the states: the assembly's, then
+    /// the motion inputs (position, velocity).
+    const INPUTS: &'static [&'static str];
+    fn continuous(&self) -> &dyn ContinuousJoint;
+    fn continuous_mut(&mut self) -> &mut dyn ContinuousJoint;
 }
 
 impl<A: Continuous<N>, const N: usize> Joint<A, N> {

@@ -5,7 +5,7 @@
 //! section (x, v). x = 0 at full retraction; positive u extends.
 
 use super::rotary::Supply;
-use super::continuous::{Continuous, Layout, MAX_INPUTS};
+use super::continuous::{AsContinuous, Continuous, ContinuousJoint, Layout, MAX_INPUTS};
 use super::{Assembly, Joint};
 use crate::physics::chamber::{self, continuity, continuity_with_store, FluidParams};
 use crate::physics::cylinder::CylinderParams;
@@ -391,8 +391,28 @@ impl Assembly<{ LinearAssembly::N }> for LinearAssembly {
 /// The linear FMU's continuous states: the assembly's own.
 pub const LINEAR_LAYOUT: Layout = Layout {
     states: &LinearAssembly::STATE_NAMES,
+    variables: &[
+        ("state.x_v", "1"),
+        ("state.v_v", "1/s"),
+        ("state.p_A", "Pa"),
+        ("state.p_B", "Pa"),
+        ("state.p_Sv", "Pa"),
+        ("state.x", "m"),
+        ("state.v", "m/s"),
+    ],
     floors: &[LinearAssembly::P_A, LinearAssembly::P_B, LinearAssembly::P_SV],
 };
+
+impl AsContinuous for LinearJoint {
+    const LAYOUT: &'static Layout = &LINEAR_LAYOUT;
+    const INPUTS: &'static [&'static str] = &["u", "F_ext", "p_S", "p_T", "x_in", "v_in"];
+    fn continuous(&self) -> &dyn ContinuousJoint {
+        self
+    }
+    fn continuous_mut(&mut self) -> &mut dyn ContinuousJoint {
+        self
+    }
+}
 
 impl Continuous<{ LinearAssembly::N }> for LinearAssembly {
     const LAYOUT: &'static Layout = &LINEAR_LAYOUT;

@@ -229,6 +229,21 @@ pub mod states {
     pub const OMEGA: usize = 12;
     pub const LAYOUT: crate::joints::continuous::Layout = crate::joints::continuous::Layout {
         states: &["x_v", "v_v", "x_f", "v_f", "P'", "P''", "P_mean", "x_s", "v_s", "p_A", "p_B", "theta", "omega"],
+        variables: &[
+            ("state.x_v", "1"),
+            ("state.v_v", "1/s"),
+            ("state.x_f", "m"),
+            ("state.v_f", "m/s"),
+            ("state.P_R", "Pa"),
+            ("state.P_L", "Pa"),
+            ("state.P_mean", "Pa"),
+            ("state.x_s", "m"),
+            ("state.v_s", "m/s"),
+            ("state.p_A", "Pa"),
+            ("state.p_B", "Pa"),
+            ("state.theta", "rad"),
+            ("state.omega", "rad/s"),
+        ],
         floors: &[P_R, P_L, P_MEAN, P_A, P_B],
     };
 }
@@ -257,5 +272,26 @@ impl<V> RotaryParams<V> {
     /// Where the end stops engage.
     pub fn stops(&self) -> (f64, f64) {
         (self.actuator.theta_min + self.stop.cushion, self.actuator.theta_max - self.stop.cushion)
+    }
+}
+
+impl crate::joints::continuous::AsContinuous for crate::joints::rotary_model::RunningJoint {
+    const LAYOUT: &'static crate::joints::continuous::Layout = &states::LAYOUT;
+    const INPUTS: &'static [&'static str] = &["u", "tau_ext", "p_S", "p_T", "i", "theta_in", "omega_in"];
+    fn continuous(&self) -> &dyn crate::joints::continuous::ContinuousJoint {
+        use crate::joints::rotary_model::RunningJoint as R;
+        match self {
+            R::Flow(j) => j,
+            R::Pressure(j) => j,
+            R::ReducedPressure(j) => j,
+        }
+    }
+    fn continuous_mut(&mut self) -> &mut dyn crate::joints::continuous::ContinuousJoint {
+        use crate::joints::rotary_model::RunningJoint as R;
+        match self {
+            R::Flow(j) => j,
+            R::Pressure(j) => j,
+            R::ReducedPressure(j) => j,
+        }
     }
 }
