@@ -1,10 +1,12 @@
-//! The FMI 2.0 Co-Simulation state machine: the states, and each call with the mask of
-//! states it is allowed in. An entry point names its call; the mask comes with it, so no
+//! The FMI 2.0 state machines of Co-Simulation and Model Exchange: the states, and each
+//! call with the mask of states it is allowed in. An entry point names its call; the mask comes with it, so no
 //! entry point can be given another's mask.
 
 use serde::{Deserialize, Serialize};
 
-/// FMI 2.0 Co-Simulation states.
+/// FMI 2.0 states: both interfaces' (Instantiated, InitializationMode, Terminated, Error,
+/// Fatal), Co-Simulation's (StepComplete, StepFailed) and Model Exchange's (EventMode,
+/// ContinuousTimeMode). An instance of one interface never reaches the other's.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Phase {
     Instantiated,
@@ -14,6 +16,8 @@ pub enum Phase {
     Terminated,
     Error,
     Fatal,
+    EventMode,
+    ContinuousTimeMode,
 }
 
 impl Phase {
@@ -22,9 +26,13 @@ impl Phase {
     }
 }
 
-/// Allowed-state masks, after the FMI 2.0 Co-Simulation state machine.
+/// Allowed-state masks, after the FMI 2.0 state machines.
 pub mod mask {
     use super::Phase::*;
+    pub const EVENT: u32 = EventMode.bit();
+    pub const CONTINUOUS: u32 = ContinuousTimeMode.bit();
+    /// Model Exchange after initialisation.
+    pub const ME_RUNNING: u32 = EVENT | CONTINUOUS;
     pub const INSTANTIATED: u32 = Instantiated.bit();
     pub const INIT: u32 = InitializationMode.bit();
     pub const STEP_COMPLETE: u32 = StepComplete.bit();
@@ -32,17 +40,22 @@ pub mod mask {
     pub const TERMINATED: u32 = Terminated.bit();
     pub const ERROR: u32 = Error.bit();
     pub const FATAL: u32 = Fatal.bit();
-    pub const ANY: u32 = INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR | FATAL;
+    pub const ANY: u32 = INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR | FATAL | ME_RUNNING;
     pub const ANY_BUT_FATAL: u32 = ANY & !FATAL;
     /// In Error, values may still be inquired (for debugging), as FMI 2.0 allows.
-    pub const GET: u32 = INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
-    pub const SET: u32 = INSTANTIATED | INIT | STEP_COMPLETE;
+    pub const GET: u32 = INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR | ME_RUNNING;
+    /// In Continuous-Time Mode only inputs (the instance refuses parameters there).
+    pub const SET: u32 = INSTANTIATED | INIT | STEP_COMPLETE | ME_RUNNING;
     /// Saving a state: only of a healthy instance (a state saved in Error could not be restored).
-    pub const GET_FMU_STATE: u32 = INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED;
+    pub const GET_FMU_STATE: u32 = INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ME_RUNNING;
     /// Restoring and (de)serializing: also in Error, since FMI 2.0 names fmi2SetFMUstate as the
     /// way to continue after an fmi2Error from a state saved before it.
     pub const FMU_STATE: u32 = GET_FMU_STATE | ERROR;
-    pub const DIRECTIONAL: u32 = INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED;
+    pub const DIRECTIONAL: u32 = INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ME_RUNNING;
+    /// The Model Exchange inquiries, as the FMI 2.0 table has them.
+    pub const STATES_AND_INDICATORS: u32 = INIT | ME_RUNNING | TERMINATED | ERROR;
+    pub const DERIVATIVES: u32 = ME_RUNNING | TERMINATED | ERROR;
+    pub const NOMINALS: u32 = INSTANTIATED | ME_RUNNING | TERMINATED | ERROR;
     pub const INPUT_DERIVATIVES: u32 = INSTANTIATED | INIT | STEP_COMPLETE;
     pub const OUTPUT_DERIVATIVES: u32 = STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
     pub const STATUS: u32 = STEP_COMPLETE | STEP_FAILED | TERMINATED;
@@ -81,6 +94,16 @@ pub enum Call {
     GetIntegerStatus,
     GetBooleanStatus,
     GetStringStatus,
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominalsOfContinuousStates,
 }
 
 impl Call {
@@ -117,6 +140,16 @@ impl Call {
             GetIntegerStatus => "fmi2GetIntegerStatus",
             GetBooleanStatus => "fmi2GetBooleanStatus",
             GetStringStatus => "fmi2GetStringStatus",
+            EnterEventMode => "fmi2EnterEventMode",
+            NewDiscreteStates => "fmi2NewDiscreteStates",
+            EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
+            CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
+            SetTime => "fmi2SetTime",
+            SetContinuousStates => "fmi2SetContinuousStates",
+            GetDerivatives => "fmi2GetDerivatives",
+            GetEventIndicators => "fmi2GetEventIndicators",
+            GetContinuousStates => "fmi2GetContinuousStates",
+            GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates",
         }
     }
 
@@ -127,7 +160,7 @@ impl Call {
             SetDebugLogging | Reset => mask::ANY_BUT_FATAL,
             SetupExperiment | EnterInitializationMode => mask::INSTANTIATED,
             ExitInitializationMode => mask::INIT,
-            Terminate => mask::STEP_COMPLETE | mask::STEP_FAILED,
+            Terminate => mask::STEP_COMPLETE | mask::STEP_FAILED | mask::ME_RUNNING,
             GetReal | GetInteger | GetBoolean | GetString => mask::GET,
             SetReal | SetInteger | SetBoolean | SetString => mask::SET,
             GetFmuState => mask::GET_FMU_STATE,
@@ -141,6 +174,12 @@ impl Call {
             // needs a step in progress, which never exists (no asynchronous stepping)
             CancelStep => 0,
             GetStatus | GetRealStatus | GetIntegerStatus | GetBooleanStatus | GetStringStatus => mask::STATUS,
+            EnterEventMode | SetTime => mask::ME_RUNNING,
+            NewDiscreteStates | EnterContinuousTimeMode => mask::EVENT,
+            CompletedIntegratorStep | SetContinuousStates => mask::CONTINUOUS,
+            GetEventIndicators | GetContinuousStates => mask::STATES_AND_INDICATORS,
+            GetDerivatives => mask::DERIVATIVES,
+            GetNominalsOfContinuousStates => mask::NOMINALS,
         }
     }
 
