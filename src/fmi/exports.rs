@@ -124,17 +124,23 @@ pub extern "C" fn fmi2Instantiate(
         if name.is_empty() {
             return refuse("instanceName is NULL or empty".into());
         }
-        if fmu_type != FMI2_CO_SIMULATION {
-            let kind = if fmu_type == FMI2_MODEL_EXCHANGE { "ModelExchange".to_string() } else { format!("type {fmu_type}") };
-            return refuse(format!("{kind} is not supported; WaterJoint is a Co-Simulation FMU"));
+        if fmu_type != FMI2_CO_SIMULATION && fmu_type != FMI2_MODEL_EXCHANGE {
+            return refuse(format!("fmuType {fmu_type} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"));
         }
         // the GUID names the model: one library serves both FMUs
         let Some(guid) = (unsafe { string(fmu_guid) }) else {
             return refuse(format!("fmuGUID is NULL; this library's models have the GUIDs {}", served()));
         };
         // fmuResourceLocation is not needed: the presets in resources/ are for the importer.
-        instantiate(&guid, name.clone(), logger, env, logging_on != FMI2_FALSE)
-            .unwrap_or_else(|| refuse(format!("GUID {guid:?} does not match this FMU's (this library's models: {})", served())))
+        let c = instantiate(&guid, name.clone(), logger, env, logging_on != FMI2_FALSE)
+            .unwrap_or_else(|| refuse(format!("GUID {guid:?} does not match this FMU's (this library's models: {})", served())));
+        if fmu_type == FMI2_MODEL_EXCHANGE && !c.is_null() {
+            // SAFETY: just created by instantiate.
+            if let Some(instance) = unsafe { resolve(c) } {
+                unsafe { &mut *instance }.set_model_exchange();
+            }
+        }
+        c
     });
     result.unwrap_or_else(|_| {
         let _ = catch_unwind(|| log_raw(logger, env, "", Status::Fatal, "logStatusFatal", &format!("{CALL}: internal error (panic)")));
@@ -400,15 +406,21 @@ pub extern "C" fn fmi2DeSerializeFMUstate(c: Fmi2Component, bytes: *const Fmi2By
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetDirectionalDerivative(
     c: Fmi2Component,
-    _unknown: *const Fmi2ValueReference,
-    _n_unknown: usize,
-    _known: *const Fmi2ValueReference,
-    _n_known: usize,
-    _dv_known: *const f64,
-    _dv_unknown: *mut f64,
+    unknown: *const Fmi2ValueReference,
+    n_unknown: usize,
+    known: *const Fmi2ValueReference,
+    n_known: usize,
+    dv_known: *const f64,
+    dv_unknown: *mut f64,
 ) -> Status {
-    with_instance(c, Call::GetDirectionalDerivative, |inst| {
-        inst.unsupported(Call::GetDirectionalDerivative, "providesDirectionalDerivative is false")
+    const CALL: Call = Call::GetDirectionalDerivative;
+    with_instance(c, CALL, |inst| {
+        let (Some(unknown), Some(known), Some(dv_known), Some(dv_unknown)) =
+            (unsafe { slice(unknown, n_unknown) }, unsafe { slice(known, n_known) }, unsafe { slice(dv_known, n_known) }, unsafe { slice_mut(dv_unknown, n_unknown) })
+        else {
+            return inst.fail(CALL, "vUnknown_ref, vKnown_ref, dvKnown or dvUnknown is NULL with a count > 0");
+        };
+        inst.directional_derivative(unknown, known, dv_known, dv_unknown)
     })
 }
 
@@ -517,3 +529,72 @@ mod tests {
         fmi2FreeInstance(c);
     }
 }
+
+// ---- Model Exchange ----
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Status {
+    with_instance(c, Call::EnterEventMode, |inst| inst.enter_event_mode())
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2NewDiscreteStates(c: Fmi2Component, info: *mut EventInfo) -> Status {
+    with_instance(c, Call::NewDiscreteStates, |inst| match unsafe { info.as_mut() } {
+        Some(info) => inst.new_discrete_states(info),
+        None => inst.fail(Call::NewDiscreteStates, "fmi2EventInfo is NULL"),
+    })
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2EnterContinuousTimeMode(c: Fmi2Component) -> Status {
+    with_instance(c, Call::EnterContinuousTimeMode, |inst| inst.enter_continuous_time_mode())
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2CompletedIntegratorStep(c: Fmi2Component, no_set_prior: Fmi2Boolean, enter_event_mode: *mut Fmi2Boolean, terminate: *mut Fmi2Boolean) -> Status {
+    const CALL: Call = Call::CompletedIntegratorStep;
+    with_instance(c, CALL, |inst| {
+        if enter_event_mode.is_null() || terminate.is_null() {
+            return inst.fail(CALL, "enterEventMode or terminateSimulation is NULL");
+        }
+        let (status, event, stop) = inst.completed_integrator_step(no_set_prior != FMI2_FALSE);
+        // SAFETY: non-NULL, the importer's two fmi2Booleans.
+        unsafe {
+            *enter_event_mode = if event { FMI2_TRUE } else { FMI2_FALSE };
+            *terminate = if stop { FMI2_TRUE } else { FMI2_FALSE };
+        }
+        status
+    })
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2SetTime(c: Fmi2Component, time: f64) -> Status {
+    with_instance(c, Call::SetTime, |inst| inst.set_time(time))
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2SetContinuousStates(c: Fmi2Component, x: *const f64, nx: usize) -> Status {
+    const CALL: Call = Call::SetContinuousStates;
+    with_instance(c, CALL, |inst| match unsafe { slice(x, nx) } {
+        Some(x) => inst.set_continuous_states(x),
+        None => inst.fail(CALL, "x is NULL with nx > 0"),
+    })
+}
+
+/// The ME inquiries that fill an array of n values.
+macro_rules! me_array_getter {
+    ($name:ident, $call:expr, $method:ident, $what:literal) => {
+        #[unsafe(no_mangle)]
+        pub extern "C" fn $name(c: Fmi2Component, out: *mut f64, n: usize) -> Status {
+            with_instance(c, $call, |inst| match unsafe { slice_mut(out, n) } {
+                Some(out) => inst.$method(out),
+                None => inst.fail($call, concat!($what, " is NULL with a count > 0")),
+            })
+        }
+    };
+}
+
+me_array_getter!(fmi2GetDerivatives, Call::GetDerivatives, get_derivatives, "derivatives");
+me_array_getter!(fmi2GetEventIndicators, Call::GetEventIndicators, get_event_indicators, "eventIndicators");
+me_array_getter!(fmi2GetContinuousStates, Call::GetContinuousStates, get_continuous_states, "x");
+me_array_getter!(fmi2GetNominalsOfContinuousStates, Call::GetNominalsOfContinuousStates, get_nominals, "x_nominal");

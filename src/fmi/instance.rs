@@ -30,6 +30,7 @@ fn start_values<M: FmuModel>() -> ModelData<M> {
         joint: None,
         last_successful_time: 0.0,
         no_restore_before: None,
+        continuous: Default::default(),
     }
 }
 
@@ -136,6 +137,9 @@ impl<M: FmuModel> Instance<M> {
                 self.model.joint = Some(joint);
                 self.model.last_successful_time = self.model.start_time;
                 self.phase = Phase::StepComplete;
+                if self.is_model_exchange() {
+                    self.start_model_exchange();
+                }
                 let message = format!("initialised at t = {} s, tolerance {}", self.model.start_time, self.model.tolerance);
                 self.logger.log(Status::Ok, CAT_EVENTS, &message);
                 Status::Ok
@@ -160,7 +164,9 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn reset(&mut self) -> Status {
+        let model_exchange = self.is_model_exchange();
         self.model = start_values();
+        self.model.continuous.model_exchange = model_exchange;
         self.phase = Phase::Instantiated;
         self.logger.log(Status::Ok, CAT_EVENTS, "reset to start values");
         Status::Ok
@@ -185,7 +191,14 @@ impl<M: FmuModel> Instance<M> {
         let table = M::table();
         for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
             let Some(v) = table.find(Kind::Real, vr) else {
-                return self.fail(Call::GetReal, unknown_vr::<M>("Real", vr));
+                match self.continuous_value(vr) {
+                    Some(Ok(value)) => {
+                        *out = value;
+                        continue;
+                    }
+                    Some(Err(e)) => return self.fail(Call::GetReal, format!("value reference {vr}: {e}")),
+                    None => return self.fail(Call::GetReal, unknown_vr::<M>("Real", vr)),
+                }
             };
             *out = match &v.access {
                 Access::Real { get, .. } => get(&self.model.model),
@@ -233,9 +246,12 @@ impl<M: FmuModel> Instance<M> {
         if v.causality == Causality::Output {
             return Err(format!("{} is an output and cannot be set", v.name));
         }
-        let running = self.phase == Phase::StepComplete;
+        let running = matches!(self.phase, Phase::StepComplete | Phase::EventMode | Phase::ContinuousTimeMode);
         if running && v.causality == Causality::Parameter && v.variability == Variability::Fixed {
             return Err(format!("{} is a fixed parameter and cannot be set after initialisation", v.name));
+        }
+        if self.phase == Phase::ContinuousTimeMode && v.causality == Causality::Parameter {
+            return Err(format!("{} is a parameter: in Continuous-Time Mode only inputs can be set", v.name));
         }
         if !value.is_finite() {
             return Err(format!("{} = {value} is not finite", v.name));
@@ -374,6 +390,9 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn restore(&mut self, snapshot: &Snapshot<M>) -> Status {
+        if snapshot.model.continuous.model_exchange != self.is_model_exchange() {
+            return self.fail(Call::SetFmuState, "the state is one of this FMU's other interface (Co-Simulation or Model Exchange)");
+        }
         let mut status = Status::Ok;
         if let Some(limit) = self.model.no_restore_before {
             if snapshot.model.time() < limit {
@@ -384,7 +403,9 @@ impl<M: FmuModel> Instance<M> {
                 ));
             }
         }
+        let model_exchange = self.is_model_exchange();
         self.model = snapshot.model.clone();
+        self.model.continuous.model_exchange = model_exchange;
         self.phase = snapshot.phase;
         self.logger.log(Status::Ok, CAT_EVENTS, &format!("FMU state restored at t = {} s", self.model.time()));
         status
@@ -425,6 +446,18 @@ pub trait FmuInstance {
     /// None: `snapshot` is a state of another model.
     fn state_bytes(&self, snapshot: &dyn Any) -> Option<Vec<u8>>;
     fn state_from_bytes(&self, bytes: &[u8]) -> Result<Box<dyn Any>, String>;
+    fn set_model_exchange(&mut self);
+    fn set_time(&mut self, t: f64) -> Status;
+    fn set_continuous_states(&mut self, x: &[f64]) -> Status;
+    fn get_continuous_states(&mut self, out: &mut [f64]) -> Status;
+    fn get_derivatives(&mut self, out: &mut [f64]) -> Status;
+    fn get_event_indicators(&mut self, out: &mut [f64]) -> Status;
+    fn get_nominals(&mut self, out: &mut [f64]) -> Status;
+    fn enter_event_mode(&mut self) -> Status;
+    fn new_discrete_states(&mut self, info: &mut EventInfo) -> Status;
+    fn enter_continuous_time_mode(&mut self) -> Status;
+    fn completed_integrator_step(&mut self, no_set_prior: bool) -> (Status, bool, bool);
+    fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], dv_known: &[f64], dv_unknown: &mut [f64]) -> Status;
 }
 
 impl dyn FmuInstance + '_ {
@@ -521,5 +554,41 @@ impl<M: FmuModel> FmuInstance for Instance<M> {
     }
     fn state_from_bytes(&self, bytes: &[u8]) -> Result<Box<dyn Any>, String> {
         Snapshot::<M>::from_bytes(bytes).map(|s| Box::new(s) as Box<dyn Any>)
+    }
+    fn set_model_exchange(&mut self) {
+        Instance::set_model_exchange(self)
+    }
+    fn set_time(&mut self, t: f64) -> Status {
+        Instance::set_time(self, t)
+    }
+    fn set_continuous_states(&mut self, x: &[f64]) -> Status {
+        Instance::set_continuous_states(self, x)
+    }
+    fn get_continuous_states(&mut self, out: &mut [f64]) -> Status {
+        Instance::get_continuous_states(self, out)
+    }
+    fn get_derivatives(&mut self, out: &mut [f64]) -> Status {
+        Instance::get_derivatives(self, out)
+    }
+    fn get_event_indicators(&mut self, out: &mut [f64]) -> Status {
+        Instance::get_event_indicators(self, out)
+    }
+    fn get_nominals(&mut self, out: &mut [f64]) -> Status {
+        Instance::get_nominals(self, out)
+    }
+    fn enter_event_mode(&mut self) -> Status {
+        Instance::enter_event_mode(self)
+    }
+    fn new_discrete_states(&mut self, info: &mut EventInfo) -> Status {
+        Instance::new_discrete_states(self, info)
+    }
+    fn enter_continuous_time_mode(&mut self) -> Status {
+        Instance::enter_continuous_time_mode(self)
+    }
+    fn completed_integrator_step(&mut self, no_set_prior: bool) -> (Status, bool, bool) {
+        Instance::completed_integrator_step(self, no_set_prior)
+    }
+    fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], dv_known: &[f64], dv_unknown: &mut [f64]) -> Status {
+        Instance::directional_derivative(self, unknowns, knowns, dv_known, dv_unknown)
     }
 }

@@ -6,11 +6,13 @@
 //! - [`instance`]: the calls' semantics; [`saved_state`]: FMU states and their serialized form;
 //! - [`logging`]: the importer's logger; [`exports`]: the C ABI, pointer checks and panic barrier.
 
+pub mod continuous_states;
 pub mod exports;
 pub mod instance;
 pub mod logging;
 pub mod model;
 pub mod model_description;
+pub mod model_exchange;
 pub mod saved_state;
 pub mod state_machine;
 pub mod types;

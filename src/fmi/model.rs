@@ -10,6 +10,7 @@ use crate::joints::linear::LinearOutputs;
 use crate::joints::linear_model::LinearModel;
 use crate::joints::rotary::RotaryOutputs;
 use crate::joints::rotary_model::{RotaryModel, RunningJoint};
+use crate::joints::continuous::AsContinuous;
 use crate::joints::{JointModel, LinearJoint, Running};
 use crate::physics::ParamError;
 use crate::variables::Variable;
@@ -21,7 +22,7 @@ use std::fmt::Debug;
 /// stepped and checked. The FMI layer sees no more of it.
 pub trait FmuModel: Clone + PartialEq + Debug + Default + Serialize + DeserializeOwned + 'static {
     type Outputs: Copy;
-    type Joint: Running<Self, Self::Outputs> + Clone + PartialEq + Debug + Serialize + DeserializeOwned;
+    type Joint: Running<Self, Self::Outputs> + AsContinuous + Clone + PartialEq + Debug + Serialize + DeserializeOwned;
     /// modelName and modelIdentifier (the binary's name inside the FMU).
     const IDENTIFIER: &'static str;
     /// modelDescription's description.

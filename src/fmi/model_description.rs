@@ -1,8 +1,10 @@
 //! modelDescription.xml, generated from the model's variables table, and the GUID
 //! derived from it (so a change of any variable changes the GUID).
 
+use super::continuous_states::{DERIVATIVE_VR_BASE, STATE_VR_BASE};
 use super::logging::LOG_CATEGORIES;
 use super::model::FmuModel;
+use crate::joints::continuous::{dependencies, AsContinuous};
 use crate::joints::rotary_model::RotaryModel;
 use crate::variables::{has_unit, Causality, Kind, Variability, Variable, UNITS};
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
@@ -40,6 +42,7 @@ fn element(name: &str, attrs: &[(&str, String)]) -> BytesStart<'static> {
 }
 
 fn write_description<M: FmuModel>(vars: &[Variable<M, M::Outputs>], guid: &str) -> String {
+    let layout = <M::Joint as AsContinuous>::LAYOUT;
     let mut w = Writer::new_with_indent(Cursor::new(Vec::new()), b' ', 2);
     let mut put = |ev: Event| w.write_event(ev).expect("writing to memory");
     put(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
@@ -54,7 +57,19 @@ fn write_description<M: FmuModel>(vars: &[Variable<M, M::Outputs>], guid: &str) 
             ("version", env!("CARGO_PKG_VERSION").into()),
             ("generationTool", "WaterJoint".into()),
             ("variableNamingConvention", "structured".into()),
-            ("numberOfEventIndicators", "0".into()),
+            ("numberOfEventIndicators", layout.indicators().to_string()),
+        ],
+    )));
+    put(Event::Empty(element(
+        "ModelExchange",
+        &[
+            ("modelIdentifier", M::IDENTIFIER.into()),
+            ("completedIntegratorStepNotNeeded", "true".into()),
+            ("canBeInstantiatedOnlyOncePerProcess", "false".into()),
+            ("canNotUseMemoryManagementFunctions", "true".into()),
+            ("canGetAndSetFMUstate", "true".into()),
+            ("canSerializeFMUstate", "true".into()),
+            ("providesDirectionalDerivative", "true".into()),
         ],
     )));
     put(Event::Empty(element(
@@ -69,7 +84,7 @@ fn write_description<M: FmuModel>(vars: &[Variable<M, M::Outputs>], guid: &str) 
             ("canNotUseMemoryManagementFunctions", "true".into()),
             ("canGetAndSetFMUstate", "true".into()),
             ("canSerializeFMUstate", "true".into()),
-            ("providesDirectionalDerivative", "false".into()),
+            ("providesDirectionalDerivative", "true".into()),
         ],
     )));
 
@@ -157,6 +172,33 @@ fn write_description<M: FmuModel>(vars: &[Variable<M, M::Outputs>], guid: &str) 
         }
         put(Event::End(BytesEnd::new("ScalarVariable")));
     }
+    // The continuous states and their derivatives, after every other variable.
+    for (k, (name, unit)) in layout.variables.iter().enumerate() {
+        let description = format!("Continuous state {} of Model Exchange (0 and constant in a configuration without it)", layout.states[k]);
+        let attrs = [
+            ("name", name.to_string()),
+            ("valueReference", (STATE_VR_BASE + k as u32).to_string()),
+            ("description", description),
+            ("causality", "local".into()),
+            ("variability", "continuous".into()),
+            ("initial", "calculated".into()),
+        ];
+        put(Event::Start(element("ScalarVariable", &attrs)));
+        put(Event::Empty(element("Real", &if has_unit(unit) { vec![("unit", unit.to_string())] } else { vec![] })));
+        put(Event::End(BytesEnd::new("ScalarVariable")));
+    }
+    for (k, (name, _)) in layout.variables.iter().enumerate() {
+        let attrs = [
+            ("name", format!("der({name})")),
+            ("valueReference", (DERIVATIVE_VR_BASE + k as u32).to_string()),
+            ("causality", "local".into()),
+            ("variability", "continuous".into()),
+            ("initial", "calculated".into()),
+        ];
+        put(Event::Start(element("ScalarVariable", &attrs)));
+        put(Event::Empty(element("Real", &[("derivative", (vars.len() + k + 1).to_string())])));
+        put(Event::End(BytesEnd::new("ScalarVariable")));
+    }
     put(Event::End(BytesEnd::new("ModelVariables")));
 
     // ScalarVariable indices are 1-based positions in ModelVariables.
@@ -167,12 +209,31 @@ fn write_description<M: FmuModel>(vars: &[Variable<M, M::Outputs>], guid: &str) 
         idx.dedup();
         idx.iter().map(usize::to_string).collect::<Vec<_>>().join(" ")
     };
+    let n = layout.states.len();
+    let (state_index, derivative_index) = (|k: usize| vars.len() + k + 1, |k: usize| vars.len() + n + k + 1);
     put(Event::Start(element("ModelStructure", &[])));
-    for (section, init) in [("Outputs", false), ("InitialUnknowns", true)] {
+    for (section, init) in [("Outputs", false), ("Derivatives", false), ("InitialUnknowns", true)] {
         put(Event::Start(element(section, &[])));
-        for v in vars.iter().filter(|v| v.causality == Causality::Output) {
-            let list = if init { &v.init_deps } else { &v.step_deps };
-            put(Event::Empty(element("Unknown", &[("index", index_of(&v.name).to_string()), ("dependencies", deps(list))])));
+        if section != "Derivatives" {
+            for v in vars.iter().filter(|v| v.causality == Causality::Output) {
+                let list = if init { &v.init_deps } else { &v.step_deps };
+                put(Event::Empty(element("Unknown", &[("index", index_of(&v.name).to_string()), ("dependencies", deps(list))])));
+            }
+        }
+        if section == "Derivatives" {
+            let inputs = <M::Joint as AsContinuous>::INPUTS;
+            for (k, columns) in dependencies::<M::Joint>(200).into_iter().enumerate() {
+                let mut indices: Vec<usize> = columns.into_iter().map(|c| if c < n { state_index(c) } else { index_of(inputs[c - n]) }).collect();
+                indices.sort_unstable();
+                let list = indices.iter().map(usize::to_string).collect::<Vec<_>>().join(" ");
+                put(Event::Empty(element("Unknown", &[("index", derivative_index(k).to_string()), ("dependencies", list)])));
+            }
+        }
+        if init {
+            // the states start from the start values, their derivatives from those and the inputs
+            for k in (0..n).map(state_index).chain((0..n).map(derivative_index)) {
+                put(Event::Empty(element("Unknown", &[("index", k.to_string())])));
+            }
         }
         put(Event::End(BytesEnd::new(section)));
     }

@@ -3,6 +3,7 @@
 //! tools can read and check it and a state of another format is refused, never misread.
 
 use super::model::FmuModel;
+use super::model_exchange::ContinuousTime;
 use super::state_machine::Phase;
 use crate::joints::rotary_model::RotaryModel;
 use crate::joints::Running;
@@ -21,6 +22,8 @@ pub struct ModelData<M: FmuModel = RotaryModel> {
     pub last_successful_time: f64,
     /// Set by doStep's noSetFMUStatePriorToCurrentPoint: the master promised not to go back before it.
     pub no_restore_before: Option<f64>,
+    /// Model Exchange's state vector and event latches.
+    pub continuous: ContinuousTime,
 }
 
 impl<M: FmuModel> ModelData<M> {
@@ -38,9 +41,9 @@ pub struct Snapshot<M: FmuModel = RotaryModel> {
 }
 
 const STATE_MAGIC: &[u8; 8] = b"WJFMUST\0";
-/// Version 3: the model as element groups (params.valve, params.friction, ...) and the
-/// running joint as one generic joint type.
-pub const STATE_FORMAT_VERSION: u32 = 3;
+/// Version 4: Model Exchange's state vector and event latches (version 3: the model as
+/// element groups and the running joint as one generic joint type).
+pub const STATE_FORMAT_VERSION: u32 = 4;
 
 fn fnv64(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf29ce484222325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x100000001b3))
@@ -122,7 +125,9 @@ impl<M: FmuModel> Snapshot<M> {
         if matches!(self.phase, Phase::Error | Phase::Fatal) {
             return Err("serialized state is in an error state".into());
         }
-        if m.joint.is_some() != matches!(self.phase, Phase::StepComplete | Phase::StepFailed | Phase::Terminated) {
+        m.continuous.check::<M>(self.phase)?;
+        let running = [Phase::StepComplete, Phase::StepFailed, Phase::Terminated, Phase::EventMode, Phase::ContinuousTimeMode];
+        if m.joint.is_some() != running.contains(&self.phase) {
             return Err("serialized state is inconsistent (phase and integrator state disagree)".into());
         }
         Ok(())

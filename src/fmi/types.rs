@@ -51,3 +51,14 @@ pub struct CallbackFunctions {
     pub step_finished: Fmi2StepFinished,
     pub component_environment: Fmi2ComponentEnvironment,
 }
+
+/// fmi2EventInfo.
+#[repr(C)]
+pub struct EventInfo {
+    pub new_discrete_states_needed: Fmi2Boolean,
+    pub terminate_simulation: Fmi2Boolean,
+    pub nominals_of_continuous_states_changed: Fmi2Boolean,
+    pub values_of_continuous_states_changed: Fmi2Boolean,
+    pub next_event_time_defined: Fmi2Boolean,
+    pub next_event_time: f64,
+}

@@ -96,6 +96,7 @@ pub trait ContinuousJoint {
     fn layout(&self) -> &'static Layout;
     /// Inputs of the FMU's Jacobian columns after the states (motion inputs included).
     fn input_count(&self) -> usize;
+    fn set_time(&mut self, t: f64);
     /// Writes the joint's states into their slots of `x`; the other slots are left as they are.
     fn get_states(&self, x: &mut [f64]);
     fn set_states(&mut self, x: &[f64]);
@@ -123,6 +124,43 @@ pub trait AsContinuous {
     const INPUTS: &'static [&'static str];
     fn continuous(&self) -> &dyn ContinuousJoint;
     fn continuous_mut(&mut self) -> &mut dyn ContinuousJoint;
+    /// A running joint of every configuration (valve, pilot stage, coupling) at its start.
+    fn configurations() -> Vec<Self>
+    where
+        Self: Sized;
+}
+
+/// For each state of `J`'s layout, the columns (states, then inputs) its derivative depends
+/// on in some configuration: the union of the Jacobians' non-zeros at `samples` random states
+/// per configuration about the start, each state within its nominal (past the stops and
+/// the spool's travel included).
+pub fn dependencies<J: AsContinuous>(samples: usize) -> Vec<Vec<usize>> {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(27);
+    let n = J::LAYOUT.states.len();
+    let width = n + J::INPUTS.len();
+    let mut depends = vec![vec![false; width]; n];
+    let (mut x0, mut x, mut nominals, mut jac) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n * width]);
+    for mut joint in J::configurations() {
+        let joint = joint.continuous_mut();
+        joint.get_states(&mut x0);
+        joint.nominals(&mut nominals);
+        for _ in 0..samples {
+            for i in 0..n {
+                x[i] = x0[i] + nominals[i] * rng.random_range(-1.2..1.2);
+            }
+            joint.set_states(&x);
+            if joint.jacobian(&mut jac).is_err() {
+                continue;
+            }
+            for (k, entry) in jac.iter().enumerate() {
+                if *entry != 0.0 {
+                    depends[k / width][k % width] = true;
+                }
+            }
+        }
+    }
+    depends.iter().map(|row| (0..width).filter(|&c| row[c]).collect()).collect()
 }
 
 impl<A: Continuous<N>, const N: usize> Joint<A, N> {
@@ -172,6 +210,10 @@ impl<A: Continuous<N>, const N: usize> ContinuousJoint for Joint<A, N> {
 
     fn input_count(&self) -> usize {
         A::INPUTS.len() + 2
+    }
+
+    fn set_time(&mut self, t: f64) {
+        self.state.t = t;
     }
 
     fn get_states(&self, x: &mut [f64]) {

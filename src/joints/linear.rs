@@ -412,6 +412,12 @@ impl AsContinuous for LinearJoint {
     fn continuous_mut(&mut self) -> &mut dyn ContinuousJoint {
         self
     }
+    fn configurations() -> Vec<Self> {
+        use crate::joints::linear_model::{LinearModel, COUPLING_FORCE, COUPLING_MOTION};
+        [COUPLING_FORCE, COUPLING_MOTION]
+            .map(|coupling| LinearModel { coupling, ..LinearModel::default() }.build(1e-6, 0.0).expect("the default model builds"))
+            .into()
+    }
 }
 
 impl Continuous<{ LinearAssembly::N }> for LinearAssembly {

@@ -294,4 +294,15 @@ impl crate::joints::continuous::AsContinuous for crate::joints::rotary_model::Ru
             R::ReducedPressure(j) => j,
         }
     }
+    fn configurations() -> Vec<Self> {
+        use crate::joints::rotary_model::{RotaryModel, COUPLING_MOTION, COUPLING_TORQUE, PILOT_FULL, PILOT_REDUCED, VALVE_FLOW, VALVE_PRESSURE};
+        let mut joints = vec![];
+        for coupling in [COUPLING_TORQUE, COUPLING_MOTION] {
+            for (valve_type, pilot_model) in [(VALVE_FLOW, PILOT_REDUCED), (VALVE_PRESSURE, PILOT_FULL), (VALVE_PRESSURE, PILOT_REDUCED)] {
+                let model = RotaryModel { valve_type, pilot_model, coupling, ..RotaryModel::default() };
+                joints.push(model.build(1e-6, 0.0).expect("the default model builds"));
+            }
+        }
+        joints
+    }
 }
