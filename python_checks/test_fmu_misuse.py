@@ -440,14 +440,14 @@ CASES = [
     ("Init", "fmi2GetReal", "outputs in init mode", OK, [], lambda x: x.get_vr(19)[0], check_finite),
     ("Error", "fmi2SetDebugLogging", "allowed in Error", OK, [], lambda x: x.call("fmi2SetDebugLogging", x.c, 0, 0, NP), None),
     # ---- capabilities the FMU does not have
-    ("StepComplete", "fmi2GetDirectionalDerivative", "providesDirectionalDerivative=false", ERROR, ["not supported"], lambda x: x.call("fmi2GetDirectionalDerivative", x.c, NP, 0, NP, 0, NP, NP), None),
+    ("StepComplete", "fmi2GetDirectionalDerivative", "NULL arrays with counts > 0", ERROR, ["is NULL"], lambda x: x.call("fmi2GetDirectionalDerivative", x.c, NP, 1, NP, 1, NP, NP), None),
     ("StepComplete", "fmi2SetRealInputDerivatives", "canInterpolateInputs=false", ERROR, ["not supported"], lambda x: x.call("fmi2SetRealInputDerivatives", x.c, NP, 0, NP, NP), None),
     ("StepComplete", "fmi2GetRealOutputDerivatives", "maxOutputDerivativeOrder=0", ERROR, ["not supported"], lambda x: x.call("fmi2GetRealOutputDerivatives", x.c, NP, 0, NP, NP), None),
     # ---- fmi2Instantiate
     ("NoInstance", "fmi2Instantiate", "wrong GUID", NULL, ["GUID", "{00000000"], lambda x: x.instantiate(guid=b"{00000000-0000-0000-0000-000000000000}"), None),
     ("NoInstance", "fmi2Instantiate", "GUID NULL", NULL, ["GUID is NULL"], lambda x: x.fmu.fmi2Instantiate(b"x", 1, None, None, byref(x.callbacks), 0, 0), None),
-    ("NoInstance", "fmi2Instantiate", "ModelExchange", NULL, ["ModelExchange is not supported"], lambda x: x.instantiate(kind=0), None),
-    ("NoInstance", "fmi2Instantiate", "fmuType 7", NULL, ["type 7"], lambda x: x.instantiate(kind=7), None),
+    ("NoInstance", "fmi2Instantiate", "ModelExchange", INSTANCE, [], lambda x: x.instantiate(kind=0), None),
+    ("NoInstance", "fmi2Instantiate", "fmuType 7", NULL, ["fmuType 7"], lambda x: x.instantiate(kind=7), None),
     ("NoInstance", "fmi2Instantiate", "empty instance name", NULL, ["instanceName"], lambda x: x.instantiate(name=b""), None),
     ("NoInstance", "fmi2Instantiate", "instance name NULL", NULL, ["instanceName"], lambda x: x.instantiate(name=None), None),
     ("NoInstance", "fmi2Instantiate", "callbacks NULL", NULL, [], lambda x: x.instantiate(callbacks=False), None),

@@ -21,6 +21,8 @@ use waterjoint::joints::linear::LinearAssembly;
 use waterjoint::joints::linear_model::LinearModel;
 use waterjoint::joints::rotary_model::{RotaryModel, RunningJoint};
 use waterjoint::fmi::types::*;
+use waterjoint::fmi::continuous_states::{DERIVATIVE_VR_BASE, STATE_VR_BASE};
+use waterjoint::joints::continuous::AsContinuous;
 
 /// The state a row starts from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -38,6 +40,10 @@ enum St {
     InError,
     /// A panic inside an entry point.
     InFatal,
+    /// Model Exchange, initialised: Event Mode.
+    Event,
+    /// Model Exchange after fmi2NewDiscreteStates and fmi2EnterContinuousTimeMode.
+    Continuous,
 }
 
 impl St {
@@ -51,6 +57,8 @@ impl St {
             St::Terminated => Phase::Terminated,
             St::InError => Phase::Error,
             St::InFatal => Phase::Fatal,
+            St::Event => Phase::EventMode,
+            St::Continuous => Phase::ContinuousTimeMode,
         })
     }
 }
@@ -83,6 +91,9 @@ fn quiet_injected_panics() {
 
 /// An instance in state `st`.
 fn fixture(st: St) -> Fmu {
+    if matches!(st, St::Event | St::Continuous) {
+        return model_exchange_fixture(st);
+    }
     let mut f = Fmu::new("misuse");
     if st == St::NoInstance {
         return f;
@@ -117,6 +128,50 @@ fn fixture(st: St) -> Fmu {
     assert_eq!(f.phase(), st.phase(), "fixture {st:?}");
     f.clear_logs();
     f
+}
+
+/// A Model Exchange instance in Event or Continuous-Time Mode.
+fn model_exchange_fixture(st: St) -> Fmu {
+    let mut f = Fmu::model_exchange("misuse");
+    assert_eq!(f.set("u", U0), Status::Ok);
+    assert_eq!(f.setup(None, 0.0), Status::Ok);
+    assert_eq!(f.enter(), Status::Ok);
+    assert_eq!(f.exit(), Status::Ok);
+    if st == St::Continuous {
+        let mut info = event_info();
+        assert_eq!(fmi2NewDiscreteStates(f.c, &mut info), Status::Ok);
+        assert_eq!(fmi2EnterContinuousTimeMode(f.c), Status::Ok);
+    }
+    assert_eq!(f.phase(), st.phase(), "fixture {st:?}");
+    f.clear_logs();
+    f
+}
+
+fn event_info() -> EventInfo {
+    EventInfo {
+        new_discrete_states_needed: 0,
+        terminate_simulation: 0,
+        nominals_of_continuous_states_changed: 0,
+        values_of_continuous_states_changed: 0,
+        next_event_time_defined: 0,
+        next_event_time: 0.0,
+    }
+}
+
+/// The current model's number of continuous states and the index of its position state.
+fn states() -> (usize, usize) {
+    let layout = match model() {
+        Model::Rotary => <RunningJoint as AsContinuous>::LAYOUT,
+        Model::Linear => <waterjoint::joints::LinearJoint as AsContinuous>::LAYOUT,
+    };
+    let position = layout.variables.iter().position(|(name, _)| *name == "state.theta" || *name == "state.x").unwrap();
+    (layout.states.len(), position)
+}
+
+fn continuous_states(f: &Fmu) -> Vec<f64> {
+    let mut x = vec![0.0; states().0];
+    assert_eq!(fmi2GetContinuousStates(f.c, x.as_mut_ptr(), x.len()), Status::Ok);
+    x
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -782,10 +837,80 @@ fn cases() -> Vec<Case> {
         case(Terminated, "fmi2GetReal", "outputs after terminate", s(OK), &[], |f| s(get1(f, vr("omega")))),
         case(Init, "fmi2GetReal", "outputs in init mode", s(OK), &[], |f| s(get1(f, vr("Q_S")))).check(check_outputs_finite),
         case(InError, "fmi2SetDebugLogging", "allowed in Error", s(OK), &[], |f| s(fmi2SetDebugLogging(f.c, 0, 0, null()))),
-        // ---- capabilities the FMU does not have ------------------------------------------
-        case(StepComplete, "fmi2GetDirectionalDerivative", "providesDirectionalDerivative=false", s(Error), &["not supported"], |f| {
-            s(fmi2GetDirectionalDerivative(f.c, null(), 0, null(), 0, null(), null_mut()))
+        // ---- directional derivatives (both interfaces) ------------------------------------
+        case(StepComplete, "fmi2GetDirectionalDerivative", "NULL arrays with counts > 0", s(Error), &["is NULL"], |f| {
+            s(fmi2GetDirectionalDerivative(f.c, null(), 1, null(), 1, null(), null_mut()))
         }),
+        case(StepComplete, "fmi2GetDirectionalDerivative", "a parameter as the known", s(Error), &["neither a continuous state nor an input"], |f| {
+            let (unknown, known, mut out) = (DERIVATIVE_VR_BASE, vr("p_A_0"), 0.0);
+            s(fmi2GetDirectionalDerivative(f.c, &unknown, 1, &known, 1, &1.0, &mut out))
+        }),
+        case(Continuous, "fmi2GetDirectionalDerivative", "a parameter as the unknown", s(Error), &["neither a state derivative nor an output"], |f| {
+            let (unknown, known, mut out) = (vr("p_A_0"), STATE_VR_BASE, 0.0);
+            s(fmi2GetDirectionalDerivative(f.c, &unknown, 1, &known, 1, &1.0, &mut out))
+        }),
+        case(Init, "fmi2GetDirectionalDerivative", "in initialization mode", s(OK), &[], |f| {
+            let (unknown, known, mut out) = (DERIVATIVE_VR_BASE + states().1 as u32, STATE_VR_BASE + states().1 as u32 + 1, f64::NAN);
+            let status = fmi2GetDirectionalDerivative(f.c, &unknown, 1, &known, 1, &1.0, &mut out);
+            assert_eq!(out, 1.0, "d(position)/dt moves with the velocity one to one");
+            s(status)
+        }),
+        // ---- Model Exchange -----------------------------------------------------------------
+        case(NoInstance, "fmi2Instantiate", "ModelExchange", Instance, &[], |f| instantiate(f, Some("x"), FMI2_MODEL_EXCHANGE, Some(guid()), None, true)),
+        case(StepComplete, "fmi2GetDerivatives", "a Co-Simulation instance", s(Error), &["illegal call sequence", "StepComplete"], |f| {
+            let mut dx = vec![0.0; states().0];
+            s(fmi2GetDerivatives(f.c, dx.as_mut_ptr(), dx.len()))
+        }),
+        case(StepComplete, "fmi2EnterEventMode", "a Co-Simulation instance", s(Error), &["illegal call sequence"], |f| s(fmi2EnterEventMode(f.c))),
+        case(Event, "fmi2DoStep", "a Model Exchange instance", s(Error), &["illegal call sequence", "EventMode"], |f| s(f.step(0.0, 1e-3))),
+        case(Event, "fmi2SetContinuousStates", "in Event Mode", s(Error), &["illegal call sequence"], |f| {
+            let x = vec![0.0; states().0];
+            s(fmi2SetContinuousStates(f.c, x.as_ptr(), x.len()))
+        }),
+        case(Event, "fmi2NewDiscreteStates", "eventInfo NULL", s(Error), &["fmi2EventInfo is NULL"], |f| s(fmi2NewDiscreteStates(f.c, null_mut()))),
+        case(Event, "fmi2EnterContinuousTimeMode", "from Event Mode", s(OK), &[], |f| s(fmi2EnterContinuousTimeMode(f.c))).after(Phase::ContinuousTimeMode),
+        case(Continuous, "fmi2NewDiscreteStates", "in Continuous-Time Mode", s(Error), &["illegal call sequence"], |f| {
+            let mut info = event_info();
+            s(fmi2NewDiscreteStates(f.c, &mut info))
+        }),
+        case(Continuous, "fmi2EnterEventMode", "from Continuous-Time Mode", s(OK), &[], |f| s(fmi2EnterEventMode(f.c))).after(Phase::EventMode),
+        case(Continuous, "fmi2GetDerivatives", "nx one short", s(Error), &["nx = ", "the model has"], |f| {
+            let mut dx = vec![0.0; states().0];
+            s(fmi2GetDerivatives(f.c, dx.as_mut_ptr(), dx.len() - 1))
+        }),
+        case(Continuous, "fmi2GetDerivatives", "derivatives NULL", s(Error), &["derivatives is NULL"], |f| s(fmi2GetDerivatives(f.c, null_mut(), states().0))),
+        case(Continuous, "fmi2GetEventIndicators", "ni one too many", s(Error), &["ni = ", "the model has"], |f| {
+            let mut z = vec![0.0; 16];
+            s(fmi2GetEventIndicators(f.c, z.as_mut_ptr(), 16))
+        }),
+        case(Continuous, "fmi2SetContinuousStates", "a NaN state", s(Error), &["not finite"], |f| {
+            let mut x = continuous_states(f);
+            x[0] = f64::NAN;
+            s(fmi2SetContinuousStates(f.c, x.as_ptr(), x.len()))
+        }),
+        case(Continuous, "fmi2SetContinuousStates", "x NULL", s(Error), &["x is NULL"], |f| s(fmi2SetContinuousStates(f.c, null(), states().0))),
+        case(Continuous, "fmi2GetDerivatives", "a chamber volume at zero", s(Discard), &["cannot be evaluated", "chamber volume vanishes"], |f| {
+            let mut x = continuous_states(f);
+            x[states().1] = 1e3;
+            assert_eq!(fmi2SetContinuousStates(f.c, x.as_ptr(), x.len()), Status::Ok);
+            let mut dx = vec![0.0; x.len()];
+            s(fmi2GetDerivatives(f.c, dx.as_mut_ptr(), dx.len()))
+        }),
+        case(Continuous, "fmi2SetTime", "time NaN", s(Error), &["not finite"], |f| s(fmi2SetTime(f.c, f64::NAN))),
+        case(Continuous, "fmi2CompletedIntegratorStep", "enterEventMode NULL", s(Error), &["is NULL"], |f| {
+            let mut stop = 0;
+            s(fmi2CompletedIntegratorStep(f.c, 0, null_mut(), &mut stop))
+        }),
+        case(Continuous, "fmi2SetReal", "a tunable parameter in Continuous-Time Mode", s(Error), &["only inputs"], |f| s(f.set(name("valve.u_0"), 0.1))),
+        case(Event, "fmi2SetReal", "a tunable parameter in Event Mode", s(OK), &[], |f| s(f.set(name("valve.u_0"), 0.1))),
+        case(Instantiated, "fmi2GetNominalsOfContinuousStates", "before initialisation", s(OK), &[], |f| {
+            let mut nominal = vec![0.0; states().0];
+            let status = fmi2GetNominalsOfContinuousStates(f.c, nominal.as_mut_ptr(), nominal.len());
+            assert!(nominal.iter().all(|v| *v > 0.0), "{nominal:?}");
+            s(status)
+        }),
+        case(Continuous, "fmi2Terminate", "from Continuous-Time Mode", s(OK), &[], |f| s(fmi2Terminate(f.c))).after(Phase::Terminated),
+        // ---- capabilities the FMU does not have ------------------------------------------
         case(StepComplete, "fmi2SetRealInputDerivatives", "canInterpolateInputs=false", s(Error), &["not supported"], |f| {
             s(fmi2SetRealInputDerivatives(f.c, null(), 0, null(), null()))
         }),
@@ -797,10 +922,7 @@ fn cases() -> Vec<Case> {
             instantiate(f, Some("x"), FMI2_CO_SIMULATION, Some("{00000000-0000-0000-0000-000000000000}"), None, true)
         }),
         case(NoInstance, "fmi2Instantiate", "GUID NULL", Null, &["GUID is NULL"], |f| instantiate(f, Some("x"), FMI2_CO_SIMULATION, None, None, true)),
-        case(NoInstance, "fmi2Instantiate", "ModelExchange", Null, &["ModelExchange is not supported"], |f| {
-            instantiate(f, Some("x"), FMI2_MODEL_EXCHANGE, Some(guid()), None, true)
-        }),
-        case(NoInstance, "fmi2Instantiate", "fmuType 7", Null, &["type 7"], |f| instantiate(f, Some("x"), 7, Some(guid()), None, true)),
+        case(NoInstance, "fmi2Instantiate", "fmuType 7", Null, &["fmuType 7"], |f| instantiate(f, Some("x"), 7, Some(guid()), None, true)),
         case(NoInstance, "fmi2Instantiate", "empty instance name", Null, &["instanceName"], |f| {
             instantiate(f, Some(""), FMI2_CO_SIMULATION, Some(guid()), None, true)
         }),
@@ -917,7 +1039,7 @@ fn every_call_in_every_state_is_answered() {
 
 fn every_call_in_every_state(m: Model) {
     quiet_injected_panics();
-    let states = [St::Instantiated, St::Init, St::StepComplete, St::StepFailed, St::Terminated, St::InError, St::InFatal];
+    let states = [St::Instantiated, St::Init, St::StepComplete, St::StepFailed, St::Terminated, St::InError, St::InFatal, St::Event, St::Continuous];
     let mut answered = 0;
     for st in states {
         for (name, call) in harmless_calls() {
@@ -997,6 +1119,34 @@ fn harmless_calls() -> Vec<(&'static str, fn(&mut Fmu) -> Status)> {
         ("fmi2GetStringStatus", |f| {
             let mut p = null();
             fmi2GetStringStatus(f.c, 0, &mut p)
+        }),
+        ("fmi2EnterEventMode", |f| fmi2EnterEventMode(f.c)),
+        ("fmi2NewDiscreteStates", |f| {
+            let mut info = event_info();
+            fmi2NewDiscreteStates(f.c, &mut info)
+        }),
+        ("fmi2EnterContinuousTimeMode", |f| fmi2EnterContinuousTimeMode(f.c)),
+        ("fmi2CompletedIntegratorStep", |f| {
+            let (mut event, mut stop) = (0, 0);
+            fmi2CompletedIntegratorStep(f.c, 0, &mut event, &mut stop)
+        }),
+        ("fmi2SetTime", |f| fmi2SetTime(f.c, 0.0)),
+        ("fmi2SetContinuousStates", |f| {
+            let x = vec![0.0; states().0];
+            fmi2SetContinuousStates(f.c, x.as_ptr(), x.len())
+        }),
+        ("fmi2GetDerivatives", |f| {
+            let mut dx = vec![0.0; states().0];
+            fmi2GetDerivatives(f.c, dx.as_mut_ptr(), dx.len())
+        }),
+        ("fmi2GetEventIndicators", |f| fmi2GetEventIndicators(f.c, null_mut(), 0)),
+        ("fmi2GetContinuousStates", |f| {
+            let mut x = vec![0.0; states().0];
+            fmi2GetContinuousStates(f.c, x.as_mut_ptr(), x.len())
+        }),
+        ("fmi2GetNominalsOfContinuousStates", |f| {
+            let mut x = vec![0.0; states().0];
+            fmi2GetNominalsOfContinuousStates(f.c, x.as_mut_ptr(), x.len())
         }),
     ]
 }

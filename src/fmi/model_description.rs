@@ -89,7 +89,8 @@ fn write_description<M: FmuModel>(vars: &[Variable<M, M::Outputs>], guid: &str) 
     )));
 
     put(Event::Start(element("UnitDefinitions", &[])));
-    for unit in UNITS.iter().filter(|u| vars.iter().any(|v| v.unit == u.name)) {
+    let used = |name: &str| vars.iter().any(|v| v.unit == name) || layout.variables.iter().any(|(_, unit)| *unit == name);
+    for unit in UNITS.iter().filter(|u| used(u.name)) {
         put(Event::Start(element("Unit", &[("name", unit.name.into())])));
         let mut exps: Vec<(&str, String)> = [("kg", unit.kg), ("m", unit.m), ("s", unit.s), ("A", unit.a), ("rad", unit.rad)]
             .into_iter()
@@ -184,7 +185,8 @@ fn write_description<M: FmuModel>(vars: &[Variable<M, M::Outputs>], guid: &str) 
             ("initial", "calculated".into()),
         ];
         put(Event::Start(element("ScalarVariable", &attrs)));
-        put(Event::Empty(element("Real", &if has_unit(unit) { vec![("unit", unit.to_string())] } else { vec![] })));
+        let declared = UNITS.iter().any(|u| u.name == *unit);
+        put(Event::Empty(element("Real", &if declared { vec![("unit", unit.to_string())] } else { vec![] })));
         put(Event::End(BytesEnd::new("ScalarVariable")));
     }
     for (k, (name, _)) in layout.variables.iter().enumerate() {

@@ -205,11 +205,20 @@ unsafe impl Send for Fmu {}
 
 impl Fmu {
     pub fn new(name: &str) -> Fmu {
+        Fmu::of_type(name, FMI2_CO_SIMULATION)
+    }
+
+    /// An instance of the current model for Model Exchange.
+    pub fn model_exchange(name: &str) -> Fmu {
+        Fmu::of_type(name, FMI2_MODEL_EXCHANGE)
+    }
+
+    fn of_type(name: &str, fmu_type: i32) -> Fmu {
         let sink = Box::new(Sink::default());
         let functions = callbacks(&sink);
         let name = std::ffi::CString::new(name).unwrap();
         let guid = std::ffi::CString::new(guid()).unwrap();
-        let c = fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), RESOURCES.as_ptr(), &functions, 0, 0);
+        let c = fmi2Instantiate(name.as_ptr(), fmu_type, guid.as_ptr(), RESOURCES.as_ptr(), &functions, 0, 0);
         assert!(!c.is_null(), "fmi2Instantiate failed: {:?}", sink.msgs.lock().unwrap());
         Fmu { sink, c }
     }
