@@ -3,6 +3,8 @@ conformance vectors under CVode at 1e-8 (inputs held as steps, as the Co-Simulat
 replay holds them), Euler at a small step, the directional derivatives against central
 differences of fmi2GetDerivatives at random states of every configuration (non-zero only
 where ModelStructure says), and an event scenario per FMU against Co-Simulation."""
+from ctypes import POINTER, c_double
+
 import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
@@ -118,16 +120,25 @@ class MeInstance:
         self.states = [d.variable.derivative for d in md.derivatives]
         self.derivatives = [d.variable for d in md.derivatives]
         self.inputs = [v for v in md.modelVariables if v.causality == "input"]
-        self.x0 = np.array(self.m.getContinuousStates(self.nx))
-        self.nominals = np.array(self.m.getNominalsOfContinuousStates(self.nx))
+        self.x0 = self.array(self.m.getContinuousStates)
+        self.nominals = self.array(self.m.getNominalsOfContinuousStates)
+
+    def array(self, getter):
+        out = np.zeros(self.nx)
+        getter(out.ctypes.data_as(POINTER(c_double)), self.nx)
+        return out
+
+    def set_states(self, x):
+        x = np.ascontiguousarray(x, dtype=np.float64)
+        self.m.setContinuousStates(x.ctypes.data_as(POINTER(c_double)), self.nx)
 
     def close(self):
         self.m.terminate()
         self.m.freeInstance()
 
     def derivatives_at(self, x):
-        self.m.setContinuousStates(x, self.nx)
-        return np.array(self.m.getDerivatives(self.nx))
+        self.set_states(x)
+        return self.array(self.m.getDerivatives)
 
 
 def declared(md):
@@ -146,7 +157,7 @@ CONFIGURATIONS = {
     "WaterLinearJoint": (require_linear_fmu, {
         "force": {"u": 0.4, "F_ext": 300.0},
         "motion": {"u": 0.4, "coupling": 1, "v_in": 0.1, "x_in": 0.5},
-        "without_passive_jack": {"u": -0.3, "passive.A_s": 0.0, "passive.A_r": 0.0, "passive.V_0": 0.0, "supply.V_acc": 0.0},
+        "without_passive_jack": {"u": -0.3, "passive.A_S": 0.0, "passive.A_R": 0.0, "passive.V_0": 0.0, "supply.V_acc": 0.0},
     }),
 }
 STATES_PER_CONFIGURATION = 1000
@@ -166,7 +177,7 @@ def test_directional_derivatives_equal_central_differences(fmu_name, config):
         worst = 0.0
         for _ in range(STATES_PER_CONFIGURATION):
             x = inst.x0 + inst.nominals * rng.uniform(-0.3, 0.3, nx)
-            inst.m.setContinuousStates(x, nx)
+            inst.set_states(x)
             dd = np.empty((nx, len(knowns)))
             fd = np.empty((nx, len(knowns)))
             scale = np.empty(len(knowns))
@@ -178,7 +189,7 @@ def test_directional_derivatives_equal_central_differences(fmu_name, config):
                     xp[j] += h
                     xm[j] -= h
                     fd[:, j] = (inst.derivatives_at(xp) - inst.derivatives_at(xm)) / (2 * h)
-                    inst.m.setContinuousStates(x, nx)
+                    inst.set_states(x)
                     scale[j] = inst.nominals[j]
                 else:
                     (u,) = inst.m.getReal([known])
