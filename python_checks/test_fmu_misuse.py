@@ -417,7 +417,7 @@ CASES = [
     ("StepComplete", "fmi2DeSerializeFMUstate", "size 0", ERROR, ["too short"], lambda x: x.deserialize(b""), None),
     ("StepComplete", "fmi2DeSerializeFMUstate", "truncated", ERROR, ["truncated"], lambda x: x.deserialize(valid_state_bytes(x)[:-9]), None),
     ("StepComplete", "fmi2DeSerializeFMUstate", "one payload byte flipped", ERROR, ["corrupted"], lambda x: x.deserialize(flip(valid_state_bytes(x), 40)), None),
-    ("StepComplete", "fmi2DeSerializeFMUstate", "other format version", ERROR, ["format version 4", "version 3"], lambda x: x.deserialize(with_version(valid_state_bytes(x), 4)), None),
+    ("StepComplete", "fmi2DeSerializeFMUstate", "other format version", ERROR, ["format version 5", "reads version 4"], lambda x: x.deserialize(with_version(valid_state_bytes(x), 5)), None),
     ("StepComplete", "fmi2DeSerializeFMUstate", "bad magic", ERROR, ["bad magic"], lambda x: x.deserialize(b"X" + valid_state_bytes(x)[1:]), None),
     ("StepComplete", "fmi2DeSerializeFMUstate", "valid bytes", OK, [], lambda x: x.deserialize(valid_state_bytes(x)), None),
     ("Instantiated", "fmi2GetFMUstate", "of an instantiated FMU", OK, [], lambda x: x.free_state(x.get_state()), None),

@@ -721,12 +721,12 @@ fn cases() -> Vec<Case> {
             bytes[40] ^= 0x20;
             deserialize_expect(f, &bytes)
         }),
-        case(StepComplete, "fmi2DeSerializeFMUstate", "other format version", s(Error), &["format version 4", "version 3"], |f| {
+        case(StepComplete, "fmi2DeSerializeFMUstate", "other format version", s(Error), &["format version 5", "reads version 4"], |f| {
             let mut bytes = valid_state_bytes();
             bytes[8..12].copy_from_slice(&(STATE_FORMAT_VERSION + 1).to_le_bytes());
             deserialize_expect(f, &bytes)
         }),
-        case(StepComplete, "fmi2DeSerializeFMUstate", "a state of the previous format (2, before the element groups)", s(Error), &["format version 2", "reads version 3"], |f| {
+        case(StepComplete, "fmi2DeSerializeFMUstate", "a state of the previous format (2, before the element groups)", s(Error), &["format version 2", "reads version 4"], |f| {
             let mut bytes = valid_state_bytes();
             bytes[8..12].copy_from_slice(&2u32.to_le_bytes());
             deserialize_expect(f, &bytes)
