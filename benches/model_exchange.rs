@@ -9,7 +9,8 @@ use std::time::Instant;
 use waterjoint::fmi::continuous_states::{DERIVATIVE_VR_BASE, STATE_VR_BASE};
 use waterjoint::fmi::exports::*;
 use waterjoint::fmi::types::*;
-use waterjoint::fmi::{guid_of, FmuModel};
+use waterjoint::fmi::guid_of;
+use waterjoint::joints::JointDescriptor;
 use waterjoint::joints::continuous::AsContinuous;
 use waterjoint::joints::linear_model::LinearModel;
 use waterjoint::joints::rotary_model::RotaryModel;
@@ -21,7 +22,7 @@ const CALLS: usize = 2000;
 unsafe extern "C" fn quiet(_: Fmi2ComponentEnvironment, _: Fmi2String, _: i32, _: Fmi2String, _: Fmi2String) {}
 
 /// An instance of `M` in Continuous-Time Mode at its defaults.
-fn continuous_time<M: FmuModel>() -> Fmi2Component {
+fn continuous_time<M: JointDescriptor>() -> Fmi2Component {
     type Plain = unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, i32, Fmi2String, Fmi2String);
     // SAFETY: the FMU calls the logger with one variadic argument, which `quiet` ignores.
     let logger = Some(unsafe { std::mem::transmute::<Plain, unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, i32, Fmi2String, Fmi2String, ...)>(quiet) });
@@ -42,9 +43,9 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-fn bench<M: FmuModel>() {
+fn bench<M: JointDescriptor>() {
     let c = continuous_time::<M>();
-    let n = <M::Joint as AsContinuous>::LAYOUT.states.len();
+    let n = <M::Running as AsContinuous>::LAYOUT.states.len();
     let inputs: Vec<u32> = M::variables().iter().filter(|v| v.causality == Causality::Input).map(|v| v.vr).collect();
     let knowns: Vec<u32> = (0..n as u32).map(|k| STATE_VR_BASE + k).chain(inputs.iter().copied()).collect();
     let unknowns: Vec<u32> = (0..n as u32).map(|k| DERIVATIVE_VR_BASE + k).collect();

@@ -6,12 +6,12 @@
 use super::continuous_states::continuous_variable;
 use super::instance::Instance;
 use super::logging::CAT_EVENTS;
-use super::model::FmuModel;
-use super::state_machine::{Call, Phase};
+use super::state_machine::Phase;
 use super::types::*;
 use crate::joints::continuous::{AsContinuous, Layout, NotEvaluable};
 use crate::joints::Running;
-use crate::variables::{Access, Causality, Kind};
+use crate::joints::JointDescriptor;
+use crate::variables::{Access, Causality, ValueType};
 use serde::{Deserialize, Serialize};
 
 /// What Model Exchange adds to an instance's saved data: the interface it was instantiated
@@ -26,8 +26,8 @@ pub struct ContinuousTime {
 
 impl ContinuousTime {
     /// A restored part is one this FMU could have produced in `phase`.
-    pub fn check<M: FmuModel>(&self, phase: Phase) -> Result<(), String> {
-        let layout = <M::Joint as AsContinuous>::LAYOUT;
+    pub fn check<M: JointDescriptor>(&self, phase: Phase) -> Result<(), String> {
+        let layout = <M::Running as AsContinuous>::LAYOUT;
         if !(self.x.is_empty() || self.x.len() == layout.states.len()) {
             return Err(format!("serialized state has {} continuous states; the model has {}", self.x.len(), layout.states.len()));
         }
@@ -46,17 +46,17 @@ impl ContinuousTime {
     }
 }
 
-fn layout<M: FmuModel>() -> &'static Layout {
-    <M::Joint as AsContinuous>::LAYOUT
+fn layout<M: JointDescriptor>() -> &'static Layout {
+    <M::Running as AsContinuous>::LAYOUT
 }
 
-impl<M: FmuModel> Instance<M> {
+impl<M: JointDescriptor> Instance<M> {
     pub fn is_model_exchange(&self) -> bool {
-        self.model.continuous.model_exchange
+        self.state.continuous.model_exchange
     }
 
     pub fn set_model_exchange(&mut self) {
-        self.model.continuous.model_exchange = true;
+        self.state.continuous.model_exchange = true;
     }
 
     /// After fmi2ExitInitializationMode built the joint: Model Exchange starts in Event Mode
@@ -64,43 +64,42 @@ impl<M: FmuModel> Instance<M> {
     pub(super) fn start_model_exchange(&mut self) {
         let n = layout::<M>().states.len();
         let mut x = vec![0.0; n];
-        if let Some(joint) = &self.model.joint {
+        if let Some(joint) = &self.state.joint {
             joint.continuous().get_states(&mut x);
         }
-        self.model.continuous.x = x;
-        self.model.continuous.latches = 0;
+        self.state.continuous.x = x;
+        self.state.continuous.latches = 0;
         self.phase = Phase::EventMode;
     }
 
     /// The running joint, or during initialisation (and before it) the one the model builds now.
-    fn joint_now(&self) -> Result<std::borrow::Cow<'_, M::Joint>, String> {
-        match &self.model.joint {
+    fn joint_now(&self) -> Result<std::borrow::Cow<'_, M::Running>, String> {
+        match &self.state.joint {
             Some(joint) => Ok(std::borrow::Cow::Borrowed(joint)),
-            None => self.model.model.build(self.model.tolerance, self.model.start_time).map(std::borrow::Cow::Owned).map_err(|e| e.to_string()),
+            None => self.state.model.build(self.state.tolerance, self.state.start_time).map(std::borrow::Cow::Owned).map_err(|e| e.to_string()),
         }
     }
 
-    fn running(&mut self, call: Call) -> Result<&mut M::Joint, Status> {
-        match self.model.joint {
+    fn running(&mut self) -> Result<&mut M::Running, Status> {
+        match self.state.joint {
             Some(ref mut joint) => Ok(joint),
-            None => Err(self.fatal(call, "internal error: no running joint after initialisation; the instance must be freed")),
+            None => Err(self.fatal("internal error: no running joint after initialisation; the instance must be freed")),
         }
     }
 
-    fn check_count(&mut self, call: Call, what: &str, given: usize, expected: usize) -> Result<(), Status> {
+    fn check_count(&mut self, what: &str, given: usize, expected: usize) -> Result<(), Status> {
         if given == expected {
             Ok(())
         } else {
-            Err(self.fail(call, format!("{what} = {given}; the model has {expected}")))
+            Err(self.fail(format!("{what} = {given}; the model has {expected}")))
         }
     }
 
     pub fn set_time(&mut self, t: f64) -> Status {
-        const CALL: Call = Call::SetTime;
         if !t.is_finite() {
-            return self.fail(CALL, format!("time {t} is not finite"));
+            return self.fail(format!("time {t} is not finite"));
         }
-        match self.running(CALL) {
+        match self.running() {
             Ok(joint) => joint.continuous_mut().set_time(t),
             Err(status) => return status,
         }
@@ -108,24 +107,23 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn set_continuous_states(&mut self, x: &[f64]) -> Status {
-        const CALL: Call = Call::SetContinuousStates;
-        if let Err(status) = self.check_count(CALL, "nx", x.len(), layout::<M>().states.len()) {
+        if let Err(status) = self.check_count("nx", x.len(), layout::<M>().states.len()) {
             return status;
         }
         if let Some(k) = x.iter().position(|v| !v.is_finite()) {
-            return self.fail(CALL, format!("state {} = {} is not finite", layout::<M>().variables[k].0, x[k]));
+            return self.fail(format!("state {} = {} is not finite", layout::<M>().variables[k].0, x[k]));
         }
-        match self.running(CALL) {
+        match self.running() {
             Ok(joint) => joint.continuous_mut().set_states(x),
             Err(status) => return status,
         }
-        self.model.continuous.x.copy_from_slice(x);
+        self.state.continuous.x.copy_from_slice(x);
         Status::Ok
     }
 
     /// The importer's vector with the running joint's states in their slots.
-    fn states_into(&self, joint: &M::Joint, out: &mut [f64]) {
-        let stored = &self.model.continuous.x;
+    fn states_into(&self, joint: &M::Running, out: &mut [f64]) {
+        let stored = &self.state.continuous.x;
         if stored.len() == out.len() {
             out.copy_from_slice(stored);
         } else {
@@ -135,8 +133,7 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn get_continuous_states(&mut self, out: &mut [f64]) -> Status {
-        const CALL: Call = Call::GetContinuousStates;
-        if let Err(status) = self.check_count(CALL, "nx", out.len(), layout::<M>().states.len()) {
+        if let Err(status) = self.check_count("nx", out.len(), layout::<M>().states.len()) {
             return status;
         }
         match self.joint_now() {
@@ -144,52 +141,42 @@ impl<M: FmuModel> Instance<M> {
                 self.states_into(&joint, out);
                 Status::Ok
             }
-            Err(e) => self.fail(CALL, e),
+            Err(e) => self.fail(e),
         }
     }
 
     pub fn get_derivatives(&mut self, out: &mut [f64]) -> Status {
-        const CALL: Call = Call::GetDerivatives;
-        if let Err(status) = self.check_count(CALL, "nx", out.len(), layout::<M>().states.len()) {
+        if let Err(status) = self.check_count("nx", out.len(), layout::<M>().states.len()) {
             return status;
         }
-        let result = match &self.model.joint {
+        let result = match &self.state.joint {
             Some(joint) => joint.continuous().derivatives(out),
-            None => return self.fatal(CALL, "internal error: no running joint after initialisation; the instance must be freed"),
+            None => return self.fatal("internal error: no running joint after initialisation; the instance must be freed"),
         };
-        self.discard_if_not_evaluable(CALL, result)
-    }
-
-    /// fmi2Discard where the model cannot be evaluated: the importer retries a shorter step.
-    fn discard_if_not_evaluable(&self, call: Call, result: Result<(), NotEvaluable>) -> Status {
         match result {
             Ok(()) => Status::Ok,
-            Err(NotEvaluable(why)) => {
-                self.logger.log_status(Status::Discard, &format!("{}: the model cannot be evaluated here: {why}", call.name()));
-                Status::Discard
-            }
+            // fmi2Discard: the importer retries a shorter step
+            Err(NotEvaluable(why)) => self.status_unavailable(&format!("the model cannot be evaluated here: {why}")),
         }
     }
 
     pub fn get_event_indicators(&mut self, out: &mut [f64]) -> Status {
-        const CALL: Call = Call::GetEventIndicators;
-        if let Err(status) = self.check_count(CALL, "ni", out.len(), layout::<M>().indicators()) {
+        if let Err(status) = self.check_count("ni", out.len(), layout::<M>().indicators()) {
             return status;
         }
-        let latches = self.model.continuous.latches;
+        let latches = self.state.continuous.latches;
         match self.joint_now() {
             Ok(joint) => {
                 joint.continuous().event_indicators(latches, out);
                 Status::Ok
             }
-            Err(e) => self.fail(CALL, e),
+            Err(e) => self.fail(e),
         }
     }
 
     /// The nominals of the joint the parameters build now (1 where it cannot be built yet).
     pub fn get_nominals(&mut self, out: &mut [f64]) -> Status {
-        const CALL: Call = Call::GetNominalsOfContinuousStates;
-        if let Err(status) = self.check_count(CALL, "nx", out.len(), layout::<M>().states.len()) {
+        if let Err(status) = self.check_count("nx", out.len(), layout::<M>().states.len()) {
             return status;
         }
         match self.joint_now() {
@@ -207,21 +194,20 @@ impl<M: FmuModel> Instance<M> {
     /// The clamp of a chamber that crossed its floor, the release of one risen past the
     /// hysteresis; no time events, no iteration needed.
     pub fn new_discrete_states(&mut self, info: &mut EventInfo) -> Status {
-        const CALL: Call = Call::NewDiscreteStates;
-        let mut latches = self.model.continuous.latches;
-        let changed = match self.running(CALL) {
+        let mut latches = self.state.continuous.latches;
+        let changed = match self.running() {
             Ok(joint) => joint.continuous_mut().update_at_event(&mut latches),
             Err(status) => return status,
         };
-        if latches != self.model.continuous.latches {
-            let t = self.model.time();
-            self.logger.log(Status::Ok, CAT_EVENTS, &format!("event at t = {t} s: floor latches {:#x} -> {latches:#x}", self.model.continuous.latches));
+        if latches != self.state.continuous.latches {
+            let t = self.state.time();
+            self.logger.log(Status::Ok, CAT_EVENTS, &format!("event at t = {t} s: floor latches {:#x} -> {latches:#x}", self.state.continuous.latches));
         }
-        self.model.continuous.latches = latches;
-        let joint = self.model.joint.as_ref().expect("running");
-        let mut x = std::mem::take(&mut self.model.continuous.x);
+        self.state.continuous.latches = latches;
+        let joint = self.state.joint.as_ref().expect("running");
+        let mut x = std::mem::take(&mut self.state.continuous.x);
         self.states_into(joint, &mut x);
-        self.model.continuous.x = x;
+        self.state.continuous.x = x;
         *info = EventInfo {
             new_discrete_states_needed: FMI2_FALSE,
             terminate_simulation: FMI2_FALSE,
@@ -241,7 +227,7 @@ impl<M: FmuModel> Instance<M> {
     /// Nothing to do at an accepted step (completedIntegratorStepNotNeeded): no event is asked for.
     pub fn completed_integrator_step(&mut self, no_set_prior: bool) -> (Status, bool, bool) {
         if no_set_prior {
-            self.model.no_restore_before = Some(self.model.time());
+            self.state.no_restore_before = Some(self.state.time());
         }
         (Status::Ok, false, false)
     }
@@ -249,10 +235,9 @@ impl<M: FmuModel> Instance<M> {
     /// d(unknowns)/d(knowns) times `dv_known`: derivatives from the joint's Jacobian (in the
     /// states and inputs), outputs by central differences of the outputs.
     pub fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], dv_known: &[f64], dv_unknown: &mut [f64]) -> Status {
-        const CALL: Call = Call::GetDirectionalDerivative;
         let layout = layout::<M>();
         let n = layout.states.len();
-        let inputs = <M::Joint as AsContinuous>::INPUTS;
+        let inputs = <M::Running as AsContinuous>::INPUTS;
         let table = M::table();
         // each known as its Jacobian column: a state, or an input by its place in the columns
         let mut columns = Vec::with_capacity(knowns.len());
@@ -260,19 +245,19 @@ impl<M: FmuModel> Instance<M> {
             let column = match continuous_variable(vr, n) {
                 Some(Ok(k)) => Some(k),
                 _ => table
-                    .find(Kind::Real, vr)
+                    .find(ValueType::Real, vr)
                     .filter(|v| v.causality == Causality::Input)
                     .and_then(|v| inputs.iter().position(|name| *name == v.name))
                     .map(|j| n + j),
             };
             match column {
                 Some(c) => columns.push(c),
-                None => return self.fail(CALL, format!("known value reference {vr} is neither a continuous state nor an input")),
+                None => return self.fail(format!("known value reference {vr} is neither a continuous state nor an input")),
             }
         }
         let joint = match self.joint_now() {
             Ok(joint) => joint.into_owned(),
-            Err(e) => return self.fail(CALL, e),
+            Err(e) => return self.fail(e),
         };
         let width = n + inputs.len();
         let mut jacobian = None;
@@ -284,14 +269,14 @@ impl<M: FmuModel> Instance<M> {
                         None => {
                             let mut jac = vec![0.0; n * width];
                             if let Err(NotEvaluable(why)) = joint.continuous().jacobian(&mut jac) {
-                                return self.fail(CALL, format!("the model cannot be evaluated here: {why}"));
+                                return self.fail(format!("the model cannot be evaluated here: {why}"));
                             }
                             jacobian.insert(jac)
                         }
                     };
                     columns.iter().zip(dv_known).map(|(&c, dv)| jac[row * width + c] * dv).sum()
                 }
-                _ => match table.find(Kind::Real, vr).map(|v| &v.access) {
+                _ => match table.find(ValueType::Real, vr).map(|v| &v.access) {
                     Some(Access::Output { get }) => {
                         let get = *get;
                         let mut sum = 0.0;
@@ -302,7 +287,7 @@ impl<M: FmuModel> Instance<M> {
                         }
                         sum
                     }
-                    _ => return self.fail(CALL, format!("unknown value reference {vr} is neither a state derivative nor an output")),
+                    _ => return self.fail(format!("unknown value reference {vr} is neither a state derivative nor an output")),
                 },
             };
         }
@@ -310,18 +295,18 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// d(output)/d(column c) by central differences, through the model's own setters.
-    fn output_slope(&self, joint: &M::Joint, get: fn(&M::Outputs) -> f64, column: usize) -> f64 {
+    fn output_slope(&self, joint: &M::Running, get: fn(&M::Outputs) -> f64, column: usize) -> f64 {
         let layout = layout::<M>();
         let n = layout.states.len();
         let evaluate = |shift: f64| {
-            let (mut model, mut joint) = (self.model.model.clone(), joint.clone());
+            let (mut model, mut joint) = (self.state.model.clone(), joint.clone());
             let mut x = vec![0.0; n];
             self.states_into(&joint, &mut x);
             if column < n {
                 x[column] += shift;
                 joint.continuous_mut().set_states(&x);
             } else {
-                let name = <M::Joint as AsContinuous>::INPUTS[column - n];
+                let name = <M::Running as AsContinuous>::INPUTS[column - n];
                 let v = M::table().vars.iter().find(|v| v.name == name).expect("an input of the model");
                 if let Access::Real { get, set } = &v.access {
                     let value = get(&model) + shift;

@@ -413,9 +413,10 @@ impl AsContinuous for LinearJoint {
         self
     }
     fn configurations() -> Vec<Self> {
-        use crate::joints::linear_model::{LinearModel, COUPLING_FORCE, COUPLING_MOTION};
-        [COUPLING_FORCE, COUPLING_MOTION]
-            .map(|coupling| LinearModel { coupling, ..LinearModel::default() }.build(1e-6, 0.0).expect("the default model builds"))
+        use crate::joints::linear_model::{LinearCoupling, LinearModel};
+        use crate::joints::JointDescriptor;
+        [LinearCoupling::Force, LinearCoupling::Motion]
+            .map(|coupling| JointDescriptor::build(&LinearModel { coupling, ..LinearModel::default() }, 1e-6, 0.0).expect("the default model builds"))
             .into()
     }
 }

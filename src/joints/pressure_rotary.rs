@@ -414,7 +414,7 @@ mod continuous_tests {
     fn full_jacobian_matches_central_differences() {
         for (seed, on) in [(5, false), (6, true)] {
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-            let model = RotaryModel { pilot_model: crate::joints::rotary_model::PILOT_FULL, ..RotaryModel::default() };
+            let model = RotaryModel { pilot_model: crate::joints::rotary_model::PilotModel::Full, ..RotaryModel::default() };
             let mut j = PressureJoint::new(PressureRotary::params_of(&model), inputs(&mut rng), &RotaryInitial::default(), 1e-6, 0.0).unwrap();
             j.motion = motion(&mut rng, on);
             let (x_fo, x_o, y0) = (j.params.valve.x_fo, j.params.valve.x_o, j.state.y);
