@@ -1,6 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WaterLinearJoint" guid="{6a1f23a1-89ee-f067-aa21-b485bf9879a9}" description="Water-hydraulic linear joint (seed 000 §5): a flow servovalve fed through a passive jack drives a single-rod primary jack moving the joint&apos;s section" author="WaterJoint" version="0.1.0" generationTool="WaterJoint" variableNamingConvention="structured" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="WaterLinearJoint" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="WaterLinearJoint" guid="{39ce79fa-6d0e-f777-fcd9-a8ea8e5d2bf1}" description="Water-hydraulic linear joint (seed 000 §5): a flow servovalve fed through a passive jack drives a single-rod primary jack moving the joint&apos;s section" author="WaterJoint" version="0.1.0" generationTool="WaterJoint" variableNamingConvention="structured" numberOfEventIndicators="5">
+  <ModelExchange modelIdentifier="WaterLinearJoint" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+  <CoSimulation modelIdentifier="WaterLinearJoint" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="Pa">
       <BaseUnit kg="1" m="-1" s="-2"/>
@@ -271,6 +272,48 @@
     <ScalarVariable name="stop.d" valueReference="140" description="End-stop damping" causality="parameter" variability="fixed">
       <Real unit="N.s/m" start="100000" min="0" max="1e10" nominal="100000"/>
     </ScalarVariable>
+    <ScalarVariable name="state.x_v" valueReference="1000" description="Continuous state x_v of Model Exchange (0 and constant in a configuration without it)" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="state.v_v" valueReference="1001" description="Continuous state v_v of Model Exchange (0 and constant in a configuration without it)" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="state.p_A" valueReference="1002" description="Continuous state p_A of Model Exchange (0 and constant in a configuration without it)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.p_B" valueReference="1003" description="Continuous state p_B of Model Exchange (0 and constant in a configuration without it)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.p_Sv" valueReference="1004" description="Continuous state p_Sv of Model Exchange (0 and constant in a configuration without it)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.x" valueReference="1005" description="Continuous state x of Model Exchange (0 and constant in a configuration without it)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.v" valueReference="1006" description="Continuous state v of Model Exchange (0 and constant in a configuration without it)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.x_v)" valueReference="1100" description="Time derivative of state.x_v (fmi2GetDerivatives)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="71"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.v_v)" valueReference="1101" description="Time derivative of state.v_v (fmi2GetDerivatives)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="72"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.p_A)" valueReference="1102" description="Time derivative of state.p_A (fmi2GetDerivatives)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="73"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.p_B)" valueReference="1103" description="Time derivative of state.p_B (fmi2GetDerivatives)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="74"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.p_Sv)" valueReference="1104" description="Time derivative of state.p_Sv (fmi2GetDerivatives)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="75"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.x)" valueReference="1105" description="Time derivative of state.x (fmi2GetDerivatives)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="76"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.v)" valueReference="1106" description="Time derivative of state.v (fmi2GetDerivatives)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="77"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -290,6 +333,15 @@
       <Unknown index="20" dependencies=""/>
       <Unknown index="21" dependencies=""/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="78" dependencies="72"/>
+      <Unknown index="79" dependencies="1 71 72"/>
+      <Unknown index="80" dependencies="4 5 6 71 73 74 75 76 77"/>
+      <Unknown index="81" dependencies="4 5 6 71 73 74 75 76 77"/>
+      <Unknown index="82" dependencies="3 5 6 71 73 74 75 76 77"/>
+      <Unknown index="83" dependencies="77"/>
+      <Unknown index="84" dependencies="2 4 73 74 75 76 77"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="7" dependencies="28"/>
       <Unknown index="8" dependencies="29"/>
@@ -306,6 +358,20 @@
       <Unknown index="19" dependencies="2 3 4 22 24 25 26 27 29 30 31 34 35 37 38 39 44 45 55 56 57 61 62 63"/>
       <Unknown index="20" dependencies="2 3 4 22 25 26 38 39 43 44 45 61 62 63"/>
       <Unknown index="21" dependencies="22 27 55 56 57"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

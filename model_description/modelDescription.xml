@@ -1,6 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{3420952c-b16a-cd35-4398-dcae9be44f2b}" description="Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load" author="WaterJoint" version="0.1.0" generationTool="WaterJoint" variableNamingConvention="structured" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="WaterJoint" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="WaterJoint" guid="{841e7dc5-a85c-0138-ba0a-5c65266e416e}" description="Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load" author="WaterJoint" version="0.1.0" generationTool="WaterJoint" variableNamingConvention="structured" numberOfEventIndicators="7">
+  <ModelExchange modelIdentifier="WaterJoint" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+  <CoSimulation modelIdentifier="WaterJoint" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="Pa">
       <BaseUnit kg="1" m="-1" s="-2"/>
@@ -55,6 +56,10 @@
     </Unit>
     <Unit name="N.m/rad">
       <BaseUnit kg="1" m="2" s="-2" rad="-1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+      <DisplayUnit name="mm/s" factor="1000"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -259,6 +264,84 @@
     <ScalarVariable name="pvalve.i_rated" valueReference="305" description="Rated current: the servo-amplifier limits i to +-i_rated, as u saturates at +-1; used only when valve_type = 1" causality="parameter" variability="fixed">
       <Real unit="mA" start="10" min="0.001" max="1000" nominal="10"/>
     </ScalarVariable>
+    <ScalarVariable name="state.x_v" valueReference="1000" description="Continuous state x_v of Model Exchange (0 and constant in a configuration without it)" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="state.v_v" valueReference="1001" description="Continuous state v_v of Model Exchange (0 and constant in a configuration without it)" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="state.x_f" valueReference="1002" description="Continuous state x_f of Model Exchange (0 and constant in a configuration without it)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.v_f" valueReference="1003" description="Continuous state v_f of Model Exchange (0 and constant in a configuration without it)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.P_R" valueReference="1004" description="Continuous state P&apos; of Model Exchange (0 and constant in a configuration without it)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.P_L" valueReference="1005" description="Continuous state P&apos;&apos; of Model Exchange (0 and constant in a configuration without it)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.P_mean" valueReference="1006" description="Continuous state P_mean of Model Exchange (0 and constant in a configuration without it)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.x_s" valueReference="1007" description="Continuous state x_s of Model Exchange (0 and constant in a configuration without it)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.v_s" valueReference="1008" description="Continuous state v_s of Model Exchange (0 and constant in a configuration without it)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.p_A" valueReference="1009" description="Continuous state p_A of Model Exchange (0 and constant in a configuration without it)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.p_B" valueReference="1010" description="Continuous state p_B of Model Exchange (0 and constant in a configuration without it)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.theta" valueReference="1011" description="Continuous state theta of Model Exchange (0 and constant in a configuration without it)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.omega" valueReference="1012" description="Continuous state omega of Model Exchange (0 and constant in a configuration without it)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.x_v)" valueReference="1100" description="Time derivative of state.x_v (fmi2GetDerivatives)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="65"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.v_v)" valueReference="1101" description="Time derivative of state.v_v (fmi2GetDerivatives)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="66"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.x_f)" valueReference="1102" description="Time derivative of state.x_f (fmi2GetDerivatives)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="67"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.v_f)" valueReference="1103" description="Time derivative of state.v_f (fmi2GetDerivatives)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="68"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.P_R)" valueReference="1104" description="Time derivative of state.P_R (fmi2GetDerivatives)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="69"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.P_L)" valueReference="1105" description="Time derivative of state.P_L (fmi2GetDerivatives)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="70"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.P_mean)" valueReference="1106" description="Time derivative of state.P_mean (fmi2GetDerivatives)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="71"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.x_s)" valueReference="1107" description="Time derivative of state.x_s (fmi2GetDerivatives)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="72"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.v_s)" valueReference="1108" description="Time derivative of state.v_s (fmi2GetDerivatives)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="73"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.p_A)" valueReference="1109" description="Time derivative of state.p_A (fmi2GetDerivatives)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="74"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.p_B)" valueReference="1110" description="Time derivative of state.p_B (fmi2GetDerivatives)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="75"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.theta)" valueReference="1111" description="Time derivative of state.theta (fmi2GetDerivatives)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="76"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.omega)" valueReference="1112" description="Time derivative of state.omega (fmi2GetDerivatives)" causality="local" variability="continuous" initial="calculated">
+      <Real derivative="77"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -277,6 +360,21 @@
       <Unknown index="20" dependencies=""/>
       <Unknown index="21" dependencies=""/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="78" dependencies="66"/>
+      <Unknown index="79" dependencies="1 65 66"/>
+      <Unknown index="80" dependencies="68"/>
+      <Unknown index="81" dependencies="5 67 68 69 70"/>
+      <Unknown index="82" dependencies="3 4 67 69 72 73 75"/>
+      <Unknown index="83" dependencies="3 4 67 70 72 73 74"/>
+      <Unknown index="84" dependencies="3 4 5 71 72 74 75"/>
+      <Unknown index="85" dependencies="3 4 5 71 72 73 74 75"/>
+      <Unknown index="86" dependencies="3 4 69 70 72 73 74 75"/>
+      <Unknown index="87" dependencies="3 4 5 6 7 65 70 71 72 73 74 75 76 77"/>
+      <Unknown index="88" dependencies="3 4 5 6 7 65 69 71 72 73 74 75 76 77"/>
+      <Unknown index="89" dependencies="77"/>
+      <Unknown index="90" dependencies="2 74 75 76 77"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="8" dependencies="29"/>
       <Unknown index="9" dependencies="30"/>
@@ -292,6 +390,32 @@
       <Unknown index="19" dependencies="22 27 28 43"/>
       <Unknown index="20" dependencies=""/>
       <Unknown index="21" dependencies="3 4 22 23 25 27 28 61"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

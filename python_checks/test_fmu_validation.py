@@ -51,7 +51,7 @@ def test_model_description_header_and_default_experiment(fmu):
     assert md.fmiVersion == "2.0"
     assert md.variableNamingConvention == "structured"
     assert md.coSimulation is not None and md.coSimulation.modelIdentifier == "WaterJoint"
-    assert md.modelExchange is None
+    assert md.modelExchange is not None and md.modelExchange.modelIdentifier == "WaterJoint"
     de = md.defaultExperiment
     assert (float(de.startTime), float(de.stopTime), float(de.stepSize), float(de.tolerance)) == (0.0, 10.0, 1e-3, 1e-6)
     categories = {c.name for c in md.logCategories}
@@ -64,10 +64,11 @@ def test_capability_flags(fmu):
     assert cs.canHandleVariableCommunicationStepSize is True
     assert cs.canGetAndSetFMUstate is True
     assert cs.canSerializeFMUstate is True
-    # Not implemented (fmi2SetRealInputDerivatives/fmi2GetDirectionalDerivative return fmi2Error): must be false.
+    # Not implemented (fmi2SetRealInputDerivatives returns fmi2Error): must be false.
     assert not cs.canInterpolateInputs
-    assert not cs.providesDirectionalDerivative
     assert not cs.maxOutputDerivativeOrder
+    # fmi2GetDirectionalDerivative, in both interfaces (python_checks/test_model_exchange.py)
+    assert cs.providesDirectionalDerivative and fmu.md.modelExchange.providesDirectionalDerivative
 
 
 def test_every_variable_has_a_description(fmu):

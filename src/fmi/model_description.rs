@@ -212,6 +212,7 @@ fn write_description<M: JointDescriptor>(vars: &[Variable<M, M::Outputs>], guid:
         let attrs = [
             ("name", format!("der({name})")),
             ("valueReference", (DERIVATIVE_VR_BASE + k as u32).to_string()),
+            ("description", format!("Time derivative of {name} (fmi2GetDerivatives)")),
             ("causality", "local".into()),
             ("variability", "continuous".into()),
             ("initial", "calculated".into()),

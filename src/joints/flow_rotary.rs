@@ -210,22 +210,16 @@ impl Continuous<{ FlowRotary::N }> for FlowRotary {
     fn input_jacobian(p: &FlowJointParams, inp: &RotaryInputs, y: &State) -> [[f64; MAX_INPUTS]; FlowRotary::N] {
         use FlowRotary as S;
         // columns, in Continuous::INPUTS order
-        const U: usize = 0;
-        const TAU_EXT: usize = 1;
-        const P_S: usize = 2;
-        const P_T: usize = 3;
+        let (u, tau_ext, p_s, p_t) = (0, 1, 2, 3);
         let ev = evaluate(p, inp, y);
         let mut jac = [[0.0; MAX_INPUTS]; S::N];
-        let wn = p.valve.omega_n();
-        if (inp.u + p.valve.u_0).abs() < 1.0 {
-            jac[S::V_V][U] = wn * wn;
-        }
+        jac[S::V_V][u] = p.valve.spool_command_gain(inp.u);
         let (ca, cb, f) = (&ev.chamber_a, &ev.chamber_b, &ev.flows);
-        jac[S::P_A][P_S] = ca.d_inflow * f.dq_a_dps;
-        jac[S::P_A][P_T] = ca.d_inflow * f.dq_a_dpt;
-        jac[S::P_B][P_S] = cb.d_inflow * f.dq_b_dps;
-        jac[S::P_B][P_T] = cb.d_inflow * f.dq_b_dpt;
-        jac[S::OMEGA][TAU_EXT] = 1.0 / p.load.j;
+        jac[S::P_A][p_s] = ca.d_inflow * f.dq_a_dps;
+        jac[S::P_A][p_t] = ca.d_inflow * f.dq_a_dpt;
+        jac[S::P_B][p_s] = cb.d_inflow * f.dq_b_dps;
+        jac[S::P_B][p_t] = cb.d_inflow * f.dq_b_dpt;
+        jac[S::OMEGA][tau_ext] = 1.0 / p.load.j;
         jac
     }
 }

@@ -454,23 +454,17 @@ impl Continuous<{ LinearAssembly::N }> for LinearAssembly {
     fn input_jacobian(p: &LinearParams, inp: &LinearInputs, y: &State) -> [[f64; MAX_INPUTS]; LinearAssembly::N] {
         use LinearAssembly as S;
         // columns, in Continuous::INPUTS order
-        const U: usize = 0;
-        const F_EXT: usize = 1;
-        const P_S: usize = 2;
-        const P_T: usize = 3;
+        let (u, f_ext, p_s, p_t) = (0, 1, 2, 3);
         let ev = evaluate(p, inp, y);
         let mut jac = [[0.0; MAX_INPUTS]; S::N];
-        let wn = p.valve.omega_n();
-        if (inp.u + p.valve.u_0).abs() < 1.0 {
-            jac[S::V_V][U] = wn * wn;
-        }
+        jac[S::V_V][u] = p.valve.spool_command_gain(inp.u);
         let q_in_dps = p.supply.inflow(inp.p_s, y[S::P_SV]).1;
-        jac[S::P_SV][P_S] = ev.node.d_inflow * q_in_dps;
-        jac[S::P_A][P_T] = ev.chamber_a.d_inflow * ev.flows.dq_a_dpt;
-        jac[S::P_B][P_T] = ev.chamber_b.d_inflow * ev.flows.dq_b_dpt;
+        jac[S::P_SV][p_s] = ev.node.d_inflow * q_in_dps;
+        jac[S::P_A][p_t] = ev.chamber_a.d_inflow * ev.flows.dq_a_dpt;
+        jac[S::P_B][p_t] = ev.chamber_b.d_inflow * ev.flows.dq_b_dpt;
         let m = p.load.m;
-        jac[S::V][P_T] = p.passive.a_r / m;
-        jac[S::V][F_EXT] = 1.0 / m;
+        jac[S::V][p_t] = p.passive.a_r / m;
+        jac[S::V][f_ext] = 1.0 / m;
         jac
     }
 }

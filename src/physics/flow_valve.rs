@@ -35,6 +35,12 @@ impl FlowValveParams {
         [v_v, wn * wn * (self.spool_command(u) - x_v) - 2.0 * self.zeta * wn * v_v]
     }
 
+    /// d(spool_rates[1])/du: the spool's acceleration per command, 0 where it saturates.
+    pub fn spool_command_gain(&self, u: f64) -> f64 {
+        let wn = self.omega_n();
+        if (u + self.u_0).abs() < 1.0 { wn * wn } else { 0.0 }
+    }
+
     /// d(spool_rates)/d(x_v, v_v): constant.
     pub fn spool_jacobian(&self) -> [[f64; 2]; 2] {
         let wn = self.omega_n();
