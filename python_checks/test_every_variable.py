@@ -59,7 +59,8 @@ def value_for(v):
 
 
 MD = read_model_description(str(require_fmu()))
-SETTABLE = [v for v in MD.modelVariables if v.causality != "output"]
+# the ME states and their derivatives (causality local) are not settable
+SETTABLE = [v for v in MD.modelVariables if v.causality not in ("output", "local")]
 
 
 def simulate(start_values):
