@@ -32,6 +32,7 @@ fn start_values<M: JointDescriptor>() -> InstanceState<M> {
         joint: None,
         last_successful_time: 0.0,
         no_restore_before: None,
+        continuous: Default::default(),
     }
 }
 
@@ -149,6 +150,9 @@ impl<M: JointDescriptor> Instance<M> {
                 self.state.joint = Some(joint);
                 self.state.last_successful_time = self.state.start_time;
                 self.phase = Phase::StepComplete;
+                if self.is_model_exchange() {
+                    self.start_model_exchange();
+                }
                 let message = format!("initialised at t = {} s, tolerance {}", self.state.start_time, self.state.tolerance);
                 self.logger.log(Status::Ok, CAT_EVENTS, &message);
                 Status::Ok
@@ -173,7 +177,9 @@ impl<M: JointDescriptor> Instance<M> {
     }
 
     pub fn reset(&mut self) -> Status {
+        let model_exchange = self.is_model_exchange();
         self.state = start_values();
+        self.state.continuous.model_exchange = model_exchange;
         self.phase = Phase::Instantiated;
         self.logger.log(Status::Ok, CAT_EVENTS, "reset to start values");
         Status::Ok
@@ -198,7 +204,14 @@ impl<M: JointDescriptor> Instance<M> {
         let table = M::table();
         for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
             let Some(v) = table.find(ValueType::Real, vr) else {
-                return self.fail(unknown_vr::<M>("Real", vr));
+                match self.continuous_value(vr) {
+                    Some(Ok(value)) => {
+                        *out = value;
+                        continue;
+                    }
+                    Some(Err(e)) => return self.fail(format!("value reference {vr}: {e}")),
+                    None => return self.fail(unknown_vr::<M>("Real", vr)),
+                }
             };
             *out = match &v.access {
                 Access::Real { get, .. } => get(&self.state.model),
@@ -245,9 +258,12 @@ impl<M: JointDescriptor> Instance<M> {
         if v.causality == Causality::Output {
             return Err(format!("{} is an output and cannot be set", v.name));
         }
-        let running = self.phase == Phase::StepComplete;
+        let running = matches!(self.phase, Phase::StepComplete | Phase::EventMode | Phase::ContinuousTimeMode);
         if running && v.causality == Causality::Parameter && v.variability == Variability::Fixed {
             return Err(format!("{} is a fixed parameter and cannot be set after initialisation", v.name));
+        }
+        if self.phase == Phase::ContinuousTimeMode && v.causality == Causality::Parameter {
+            return Err(format!("{} is a parameter: in Continuous-Time Mode only inputs can be set", v.name));
         }
         if !value.is_finite() {
             return Err(format!("{} = {value} is not finite", v.name));
@@ -400,6 +416,9 @@ impl<M: JointDescriptor> Instance<M> {
     }
 
     fn restore_snapshot(&mut self, snapshot: &Snapshot<M>) -> Status {
+        if snapshot.state.continuous.model_exchange != self.is_model_exchange() {
+            return self.fail("the state is one of this FMU's other interface (Co-Simulation or Model Exchange)");
+        }
         let mut status = Status::Ok;
         if let Some(limit) = self.state.no_restore_before {
             if snapshot.state.time() < limit {
@@ -410,7 +429,9 @@ impl<M: JointDescriptor> Instance<M> {
                 ));
             }
         }
+        let model_exchange = self.is_model_exchange();
         self.state = snapshot.state.clone();
+        self.state.continuous.model_exchange = model_exchange;
         self.phase = snapshot.phase;
         self.logger.log(Status::Ok, CAT_EVENTS, &format!("FMU state restored at t = {} s", self.state.time()));
         status

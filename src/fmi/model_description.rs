@@ -1,8 +1,10 @@
 //! modelDescription.xml, generated from the model's variables table, and the GUID
 //! derived from it (so a change of any variable changes the GUID).
 
+use super::continuous_states::{DERIVATIVE_VR_BASE, STATE_VR_BASE};
 use super::logging::LOG_CATEGORIES;
 use super::variables::guid_of;
+use crate::joints::continuous::{dependencies, AsContinuous};
 use crate::joints::registry::{self, JointVisitor};
 use crate::joints::JointDescriptor;
 use crate::variables::{has_unit, Causality, ValueType, Variability, Variable, UNITS};
@@ -59,6 +61,7 @@ fn element(name: &str, attrs: &[(&str, String)]) -> BytesStart<'static> {
 }
 
 fn write_description<M: JointDescriptor>(vars: &[Variable<M, M::Outputs>], guid: &str) -> String {
+    let layout = <M::Running as AsContinuous>::LAYOUT;
     let mut w = Writer::new_with_indent(Cursor::new(Vec::new()), b' ', 2);
     let mut put = |ev: Event| w.write_event(ev).expect("writing to memory");
     put(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
@@ -73,7 +76,19 @@ fn write_description<M: JointDescriptor>(vars: &[Variable<M, M::Outputs>], guid:
             ("version", env!("CARGO_PKG_VERSION").into()),
             ("generationTool", "WaterJoint".into()),
             ("variableNamingConvention", "structured".into()),
-            ("numberOfEventIndicators", "0".into()),
+            ("numberOfEventIndicators", layout.indicators().to_string()),
+        ],
+    )));
+    put(Event::Empty(element(
+        "ModelExchange",
+        &[
+            ("modelIdentifier", M::IDENTIFIER.into()),
+            ("completedIntegratorStepNotNeeded", "true".into()),
+            ("canBeInstantiatedOnlyOncePerProcess", "false".into()),
+            ("canNotUseMemoryManagementFunctions", "true".into()),
+            ("canGetAndSetFMUstate", "true".into()),
+            ("canSerializeFMUstate", "true".into()),
+            ("providesDirectionalDerivative", "true".into()),
         ],
     )));
     put(Event::Empty(element(
@@ -88,12 +103,13 @@ fn write_description<M: JointDescriptor>(vars: &[Variable<M, M::Outputs>], guid:
             ("canNotUseMemoryManagementFunctions", "true".into()),
             ("canGetAndSetFMUstate", "true".into()),
             ("canSerializeFMUstate", "true".into()),
-            ("providesDirectionalDerivative", "false".into()),
+            ("providesDirectionalDerivative", "true".into()),
         ],
     )));
 
     put(Event::Start(element("UnitDefinitions", &[])));
-    for unit in UNITS.iter().filter(|u| vars.iter().any(|v| v.unit == u.name)) {
+    let used = |name: &str| vars.iter().any(|v| v.unit == name) || layout.variables.iter().any(|(_, unit)| *unit == name);
+    for unit in UNITS.iter().filter(|u| used(u.name)) {
         put(Event::Start(element("Unit", &[("name", unit.name.into())])));
         let mut exps: Vec<(&str, String)> = [("kg", unit.kg), ("m", unit.m), ("s", unit.s), ("A", unit.a), ("rad", unit.rad)]
             .into_iter()
@@ -176,6 +192,35 @@ fn write_description<M: JointDescriptor>(vars: &[Variable<M, M::Outputs>], guid:
         }
         put(Event::End(BytesEnd::new("ScalarVariable")));
     }
+    // The continuous states and their derivatives, after every other variable.
+    for (k, (name, unit)) in layout.variables.iter().enumerate() {
+        let description = format!("Continuous state {} of Model Exchange (0 and constant in a configuration without it)", layout.states[k]);
+        let attrs = [
+            ("name", name.to_string()),
+            ("valueReference", (STATE_VR_BASE + k as u32).to_string()),
+            ("description", description),
+            ("causality", "local".into()),
+            ("variability", "continuous".into()),
+            ("initial", "calculated".into()),
+        ];
+        put(Event::Start(element("ScalarVariable", &attrs)));
+        let declared = UNITS.iter().any(|u| u.name == *unit);
+        put(Event::Empty(element("Real", &if declared { vec![("unit", unit.to_string())] } else { vec![] })));
+        put(Event::End(BytesEnd::new("ScalarVariable")));
+    }
+    for (k, (name, _)) in layout.variables.iter().enumerate() {
+        let attrs = [
+            ("name", format!("der({name})")),
+            ("valueReference", (DERIVATIVE_VR_BASE + k as u32).to_string()),
+            ("description", format!("Time derivative of {name} (fmi2GetDerivatives)")),
+            ("causality", "local".into()),
+            ("variability", "continuous".into()),
+            ("initial", "calculated".into()),
+        ];
+        put(Event::Start(element("ScalarVariable", &attrs)));
+        put(Event::Empty(element("Real", &[("derivative", (vars.len() + k + 1).to_string())])));
+        put(Event::End(BytesEnd::new("ScalarVariable")));
+    }
     put(Event::End(BytesEnd::new("ModelVariables")));
 
     // ScalarVariable indices are 1-based positions in ModelVariables.
@@ -186,12 +231,31 @@ fn write_description<M: JointDescriptor>(vars: &[Variable<M, M::Outputs>], guid:
         idx.dedup();
         idx.iter().map(usize::to_string).collect::<Vec<_>>().join(" ")
     };
+    let n = layout.states.len();
+    let (state_index, derivative_index) = (|k: usize| vars.len() + k + 1, |k: usize| vars.len() + n + k + 1);
     put(Event::Start(element("ModelStructure", &[])));
-    for (section, init) in [("Outputs", false), ("InitialUnknowns", true)] {
+    for (section, init) in [("Outputs", false), ("Derivatives", false), ("InitialUnknowns", true)] {
         put(Event::Start(element(section, &[])));
-        for v in vars.iter().filter(|v| v.causality == Causality::Output) {
-            let list = if init { &v.init_deps } else { &v.step_deps };
-            put(Event::Empty(element("Unknown", &[("index", index_of(&v.name).to_string()), ("dependencies", deps(list))])));
+        if section != "Derivatives" {
+            for v in vars.iter().filter(|v| v.causality == Causality::Output) {
+                let list = if init { &v.init_deps } else { &v.step_deps };
+                put(Event::Empty(element("Unknown", &[("index", index_of(&v.name).to_string()), ("dependencies", deps(list))])));
+            }
+        }
+        if section == "Derivatives" {
+            let inputs = <M::Running as AsContinuous>::INPUTS;
+            for (k, columns) in dependencies::<M::Running>(200).into_iter().enumerate() {
+                let mut indices: Vec<usize> = columns.into_iter().map(|c| if c < n { state_index(c) } else { index_of(inputs[c - n]) }).collect();
+                indices.sort_unstable();
+                let list = indices.iter().map(usize::to_string).collect::<Vec<_>>().join(" ");
+                put(Event::Empty(element("Unknown", &[("index", derivative_index(k).to_string()), ("dependencies", list)])));
+            }
+        }
+        if init {
+            // the states start from the start values, their derivatives from those and the inputs
+            for k in (0..n).map(state_index).chain((0..n).map(derivative_index)) {
+                put(Event::Empty(element("Unknown", &[("index", k.to_string())])));
+            }
         }
         put(Event::End(BytesEnd::new(section)));
     }

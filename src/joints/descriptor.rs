@@ -5,6 +5,7 @@
 //! `package` and the CLI reach every joint through this trait and [`super::registry`].
 
 use super::model::JointModel;
+use super::continuous::AsContinuous;
 use super::Running;
 use crate::physics::ParamError;
 use crate::variables::VariableTable;
@@ -14,7 +15,7 @@ use std::fmt::Debug;
 
 pub trait JointDescriptor: JointModel + Clone + PartialEq + Debug + Default + Serialize + DeserializeOwned {
     /// The running joint it builds: one `Joint<A, N>`, or an enum over its assemblies.
-    type Running: Running<Self, Self::Outputs> + Clone + PartialEq + Debug + Serialize + DeserializeOwned;
+    type Running: Running<Self, Self::Outputs> + AsContinuous + Clone + PartialEq + Debug + Serialize + DeserializeOwned;
     /// The inputs held over a step.
     type Inputs: Copy;
     /// The FMU's modelName and modelIdentifier (the binary's name inside the FMU).

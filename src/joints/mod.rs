@@ -3,6 +3,7 @@
 //! assembly. The FMI layer, the CLI and the diagnosis drive joints through this type.
 
 pub mod blocked_ports;
+pub mod continuous;
 pub mod descriptor;
 pub mod flow_rotary;
 pub mod linear;
