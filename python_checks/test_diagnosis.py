@@ -132,7 +132,8 @@ def test_the_families_evaluation_judges_by_the_issue():
     ("time,u,theta,p_A\n" + "".join(f"{k/1000},0,0,106\n" for k in range(2000)), "looks like bar"),
     ("time,u,theta\n" + "".join(f"{k/1000},0,{'x' if k == 500 else 0}\n" for k in range(2000)), ":502:3:"),
     ("time,u,theta\n" + "".join(f"{k/1000},0,0\n" for k in range(20)), "at least 1000"),
-    ("time,u,theta\n" + "".join(f"{k/1000 if k != 900 else 0.9005},0,0\n" for k in range(2000)), "not uniform"),
+    ("time,u,theta\n" + "".join(f"{k/1000 if k != 900 else 0.8985},0,0\n" for k in range(2000)), ":902:1: time 0.8985 does not increase"),
+    ("time,u,theta\n" + "".join(f"{k/1000 if k != 900 else 0.899},0,0\n" for k in range(2000)), ":902:1: time 0.899 does not increase: it repeats"),
     ("time,u,theta\n" + "".join(f"{k/1000},0,{90 if k == 7 else 0}\n" for k in range(2000)), "degrees"),
 ])
 def test_bad_recordings_are_named_by_line_and_column(tmp_path, content, expected):

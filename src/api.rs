@@ -6,7 +6,7 @@ use crate::diagnose::linear::{self, effects::LinearEffect};
 use crate::diagnose::recording_reader::{GainRecording, Kind, LinearRecording, ReadOptions, RigRecording};
 use crate::diagnose::report::PlotUnit;
 use crate::diagnose::rig::effects::Effect;
-use crate::diagnose::rig::generator::{record_preset, record_rig, Physics, RigTruth, Scenario, SetupError, SAMPLE_TIME_RANGE};
+use crate::diagnose::rig::generator::{record_preset, record_rig, Logger, Physics, RigTruth, Scenario, SetupError, SAMPLE_TIME_RANGE};
 use crate::diagnose::sensors::Truth;
 use crate::joints::JointModel;
 use crate::joints::flow_rotary::FlowRotary;
@@ -113,6 +113,8 @@ pub struct RecordRequest {
     pub seed: u64,
     pub duration: f64,
     pub sample_time: f64,
+    /// The logger's departures from sampling in step with the controller.
+    pub logger: Logger,
 }
 
 /// What a generated recording conceals (`--truth`).
@@ -166,7 +168,7 @@ fn rig_scenario<E: crate::diagnose::pipeline::Effect>(a: &RecordRequest, all: &[
             }
         }
     }
-    Ok(Scenario { effects, physics, setup, seed: a.seed, duration: a.duration, sample_time: a.sample_time })
+    Ok(Scenario { effects, physics, setup, seed: a.seed, duration: a.duration, sample_time: a.sample_time, logger: a.logger })
 }
 
 /// A test-rig-like recording (`waterjoint record`) and what it conceals.
@@ -179,7 +181,7 @@ pub fn record_table(a: &RecordRequest) -> Result<(Table, Concealed), ApiError> {
         return Err(bad(format!("--sample-time {}: must be between {} and {} s", show(a.sample_time), show(lo), show(hi))));
     }
     if a.preset == VALVE_PRESET {
-        if !a.physics.is_empty() || !a.setup.is_empty() || a.effects.len() > 1 || a.sample_time != 1e-3 || !a.settings.is_empty() {
+        if !a.physics.is_empty() || !a.setup.is_empty() || a.effects.len() > 1 || a.sample_time != 1e-3 || !a.settings.is_empty() || a.logger != Logger::default() {
             return Err(bad(format!("--preset {}: takes one --effect and its --param only", a.preset)));
         }
         let effect = a.effects.first().map_or("none", String::as_str);

@@ -4,6 +4,7 @@ use crate::api;
 use crate::atomic_file::{self, is_within, same_file, AtomicDir};
 use crate::diagnose::recording_reader::ReadOptions;
 use crate::diagnose::recording_units::DEFAULT_AMBIENT;
+use crate::diagnose::rig::generator::Logger;
 use crate::joints::DEFAULT_TOLERANCE;
 use crate::simulate as sim;
 use crate::table::Table;
@@ -107,6 +108,18 @@ enum Command {
         /// The recorder's sample time in seconds (0.0005 to 0.01; the controller runs at 1 kHz, or at the recorder's rate if slower).
         #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
         sample_time: f64,
+        /// The logger's jitter: each sample up to this fraction of the step off its instant (0 to 0.3).
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        jitter: f64,
+        /// The share of rows the logger loses at random (0 to 0.2).
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        lost: f64,
+        /// The logger's sample time from half-way on, in seconds (the rate changes there).
+        #[arg(long, allow_negative_numbers = true)]
+        second_step: Option<f64>,
+        /// The controller's period in seconds, where the logger samples slower than the loop runs (e.g. 0.001 with --sample-time 0.01).
+        #[arg(long, allow_negative_numbers = true)]
+        loop_time: Option<f64>,
     },
     /// The CEA pressure-control servovalve (seed 000 §4): gain curve, Bode plots, eq. 30 fit.
     PressureValve {
@@ -352,8 +365,9 @@ pub fn run(cli: Cli) -> ExitCode {
             let options = ReadOptions { gauge, ambient, columns };
             diagnose(&recording, &options, preset.as_deref(), &settings, report.as_deref(), json.as_deref())
         }
-        Command::Record { preset, effects, physics, setup, params, seed, out, truth, duration, sample_time } => {
-            let request = api::RecordRequest { preset, settings: vec![], effects, physics, setup, params, seed, duration, sample_time };
+        Command::Record { preset, effects, physics, setup, params, seed, out, truth, duration, sample_time, jitter, lost, second_step, loop_time } => {
+            let logger = Logger { jitter, lost, second_step, loop_time };
+            let request = api::RecordRequest { preset, settings: vec![], effects, physics, setup, params, seed, duration, sample_time, logger };
             record(&request, &out, truth.as_deref())
         }
         Command::Package { out, linear_out, library } => {

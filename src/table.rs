@@ -93,7 +93,12 @@ impl<T: Read + Seek> Rewind for T {}
 /// constant memory.
 pub struct TableReader {
     file: PathBuf,
+    /// The columns read (those ignored left out).
     pub columns: Vec<String>,
+    /// Each file column's place in `columns`, None where it is ignored (not parsed).
+    kept: Vec<Option<usize>>,
+    /// The file's columns that are not read, by name, as the header gives them.
+    pub ignored: Vec<String>,
     reader: csv::Reader<Box<dyn Rewind>>,
     record: csv::StringRecord,
     row: Vec<f64>,
@@ -111,11 +116,13 @@ impl TableReader {
 
     /// Reads `source`; errors name `path`.
     pub fn from_source(path: &Path, source: Box<dyn Rewind>, required: &[&str], optional: &[&str]) -> Result<TableReader, InputError> {
-        Self::from_source_named(path, source, required, optional, own_names)
+        Self::from_source_named(path, source, required, optional, own_names, false)
     }
 
     /// Reads `path`, the header's names first passed through `names` (a recording's
-    /// logger names and units onto the expected names), then checked as in [`Self::open`].
+    /// logger names and units onto the expected names), then checked as in [`Self::open`],
+    /// except that columns neither required nor optional are ignored: not parsed, and listed
+    /// in `ignored` (a logger's file carries what its rig records besides).
     pub fn open_named(
         path: &Path,
         required: &[&str],
@@ -124,7 +131,7 @@ impl TableReader {
     ) -> Result<TableReader, InputError> {
         let file = std::fs::File::open(path)
             .map_err(|e| InputError { file: path.to_path_buf(), line: 0, column: 0, message: format!("cannot open: {e}") })?;
-        Self::from_source_named(path, Box::new(file), required, optional, names)
+        Self::from_source_named(path, Box::new(file), required, optional, names, true)
     }
 
     fn from_source_named(
@@ -133,23 +140,32 @@ impl TableReader {
         required: &[&str],
         optional: &[&str],
         names: impl FnOnce(&[&str]) -> Result<Vec<String>, InputError>,
+        ignore_unknown: bool,
     ) -> Result<TableReader, InputError> {
         let err = |line: u64, column: usize, message: String| InputError { file: path.to_path_buf(), line, column, message };
         let crlf = ends_lines_with_crlf(&mut source).map_err(|e| err(1, 0, format!("cannot read header: {e}")))?;
         let mut reader = csv::ReaderBuilder::new().has_headers(true).trim(csv::Trim::All).from_reader(source);
         let header = reader.headers().map_err(|e| err(1, 0, format!("cannot read header: {e}")))?.clone();
-        let columns = names(&header.iter().collect::<Vec<_>>())?;
-        for (i, name) in columns.iter().enumerate() {
+        let all = names(&header.iter().collect::<Vec<_>>())?;
+        let (mut columns, mut kept, mut ignored) = (Vec::new(), Vec::new(), Vec::new());
+        for (i, name) in all.iter().enumerate() {
             if !required.contains(&name.as_str()) && !optional.contains(&name.as_str()) {
+                if ignore_unknown {
+                    kept.push(None);
+                    ignored.push(header.get(i).unwrap_or(name).to_string());
+                    continue;
+                }
                 let mut known: Vec<&str> = required.to_vec();
                 known.extend_from_slice(optional);
                 return Err(err(1, i + 1, format!("unknown column '{name}'; expected columns: {}", known.join(","))));
             }
-            if columns[..i].contains(name) {
+            if columns.contains(name) {
                 return Err(err(1, i + 1, format!("column '{name}' appears twice")));
             }
+            kept.push(Some(columns.len()));
+            columns.push(name.clone());
         }
-        if columns.first().map(String::as_str) != Some("time") {
+        if all.first().map(String::as_str) != Some("time") {
             return Err(err(1, 1, "the first column must be 'time'".into()));
         }
         let missing: Vec<String> = required.iter().filter(|name| !columns.iter().any(|c| c == *name)).map(|name| format!("'{name}'")).collect();
@@ -162,6 +178,8 @@ impl TableReader {
             file: path.to_path_buf(),
             row: Vec::with_capacity(columns.len()),
             columns,
+            kept,
+            ignored,
             reader,
             record: csv::StringRecord::new(),
             previous_time: None,
@@ -172,6 +190,11 @@ impl TableReader {
 
     pub fn column_index(&self, name: &str) -> Option<usize> {
         self.columns.iter().position(|c| c == name)
+    }
+
+    /// The 1-based file column of column `name` read (0 if there is none).
+    pub fn file_column(&self, name: &str) -> usize {
+        self.column_index(name).and_then(|c| self.kept.iter().position(|k| *k == Some(c))).map_or(0, |i| i + 1)
     }
 
     pub fn error(&self, line: u64, column: usize, message: String) -> InputError {
@@ -198,22 +221,26 @@ impl TableReader {
             return if self.rows_read == 0 { Err(self.error(1, 0, "no data rows".into())) } else { Ok(None) };
         }
         let line = self.line();
-        if self.record.len() != self.columns.len() {
-            return Err(self.error(line, 0, format!("expected {} fields, found {}", self.columns.len(), self.record.len())));
+        if self.record.len() != self.kept.len() {
+            return Err(self.error(line, 0, format!("expected {} fields, found {}", self.kept.len(), self.record.len())));
         }
         self.row.clear();
-        for (i, field) in self.record.iter().enumerate() {
+        for (j, field) in self.record.iter().enumerate() {
+            let Some(i) = self.kept[j] else { continue };
             let value: f64 = match field.parse() {
                 Ok(v) => v,
-                Err(_) => return Err(self.error(line, i + 1, format!("'{field}' in column '{}' is not a number", self.columns[i]))),
+                Err(_) => return Err(self.error(line, j + 1, format!("'{field}' in column '{}' is not a number", self.columns[i]))),
             };
             if !value.is_finite() {
-                return Err(self.error(line, i + 1, format!("value in column '{}' is not finite", self.columns[i])));
+                return Err(self.error(line, j + 1, format!("value in column '{}' is not finite", self.columns[i])));
             }
             self.row.push(value);
         }
         if let Some(previous) = self.previous_time {
-            if self.row[0] <= previous {
+            if self.row[0] == previous {
+                return Err(self.error(line, 1, format!("time {} does not increase: it repeats the previous row's", self.row[0])));
+            }
+            if self.row[0] < previous {
                 return Err(self.error(line, 1, format!("time {} does not increase (previous {previous})", self.row[0])));
             }
         }

@@ -284,8 +284,10 @@ fn column_messages_fit_the_kind_of_recording() {
     refused(&["diagnose", s(&bench)], &["missing required columns 'p_1', 'p_2'"], &[]);
     let joint = write(d, "joint.csv", "time,u,p_A\n0,0,1e5\n");
     refused(&["diagnose", s(&joint)], &["joint.csv:1: missing required column 'theta'", "joint rig recording"], &[]);
+    // Another kind's column in a joint recording is one the diagnosis does not use: ignored.
     let mixed = write(d, "mixed.csv", "time,u,theta,i\n0,0,0,0\n");
-    refused(&["diagnose", s(&mixed)], &["unknown column 'i'"], &[]);
+    refused(&["diagnose", s(&mixed)], &["1 samples: a diagnosis needs at least 1000"], &[]);
+    assert!(!waterjoint(&["diagnose", s(&mixed)]).1.contains("unknown column"));
 }
 
 #[test]

@@ -107,10 +107,10 @@ fn a_loggers_units_gauge_pressures_and_names_diagnose_as_the_si_file() {
     args.extend(["--ambient", "95000"]);
     assert_same(&reference, &diagnosis(&named, &args), "--column with units");
 
-    // Without the map the logger's names are refused as before.
+    // Without the map the logger's names are refused, with the map that would read them.
     let (code, text) = waterjoint(&["diagnose", s(&named)]);
     assert_eq!(code, 2, "{text}");
-    assert!(text.contains("named.csv:1:1: unknown column 'Time'"), "{text}");
+    assert!(text.contains("named.csv:1:1: the first column must be 'time'") && text.contains("--column time=Time"), "{text}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

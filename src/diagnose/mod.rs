@@ -17,5 +17,6 @@ pub mod recording_reader;
 pub mod recording_units;
 pub mod report;
 pub mod rig;
+pub mod sampling;
 pub mod sensors;
 pub mod valve;

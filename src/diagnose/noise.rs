@@ -6,7 +6,29 @@
 /// bias for Gaussian noise. A plain MAD would fail on quantised signals, whose
 /// second differences are mostly exactly zero.
 pub fn white_noise_sigma(x: &[f64]) -> f64 {
-    let mut d2: Vec<f64> = x.windows(3).map(|w| (w[2] - 2.0 * w[1] + w[0]).powi(2)).collect();
+    trimmed_sigma(x.windows(3).map(|w| (w[2] - 2.0 * w[1] + w[0]).powi(2)).collect())
+}
+
+/// [`white_noise_sigma`] of a signal sampled at its own `time`s (`uniform`: every step the
+/// mean one, as [`white_noise_sigma`] takes them): each sample against the line through its
+/// neighbours, which cancels the smooth signal at any spacing, scaled to the variance a
+/// second difference has (6 sigma^2 for equal steps).
+pub fn white_noise_sigma_at(time: &[f64], x: &[f64], uniform: bool) -> f64 {
+    if uniform {
+        return white_noise_sigma(x);
+    }
+    let scaled = (1..x.len().saturating_sub(1)).map(|k| {
+        let (before, after) = (time[k] - time[k - 1], time[k + 1] - time[k]);
+        let (a, b) = (after / (before + after), before / (before + after));
+        let residual = x[k] - a * x[k - 1] - b * x[k + 1];
+        6.0 * residual * residual / (1.0 + a * a + b * b)
+    });
+    trimmed_sigma(scaled.collect())
+}
+
+/// Sigma from squared second differences (each of variance 6 sigma^2 for white noise), the
+/// largest 2 % trimmed.
+fn trimmed_sigma(mut d2: Vec<f64>) -> f64 {
     if d2.is_empty() {
         return 0.0;
     }
@@ -30,6 +52,18 @@ mod tests {
         let x: Vec<f64> = (0..12000).map(|k| 1e7 + 3e6 * (k as f64 * 1e-3).sin() + noise.sample(&mut rng)).collect();
         let s = white_noise_sigma(&x);
         assert!((s / 0.15e5 - 1.0).abs() < 0.05, "sigma {s}");
+    }
+
+    #[test]
+    fn recovers_sigma_at_irregular_times() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let noise = Normal::new(0.0, 0.15e5).unwrap();
+        // Steps of 0.6-1.4 ms: second differences would see the slope of the signal.
+        let time: Vec<f64> = (0..12000).map(|k| k as f64 * 1e-3 + if k % 3 == 0 { 4e-4 } else { -1e-4 }).collect();
+        let x: Vec<f64> = time.iter().map(|t| 1e7 + 3e6 * (30.0 * t).sin() + noise.sample(&mut rng)).collect();
+        let s = white_noise_sigma_at(&time, &x, false);
+        assert!((s / 0.15e5 - 1.0).abs() < 0.05, "sigma {s}");
+        assert!(white_noise_sigma(&x) > 1.5 * s, "the uniform estimate is biased here, or the test shows nothing");
     }
 
     #[test]

@@ -1,8 +1,11 @@
-//! Reading recordings: the checks every kind shares (samples, uniform time, sampling rate,
+//! Reading recordings: the checks every kind shares (samples, increasing time, sampling rate,
 //! duration, absolute pressures in Pa, supply above tank), then each kind's own: the rotary
-//! joint on its rig, and the pressure servovalve on blocked ports.
+//! joint on its rig, and the pressure servovalve on blocked ports. Timestamps are taken as
+//! the logger wrote them (jitter, lost rows, a rate that changes: `Sampling`), and columns
+//! the diagnosis does not use are ignored and listed (`Reading`).
 
 pub use super::recording_units::{Conversion, ReadOptions};
+pub use super::sampling::Sampling;
 use crate::joints::JointModel;
 use crate::joints::linear_model::LinearModel;
 use crate::joints::rotary_model::RotaryModel;
@@ -80,7 +83,32 @@ pub struct JointRecording<K> {
     pub p_t: Option<Vec<f64>>,
     /// The external torque or force.
     pub load: Option<Vec<f64>>,
+    pub reading: Reading,
     kind: PhantomData<K>,
+}
+
+/// What reading a recording found besides its values: how it was sampled, the columns it
+/// has that the diagnosis does not use, and what the user should check (a column that looks
+/// like a known one misspelt).
+#[derive(Debug, Clone, Default, serde::Serialize)]
+pub struct Reading {
+    pub sampling: Sampling,
+    /// The header's columns that are not read, as the header names them.
+    pub ignored_columns: Vec<String>,
+    #[serde(skip)]
+    pub warnings: Vec<String>,
+}
+
+impl Reading {
+    /// The reading in words: a line on the sampling where it is not uniform, one on the
+    /// ignored columns where there are any (nothing for a uniform file of known columns).
+    pub fn in_words(&self) -> String {
+        let mut s = self.sampling.in_words().map_or(String::new(), |line| line + "\n");
+        if !self.ignored_columns.is_empty() {
+            s += &format!("Ignored columns (not used by the diagnosis): {}.\n", self.ignored_columns.join(", "));
+        }
+        s
+    }
 }
 
 pub type RigRecording = JointRecording<Rotary>;
@@ -95,22 +123,33 @@ impl<K: JointKind> JointRecording<K> {
         self.time.is_empty()
     }
 
-    /// Sampling interval; the recording must be uniformly sampled.
+    /// Mean sampling interval.
     pub fn dt(&self) -> f64 {
         sample_interval(&self.time)
+    }
+
+    /// Time from sample `a` to sample `a + k`: `k` mean steps on a uniform recording (as
+    /// uniform recordings have always been read), the timestamps' difference otherwise.
+    pub fn since(&self, a: usize, k: usize) -> f64 {
+        if self.reading.sampling.uniform {
+            k as f64 * self.dt()
+        } else {
+            self.time[a + k] - self.time[a]
+        }
     }
 
     /// Reads a recording with header units, gauge pressures and a column map (`options`);
     /// `misread` says why a position value cannot be one (a unit slip), if it cannot.
     fn read_joint(path: &Path, options: &ReadOptions, misread: impl Fn(f64) -> Option<String>) -> Result<Self, InputError> {
         let c = K::COLUMNS;
-        let table = read_checked(path, c.required, c.optional, &["p_A", "p_B", "p_S", "p_T"], options)?;
-        if let Some((i, column, message)) = K::input_outside(&table) {
-            return Err(located(path, &table, i, &column, message));
+        let checked = read_checked(path, c.required, c.optional, &["p_A", "p_B", "p_S", "p_T"], options)?;
+        let table = &checked.table;
+        if let Some((i, column, message)) = K::input_outside(table) {
+            return Err(checked.located(path, i, &column, message));
         }
         let position = table.column(c.position).expect("required");
         if let Some((i, message)) = position.iter().enumerate().find_map(|(i, &v)| Some((i, misread(v)?))) {
-            return Err(located(path, &table, i, c.position, message));
+            return Err(checked.located(path, i, c.position, message));
         }
         Ok(JointRecording {
             time: table.column("time").expect("required"),
@@ -122,6 +161,7 @@ impl<K: JointKind> JointRecording<K> {
             p_s: table.column("p_S"),
             p_t: table.column("p_T"),
             load: table.column(c.load),
+            reading: checked.reading,
             kind: PhantomData,
         })
     }
@@ -160,6 +200,7 @@ pub struct GainRecording {
     pub p_2: Vec<f64>,
     pub p_s: Option<Vec<f64>>,
     pub p_t: Option<Vec<f64>>,
+    pub reading: Reading,
 }
 
 impl GainRecording {
@@ -182,10 +223,11 @@ impl GainRecording {
 
     /// Reads a recording with header units, gauge pressures and a column map (`options`).
     pub fn read_with(path: &Path, options: &ReadOptions) -> Result<GainRecording, InputError> {
-        let table = read_checked(path, GAIN_REQUIRED, GAIN_OPTIONAL, &["p_1", "p_2", "p_S", "p_T"], options)?;
+        let checked = read_checked(path, GAIN_REQUIRED, GAIN_OPTIONAL, &["p_1", "p_2", "p_S", "p_T"], options)?;
+        let table = &checked.table;
         let current = table.column("i").expect("required");
         if let Some((k, v)) = current.iter().copied().enumerate().find(|(_, v)| v.abs() > 100.0) {
-            return Err(located(path, &table, k, "i", format!("i = {v}: the current must be in mA (|i| <= 100)")));
+            return Err(checked.located(path, k, "i", format!("i = {v}: the current must be in mA (|i| <= 100)")));
         }
         Ok(GainRecording {
             time: table.column("time").expect("required"),
@@ -194,6 +236,7 @@ impl GainRecording {
             p_2: table.column("p_2").expect("required"),
             p_s: table.column("p_S"),
             p_t: table.column("p_T"),
+            reading: checked.reading,
         })
     }
 
@@ -202,18 +245,28 @@ impl GainRecording {
     }
 }
 
-/// Mean sampling interval of a uniformly sampled time column (at least two samples).
+/// Mean sampling interval of a time column (at least two samples).
 pub fn sample_interval(time: &[f64]) -> f64 {
     (time[time.len() - 1] - time[0]) / (time.len() - 1) as f64
 }
 
-/// An error at data row `row` (0-based) and `column` of a recording table.
-pub(super) fn located(path: &Path, table: &Table, row: usize, column: &str, message: String) -> InputError {
-    InputError {
-        file: path.to_path_buf(),
-        line: row as u64 + 2, // data row i is file line i + 2 (header is line 1)
-        column: table.column_index(column).map_or(0, |c| c + 1),
-        message,
+/// A recording table that passed the shared checks, with what reading it found.
+pub(super) struct Checked {
+    pub table: Table,
+    /// The 1-based file column of each of the table's columns (ignored ones are not in it).
+    file_columns: Vec<usize>,
+    pub reading: Reading,
+}
+
+impl Checked {
+    /// An error at data row `row` (0-based) and `column` of the table.
+    pub fn located(&self, path: &Path, row: usize, column: &str, message: String) -> InputError {
+        InputError {
+            file: path.to_path_buf(),
+            line: row as u64 + 2, // data row i is file line i + 2 (header is line 1)
+            column: self.table.column_index(column).map_or(0, |c| self.file_columns[c]),
+            message,
+        }
     }
 }
 
@@ -313,27 +366,78 @@ fn check_interval(dt: f64) -> Result<(), String> {
     Err(format!("sampling interval {} s: expected {}-{} ms; {hint}", show(dt), show(dt_min * 1e3), show(dt_max * 1e3)))
 }
 
+/// The known column a header name looks like misspelt, if any: the same letters but for case
+/// and separators (`pA`, `Theta`, `theta_`), or, in a name of four letters or more, one letter
+/// off or two swapped (`omgea`).
+fn likely_meant<'a>(name: &str, known: &[&'a str]) -> Option<&'a str> {
+    let letters = |s: &str| -> Vec<char> { s.chars().filter(char::is_ascii_alphanumeric).map(|c| c.to_ascii_lowercase()).collect() };
+    let given = letters(name);
+    let near = |k: &Vec<char>| k.len() >= 4 && given.len() >= 4 && edits_at_most_one(&given, k);
+    let found = known.iter().find(|k| letters(k) == given).or_else(|| known.iter().find(|k| near(&letters(k))));
+    found.copied()
+}
+
+/// True when `a` becomes `b` by at most one insertion, deletion, substitution or swap of
+/// neighbours.
+fn edits_at_most_one(a: &[char], b: &[char]) -> bool {
+    let (short, long) = if a.len() <= b.len() { (a, b) } else { (b, a) };
+    if long.len() - short.len() > 1 {
+        return false;
+    }
+    let Some(i) = short.iter().zip(long).position(|(x, y)| x != y) else { return true };
+    if short.len() == long.len() {
+        short[i + 1..] == long[i + 1..] || (i + 1 < short.len() && short[i] == long[i + 1] && short[i + 1] == long[i] && short[i + 2..] == long[i + 2..])
+    } else {
+        short[i..] == long[i + 1..]
+    }
+}
+
 /// Reads a recording table and makes the checks every recording kind shares:
-/// enough samples, not too many, an interval the method handles, uniform sampling, the
-/// `pressures` columns present absolute and in Pa, and a supply above the tank. The header's
-/// units and `options` are applied first, so the checks see SI, absolute values.
-pub(super) fn read_checked(path: &Path, required: &[&str], optional: &[&str], pressures: &[&str], options: &ReadOptions) -> Result<Table, InputError> {
+/// enough samples, not too many, an interval the method handles, time increasing (the
+/// sampling as found goes into the `Reading`), the `pressures` columns present absolute and
+/// in Pa, and a supply above the tank. The header's units and `options` are applied first, so
+/// the checks see SI, absolute values; columns the kind does not know are ignored and listed,
+/// with a warning where one looks like a known column misspelt.
+pub(super) fn read_checked(path: &Path, required: &[&str], optional: &[&str], pressures: &[&str], options: &ReadOptions) -> Result<Checked, InputError> {
     let kind = Kind::ALL.into_iter().find(|k| k.columns() == (required, optional));
-    let with_kind = |mut e: InputError| {
-        if let Some(kind) = kind.filter(|_| e.line == 1 && e.message.contains("column")) {
-            e.message += &format!(" ({})", kind.describe());
-        }
-        e
-    };
     let known = [required, optional].concat();
-    let mut conversions = Vec::new();
-    let names = |header: &[&str]| {
-        let (names, c) = super::recording_units::resolve(header, &known, options)
+    let mut resolved: Vec<(String, Conversion)> = Vec::new();
+    let mut header: Vec<String> = Vec::new();
+    let names = |raw: &[&str]| {
+        let (names, c) = super::recording_units::resolve(raw, &known, options)
             .map_err(|(column, message)| InputError { file: path.to_path_buf(), line: 1, column, message })?;
-        conversions = c;
+        header = raw.iter().map(|h| h.to_string()).collect();
+        resolved = names.iter().cloned().zip(c).collect();
         Ok(names)
     };
-    let mut reader = crate::table::TableReader::open_named(path, required, optional, names).map_err(with_kind)?;
+    let opened = crate::table::TableReader::open_named(path, required, optional, names);
+    // A column the header misses may be there under a misspelt name: say which.
+    let hints = |resolved: &[(String, Conversion)], header: &[String]| -> Vec<(String, &str)> {
+        let names: Vec<&str> = resolved.iter().map(|(n, _)| n.as_str()).collect();
+        let absent: Vec<&str> = known.iter().copied().filter(|k| !names.contains(k)).collect();
+        header.iter().zip(&names).filter(|(_, n)| !known.contains(n)).filter_map(|(h, _)| Some((h.clone(), likely_meant(h, &absent)?))).collect()
+    };
+    let mut reader = match opened {
+        Ok(reader) => reader,
+        Err(mut e) => {
+            if e.line == 1 && (e.message.contains("missing required") || e.message.contains("first column")) {
+                for (source, target) in hints(&resolved, &header) {
+                    e.message += &format!(" (is '{source}' {target}? map it with --column {target}={source})");
+                }
+            }
+            if let Some(kind) = kind.filter(|_| e.line == 1 && e.message.contains("column")) {
+                e.message += &format!(" ({})", kind.describe());
+            }
+            return Err(e);
+        }
+    };
+    let warnings = hints(&resolved, &header)
+        .into_iter()
+        .map(|(source, target)| format!("column '{source}' is not used: is it {target}? (map it with --column {target}={source})"))
+        .collect();
+    let conversions: Vec<Conversion> = reader.columns.iter().map(|c| resolved.iter().find(|(n, _)| n == c).expect("a column read is resolved").1).collect();
+    let file_columns: Vec<usize> = reader.columns.iter().map(|c| reader.file_column(c)).collect();
+    let ignored_columns = reader.ignored.clone();
     let mut rows: Vec<Vec<f64>> = Vec::new();
     while let Some(row) = reader.next_row()? {
         let row: Vec<f64> = row.iter().zip(&conversions).map(|(&raw, c)| c.apply(raw)).collect();
@@ -351,8 +455,9 @@ pub(super) fn read_checked(path: &Path, required: &[&str], optional: &[&str], pr
         }
         rows.push(row);
     }
-    let table = Table { columns: reader.columns, rows };
-    let err = |row: usize, column: &str, message: String| located(path, &table, row, column, message);
+    let checked = Checked { table: Table { columns: reader.columns, rows }, file_columns, reading: Reading { sampling: Sampling::default(), ignored_columns, warnings } };
+    let table = &checked.table;
+    let err = |row: usize, column: &str, message: String| checked.located(path, row, column, message);
     if table.rows.len() < MIN_SAMPLES {
         return Err(InputError { file: path.to_path_buf(), line: 1, column: 0, message: format!("{} samples: a diagnosis needs at least {MIN_SAMPLES} (1 s at 1 kHz)", table.rows.len()) });
     }
@@ -362,12 +467,6 @@ pub(super) fn read_checked(path: &Path, required: &[&str], optional: &[&str], pr
     let duration = time[time.len() - 1] - time[0];
     if duration < MIN_DURATION {
         return Err(InputError { file: path.to_path_buf(), line: 0, column: 0, message: format!("the recording lasts {} s: a diagnosis needs at least {MIN_DURATION} s (the joint's slowest modes, a few Hz)", show(duration)) });
-    }
-    for (i, pair) in time.windows(2).enumerate() {
-        let step = pair[1] - pair[0];
-        if (step - dt).abs() > 0.01 * dt {
-            return Err(err(i + 1, "time", format!("sampling is not uniform: step {step} s where the mean step is {dt} s")));
-        }
     }
     for &name in pressures {
         if let Some(values) = table.column(name) {
@@ -397,5 +496,8 @@ pub(super) fn read_checked(path: &Path, required: &[&str], optional: &[&str], pr
             }
         }
     }
-    Ok(table)
+    let sampling = Sampling::of(&time);
+    let mut checked = checked;
+    checked.reading.sampling = sampling;
+    Ok(checked)
 }

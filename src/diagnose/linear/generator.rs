@@ -9,7 +9,7 @@ use super::effects::LinearEffect;
 use crate::diagnose::recording_reader::Linear;
 use crate::diagnose::rig::RigJoint;
 use crate::diagnose::pipeline::Effect as _;
-use crate::diagnose::rig::generator::{check_scenario, instants, reference, with_effects, Moves, RigTruth, Scenario};
+use crate::diagnose::rig::generator::{check_scenario, instants, logger_rng, reference, with_effects, Moves, RigTruth, Scenario};
 use crate::diagnose::sensors::{quantise, PRESSURE_FULL_SCALE, PRESSURE_NOISE, PRESSURE_QUANTUM, SAMPLE_TIME};
 use crate::joints::linear::{LinearAssembly, LinearInitial, LinearInputs, LinearJoint, LinearParams as Params, LINEAR_PRESETS};
 use crate::joints::rotary::Supply;
@@ -77,7 +77,8 @@ pub fn record_linear(base: &Params, scenario: &Scenario<LinearEffect>) -> Result
     let mut table = Table { columns: columns.iter().map(|c| c.to_string()).collect(), rows: Vec::with_capacity((scenario.duration / scenario.sample_time) as usize + 1) };
     let mut previous_x: Option<f64> = None;
     let mut u = 0.0;
-    instants(reference.len(), scenario.sample_time, |now, control_period| {
+    let mut logger_rng = logger_rng(scenario.seed);
+    instants(reference.len(), scenario.sample_time, &scenario.logger, &mut logger_rng, |now, control_period| {
         joint.advance_to(now.t).map_err(|e| format!("linear rig simulation failed: {e}"))?;
         let y = joint.state.y;
         let x_m = quantise((y[LinearAssembly::X] + pot.sample(&mut rng)).clamp(0.0, POT_RANGE), POT_QUANTUM);

@@ -65,7 +65,10 @@ const HOLDING: f64 = 0.02;
 /// Diagnoses a linear rig recording against `base` (the preset's model, with
 /// `preset_supply` where the recording has no supply pressures).
 pub fn diagnose(rec: &LinearRecording, base: &Params, preset_supply: Supply, settings: &Settings) -> Diagnosis {
-    let bench = LinearRig::new(rec, base, preset_supply, settings);
+    let (settings, hold_fit) = &rig::with_command_hold(rec, base, preset_supply, settings);
+    let mut bench = LinearRig::new(rec, base, preset_supply, settings);
+    bench.hold_fit = *hold_fit;
+    let bench = bench;
     let outcome = pipeline::run(&bench).expect("the linear rig's simulations report failure in their residuals");
     let baseline_pred: Vec<Vec<f64>> = outcome.traces.signals.iter().map(|t| t.baseline.clone()).collect();
     let mismatch_windows = bench.missed_windows(&baseline_pred);
@@ -76,7 +79,7 @@ pub fn diagnose(rec: &LinearRecording, base: &Params, preset_supply: Supply, set
     };
     let nuisance_warnings = bench.nuisance_warnings(outcome.model.tested.nuisance(Linear::NUISANCE.len()));
     let verdict = rig::settled_verdict(&outcome, &[], &nuisance_warnings, &mismatch_windows);
-    let concluded = Concluded { verdict, warnings: [nuisance_warnings, bench.budget_warnings()].concat(), mismatch_windows, remaining_windows, closure: None, hint: None, equation_z: None, nuisance_units: LinearRig::nuisance_units(), simulation_steps: bench.simulation_steps() };
+    let concluded = Concluded { verdict, warnings: [nuisance_warnings, bench.budget_warnings()].concat(), mismatch_windows, remaining_windows, closure: None, hint: None, equation_z: None, nuisance_units: LinearRig::nuisance_units(), simulation_steps: bench.simulation_steps(), reading: bench.reading() };
     rig::joint_diagnosis(&bench, outcome, concluded)
 }
 

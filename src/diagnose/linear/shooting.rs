@@ -80,7 +80,13 @@ impl RigJoint for Linear {
         let steps = |joint: &LinearJoint| joint.stats.accepted + joint.stats.rejected;
         for k in a..b {
             if k > a {
-                let failed = joint.advance_to(rec.time[k]).is_err();
+                let failed = match rig.settings.hold.pieces(&rec.time, &rec.u, k - 1) {
+                    None => joint.advance_to(rec.time[k]).is_err(),
+                    Some(pieces) => pieces.into_iter().any(|(end, u)| {
+                        joint.inputs.u = u;
+                        joint.advance_to(end).is_err()
+                    }),
+                };
                 let over = steps(&joint) > budget;
                 if failed || over {
                     return Simulated { steps: steps(&joint), stopped: Some(if failed { Stopped::Failed } else { Stopped::OverBudget }) };

@@ -45,14 +45,56 @@ pub struct Scenario<E = Effect> {
     pub setup: Vec<SetupError>,
     pub seed: u64,
     pub duration: f64,
-    /// The recorder's sample time [s]; the controller runs at 1 kHz, or at the recorder's rate if slower.
+    /// The recorder's sample time [s]; the controller runs at 1 kHz, or at the recorder's rate
+    /// if slower, unless `logger.loop_time` says otherwise.
     pub sample_time: f64,
+    /// How the recorder departs from sampling every `sample_time` in step with the controller.
+    pub logger: Logger,
 }
 
 impl<E> Scenario<E> {
     /// No effect, 1 kHz.
     pub fn clean(seed: u64, duration: f64) -> Scenario<E> {
-        Scenario { effects: vec![], physics: vec![], setup: vec![], seed, duration, sample_time: SAMPLE_TIME }
+        Scenario { effects: vec![], physics: vec![], setup: vec![], seed, duration, sample_time: SAMPLE_TIME, logger: Logger::default() }
+    }
+}
+
+/// A rig's data logger as it is (`waterjoint record --jitter --lost --second-step
+/// --loop-time`); the default samples every step in step with the controller.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Logger {
+    /// Each sample's instant lies off its nominal one by up to this fraction of the step
+    /// (uniformly; 0.2 for +-20 %).
+    pub jitter: f64,
+    /// The share of rows lost, at random.
+    pub lost: f64,
+    /// The sample time from half-way through the recording on [s], where the rate changes.
+    pub second_step: Option<f64>,
+    /// The controller's period when it is not the one `sample_time` implies [s]: a 1 kHz loop
+    /// logged every 10 ms has `sample_time` 0.01 and `loop_time` 0.001.
+    pub loop_time: Option<f64>,
+}
+
+/// Largest jitter and share of lost rows a generated recording takes.
+pub const LOGGER_LIMITS: [f64; 2] = [0.3, 0.2];
+
+impl Logger {
+    /// Jitter and lost share within `LOGGER_LIMITS`, steps within `SAMPLE_TIME_RANGE`.
+    pub fn check(&self) -> Result<(), String> {
+        let [jitter, lost] = LOGGER_LIMITS;
+        if !(0.0..=jitter).contains(&self.jitter) {
+            return Err(format!("jitter {}: must be between 0 and {jitter} of the step", self.jitter));
+        }
+        if !(0.0..=lost).contains(&self.lost) {
+            return Err(format!("lost share {}: must be between 0 and {lost}", self.lost));
+        }
+        let [lo, hi] = SAMPLE_TIME_RANGE;
+        for (what, step) in [("second step", self.second_step), ("loop time", self.loop_time)] {
+            if let Some(step) = step.filter(|s| !(*s >= lo && *s <= hi)) {
+                return Err(format!("{what} {step} s: must be between {lo} and {hi} s"));
+            }
+        }
+        Ok(())
     }
 }
 
@@ -127,24 +169,66 @@ pub struct Instant {
 /// The instants of a recording of `reference_len` reference values at the recorder's
 /// `sample_time`, in order, each handed to `at` with the controller's period [s].
 /// Instants are whole nanoseconds, so ticks and samples meet exactly. A recorder slower than
-/// 1 kHz runs with a controller of its own rate: every command applied is then in the
-/// recording, as on a rig whose logger records the controller's output.
-pub fn instants(reference_len: usize, sample_time: f64, mut at: impl FnMut(&Instant, f64) -> Result<(), String>) -> Result<(), String> {
-    let reference_ns = (SAMPLE_TIME * 1e9).round() as u64;
-    let sample_ns = (sample_time * 1e9).round() as u64;
-    let tick_ns = reference_ns.max(sample_ns);
-    let control_period = tick_ns as f64 * 1e-9;
+/// 1 kHz runs with a controller of its own rate (every command applied is then in the
+/// recording, as on a rig whose logger records the controller's output) unless `logger`
+/// gives the loop's own period. A logger with jitter is the loop's own: the controller runs
+/// at each of its (jittered) instants, lost rows included, so each command starts at its
+/// row's timestamp. The jitter and the lost rows draw from `rng`.
+pub fn instants(reference_len: usize, sample_time: f64, logger: &Logger, rng: &mut ChaCha8Rng, mut at: impl FnMut(&Instant, f64) -> Result<(), String>) -> Result<(), String> {
+    let ns = |seconds: f64| (seconds * 1e9).round() as u64;
+    let reference_ns = ns(SAMPLE_TIME);
     let end_ns = (reference_len as u64 - 1) * reference_ns;
-    let (mut tick, mut sample) = (0u64, 0u64);
-    while tick * tick_ns <= end_ns || sample * sample_ns <= end_ns {
-        let now_ns = (tick * tick_ns).min(sample * sample_ns);
-        let (is_tick, is_sample) = (tick * tick_ns == now_ns, sample * sample_ns == now_ns && now_ns <= end_ns);
-        let t = if is_sample { sample as f64 * sample_time } else { tick as f64 * control_period };
+    let samples = sample_instants(end_ns, sample_time, logger, rng);
+    if logger.jitter > 0.0 && logger.loop_time.is_none() {
+        let control_period = sample_time.max(SAMPLE_TIME);
+        for &(now_ns, t, lost) in &samples {
+            at(&Instant { t, reference: (now_ns / reference_ns) as usize, tick: true, sample: !lost }, control_period)?;
+        }
+        return Ok(());
+    }
+    let samples: Vec<(u64, f64)> = samples.into_iter().filter(|s| !s.2).map(|(n, t, _)| (n, t)).collect();
+    let tick_ns = logger.loop_time.map_or(reference_ns.max(ns(sample_time)), ns);
+    let control_period = tick_ns as f64 * 1e-9;
+    let (mut tick, mut sample) = (0u64, 0usize);
+    while tick * tick_ns <= end_ns || sample < samples.len() {
+        let next_sample = samples.get(sample).map_or(u64::MAX, |s| s.0);
+        let now_ns = (tick * tick_ns).min(next_sample);
+        let (is_tick, is_sample) = (tick * tick_ns == now_ns, next_sample == now_ns);
+        let t = if is_sample { samples[sample].1 } else { tick as f64 * control_period };
         at(&Instant { t, reference: (now_ns / reference_ns) as usize, tick: is_tick, sample: is_sample }, control_period)?;
-        sample += is_sample as u64;
+        sample += is_sample as usize;
         tick += is_tick as u64;
     }
     Ok(())
+}
+
+/// The recorder's sample instants up to `end_ns`: in nanoseconds, as its time column writes
+/// them (sample k of a plain logger at exactly k * `sample_time`) and whether the row is lost;
+/// each off its nominal instant by the logger's jitter, the step changed half-way.
+fn sample_instants(end_ns: u64, sample_time: f64, logger: &Logger, rng: &mut ChaCha8Rng) -> Vec<(u64, f64, bool)> {
+    let ns = |seconds: f64| (seconds * 1e9).round() as u64;
+    let plain = *logger == Logger { loop_time: logger.loop_time, ..Logger::default() };
+    let mut out: Vec<(u64, f64, bool)> = vec![];
+    let (mut nominal, mut k) = (0u64, 0u64);
+    while nominal <= end_ns {
+        let step = match logger.second_step {
+            Some(second) if 2 * nominal >= end_ns => second,
+            _ => sample_time,
+        };
+        if plain {
+            out.push((nominal, k as f64 * sample_time, false));
+        } else {
+            let off = (logger.jitter * step * 1e9 * rng.random_range(-1.0..=1.0)).round() as i64;
+            let at = (nominal as i64 + off).clamp(0, end_ns as i64) as u64;
+            let lost = k > 0 && rng.random_bool(logger.lost);
+            if out.last().is_none_or(|&(previous, ..)| at > previous) {
+                out.push((at, at as f64 * 1e-9, lost));
+            }
+        }
+        nominal += ns(step);
+        k += 1;
+    }
+    out
 }
 
 /// Simulates `duration` s of the rig with one library effect (if any) at `values`, at 1 kHz.
@@ -171,12 +255,20 @@ pub fn record_preset(preset: &str, scenario: &Scenario) -> Result<(Table, RigTru
     Ok((table, truth))
 }
 
-/// The scenario's sample time in range, no id twice, each effect with its parameters.
+/// The draws of a recording's logger (jitter, lost rows), apart from the rig's: a logger's
+/// departures change nothing else of a recording of the same seed.
+pub fn logger_rng(seed: u64) -> ChaCha8Rng {
+    ChaCha8Rng::seed_from_u64(seed ^ 0x6c6f_6767_6572)
+}
+
+/// The scenario's sample time in range, its logger's departures in range, no id twice, each
+/// effect with its parameters.
 pub fn check_scenario<E: crate::diagnose::pipeline::Effect>(s: &Scenario<E>) -> Result<(), String> {
     let [lo, hi] = SAMPLE_TIME_RANGE;
     if !(s.sample_time >= lo && s.sample_time <= hi) {
         return Err(format!("sample time {} s: must be between {lo} and {hi} s", s.sample_time));
     }
+    s.logger.check()?;
     let ids: Vec<&str> = s.effects.iter().map(|(e, _)| e.id()).chain(s.physics.iter().map(|(k, _)| k.id())).chain(s.setup.iter().map(|k| k.id())).collect();
     if let Some(twice) = ids.iter().enumerate().find_map(|(i, id)| ids[..i].contains(id).then_some(id)) {
         return Err(format!("{twice} is given twice"));
@@ -213,7 +305,7 @@ pub fn record_rig(base: &Params, scenario: &Scenario) -> Result<(Table, RigTruth
 /// model's equations (for tests of the closure, `closure.rs`).
 pub fn record_with(base: &Params, scenario: &Scenario, beyond: Option<Term>) -> Result<(Table, RigTruth), String> {
     check_scenario(scenario)?;
-    let physics = RigPhysics::new(&scenario.physics, SAMPLE_TIME.max(scenario.sample_time))?;
+    let physics = RigPhysics::new(&scenario.physics, scenario.logger.loop_time.unwrap_or(SAMPLE_TIME.max(scenario.sample_time)))?;
     let mut rng = ChaCha8Rng::seed_from_u64(scenario.seed);
     let mut params = base.clone();
     let nominal = Rotary::nuisance(base);
@@ -259,7 +351,8 @@ pub fn record_with(base: &Params, scenario: &Scenario, beyond: Option<Term>) -> 
     let mut commands = Vec::with_capacity(reference.len());
     let mut u = 0.0;
     let [theta_i, omega_i, p_a_i, p_b_i] = ["theta", "omega", "p_A", "p_B"].map(Rotary::state_index);
-    instants(reference.len(), scenario.sample_time, |now, control_period| {
+    let mut logger_rng = logger_rng(scenario.seed);
+    instants(reference.len(), scenario.sample_time, &scenario.logger, &mut logger_rng, |now, control_period| {
         let t = now.t;
         let target = reference[now.reference];
         joint.advance_to(t).map_err(|e| format!("rig simulation failed: {e}"))?;

@@ -13,8 +13,10 @@ pub mod setup;
 pub mod shooting;
 
 use super::evidence::Rule;
-use super::pipeline::{self, measure, predictions, Bench, Effect as _, Outcome, Part, Plan, Signal, Step, Traces, Verdict, MAX_EFFECTS, TRAIN_FRACTION, UNEXPLAINED};
-use super::recording_reader::{JointKind, JointRecording, RigRecording, Rotary};
+use super::noise::white_noise_sigma_at;
+use super::sampling::CommandHold;
+use super::pipeline::{self, predictions, Bench, Effect as _, Outcome, Part, Plan, Signal, Step, Traces, Verdict, MAX_EFFECTS, TRAIN_FRACTION, UNEXPLAINED};
+use super::recording_reader::{JointKind, JointRecording, Reading, RigRecording, Rotary};
 use crate::least_squares::{Options, Solution, Stop};
 use crate::joints::rotary::Supply;
 use effects::Effect;
@@ -35,11 +37,13 @@ pub struct Settings {
     pub train_fraction: f64,
     pub rtol: f64,
     pub max_iterations: usize,
+    /// How the recorded command is held between samples.
+    pub hold: CommandHold,
 }
 
 impl Default for Settings {
     fn default() -> Self {
-        Settings { window: 400, train_fraction: TRAIN_FRACTION, rtol: 1e-6, max_iterations: 12 }
+        Settings { window: 400, train_fraction: TRAIN_FRACTION, rtol: 1e-6, max_iterations: 12, hold: CommandHold::ZeroOrder }
     }
 }
 
@@ -108,6 +112,9 @@ pub struct Diagnosis {
     /// Where the final model still misses, and in which equation.
     pub remaining_windows: Vec<MismatchWindow>,
     pub noise: BTreeMap<String, f64>,
+    /// The recording's sampling and the columns it has that were not used.
+    #[serde(flatten)]
+    pub reading: Reading,
     #[serde(skip)]
     pub details: Details,
 }
@@ -153,6 +160,68 @@ pub fn supply_of(p_s: Option<&[f64]>, p_t: Option<&[f64]>, preset: Supply) -> Su
 pub fn windows(from: usize, to: usize, len: usize) -> Vec<(usize, usize)> {
     let n = ((to - from) / len).max(1);
     (0..n).map(|i| (from + i * len, if i + 1 == n { to } else { from + (i + 1) * len })).collect()
+}
+
+/// Fewest samples a shooting window between two long gaps has: fewer leave a window's initial
+/// state barely determined, and such a piece is left out.
+const MIN_WINDOW: usize = 50;
+
+/// Shooting windows of `len` samples over rows [from, to) of a recording sampled at `time`,
+/// cut at every gap longer than a window (`len` mean steps): no window spans one.
+pub fn windows_across_gaps(time: &[f64], from: usize, to: usize, len: usize) -> Vec<(usize, usize)> {
+    let longest = len as f64 * (time[time.len() - 1] - time[0]) / (time.len() - 1) as f64;
+    let cuts: Vec<usize> = (from + 1..to).filter(|&k| time[k] - time[k - 1] > longest).collect();
+    if cuts.is_empty() {
+        return windows(from, to, len);
+    }
+    let mut out = vec![];
+    let mut start = from;
+    for end in cuts.into_iter().chain([to]) {
+        if end - start >= MIN_WINDOW {
+            out.extend(windows(start, end, len));
+        }
+        start = end;
+    }
+    // Pieces all too short: one window per part, as without the gaps.
+    if out.is_empty() {
+        return windows(from, to, len);
+    }
+    out
+}
+
+/// The valve's natural frequency (rad/s) times the sample step above which it moves
+/// appreciably within one sample (a quarter of a command step for the flow servovalve's
+/// damping): only then does it matter whether the command changed between samples.
+const VALVE_MOVES_WITHIN_A_SAMPLE: f64 = 1.0;
+
+/// The share of the zero-order hold's baseline chi-square below which the first-order hold's
+/// is decisive.
+const FIRST_ORDER_BY: f64 = 0.5;
+
+/// `settings` with the command hold of `rec`, and the baseline's chi-square per value with
+/// each hold where it was fitted. A log slower than the loop is suspected where the command
+/// changes at most samples (it is not held between steps of a test) and the valve moves within
+/// one sample: the baseline is then fitted on the training part with the zero-order and the
+/// first-order hold, and the first-order hold is kept where it leaves less than half the
+/// zero-order hold's chi-square.
+pub fn with_command_hold<J: RigJoint>(rec: &JointRecording<J>, base: &J::Params, preset_supply: Supply, settings: &Settings) -> (Settings, Option<[f64; 2]>) {
+    let omega_n = 2.0 * std::f64::consts::PI * J::spool_dynamics(base)[0];
+    let changing = rec.u.windows(2).filter(|w| w[1] != w[0]).count() as f64 / (rec.len() - 1) as f64;
+    if omega_n * rec.dt() <= VALVE_MOVES_WITHIN_A_SAMPLE || changing <= 0.5 {
+        return (settings.clone(), None);
+    }
+    let fitted = [CommandHold::ZeroOrder, CommandHold::FirstOrder].map(|hold| {
+        let with = Settings { hold, ..settings.clone() };
+        let rig = JointRig::new(rec, base, preset_supply, &with);
+        let model = Shooting::new(&rig, &[], Part::Train);
+        let plan = rig.plan();
+        let fit = crate::least_squares::minimise(&model, J::nuisance(base), model.guess_locals(), true, &plan.lm);
+        fit.map_or(f64::INFINITY, |f| f.chi2 / f.n_residuals() as f64)
+    });
+    // Only a decisive fit changes the hold: with an effect the baseline misses by far more
+    // than either hold does, and its chi-square cannot tell them apart.
+    let hold = if fitted[1] < FIRST_ORDER_BY * fitted[0] { CommandHold::FirstOrder } else { CommandHold::ZeroOrder };
+    (Settings { hold, ..settings.clone() }, Some(fitted))
 }
 
 /// A nuisance parameter of a joint's rig bench: recalibrated in every fit, within a band.
@@ -266,6 +335,9 @@ pub struct JointRig<'a, J: RigJoint> {
     over_budget: Mutex<BTreeMap<String, usize>>,
     /// The integrator steps of every window simulation of the models fitted and tested.
     steps: AtomicU64,
+    /// The baseline's chi-square per value with the zero-order and the first-order hold, where
+    /// the hold was fitted (`with_command_hold`).
+    pub hold_fit: Option<[f64; 2]>,
 }
 
 /// The rotary joint's rig.
@@ -285,10 +357,12 @@ impl<'a, J: RigJoint> JointRig<'a, J> {
     /// Stages 1 and 2: a recording read and checked (`JointRecording`'s readers), its noise.
     pub fn new(rec: &'a JointRecording<J>, base: &J::Params, preset_supply: Supply, settings: &Settings) -> JointRig<'a, J> {
         let c = J::COLUMNS;
-        let mut signals = vec![measure(c.position, &rec.position, 0.0)];
+        let uniform = rec.reading.sampling.uniform;
+        let measure = |name, values: &[f64]| Signal { name, values: values.to_vec(), sigma: white_noise_sigma_at(&rec.time, values, uniform) };
+        let mut signals = vec![measure(c.position, &rec.position)];
         for (name, values) in [(c.velocity, &rec.velocity), ("p_A", &rec.p_a), ("p_B", &rec.p_b)] {
             if let Some(v) = values {
-                signals.push(measure(name, v, 0.0));
+                signals.push(measure(name, v));
             }
         }
         let n = rec.len();
@@ -301,13 +375,22 @@ impl<'a, J: RigJoint> JointRig<'a, J> {
             states: signals.iter().map(|s| J::state_index(s.name)).collect(),
             signals,
             split,
-            parts: [windows(0, split, settings.window), windows(split, n, settings.window)],
+            parts: [windows_across_gaps(&rec.time, 0, split, settings.window), windows_across_gaps(&rec.time, split, n, settings.window)],
             base_spool: OnceLock::new(),
             max_effects: MAX_EFFECTS,
             budgets: [OnceLock::new(), OnceLock::new()],
             over_budget: Mutex::new(BTreeMap::new()),
             steps: AtomicU64::new(0),
+            hold_fit: None,
         }
+    }
+
+    /// What reading the recording found, with the command hold the bench simulates.
+    pub(crate) fn reading(&self) -> Reading {
+        let mut reading = self.rec.reading.clone();
+        reading.sampling.command_hold = self.settings.hold;
+        reading.sampling.command_hold_fit = self.hold_fit;
+        reading
     }
 
     /// The step budget of each window of `part` (`BUDGET_MULTIPLE`).
@@ -357,9 +440,9 @@ impl<'a, J: RigJoint> JointRig<'a, J> {
     pub fn spool(&self, params: &J::Params) -> Arc<Vec<[f64; 2]>> {
         let dynamics = J::spool_dynamics(params);
         if dynamics == J::spool_dynamics(&self.base) {
-            self.base_spool.get_or_init(|| Arc::new(spool_states(&self.rec.time, &self.rec.u, dynamics, self.settings.rtol))).clone()
+            self.base_spool.get_or_init(|| Arc::new(spool_states(&self.rec.time, &self.rec.u, self.settings.hold, dynamics, self.settings.rtol))).clone()
         } else {
-            Arc::new(spool_states(&self.rec.time, &self.rec.u, dynamics, self.settings.rtol))
+            Arc::new(spool_states(&self.rec.time, &self.rec.u, self.settings.hold, dynamics, self.settings.rtol))
         }
     }
 
@@ -483,7 +566,9 @@ pub fn nrmse(signals: &[Signal], windows: &[(usize, usize)], residuals: &[Vec<f6
 /// Diagnoses a rig recording against `base` (the preset's model, with `preset_supply` where
 /// the recording has no supply pressures).
 pub fn diagnose(rec: &RigRecording, base: &Params, preset_supply: Supply, settings: &Settings) -> Diagnosis {
+    let (settings, hold_fit) = &with_command_hold(rec, base, preset_supply, settings);
     let mut rig = Rig::new(rec, base, preset_supply, settings);
+    rig.hold_fit = *hold_fit;
     let setup = setup::check(rec, base, rig.supply, settings);
     // A recording wired otherwise than the model reads it has no missing physics to search
     // for; the candidates table still shows what each effect would absorb.
@@ -532,6 +617,7 @@ impl Rig<'_> {
             equation_z,
             nuisance_units: Self::nuisance_units(),
             simulation_steps: self.simulation_steps(),
+            reading: self.reading(),
         };
         joint_diagnosis(self, outcome, concluded)
     }
@@ -581,6 +667,8 @@ pub struct Concluded {
     pub nuisance_units: Vec<(&'static str, &'static str)>,
     /// The bench's integrator steps (`JointRig::simulation_steps`).
     pub simulation_steps: u64,
+    /// What reading the recording found (its warnings come first).
+    pub reading: Reading,
 }
 
 /// The findings of a joint bench: the final model's effects (values from their joint fit,
@@ -650,12 +738,13 @@ pub fn joint_diagnosis<B: Bench>(bench: &B, outcome: Outcome<B::Effect>, c: Conc
         effects: outcome.effects.iter().map(|e| e.effect.id()).collect(),
         remaining: outcome.remaining(bench.signals()),
         closure: c.closure,
-        warnings: c.warnings,
+        warnings: [c.reading.warnings.clone(), c.warnings].concat(),
         alternatives: if c.verdict == Verdict::Named { outcome.alternatives.clone() } else { vec![] },
         findings,
         mismatch_windows: c.mismatch_windows,
         remaining_windows: c.remaining_windows,
         noise: outcome.noise,
+        reading: c.reading,
         details: Details {
             nuisance,
             baseline_chi2_per_sample: baseline.train.chi2 / baseline.train.n_residuals() as f64,

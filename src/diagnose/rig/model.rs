@@ -78,7 +78,13 @@ impl RigJoint for Rotary {
         };
         for k in a..b {
             if k > a {
-                let failed = sim.advance_to(rec.time[k]).is_err();
+                let failed = match rig.settings.hold.pieces(&rec.time, &rec.u, k - 1) {
+                    None => sim.advance_to(rec.time[k]).is_err(),
+                    Some(pieces) => pieces.into_iter().any(|(end, u)| {
+                        sim.hold(u, rec.load.as_ref().map_or(0.0, |t| t[k - 1]));
+                        sim.advance_to(end).is_err()
+                    }),
+                };
                 let over = sim.steps() > budget;
                 if failed || over {
                     return Simulated { steps: sim.steps(), stopped: Some(if failed { Stopped::Failed } else { Stopped::OverBudget }) };

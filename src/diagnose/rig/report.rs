@@ -141,6 +141,7 @@ pub fn in_words(d: &Diagnosis, rule: Rule) -> String {
     if let Some(h) = &d.details.hint {
         s += &format!("Data-driven hint for the engineer: {h}.\n");
     }
+    s += &d.reading.in_words();
     for w in &d.warnings {
         s += &format!("Warning: {w}\n");
     }

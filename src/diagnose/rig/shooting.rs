@@ -7,6 +7,7 @@
 
 use super::{JointEffect, JointRig, RigJoint, Stopped};
 use crate::diagnose::pipeline::{Effect as _, Part};
+use crate::diagnose::sampling::CommandHold;
 use crate::integrator::{integrate_to, IntegratorState, OdeSystem, Stats, Tolerances};
 use crate::least_squares::{cores, par_map, Block, LeastSquares};
 use nalgebra::DMatrix;
@@ -42,10 +43,10 @@ impl OdeSystem<2> for Spool {
 }
 
 /// Spool position and velocity at every sample `time`, from rest, driven by the recorded
-/// command `u` held between samples; `dynamics` is natural frequency [Hz], damping ratio and
+/// command `u` held between samples as `hold` says; `dynamics` is natural frequency [Hz], damping ratio and
 /// null bias. The spool does not depend on the rest of the model, so it is simulated once per
 /// parameter set (by every joint bench whose valve is the flow servovalve).
-pub fn spool_states(time: &[f64], u: &[f64], dynamics: [f64; 3], rtol: f64) -> Vec<[f64; 2]> {
+pub fn spool_states(time: &[f64], u: &[f64], hold: CommandHold, dynamics: [f64; 3], rtol: f64) -> Vec<[f64; 2]> {
     let [f_n, zeta, u_0] = dynamics;
     let omega_n = 2.0 * std::f64::consts::PI * f_n;
     let tol = Tolerances { rtol, atol: [rtol, rtol * omega_n] };
@@ -55,9 +56,15 @@ pub fn spool_states(time: &[f64], u: &[f64], dynamics: [f64; 3], rtol: f64) -> V
     for k in 0..time.len() {
         out.push(state.y);
         if k + 1 < time.len() {
-            let spool = Spool { omega_n, zeta, command: (u[k] + u_0).clamp(-1.0, 1.0) };
             // A linear ODE with a bounded input cannot fail to integrate.
-            integrate_to(&spool, &mut state, time[k + 1], &tol, &mut stats).expect("spool integration");
+            let mut to = |end: f64, u: f64| {
+                let spool = Spool { omega_n, zeta, command: (u + u_0).clamp(-1.0, 1.0) };
+                integrate_to(&spool, &mut state, end, &tol, &mut stats).expect("spool integration");
+            };
+            match hold.pieces(time, u, k) {
+                None => to(time[k + 1], u[k]),
+                Some(pieces) => pieces.into_iter().for_each(|(end, u)| to(end, u)),
+            }
         }
     }
     out
@@ -115,7 +122,7 @@ impl<J: RigJoint> Shooting<'_, J> {
         self.windows()
             .iter()
             .map(|&(a, b)| {
-                let [intercept, slope] = line_at_start(&rec.position, a, b, rec.dt());
+                let [intercept, slope] = line_at_start(&rec.position, a, b, |k| rec.since(a, k));
                 vec![intercept, slope, mean_at_start(rec.p_a.as_deref(), a, b, balance), mean_at_start(rec.p_b.as_deref(), a, b, balance)]
             })
             .collect()
@@ -169,12 +176,13 @@ impl<J: RigJoint> Shooting<'_, J> {
 }
 
 /// Value and slope at sample `a` of the least-squares line through the first 25 samples of
-/// `values` in [a, b) sampled every `dt`: a window's initial position and speed.
-pub fn line_at_start(values: &[f64], a: usize, b: usize, dt: f64) -> [f64; 2] {
+/// `values` in [a, b), sample `a + k` at time `since(k)` after `a`: a window's initial
+/// position and speed.
+pub fn line_at_start(values: &[f64], a: usize, b: usize, since: impl Fn(usize) -> f64) -> [f64; 2] {
     let n = 25.min(b - a);
     let (mut st, mut stt, mut sy, mut sty) = (0.0, 0.0, 0.0, 0.0);
     for k in 0..n {
-        let t = k as f64 * dt;
+        let t = since(k);
         st += t;
         stt += t * t;
         sy += values[a + k];

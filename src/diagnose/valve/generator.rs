@@ -3,7 +3,7 @@
 use super::effects::ValveEffect;
 use super::{bench_valve, simulate_outlets, with_compliance, RIG_RTOL};
 use crate::diagnose::pipeline::Effect as _;
-use crate::diagnose::recording_reader::GainRecording;
+use crate::diagnose::recording_reader::{GainRecording, Reading, Sampling};
 use crate::diagnose::sensors::{quantise, Truth, PRESSURE_FULL_SCALE, PRESSURE_NOISE, PRESSURE_QUANTUM, SAMPLE_TIME};
 use crate::table::Table;
 use rand::{Rng, SeedableRng};
@@ -68,7 +68,7 @@ pub fn record_valve(effect: Option<(ValveEffect, f64)>, seed: u64, duration: f64
     truth.nuisance.insert("p_S".into(), valve.p_s);
     let current = bench_current(&mut rng, duration);
     let time: Vec<f64> = (0..current.len()).map(|k| k as f64 * SAMPLE_TIME).collect();
-    let rec = GainRecording { time: time.clone(), current_ma: current.clone(), p_1: vec![], p_2: vec![], p_s: None, p_t: None };
+    let rec = GainRecording { time: time.clone(), current_ma: current.clone(), p_1: vec![], p_2: vec![], p_s: None, p_t: None, reading: Reading { sampling: Sampling::of(&time), ..Reading::default() } };
     let [p_1, p_2] = simulate_outlets(&valve, &rec, 1, RIG_RTOL)?;
     let transducer = Normal::new(0.0, PRESSURE_NOISE).expect("valid sigma");
     let mut sensor = |p: f64| quantise((p + transducer.sample(&mut rng)).min(PRESSURE_FULL_SCALE), PRESSURE_QUANTUM);

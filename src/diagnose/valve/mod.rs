@@ -14,8 +14,10 @@ pub mod report;
 
 use super::evidence::{Rank, Reference, Rule};
 use super::locate::spans;
-use super::pipeline::{self, measure, Bench, Effect as _, Outcome, Part, Plan, Signal, Traces, MAX_EFFECTS, TRAIN_FRACTION, UNEXPLAINED};
-use super::recording_reader::GainRecording;
+use super::noise::white_noise_sigma_at;
+use super::pipeline::{self, Bench, Effect as _, Outcome, Part, Plan, Signal, Traces, MAX_EFFECTS, TRAIN_FRACTION, UNEXPLAINED};
+use super::recording_reader::{GainRecording, Reading, Sampling};
+use super::sampling::CommandHold;
 use crate::integrator::{integrate_to, IntegratorState, OdeSystem, Stats, Tolerances};
 use crate::least_squares::{Block, LeastSquares, Options, Solution, Stop};
 use crate::pressure_valve::analysis::{null_state, steady_state};
@@ -60,14 +62,25 @@ struct BlockedPorts<'a> {
     t0: f64,
     dt: f64,
     current_ma: &'a [f64],
+    /// The sample times where the recording is not uniform (None: sample k at t0 + k dt).
+    irregular: Option<&'a [f64]>,
 }
 
 impl BlockedPorts<'_> {
     fn current(&self, t: f64) -> f64 {
-        let x = ((t - self.t0) / self.dt).max(0.0);
-        let k = (x.floor() as usize).min(self.current_ma.len() - 1);
-        let next = self.current_ma[(k + 1).min(self.current_ma.len() - 1)];
-        let frac = (x - k as f64).clamp(0.0, 1.0);
+        let last = self.current_ma.len() - 1;
+        let (k, frac) = match self.irregular {
+            None => {
+                let x = ((t - self.t0) / self.dt).max(0.0);
+                let k = (x.floor() as usize).min(last);
+                (k, (x - k as f64).clamp(0.0, 1.0))
+            }
+            Some(time) => {
+                let k = time.partition_point(|&s| s <= t).saturating_sub(1).min(last);
+                (k, if k == last { 0.0 } else { ((t - time[k]) / (time[k + 1] - time[k])).clamp(0.0, 1.0) })
+            }
+        };
+        let next = self.current_ma[(k + 1).min(last)];
         (self.current_ma[k] + frac * (next - self.current_ma[k])) * 1e-3
     }
 
@@ -101,7 +114,8 @@ impl OdeSystem<{ model::N + 1 }> for BlockedPorts<'_> {
 /// valve's steady state at the first sample's current.
 pub fn simulate_outlets(valve: &PvParams, rec: &GainRecording, stride: usize, rtol: f64) -> Result<[Vec<f64>; 2], String> {
     let y0 = steady_state(valve, PvInputs { current: rec.current_ma[0] * 1e-3, f_ext: 0.0 }, null_state(valve)?, 0.1)?;
-    let bench = BlockedPorts { valve, t0: rec.time[0], dt: rec.dt(), current_ma: &rec.current_ma };
+    let irregular = (!rec.reading.sampling.uniform).then_some(rec.time.as_slice());
+    let bench = BlockedPorts { valve, t0: rec.time[0], dt: rec.dt(), current_ma: &rec.current_ma, irregular };
     let mut y = [rec.time[0]; model::N + 1];
     y[..model::N].copy_from_slice(&y0);
     let atol = bench.scales().map(|v| v * rtol * 0.1);
@@ -208,7 +222,8 @@ impl<'a> ValveBench<'a> {
         }
         base.validate()?;
         let strided = |v: &[f64]| v.iter().step_by(STRIDE).copied().collect::<Vec<f64>>();
-        let signal = |name, values: &[f64]| Signal { values: strided(values), ..measure(name, values, 1.0) };
+        let sigma = |values: &[f64]| white_noise_sigma_at(&rec.time, values, rec.reading.sampling.uniform).max(1.0);
+        let signal = |name, values: &[f64]| Signal { name, values: strided(values), sigma: sigma(values) };
         let time = strided(&rec.time);
         let split = (time.len() as f64 * TRAIN_FRACTION) as usize;
         Ok(ValveBench { rec, base, signals: vec![signal("p_1", &rec.p_1), signal("p_2", &rec.p_2)], current: strided(&rec.current_ma), time, split })
@@ -378,6 +393,9 @@ pub struct ValveDiagnosis {
     /// Chi-square per value of the baseline on the fitted and the held-out part (noise: 1).
     pub baseline_chi2_per_value: [f64; 2],
     pub split_time: f64,
+    /// The recording's sampling and the columns it has that were not used.
+    #[serde(flatten)]
+    pub reading: Reading,
     #[serde(skip)]
     pub summary: String,
     #[serde(skip)]
@@ -477,6 +495,7 @@ impl ValveBench<'_> {
         let verdict = if at_bound { UNEXPLAINED.to_string() } else { outcome.verdict_id() };
         let n_train = baseline.train.n_residuals() as f64;
         let n_heldout = baseline.heldout.n_residuals() as f64;
+        let warnings = [self.rec.reading.warnings.clone(), warnings].concat();
         let mut diagnosis = ValveDiagnosis {
             alternatives: if verdict == UNEXPLAINED { vec![] } else { outcome.alternatives.clone() },
             effects: outcome.effects.iter().map(|e| e.effect.id()).collect(),
@@ -489,6 +508,8 @@ impl ValveBench<'_> {
             noise_pa: [self.signals[0].sigma, self.signals[1].sigma],
             baseline_chi2_per_value: [baseline.train.chi2 / n_train, baseline.heldout.chi2 / n_heldout],
             split_time: outcome.split_time,
+            // The bench's current is interpolated linearly between samples (`BlockedPorts`).
+            reading: Reading { sampling: Sampling { command_hold: CommandHold::FirstOrder, ..self.rec.reading.sampling.clone() }, ..self.rec.reading.clone() },
             summary: String::new(),
             traces: outcome.traces,
             current_ma: self.current.clone(),
@@ -513,6 +534,7 @@ pub fn in_words(d: &ValveDiagnosis) -> String {
         s += &format!(" {} {:.1} ({} samples);", r.regime, r.rms_over_noise, r.samples);
     }
     s += "\n";
+    s += &d.reading.in_words();
     for w in &d.warnings {
         s += &format!("Warning: {w}\n");
     }
