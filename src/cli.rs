@@ -5,7 +5,7 @@ use crate::atomic_file::{self, is_within, same_file, AtomicDir};
 use crate::diagnose::recording_reader::ReadOptions;
 use crate::diagnose::recording_units::DEFAULT_AMBIENT;
 use crate::diagnose::rig::generator::Logger;
-use crate::joints::DEFAULT_TOLERANCE;
+use crate::joints::{registry, DEFAULT_TOLERANCE};
 use crate::simulate as sim;
 use crate::table::Table;
 use clap::{Parser, Subcommand};
@@ -21,10 +21,9 @@ pub struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Simulate an input CSV (time,u[,i][,tau_ext][,p_S][,p_T]; the linear joint's presets: time,u[,F_ext][,p_S][,p_T]) with zero-order hold.
+    /// Simulate an input CSV (time and the preset's joint's inputs, the FMU's names: time,u[,i][,tau_ext][,p_S][,p_T] or time,u[,F_ext][,p_S][,p_T]) with zero-order hold.
     Simulate {
-        /// maestro_water, iha_tapwater, or the linear joint's cea_linear_with_passive, cea_linear_without_passive.
-        #[arg(long, default_value = "maestro_water")]
+        #[arg(long, default_value_t = registry::all_presets()[0].to_string(), help = preset_help())]
         preset: String,
         #[arg(long)]
         input: PathBuf,
@@ -126,17 +125,20 @@ enum Command {
         #[arg(long, default_value = "out/pressure_valve")]
         out: PathBuf,
     },
-    /// Package the FMI 2.0 Co-Simulation FMUs, the rotary and the linear joint (after cargo build --release).
+    /// Package every joint's FMI 2.0 Co-Simulation FMU (after cargo build --release).
     Package {
+        /// The default joint's FMU; every other joint's goes next to it as <modelIdentifier>.fmu.
         #[arg(long, default_value = "fmu/WaterJoint.fmu")]
         out: PathBuf,
-        /// The linear joint's FMU; default: WaterLinearJoint.fmu next to --out.
-        #[arg(long)]
-        linear_out: Option<PathBuf>,
         /// The shared library to ship; default: libwaterjoint.so next to this executable.
         #[arg(long)]
         library: Option<PathBuf>,
     },
+}
+
+/// The presets of every registered joint, for `simulate --preset`'s help.
+fn preset_help() -> String {
+    format!("Joint preset: {}", registry::all_presets().join(", "))
 }
 
 /// Exit code for bad input (files, arguments, parameters), as clap uses for usage errors.
@@ -300,7 +302,7 @@ fn pressure_valve(out: &Path) -> ExitCode {
         Ok(b) => b,
         Err(e) => return cannot_write(out, e),
     };
-    let summary = match crate::pressure_valve::run_scenarios(built.path()) {
+    let summary = match crate::valve_study::run_scenarios(built.path()) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e} ({} is left as it was)", out.display());
@@ -370,21 +372,23 @@ pub fn run(cli: Cli) -> ExitCode {
             let request = api::RecordRequest { preset, settings: vec![], effects, physics, setup, params, seed, duration, sample_time, logger };
             record(&request, &out, truth.as_deref())
         }
-        Command::Package { out, linear_out, library } => {
+        Command::Package { out, library } => {
             let Some(library) = library.or_else(crate::package::default_library) else {
                 return bad_input("cannot locate libwaterjoint.so; pass --library");
             };
-            let linear_out = linear_out.unwrap_or_else(|| out.with_file_name("WaterLinearJoint.fmu"));
-            let (out_p, linear_p, library_p) = (out.as_path(), linear_out.as_path(), library.as_path());
-            for pair in [(("--out", out_p), ("--library", library_p)), (("--linear-out", linear_p), ("--library", library_p)), (("--out", out_p), ("--linear-out", linear_p))] {
-                if let Err(code) = distinct(pair.0, pair.1) {
+            // the default joint's FMU at --out, every other one's next to it
+            let identifiers = crate::package::identifiers();
+            let out_of = |identifier: &str| if identifier == identifiers[0] { out.clone() } else { out.with_file_name(format!("{identifier}.fmu")) };
+            let outs: Vec<PathBuf> = identifiers.iter().map(|id| out_of(id)).collect();
+            for (k, path) in outs.iter().enumerate() {
+                if let Err(code) = distinct(("--out", path), ("--library", &library)) {
                     return code;
                 }
+                if let Some(other) = outs[..k].iter().find(|other| same_file(path, other)) {
+                    return bad_input(format!("--out {} is where the FMU {} goes: choose another --out", out.display(), other.display()));
+                }
             }
-            let written = crate::package::write_fmu(&library, &out)
-                .map(|size| (out.as_path(), size))
-                .and_then(|rotary| crate::package::write_linear_fmu(&library, &linear_out).map(|size| [rotary, (linear_out.as_path(), size)]));
-            match written {
+            match crate::package::write_all(&library, out_of) {
                 Ok(fmus) => {
                     for (path, size) in fmus {
                         eprintln!("wrote {} ({size} bytes)", path.display());

@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 use waterjoint::api::{diagnose, Diagnosed};
 use waterjoint::diagnose::recording_reader::{ReadOptions, RigRecording};
-use waterjoint::diagnose::rig::effects::Effect;
+use waterjoint::diagnose::rig::effects::RotaryEffect as Effect;
 use waterjoint::diagnose::rig::generator::{record_preset, Logger, Scenario};
 use waterjoint::diagnose::rig::Diagnosis;
 use waterjoint::diagnose::sampling::CommandHold;

@@ -6,7 +6,9 @@ use super::flow_rotary::{FlowJoint, FlowJointParams, FlowRotary};
 use super::pressure_rotary::{PressureJoint, PressureJointParams, PressureRotary, PressureRotaryReduced, ReducedPressureJoint};
 use super::rotary::{RotaryInitial, RotaryInputs, RotaryOutputs, RotaryParams, Supply, PRESETS};
 use super::model::{self, JointModel, ModelAssembly, OutputRow, Rows, PARAM_VR_BASE};
-use super::{Assembly, Joint, Motion};
+use super::descriptor::JointDescriptor;
+use super::{Assembly, Joint, Motion, Running};
+use crate::variables::VariableTable;
 use crate::integrator::{IntegrationError, Stats};
 use crate::physics::flow_valve::FlowValveParams;
 use crate::physics::param::{BoundRow, ParamError, ParamGroup, Parameters};
@@ -14,16 +16,30 @@ use crate::physics::pressure_valve::PvParams;
 use crate::variables::{Causality, Variable};
 use serde::{Deserialize, Serialize};
 
-/// Values of `valve_type`.
-pub const VALVE_FLOW: i32 = 0;
-pub const VALVE_PRESSURE: i32 = 1;
-/// Values of `coupling`.
-pub const COUPLING_TORQUE: i32 = 0;
-pub const COUPLING_MOTION: i32 = 1;
-/// Values of `pvalve.pilot_model`: the pressure servovalve's pilot stage in full (eqs. 2-13)
-/// or reduced (`physics::pressure_valve::reduced`).
-pub const PILOT_FULL: i32 = 0;
-pub const PILOT_REDUCED: i32 = 1;
+crate::integer_switch! {
+    /// `valve_type`: which servovalve drives the vane.
+    pub enum ValveType {
+        Flow = 0,
+        Pressure = 1,
+    }
+}
+
+crate::integer_switch! {
+    /// The rotary joint's `coupling`: the FMU integrates the mechanics (torque) or the arm does (motion).
+    pub enum RotaryCoupling {
+        Torque = 0,
+        Motion = 1,
+    }
+}
+
+crate::integer_switch! {
+    /// `pvalve.pilot_model`: the pressure servovalve's pilot stage in full (eqs. 2-13) or
+    /// reduced (`physics::pressure_valve::reduced`).
+    pub enum PilotModel {
+        Full = 0,
+        Reduced = 1,
+    }
+}
 
 /// Start values as the FMU and `--set` name them.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -48,14 +64,19 @@ pub struct RotaryModel {
     pub start: StartValues,
     /// false: both chambers start at the null-valve balance; true: at p_A_0 and p_B_0.
     pub explicit_start_pressures: bool,
-    pub valve_type: i32,
-    pub coupling: i32,
+    pub valve_type: ValveType,
+    pub coupling: RotaryCoupling,
     /// `pvalve.pilot_model`; states saved before it existed ran the full pilot stage (0).
-    #[serde(default)]
-    pub pilot_model: i32,
+    #[serde(default = "full_pilot")]
+    pub pilot_model: PilotModel,
 }
 
 pub type RotaryVariable = Variable<RotaryModel, RotaryOutputs>;
+
+/// States saved before `pvalve.pilot_model` existed ran the full pilot stage.
+fn full_pilot() -> PilotModel {
+    PilotModel::Full
+}
 
 /// A running rotary joint of either valve type.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -65,14 +86,8 @@ pub enum RunningJoint {
     ReducedPressure(ReducedPressureJoint),
 }
 
-/// What the FMU and the CLI need of a running rotary joint.
-pub trait Running: super::Running<RotaryModel, RotaryOutputs> {
-    fn outputs_finite(&self) -> bool {
-        RotaryModel::first_non_finite(&self.outputs()).is_none()
-    }
-}
-
-impl<T: super::Running<RotaryModel, RotaryOutputs> + ?Sized> Running for T {}
+/// A running rotary joint of any assembly.
+pub type RunningRotary = dyn Running<RotaryModel, RotaryOutputs>;
 
 pub use super::Checkpoint;
 
@@ -114,10 +129,10 @@ macro_rules! rotary_assembly {
     };
 }
 
-rotary_assembly!(FlowRotary, FlowValveParams, |m: &RotaryModel| m.params.clone(), |m: &RotaryModel| m.valve_type == VALVE_FLOW);
-rotary_assembly!(PressureRotary, PvParams, pressure_params, |m: &RotaryModel| m.valve_type == VALVE_PRESSURE && m.pilot_model == PILOT_FULL);
-rotary_assembly!(PressureRotaryReduced, PvParams, pressure_params, |m: &RotaryModel| m.valve_type == VALVE_PRESSURE
-    && m.pilot_model == PILOT_REDUCED);
+rotary_assembly!(FlowRotary, FlowValveParams, |m: &RotaryModel| m.params.clone(), |m: &RotaryModel| m.valve_type == ValveType::Flow);
+rotary_assembly!(PressureRotary, PvParams, pressure_params, |m: &RotaryModel| m.valve_type == ValveType::Pressure && m.pilot_model == PilotModel::Full);
+rotary_assembly!(PressureRotaryReduced, PvParams, pressure_params, |m: &RotaryModel| m.valve_type == ValveType::Pressure
+    && m.pilot_model == PilotModel::Reduced);
 
 fn pressure_params(model: &RotaryModel) -> PressureJointParams {
     let p = &model.params;
@@ -132,7 +147,7 @@ fn pressure_params(model: &RotaryModel) -> PressureJointParams {
 }
 
 /// The running joint of either valve type is itself a running rotary joint.
-impl super::Running<RotaryModel, RotaryOutputs> for RunningJoint {
+impl Running<RotaryModel, RotaryOutputs> for RunningJoint {
     fn time(&self) -> f64 {
         self.get().time()
     }
@@ -169,7 +184,7 @@ impl super::Running<RotaryModel, RotaryOutputs> for RunningJoint {
 }
 
 impl RunningJoint {
-    pub fn get(&self) -> &dyn Running {
+    pub fn get(&self) -> &RunningRotary {
         match self {
             RunningJoint::Flow(j) => j,
             RunningJoint::Pressure(j) => j,
@@ -177,7 +192,7 @@ impl RunningJoint {
         }
     }
 
-    pub fn get_mut(&mut self) -> &mut dyn Running {
+    pub fn get_mut(&mut self) -> &mut RunningRotary {
         match self {
             RunningJoint::Flow(j) => j,
             RunningJoint::Pressure(j) => j,
@@ -185,10 +200,10 @@ impl RunningJoint {
         }
     }
 
-    pub fn valve_type(&self) -> i32 {
+    pub fn valve_type(&self) -> ValveType {
         match self {
-            RunningJoint::Flow(_) => VALVE_FLOW,
-            RunningJoint::Pressure(_) | RunningJoint::ReducedPressure(_) => VALVE_PRESSURE,
+            RunningJoint::Flow(_) => ValveType::Flow,
+            RunningJoint::Pressure(_) | RunningJoint::ReducedPressure(_) => ValveType::Pressure,
         }
     }
 }
@@ -202,32 +217,22 @@ impl Default for RotaryModel {
             motion_in: Motion { position: 0.0, velocity: 0.0 },
             start: StartValues { x_v_0: 0.0, p_a_0: 106e5, p_b_0: 106e5, theta_0: 0.0, omega_0: 0.0 },
             explicit_start_pressures: false,
-            valve_type: VALVE_FLOW,
-            coupling: COUPLING_TORQUE,
-            pilot_model: PILOT_REDUCED,
+            valve_type: ValveType::Flow,
+            coupling: RotaryCoupling::Torque,
+            pilot_model: PilotModel::Reduced,
         }
         .at_row_starts()
     }
 }
 
 impl RotaryModel {
-    /// A preset of the flow joint (supply included); the pressure servovalve keeps its design.
-    pub fn preset(name: &str) -> Result<Self, String> {
-        let (params, supply) =
-            FlowRotary::preset(name).ok_or_else(|| format!("unknown preset '{name}'; known presets: {}", PRESETS.join(", ")))?;
-        let mut model = RotaryModel { params, ..RotaryModel::default() };
-        model.inputs.p_s = supply.p_s;
-        model.inputs.p_t = supply.p_t;
-        Ok(model)
-    }
-
     pub fn supply(&self) -> Supply {
         self.inputs.supply()
     }
 
     /// The imposed motion the next step starts from: `Some` in motion coupling.
     pub fn motion(&self) -> Option<Motion> {
-        (self.coupling == COUPLING_MOTION).then_some(self.motion_in)
+        (self.coupling == RotaryCoupling::Motion).then_some(self.motion_in)
     }
 
     pub fn initial(&self) -> RotaryInitial {
@@ -236,8 +241,38 @@ impl RotaryModel {
         RotaryInitial { x_v: s.x_v_0, p_a, p_b, theta: s.theta_0, omega: s.omega_0 }
     }
 
-    /// Every check of a model before it runs, shared by the FMU, the CLI and the diagnosis.
-    pub fn validate(&self) -> Result<(), ParamError> {
+    /// The flow joint alone (the CLI's simulate and the diagnosis).
+    pub fn build_flow(&self, rtol: f64, t0: f64) -> Result<FlowJoint, ParamError> {
+        self.validate()?;
+        Joint::new(self.params.clone(), self.inputs, &self.initial(), rtol, t0)
+    }
+}
+
+/// The rotary joint: WaterJoint.fmu.
+impl JointDescriptor for RotaryModel {
+    type Running = RunningJoint;
+    type Inputs = RotaryInputs;
+    const IDENTIFIER: &'static str = "WaterJoint";
+    const DESCRIPTION: &'static str = "Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load";
+    const INSTANCE_MAGIC: u64 = 0x5741_5445_524a_4f49; // "WATERJOI"
+    const PRESETS: &'static [&'static str] = PRESETS;
+    const INPUT_COLUMNS: &'static [&'static str] = &["u", "i", "tau_ext", "p_S", "p_T"];
+
+    fn table() -> &'static VariableTable<Self> {
+        static TABLE: VariableTable<RotaryModel> = VariableTable::new();
+        &TABLE
+    }
+
+    /// A preset of the flow joint (supply included); the pressure servovalve keeps its design.
+    fn preset(name: &str) -> Option<Self> {
+        let (params, supply) = FlowRotary::preset(name)?;
+        let mut model = RotaryModel { params, ..RotaryModel::default() };
+        model.inputs.p_s = supply.p_s;
+        model.inputs.p_t = supply.p_t;
+        Some(model)
+    }
+
+    fn validate(&self) -> Result<(), ParamError> {
         self.check_ranges()?;
         // what remains are the cross-checks
         self.params.check_stroke()?;
@@ -261,15 +296,15 @@ impl RotaryModel {
 
     /// What a step of length `h` needs of the inputs held now: a supply above the tank, and
     /// in motion coupling an imposed angle that keeps both chamber volumes positive.
-    pub fn check_step(&self, h: f64) -> Result<(), ParamError> {
+    fn check_step(&self, h: f64) -> Result<(), ParamError> {
         self.supply().validate(self.params.fluid.p_vap)?;
         model::check_motion(self.motion(), h, self.params.actuator.volume_limits(), ["theta_in", "omega_in"], ["rad", "rad/s"])
     }
 
-    /// Where a failed integration stopped and what most likely made the model unsolvable:
-    /// the states, the inputs and the causes found in them (`theta_start`: the angle the run
-    /// started from). The CLI and the FMU's fmi2Discard give the same context.
-    pub fn explain_failure(&self, joint: &dyn super::Running<RotaryModel, RotaryOutputs>, theta_start: f64) -> String {
+    /// The causes looked for: a load beyond what the vane holds, the vane beyond an end stop
+    /// (compared with theta_0, the angle the run started from).
+    fn explain_failure(&self, joint: &dyn Running<RotaryModel, RotaryOutputs>) -> String {
+        let theta_start = self.start.theta_0;
         let show = crate::table::show;
         let (p, i) = (&self.params, &self.inputs);
         let point = joint.checkpoint();
@@ -305,24 +340,50 @@ impl RotaryModel {
         model::failure_context(names, point.states(), &inputs, causes)
     }
 
-    /// The running joint of the chosen valve type, in its initial state at `t0`.
-    pub fn build(&self, rtol: f64, t0: f64) -> Result<RunningJoint, ParamError> {
+    /// Of the chosen valve type (and pilot model).
+    fn build(&self, rtol: f64, t0: f64) -> Result<RunningJoint, ParamError> {
         self.validate()?;
         let mut joint = match self.valve_type {
-            VALVE_PRESSURE if self.pilot_model == PILOT_REDUCED => {
+            ValveType::Pressure if self.pilot_model == PilotModel::Reduced => {
                 RunningJoint::ReducedPressure(Joint::new(PressureRotaryReduced::params_of(self), self.inputs, &self.initial(), rtol, t0)?)
             }
-            VALVE_PRESSURE => RunningJoint::Pressure(Joint::new(PressureRotary::params_of(self), self.inputs, &self.initial(), rtol, t0)?),
-            _ => RunningJoint::Flow(Joint::new(FlowRotary::params_of(self), self.inputs, &self.initial(), rtol, t0)?),
+            ValveType::Pressure => RunningJoint::Pressure(Joint::new(PressureRotary::params_of(self), self.inputs, &self.initial(), rtol, t0)?),
+            ValveType::Flow => RunningJoint::Flow(Joint::new(FlowRotary::params_of(self), self.inputs, &self.initial(), rtol, t0)?),
         };
         joint.get_mut().hold(self, true);
         Ok(joint)
     }
 
-    /// The flow joint alone (the CLI's simulate and the diagnosis).
-    pub fn build_flow(&self, rtol: f64, t0: f64) -> Result<FlowJoint, ParamError> {
-        self.validate()?;
-        Joint::new(self.params.clone(), self.inputs, &self.initial(), rtol, t0)
+    /// The supply and every element parameter of the flow joint (the pressure servovalve keeps its design).
+    fn in_preset_file(name: &str) -> bool {
+        name.contains('.') && !name.starts_with("pvalve.")
+    }
+
+    fn documentation(variable_rows: &str, preset_items: &str) -> String {
+        super::rotary_documentation::documentation(variable_rows, preset_items)
+    }
+
+    fn inputs(&self) -> RotaryInputs {
+        self.inputs
+    }
+    fn set_inputs(&mut self, inputs: RotaryInputs) {
+        self.inputs = inputs;
+    }
+    fn input_values(i: &RotaryInputs) -> Vec<f64> {
+        vec![i.u, i.i_ma, i.tau_ext, i.p_s, i.p_t]
+    }
+    fn inputs_from(v: &[f64]) -> RotaryInputs {
+        RotaryInputs { u: v[0], i_ma: v[1], tau_ext: v[2], p_s: v[3], p_t: v[4] }
+    }
+    fn supply_of(i: &RotaryInputs) -> (f64, f64) {
+        (i.p_s, i.p_t)
+    }
+    fn p_vap(&self) -> f64 {
+        self.params.fluid.p_vap
+    }
+    fn command_column(&self) -> (&'static str, String) {
+        let command = if self.valve_type == ValveType::Pressure { "i" } else { "u" };
+        (command, format!(" (the valve command of valve_type = {})", self.valve_type as i32))
     }
 }
 
@@ -429,13 +490,13 @@ impl JointModel for RotaryModel {
             switches: vec![
                 RotaryVariable::flag("explicit_start_pressures", EXPLICIT_START_PRESSURES_VR, |m| m.explicit_start_pressures, |m, v| m.explicit_start_pressures = v,
                     "false: both chambers start at the null-valve balance (p_S+p_T)/2; true: at p_A_0 and p_B_0"),
-                switch("valve_type", VALVE_TYPE_VR, [VALVE_FLOW, VALVE_PRESSURE], VALVE_FLOW, |m| m.valve_type, |m, v| m.valve_type = v,
+                switch("valve_type", VALVE_TYPE_VR, ValveType::WIRE_RANGE, ValveType::Flow as i32, |m| m.valve_type as i32, |m, v| m.valve_type = ValveType::from_wire(v),
                     "0 = four-way flow servovalve (spec v1; command u); \
                      1 = CEA pressure-control servovalve (seed 000 4; command i in mA, parameters pvalve.*)"),
-                switch("coupling", COUPLING_VR, [COUPLING_TORQUE, COUPLING_MOTION], COUPLING_TORQUE, |m| m.coupling, |m, v| m.coupling = v,
+                switch("coupling", COUPLING_VR, RotaryCoupling::WIRE_RANGE, RotaryCoupling::Torque as i32, |m| m.coupling as i32, |m, v| m.coupling = RotaryCoupling::from_wire(v),
                     "0 = torque coupling (the FMU integrates the joint mechanics; the arm supplies tau_ext); \
                      1 = motion coupling (the arm integrates the mechanics and supplies theta_in, omega_in; the FMU returns tau_hyd)"),
-                switch("pvalve.pilot_model", PILOT_MODEL_VR, [PILOT_FULL, PILOT_REDUCED], PILOT_REDUCED, |m| m.pilot_model, |m, v| m.pilot_model = v,
+                switch("pvalve.pilot_model", PILOT_MODEL_VR, PilotModel::WIRE_RANGE, PilotModel::Reduced as i32, |m| m.pilot_model as i32, |m, v| m.pilot_model = PilotModel::from_wire(v),
                     "Fidelity of the pressure servovalve's pilot stage: 0 = full (flapper, pilot chambers and spool dynamics, seed 000 eqs. 2-13); \
                      1 = reduced, the default (flapper, spool inertia and differential pilot pressure quasi-static: static figures unchanged, \
                      about twice as fast; see docs/pressure-valve.md); used only when valve_type = 1"),

@@ -5,7 +5,7 @@
 //! crate's least squares (arrow structure). Written once for every joint's rig bench
 //! (`RigJoint`): the joint gives its physics, this its windowed model.
 
-use super::{JointEffect, JointRig, RigJoint, Stopped};
+use super::{JointRig, RigJoint, Stopped};
 use crate::diagnose::pipeline::{Effect as _, Part};
 use crate::diagnose::sampling::CommandHold;
 use crate::integrator::{integrate_to, IntegratorState, OdeSystem, Stats, Tolerances};

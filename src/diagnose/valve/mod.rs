@@ -19,8 +19,10 @@ use super::pipeline::{self, Bench, Effect as _, Outcome, Part, Plan, Signal, Tra
 use super::recording_reader::{GainRecording, Reading, Sampling};
 use super::sampling::CommandHold;
 use crate::integrator::{integrate_to, IntegratorState, OdeSystem, Stats, Tolerances};
+use crate::joints::blocked_ports::{self, BlockedPorts, HeldBench};
+use crate::joints::Assembly;
 use crate::least_squares::{Block, LeastSquares, Options, Solution, Stop};
-use crate::pressure_valve::analysis::{null_state, steady_state};
+use crate::valve_study::analysis::{null_state, steady_state};
 use crate::physics::pressure_valve::{self as model, PvInputs, P_1, P_2};
 use crate::physics::pressure_valve::{maestro_chamber_volume, PvParams};
 use effects::ValveEffect;
@@ -54,11 +56,11 @@ pub const STRIDE: usize = 4;
 const FIT_RTOL: f64 = 1e-5;
 pub(super) const RIG_RTOL: f64 = 1e-8;
 
-/// The bench as an autonomous ODE: the valve's eight states and time, the recorded current
-/// interpolated linearly between samples (the rig's command is continuous; a step is a
-/// jump within one sample).
-struct BlockedPorts<'a> {
-    valve: &'a PvParams,
+/// The bench run on a recording, as an autonomous ODE: the valve's eight states and time,
+/// the recorded current interpolated linearly between samples (the rig's command is
+/// continuous; a step is a jump within one sample).
+struct RecordedCurrent<'a> {
+    bench: HeldBench<'a>,
     t0: f64,
     dt: f64,
     current_ma: &'a [f64],
@@ -66,47 +68,67 @@ struct BlockedPorts<'a> {
     irregular: Option<&'a [f64]>,
 }
 
-impl BlockedPorts<'_> {
-    fn current(&self, t: f64) -> f64 {
+impl RecordedCurrent<'_> {
+    /// The current [A] at `t` and its rate [A/s].
+    fn current(&self, t: f64) -> (f64, f64) {
         let last = self.current_ma.len() - 1;
-        let (k, frac) = match self.irregular {
+        let (k, frac, step) = match self.irregular {
             None => {
                 let x = ((t - self.t0) / self.dt).max(0.0);
                 let k = (x.floor() as usize).min(last);
-                (k, (x - k as f64).clamp(0.0, 1.0))
+                (k, (x - k as f64).clamp(0.0, 1.0), self.dt)
             }
             Some(time) => {
                 let k = time.partition_point(|&s| s <= t).saturating_sub(1).min(last);
-                (k, if k == last { 0.0 } else { ((t - time[k]) / (time[k + 1] - time[k])).clamp(0.0, 1.0) })
+                let step = if k == last { self.dt } else { time[k + 1] - time[k] };
+                (k, ((t - time[k]) / step).clamp(0.0, 1.0), step)
             }
         };
         let next = self.current_ma[(k + 1).min(last)];
-        (self.current_ma[k] + frac * (next - self.current_ma[k])) * 1e-3
+        ((self.current_ma[k] + frac * (next - self.current_ma[k])) * 1e-3, (next - self.current_ma[k]) / step * 1e-3)
+    }
+
+    fn held(&self, t: f64) -> HeldBench<'_> {
+        self.bench.holding(PvInputs { current: self.current(t).0, f_ext: 0.0 })
     }
 
     fn scales(&self) -> [f64; model::N + 1] {
-        let s = model::state_scales(self.valve);
+        let s = model::state_scales(self.bench.params());
         let mut out = [self.dt; model::N + 1];
         out[..model::N].copy_from_slice(&s);
         out
     }
 }
 
-impl OdeSystem<{ model::N + 1 }> for BlockedPorts<'_> {
+fn valve_states(y: &[f64; model::N + 1]) -> model::State {
+    y[..model::N].try_into().expect("valve states")
+}
+
+impl OdeSystem<{ model::N + 1 }> for RecordedCurrent<'_> {
     fn rhs(&self, y: &[f64; model::N + 1]) -> [f64; model::N + 1] {
-        let valve_state: model::State = y[..model::N].try_into().expect("valve states");
-        let f = model::rhs(self.valve, &PvInputs { current: self.current(y[model::N]), f_ext: 0.0 }, &valve_state);
+        let f = BlockedPorts::rhs_prepared(&self.held(y[model::N]), &valve_states(y));
         let mut out = [1.0; model::N + 1];
         out[..model::N].copy_from_slice(&f);
         out
     }
+    /// The bench's analytic Jacobian; time drives the current, which enters the flapper alone.
     fn jacobian(&self, y: &[f64; model::N + 1]) -> [[f64; model::N + 1]; model::N + 1] {
-        model::fd_jacobian(|y| self.rhs(y), y, &self.scales(), None)
+        let valve = blocked_ports::jacobian(&self.bench, &valve_states(y));
+        let mut jac = [[0.0; model::N + 1]; model::N + 1];
+        for (row, valve_row) in jac.iter_mut().zip(valve) {
+            row[..model::N].copy_from_slice(&valve_row);
+        }
+        let input = model::input_column(self.bench.params());
+        let rate = self.current(y[model::N]).1;
+        for (row, b) in jac.iter_mut().zip(input) {
+            row[model::N] = b * rate;
+        }
+        jac
     }
     fn project(&self, y: &mut [f64; model::N + 1]) {
-        for i in [model::P_R, model::P_L, P_1, P_2] {
-            y[i] = y[i].max(1e3);
-        }
+        let mut valve = valve_states(y);
+        self.bench.project(&mut valve);
+        y[..model::N].copy_from_slice(&valve);
     }
 }
 
@@ -115,7 +137,7 @@ impl OdeSystem<{ model::N + 1 }> for BlockedPorts<'_> {
 pub fn simulate_outlets(valve: &PvParams, rec: &GainRecording, stride: usize, rtol: f64) -> Result<[Vec<f64>; 2], String> {
     let y0 = steady_state(valve, PvInputs { current: rec.current_ma[0] * 1e-3, f_ext: 0.0 }, null_state(valve)?, 0.1)?;
     let irregular = (!rec.reading.sampling.uniform).then_some(rec.time.as_slice());
-    let bench = BlockedPorts { valve, t0: rec.time[0], dt: rec.dt(), current_ma: &rec.current_ma, irregular };
+    let bench = RecordedCurrent { bench: HeldBench::new(valve, PvInputs::default()), t0: rec.time[0], dt: rec.dt(), current_ma: &rec.current_ma, irregular };
     let mut y = [rec.time[0]; model::N + 1];
     y[..model::N].copy_from_slice(&y0);
     let atol = bench.scales().map(|v| v * rtol * 0.1);
@@ -151,7 +173,7 @@ pub struct ValveModel<'a> {
 impl ValveModel<'_> {
     fn valve(&self, g: &[f64]) -> PvParams {
         let p = with_compliance(&self.bench.base, g[0]);
-        self.effects.iter().zip(&g[1..]).fold(p, |p, (e, &value)| e.apply(&p, value))
+        self.effects.iter().zip(&g[1..]).fold(p, |p, (e, &value)| e.applied(&p, value))
     }
 
     fn bounds(&self) -> Vec<[f64; 2]> {
@@ -271,10 +293,6 @@ impl Bench for ValveBench<'_> {
         self.split
     }
 
-    fn candidates(&self) -> &'static [ValveEffect] {
-        &ValveEffect::ALL
-    }
-
     fn nuisance_names(&self) -> Vec<&'static str> {
         vec!["compliance_scale"]
     }
@@ -287,12 +305,8 @@ impl Bench for ValveBench<'_> {
         vec![1.0]
     }
 
-    fn effect_starts(&self, effect: ValveEffect) -> Vec<Vec<f64>> {
-        effect.starts().iter().map(|&s| vec![s]).collect()
-    }
-
-    fn neutral(&self, effect: ValveEffect) -> Vec<f64> {
-        vec![effect.neutral(&self.base)]
+    fn base(&self) -> &PvParams {
+        &self.base
     }
 
     fn nuisance_at_bound(&self, nuisance: &[f64]) -> bool {
