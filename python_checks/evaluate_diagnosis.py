@@ -5,11 +5,13 @@ table. Anyone can rerun it:
     .venv/bin/python python_checks/evaluate_diagnosis.py [--count N] [--seed S] [--out FILE]
 
 Without --family: the first version's evaluation (one library effect or none per recording,
-1 kHz, 12 s). With --family single|pair|outside|setup|none|all: the recording families of
-the "diagnosis for real rigs" issue (random magnitudes, pairs of library effects, physics
+1 kHz, 12 s). With --family single|pair|outside|setup|none|jitter|lost|rate|columns|coarse|all: the
+recording families of the "diagnosis for real rigs" issue (random magnitudes, pairs of library effects, physics
 outside the library, set-up errors, recordings without effect; both presets, several sample
 rates and durations), judged on the diagnosis JSON keys verdict, effects, closure, warnings
-and findings[].params/ci95; --quick runs a few cases per family (CI), --summary FILE writes
+and findings[].params/ci95, and those of a logger's own files (issue 24: timestamps with jitter,
+lost rows, a change of rate, extra and renamed columns, each against its clean twin; a 1 kHz
+loop logged at 100-500 Hz); --quick runs a few cases per family (CI), --summary FILE writes
 the figures and each family's pass as JSON.
 
 Exit code 1 if an acceptance criterion of the diagnosis issue fails.
@@ -133,7 +135,11 @@ def acceptance(summary):
 
 # ---- Recording families of the "diagnosis for real rigs" issue (--family) ----
 
-FAMILIES = ["single", "pair", "outside", "setup", "none"]
+FAMILIES = ["single", "pair", "outside", "setup", "none", "jitter", "lost", "rate", "columns", "coarse"]
+# A logger's own files (issue 24): each case is one library effect at 1 kHz, read through the
+# logger's departure; it must give the verdict of its clean twin (same seed, effect and
+# magnitude, logged plainly) with the true values inside their intervals.
+READER_FAMILIES = ["jitter", "lost", "rate", "columns"]
 LIBRARY = EFFECTS[:-1]
 PRESETS = ["maestro_water", "iha_tapwater"]
 # Pairs of library effects left out because no recording can tell them apart. None is: each
@@ -150,7 +156,13 @@ SETUP = ["command_sign", "theta_sign", "swapped_chambers", "other_rig"]
 # every variant has at least 4000 samples and at most 12000 (the diagnosis time of 12 s at 1 kHz).
 VARIANTS = [(1e-3, 12.0), (1e-3, 12.0), (2e-3, 12.0), (5e-4, 6.0), (5e-3, 20.0)]
 # Families' acceptance figures of the issue.
-TARGETS = {"single": 0.95, "pair": 0.90, "outside": 0.90, "closure": 0.75, "setup": 1.0, "none": 1.0, "coverage": 0.90}
+TARGETS = {"single": 0.95, "pair": 0.90, "outside": 0.90, "closure": 0.75, "setup": 1.0, "none": 1.0, "coverage": 0.90,
+           "jitter": 0.95, "lost": 0.95, "rate": 0.95, "columns": 0.95, "coarse": 0.90}
+# A 1 kHz loop logged at 100, 200 and 500 Hz.
+COARSE_SAMPLE_TIMES = [1e-2, 5e-3, 2e-3]
+# Columns a logger writes besides the diagnosis's, and the one it names its own way (read with --column).
+EXTRA_COLUMNS = [("T_oil[degC]", "41.5"), ("Q_pump[l/min]", "12.0"), ("status", "OK")]
+MISSPELT = ("p_A", "pA")
 # A closure term counts where the held-out chi-square it leaves is at most half the library's.
 CLOSURE_DROP = 0.5
 
@@ -188,9 +200,24 @@ def family_cases(family, seed, quick):
         specs = [{"setup": [k]} for k in (SETUP if quick else [k for k in SETUP for _ in PRESETS])]
     elif family == "none":
         specs = [{} for _ in range(2 if quick else 6)]
+    elif family in READER_FAMILIES or family == "coarse":
+        specs = [{"effects": [e]} for e in (rng.sample(LIBRARY, 1) if quick else LIBRARY)]
     cases = []
     for i, spec in enumerate(specs):
         sample_time, duration = rng.choice(VARIANTS)
+        logger = []
+        if family in READER_FAMILIES or family == "coarse":
+            sample_time, duration = 1e-3, 12.0
+        if family == "jitter":
+            logger = ["--jitter", repr(round(rng.uniform(0.05, 0.2), 3))]
+        elif family == "lost":
+            logger = ["--lost", repr(round(rng.uniform(0.01, 0.05), 3))]
+        elif family == "rate":
+            sample_time, second = rng.choice([(1e-3, 5e-4), (5e-4, 1e-3)])
+            logger = ["--second-step", repr(second)]
+        elif family == "coarse":
+            sample_time = COARSE_SAMPLE_TIMES[i % len(COARSE_SAMPLE_TIMES)]
+            logger = ["--loop-time", "0.001"]
         params = {}
         for e in spec.get("effects", []):
             params.update(random_params(e, rng))
@@ -201,29 +228,57 @@ def family_cases(family, seed, quick):
         cases.append({"family": family, "effects": spec.get("effects", []), "physics": spec.get("physics", []),
                       "setup": spec.get("setup", []), "params": params, "preset": preset,
                       "seed": seed * 1000 + FAMILIES.index(family) * 100 + i,
-                      "sample_time": sample_time, "duration": duration})
+                      "sample_time": sample_time, "duration": duration, "logger": logger})
     return cases
 
 
+def with_logger_columns(rec, out):
+    """The recording as a logger names it: the extra columns appended, MISSPELT's column renamed."""
+    lines = rec.read_text().splitlines()
+    header = [MISSPELT[1] if c == MISSPELT[0] else c for c in lines[0].split(",")]
+    suffix = "".join(f",{v}" for _, v in EXTRA_COLUMNS)
+    out.write_text("\n".join([",".join(header + [n for n, _ in EXTRA_COLUMNS])] + [line + suffix for line in lines[1:]]) + "\n")
+
+
 def run_family_case(case, workdir):
-    """Records and diagnoses one case; a refused or failed diagnosis is kept as its error."""
+    """Records and diagnoses one case; a refused or failed diagnosis is kept as its error. A
+    reader family's case also diagnoses its clean twin (kept as the diagnosis's "clean")."""
     stem = f"{case['family']}_{case['seed']}"
     rec, truth_file, out = workdir / f"{stem}.csv", workdir / f"{stem}.truth.json", workdir / f"{stem}.json"
-    cmd = [BINARY, "record", "--preset", case["preset"], "--seed", str(case["seed"]), "--out", rec, "--truth", truth_file,
-           "--duration", repr(case["duration"]), "--sample-time", repr(case["sample_time"])]
-    for flag, ids in (("--effect", case["effects"]), ("--physics", case["physics"]), ("--setup", case["setup"])):
-        for i in ids:
-            cmd += [flag, i]
-    for k, v in case["params"].items():
-        cmd += ["--param", f"{k}={v!r}"]
-    subprocess.run(cmd, check=True, capture_output=True)
+
+    def record(path, logger, sample_time):
+        cmd = [BINARY, "record", "--preset", case["preset"], "--seed", str(case["seed"]), "--out", path, "--truth", truth_file,
+               "--duration", repr(case["duration"]), "--sample-time", repr(sample_time)] + logger
+        for flag, ids in (("--effect", case["effects"]), ("--physics", case["physics"]), ("--setup", case["setup"])):
+            for i in ids:
+                cmd += [flag, i]
+        for k, v in case["params"].items():
+            cmd += ["--param", f"{k}={v!r}"]
+        subprocess.run(cmd, check=True, capture_output=True)
+
+    def diagnosed(path, json_path, extra):
+        result = subprocess.run([BINARY, "diagnose", path, "--preset", case["preset"], "--json", json_path] + extra, capture_output=True, text=True)
+        if result.returncode != 0:
+            return {"error": f"exit {result.returncode}: {result.stderr.strip()[:160]}"}
+        return json.loads(json_path.read_text())
+
+    family = case["family"]
+    record(rec, case.get("logger", []), case["sample_time"])
     truth = json.loads(truth_file.read_text())
+    extra = []
+    if family == "columns":
+        logged = workdir / f"{stem}.logger.csv"
+        with_logger_columns(rec, logged)
+        rec, extra = logged, ["--column", f"{MISSPELT[0]}={MISSPELT[1]}"]
     start = time.monotonic()
-    result = subprocess.run([BINARY, "diagnose", rec, "--preset", case["preset"], "--json", out], capture_output=True, text=True)
+    diagnosis = diagnosed(rec, out, extra)
     seconds = time.monotonic() - start
-    if result.returncode != 0:
-        return case, truth, {"error": f"exit {result.returncode}: {result.stderr.strip()[:160]}"}, {}, seconds
-    diagnosis = json.loads(out.read_text())
+    if family in READER_FAMILIES:
+        twin = workdir / f"{stem}.clean.csv"
+        record(twin, [], 1e-3)
+        diagnosis["clean"] = diagnosed(twin, workdir / f"{stem}.clean.json", []).get("verdict", "error")
+    if "error" in diagnosis:
+        return case, truth, diagnosis, {}, seconds
     data = np.genfromtxt(rec, delimiter=",", names=True)
     split = data["time"][0] + (data["time"][-1] - data["time"][0]) * 2.0 / 3.0
     held = data[data["time"] >= split]
@@ -288,6 +343,14 @@ def judge(case, truth, d, floor):
             r["closure"] = False
     elif family == "setup":
         r["right"] = verdict == "unexplained" and r["warned"]
+    elif family in READER_FAMILIES:
+        r["inside"] = covered(case, truth, d)
+        r["right"] = verdict == d.get("clean") and r["inside"][0] == r["inside"][1]
+        if family == "columns":
+            r["right"] = r["right"] and d.get("ignored_columns") == [n for n, _ in EXTRA_COLUMNS]
+    elif family == "coarse":
+        r["right"] = verdict not in ("none", "unexplained") and named(verdict) == named(truth["effect"])
+        r["inside"] = covered(case, truth, d)
     else:
         r["right"] = verdict == "none"
     return r
@@ -305,7 +368,7 @@ def family_summary(results):
         # A recorder slower than the 1 kHz controller misses commands between its samples: apart.
         slow = [r for c, _, _, r, _ in results if c["family"] == family and c["sample_time"] > 1e-3]
         s["slow_cases"], s["slow_right"] = len(slow), sum(r["right"] for r in slow)
-        if family in ("single", "pair"):
+        if family in ("single", "pair", "coarse") or family in READER_FAMILIES:
             s["inside"] = sum(r["inside"][0] for r in rs)
             s["params"] = sum(r["inside"][1] for r in rs)
         if family == "outside":
@@ -320,9 +383,11 @@ def family_summary(results):
             passes = passes and s["closure"] >= TARGETS["closure"] * n
         s["pass"] = passes
         out[family] = s
-    named_params = sum(s.get("params", 0) for s in out.values())
+    # The intervals of the single and pair families (the others judge their own).
+    counted = [s for f, s in out.items() if f in ("single", "pair")]
+    named_params = sum(s.get("params", 0) for s in counted)
     if named_params:
-        inside = sum(s.get("inside", 0) for s in out.values())
+        inside = sum(s.get("inside", 0) for s in counted)
         out["coverage"] = {"inside": inside, "params": named_params, "pass": inside >= TARGETS["coverage"] * named_params}
     return out
 
@@ -356,7 +421,9 @@ def family_table(results, summary):
                               f"closure halves the held-out chi2 in {pct(s.get('closure', 0), n)}",
                    "setup": f"{pct(s['right'], n)} caught (warning and unexplained), {s.get('library_verdict', 0)} library verdicts, "
                             f"{s.get('warned', 0)} warned",
-                   "none": f"{pct(s['right'], n)} none"}[family]
+                   "none": f"{pct(s['right'], n)} none",
+                   "coarse": f"{pct(s['right'], n)} right (1 kHz loop logged at 100, 200, 500 Hz)"}.get(
+            family, f"{pct(s['right'], n)} as the clean twin, values in their intervals")
         target = f">= {TARGETS[family]:.0%}" + (f", closure >= {TARGETS['closure']:.0%}" if family == "outside" else "")
         errors = f"; {s['errors']} refused or failed" if s["errors"] else ""
         fast = n - s["slow_cases"]

@@ -125,6 +125,16 @@ def test_the_families_evaluation_judges_by_the_issue():
     assert not e.judge(setup, {}, {"verdict": "unexplained", "warnings": []}, {})["right"]
     assert not e.judge(setup, {}, {"verdict": "gravity_load", "warnings": ["J at its bound"]}, {})["right"]
     assert not e.judge(setup, {}, {"error": "exit 2: refused"}, {})["right"]
+    # A logger's file: the verdict of its clean twin, with the true values in their intervals.
+    jitter = {"family": "jitter", "sample_time": 1e-3}
+    truth = {"effect": "valve_offset", "effect_params": {"u0": 0.03}}
+    d = {"verdict": "valve_offset", "clean": "valve_offset", "findings": [{"effect": "valve_offset", "ci95": {"u0": [0.029, 0.031]}}]}
+    assert e.judge(jitter, truth, d, {})["right"]
+    assert not e.judge(jitter, truth, dict(d, clean="unexplained"), {})["right"]
+    assert not e.judge(jitter, truth, dict(d, findings=[{"effect": "valve_offset", "ci95": {"u0": [0.031, 0.032]}}]), {})["right"]
+    columns = {"family": "columns", "sample_time": 1e-3}
+    assert e.judge(columns, truth, dict(d, ignored_columns=[n for n, _ in e.EXTRA_COLUMNS]), {})["right"]
+    assert not e.judge(columns, truth, dict(d, ignored_columns=[]), {})["right"]
 
 
 @pytest.mark.parametrize("content,expected", [
