@@ -55,7 +55,7 @@ fn record(
     sample_time: f64,
     out: Option<PathBuf>,
 ) -> PyResult<(Vec<String>, Vec<Vec<f64>>, String)> {
-    let request = RecordRequest { preset, settings, effects, physics, setup, params, seed, duration, sample_time };
+    let request = RecordRequest { preset, settings, effects, physics, setup, params, seed, duration, sample_time, logger: Default::default() };
     py.detach(|| {
         let (table, truth) = api::record_table(&request)?;
         if let Some(path) = &out {
