@@ -125,6 +125,16 @@ def test_the_families_evaluation_judges_by_the_issue():
     assert not e.judge(setup, {}, {"verdict": "unexplained", "warnings": []}, {})["right"]
     assert not e.judge(setup, {}, {"verdict": "gravity_load", "warnings": ["J at its bound"]}, {})["right"]
     assert not e.judge(setup, {}, {"error": "exit 2: refused"}, {})["right"]
+    # A logger's file: the verdict of its clean twin, with the true values in their intervals.
+    jitter = {"family": "jitter", "sample_time": 1e-3}
+    truth = {"effect": "valve_offset", "effect_params": {"u0": 0.03}}
+    d = {"verdict": "valve_offset", "clean": "valve_offset", "findings": [{"effect": "valve_offset", "ci95": {"u0": [0.029, 0.031]}}]}
+    assert e.judge(jitter, truth, d, {})["right"]
+    assert not e.judge(jitter, truth, dict(d, clean="unexplained"), {})["right"]
+    assert not e.judge(jitter, truth, dict(d, findings=[{"effect": "valve_offset", "ci95": {"u0": [0.031, 0.032]}}]), {})["right"]
+    columns = {"family": "columns", "sample_time": 1e-3}
+    assert e.judge(columns, truth, dict(d, ignored_columns=[n for n, _ in e.EXTRA_COLUMNS]), {})["right"]
+    assert not e.judge(columns, truth, dict(d, ignored_columns=[]), {})["right"]
 
 
 @pytest.mark.parametrize("content,expected", [
@@ -132,7 +142,8 @@ def test_the_families_evaluation_judges_by_the_issue():
     ("time,u,theta,p_A\n" + "".join(f"{k/1000},0,0,106\n" for k in range(2000)), "looks like bar"),
     ("time,u,theta\n" + "".join(f"{k/1000},0,{'x' if k == 500 else 0}\n" for k in range(2000)), ":502:3:"),
     ("time,u,theta\n" + "".join(f"{k/1000},0,0\n" for k in range(20)), "at least 1000"),
-    ("time,u,theta\n" + "".join(f"{k/1000 if k != 900 else 0.9005},0,0\n" for k in range(2000)), "not uniform"),
+    ("time,u,theta\n" + "".join(f"{k/1000 if k != 900 else 0.8985},0,0\n" for k in range(2000)), ":902:1: time 0.8985 does not increase"),
+    ("time,u,theta\n" + "".join(f"{k/1000 if k != 900 else 0.899},0,0\n" for k in range(2000)), ":902:1: time 0.899 does not increase: it repeats"),
     ("time,u,theta\n" + "".join(f"{k/1000},0,{90 if k == 7 else 0}\n" for k in range(2000)), "degrees"),
 ])
 def test_bad_recordings_are_named_by_line_and_column(tmp_path, content, expected):

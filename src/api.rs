@@ -4,7 +4,7 @@
 use crate::diagnose::pipeline::Effect as _;
 use crate::diagnose::joint_bench::{self, effect_by_id, effect_setting, BenchVisitor, JointBench, ScenarioRequest};
 use crate::diagnose::recording_reader::{GainRecording, RecordingKind, ReadOptions};
-use crate::diagnose::rig::generator::{RigTruth, SAMPLE_TIME_RANGE};
+use crate::diagnose::rig::generator::{Logger, RigTruth, SAMPLE_TIME_RANGE};
 use crate::diagnose::sensors::Truth;
 use crate::joints::registry::{self, JointVisitor};
 use crate::joints::JointDescriptor;
@@ -86,6 +86,8 @@ pub struct RecordRequest {
     pub seed: u64,
     pub duration: f64,
     pub sample_time: f64,
+    /// The logger's departures from sampling in step with the controller.
+    pub logger: Logger,
 }
 
 /// What a generated recording conceals (`--truth`).
@@ -106,7 +108,7 @@ pub fn record_table(a: &RecordRequest) -> Result<(Table, Concealed), ApiError> {
         return Err(bad(format!("--sample-time {}: must be between {} and {} s", show(a.sample_time), show(lo), show(hi))));
     }
     if a.preset == VALVE_PRESET {
-        if !a.physics.is_empty() || !a.setup.is_empty() || a.effects.len() > 1 || a.sample_time != 1e-3 || !a.settings.is_empty() {
+        if !a.physics.is_empty() || !a.setup.is_empty() || a.effects.len() > 1 || a.sample_time != 1e-3 || !a.settings.is_empty() || a.logger != Logger::default() {
             return Err(bad(format!("--preset {}: takes one --effect and its --param only", a.preset)));
         }
         let effect = a.effects.first().map_or("none", String::as_str);
@@ -127,6 +129,7 @@ pub fn record_table(a: &RecordRequest) -> Result<(Table, Concealed), ApiError> {
                     seed: a.seed,
                     duration: a.duration,
                     sample_time: a.sample_time,
+                    logger: a.logger,
                 };
                 let (table, truth) = joint.record(&a.preset, a.settings.is_empty(), &request).map_err(bad)?;
                 Ok((table, Concealed::Rig(truth)))

@@ -5,7 +5,7 @@
 
 use super::pipeline::Effect;
 use super::recording_reader::{ReadOptions, RecordingKind};
-use super::rig::generator::{Physics, RigTruth, Scenario, SetupError};
+use super::rig::generator::{Logger, Physics, RigTruth, Scenario, SetupError};
 use super::rig::Diagnosis;
 use crate::joints::JointDescriptor;
 use crate::table::Table;
@@ -22,6 +22,7 @@ pub struct ScenarioRequest<'a> {
     pub seed: u64,
     pub duration: f64,
     pub sample_time: f64,
+    pub logger: Logger,
 }
 
 /// A joint's rig bench.
@@ -111,5 +112,5 @@ pub fn scenario<E: Effect>(a: &ScenarioRequest, all: &[E], typical: impl Fn(E) -
             }
         }
     }
-    Ok(Scenario { effects, physics, setup, seed: a.seed, duration: a.duration, sample_time: a.sample_time })
+    Ok(Scenario { effects, physics, setup, seed: a.seed, duration: a.duration, sample_time: a.sample_time, logger: a.logger })
 }
