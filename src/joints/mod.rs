@@ -2,6 +2,7 @@
 //! a joint being simulated (parameters, held inputs, integrator state), whatever its
 //! assembly. The FMI layer, the CLI and the diagnosis drive joints through this type.
 
+pub mod eha;
 pub mod flow_rotary;
 pub mod linear;
 pub mod linear_model;
