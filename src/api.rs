@@ -397,6 +397,12 @@ pub fn simulate(options: &SimulateOptions, input: &Path, out: &Path) -> Result<S
     simulate_model(options, input, out, model, command, why, |m, rtol, t0| m.build(rtol, t0))
 }
 
+/// The EHA bench on `recordings`: calibrated jointly, or predicted with the rig of the
+/// calibration JSON `calibration`; gauge pressures against `ambient`.
+pub fn diagnose_eha(recordings: &[std::path::PathBuf], ambient: f64, calibration: Option<&Path>) -> Result<crate::diagnose::eha::EhaResult, ApiError> {
+    crate::diagnose::eha::diagnose(recordings, ambient, calibration).map_err(bad)
+}
+
 /// The linear joint's preset with `NAME=VALUE` settings applied, as [`configure`] does.
 pub fn configure_linear(preset: &str, settings: &[String]) -> Result<LinearModel, String> {
     let mut model = LinearModel::preset(preset)?;

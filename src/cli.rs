@@ -50,7 +50,13 @@ enum Command {
         /// pressure servovalve's blocked-port recording: time,i,p_1,p_2[,p_S][,p_T] (i in mA); or the
         /// linear joint's: time,u,x[,v][,p_A][,p_B][,p_S][,p_T][,F_ext] (x in m, 0 at full retraction).
         /// A header column may give its unit in brackets: time[ms], theta[deg], x[mm], p_A[bar], p_B[barg].
-        recording: PathBuf,
+        /// With --preset eha_bench: one or more of the EHA bench's recordings, calibrated jointly.
+        #[arg(required = true, num_args = 1..)]
+        recordings: Vec<PathBuf>,
+        /// With --preset eha_bench: the JSON of an earlier calibration, whose rig is the model
+        /// (each recording's conditions refitted).
+        #[arg(long)]
+        calibration: Option<PathBuf>,
         /// The pressure columns are gauge (the ambient pressure is added), unless their unit says `a`.
         #[arg(long)]
         gauge: bool,
@@ -278,6 +284,29 @@ fn diagnose(recording: &Path, options: &ReadOptions, preset: Option<&str>, setti
     write_outputs(recording, &result, json, report, |dir, name| result.write_report(dir, name))
 }
 
+/// The EHA bench: calibrates over `recordings` (or predicts them with `calibration`).
+fn diagnose_eha(recordings: &[PathBuf], ambient: f64, calibration: Option<&Path>, json: Option<&Path>) -> ExitCode {
+    for recording in recordings {
+        if let Some(json) = json {
+            if let Err(code) = distinct(("--json", json), ("a recording", recording)) {
+                return code;
+            }
+        }
+    }
+    let result = match api::diagnose_eha(recordings, ambient, calibration) {
+        Ok(r) => r,
+        Err(e) => return failed(e),
+    };
+    println!("{}", crate::diagnose::eha::summary(&result));
+    if let Some(json) = json {
+        let text = serde_json::to_string_pretty(&result).expect("serializable");
+        if let Err(e) = std::fs::write(json, text) {
+            return cannot_write(json, e);
+        }
+    }
+    ExitCode::SUCCESS
+}
+
 /// The pressure servovalve's figures, built beside `out` and swapped in.
 fn pressure_valve(out: &Path) -> ExitCode {
     if out.exists() && !out.is_dir() {
@@ -348,9 +377,15 @@ pub fn run(cli: Cli) -> ExitCode {
     atomic_file::remove_on_interrupt();
     match cli.command {
         Command::PressureValve { out } => pressure_valve(&out),
-        Command::Diagnose { recording, gauge, ambient, columns, preset, settings, report, json } => {
+        Command::Diagnose { recordings, calibration, gauge, ambient, columns, preset, settings, report, json } => {
+            if preset.as_deref() == Some(crate::joints::eha::EHA_PRESETS[0]) {
+                return diagnose_eha(&recordings, ambient, calibration.as_deref(), json.as_deref());
+            }
+            let ([recording], None) = (recordings.as_slice(), &calibration) else {
+                return bad_input("several recordings and --calibration are for --preset eha_bench only");
+            };
             let options = ReadOptions { gauge, ambient, columns };
-            diagnose(&recording, &options, preset.as_deref(), &settings, report.as_deref(), json.as_deref())
+            diagnose(recording, &options, preset.as_deref(), &settings, report.as_deref(), json.as_deref())
         }
         Command::Record { preset, effects, physics, setup, params, seed, out, truth, duration, sample_time } => {
             let request = api::RecordRequest { preset, settings: vec![], effects, physics, setup, params, seed, duration, sample_time };

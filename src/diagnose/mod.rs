@@ -8,6 +8,7 @@
 //! crate's one least-squares solver (`crate::least_squares`). `docs/diagnosis.md`
 //! describes the stages, the bench trait, and how to add a candidate or a bench.
 
+pub mod eha;
 pub mod evidence;
 pub mod linear;
 pub mod locate;

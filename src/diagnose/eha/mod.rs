@@ -1,0 +1,391 @@
+//! The EHA bench (a pump-controlled cylinder rig, docs/real-recordings.md) as a bench of the
+//! diagnosis: its recordings simulated open loop from the measured motor speed and the valve
+//! state of `u`, the rig's parameters calibrated jointly over several recordings with each
+//! recording's conditions as nuisances (fitted on its first move), and every recording
+//! predicted on its held-out second move against the documented model.
+
+pub mod effects;
+pub mod recording;
+
+use crate::joints::eha::{EhaAssembly as E, EhaInitial, EhaInputs, EhaJoint, EhaParams};
+use crate::least_squares::{self, Block, LeastSquares, Options, Stop};
+use crate::physics::directional_valve::ValvePosition;
+use crate::physics::loading_device::LoadPhase;
+use effects::{FreeParam, BASELINE_CONDITIONS, CONDITIONS};
+use nalgebra::DMatrix;
+use recording::{EhaRecording, Parts};
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// Tolerance of the open-loop simulations: far below the transducers' resolution.
+const RTOL: f64 = 1e-5;
+/// Residuals are means over this many samples (20 ms at 1 kHz): the pressures' noise averaged.
+const BLOCK: usize = 20;
+pub const SIGNALS: [&str; 3] = ["x", "p_A", "p_B"];
+
+/// A simulated run: x, p_A, p_B at every sample up to its end.
+pub struct Trace {
+    pub signals: [Vec<f64>; 3],
+}
+
+/// How long the piston's start pressures are averaged: the first 200 ms, at rest.
+const START_AVERAGE: f64 = 0.2;
+
+/// Simulates `rec` open loop to sample `end` (exclusive) with `p`: the motor speed held per
+/// sample, the valve from `u` (dead band, switching time), the loading device holding from
+/// the valve's first extension and releasing at each switch to retract.
+pub fn simulate(p: &EhaParams, rec: &EhaRecording, end: usize) -> Result<Trace, String> {
+    let settle = ((START_AVERAGE / rec.dt()) as usize).clamp(1, rec.time.len());
+    let mean = |v: &[f64]| v[..settle].iter().sum::<f64>() / settle as f64;
+    let init = EhaInitial { p_a: mean(&rec.p_a), p_b: mean(&rec.p_b), x: rec.x[0], v: 0.0 };
+    let mut inputs = EhaInputs { n: rec.n[0], valve: ValvePosition::Centre, load: LoadPhase::Released { t_released: f64::MAX }, p_amb: rec.p_amb };
+    let mut joint = EhaJoint::new(p.clone(), inputs, &init, RTOL, rec.time[0]).map_err(|e| e.to_string())?;
+    let delay = (p.valve.t_switch / rec.dt()).round() as usize;
+    let mut released_at: Option<f64> = None;
+    let mut signals = [Vec::with_capacity(end), Vec::with_capacity(end), Vec::with_capacity(end)];
+    for k in 0..end {
+        if k > 0 {
+            joint.advance_to(rec.time[k]).map_err(|e| format!("{}: the simulation failed at t = {} s: {e}", rec.name, rec.time[k]))?;
+        }
+        let y = &joint.state.y;
+        signals[0].push(y[E::X]);
+        signals[1].push(y[E::P_A]);
+        signals[2].push(y[E::P_B]);
+        let valve = p.valve.position(rec.u[k.saturating_sub(delay)]);
+        match valve {
+            ValvePosition::Extend => released_at = None,
+            ValvePosition::Retract if released_at.is_none() => released_at = Some(rec.time[k]),
+            _ => {}
+        }
+        let load = match (released_at, inputs.load) {
+            (Some(t0), _) => LoadPhase::Released { t_released: rec.time[k] - t0 },
+            (None, _) if valve == ValvePosition::Extend || inputs.load == LoadPhase::Holding => LoadPhase::Holding,
+            (None, held) => held,
+        };
+        inputs = EhaInputs { n: rec.n[k], valve, load, p_amb: rec.p_amb };
+        joint.inputs = inputs;
+    }
+    Ok(Trace { signals })
+}
+
+fn measured(rec: &EhaRecording) -> [&[f64]; 3] {
+    [&rec.x, &rec.p_a, &rec.p_b]
+}
+
+fn range(v: &[f64]) -> f64 {
+    let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| (lo.min(x), hi.max(x)));
+    (hi - lo).max(1e-12)
+}
+
+/// NRMSE per signal over samples [a, b): RMS of the error over the measured range there.
+pub fn nrmse(rec: &EhaRecording, trace: &Trace, (a, b): (usize, usize)) -> BTreeMap<String, f64> {
+    SIGNALS
+        .iter()
+        .zip(measured(rec))
+        .zip(&trace.signals)
+        .map(|((name, meas), sim)| {
+            let sq: f64 = (a..b).map(|k| (sim[k] - meas[k]).powi(2)).sum();
+            (name.to_string(), (sq / (b - a) as f64).sqrt() / range(&meas[a..b]))
+        })
+        .collect()
+}
+
+/// Residuals of the fitted part: 20 ms means of each signal's error over its range there,
+/// weighted so that their sum of squares is the sum of the signals' squared NRMSE.
+fn residuals_of(rec: &EhaRecording, trace: &Trace, (a, b): (usize, usize)) -> Vec<f64> {
+    let blocks = (b - a) / BLOCK;
+    let mut r = Vec::with_capacity(3 * blocks);
+    for (meas, sim) in measured(rec).into_iter().zip(&trace.signals) {
+        let scale = range(&meas[a..b]) * (blocks as f64).sqrt();
+        for j in 0..blocks {
+            let s = a + j * BLOCK;
+            let err: f64 = (s..s + BLOCK).map(|k| sim[k] - meas[k]).sum::<f64>() / BLOCK as f64;
+            r.push(err / scale);
+        }
+    }
+    r
+}
+
+/// A recording with its parts.
+pub struct Run {
+    pub rec: EhaRecording,
+    pub parts: Parts,
+}
+
+impl Run {
+    pub fn new(rec: EhaRecording) -> Result<Run, String> {
+        let parts = rec.parts()?;
+        Ok(Run { rec, parts })
+    }
+}
+
+/// The joint fit: globals (rig parameters) shared by every run, locals (its conditions) per run,
+/// both in units of their scale.
+struct Calibration<'a> {
+    runs: &'a [Run],
+    base: &'a EhaParams,
+    globals: &'a [FreeParam],
+    locals: &'a [FreeParam],
+}
+
+/// Residual of a run whose simulation fails: large enough that no step goes there.
+const FAILED: f64 = 1e3;
+
+impl Calibration<'_> {
+    fn params(&self, g: &[f64], l: &[f64]) -> Result<EhaParams, String> {
+        let mut p = self.base.clone();
+        for (row, v) in self.globals.iter().zip(g).chain(self.locals.iter().zip(l)) {
+            effects::set(&mut p, row.name, (v * row.scale).clamp(row.lower, row.upper))?;
+        }
+        Ok(p)
+    }
+
+    fn run_residuals(&self, i: usize, g: &[f64], l: &[f64]) -> Vec<f64> {
+        let run = &self.runs[i];
+        let n = 3 * ((run.parts.first.1 - run.parts.first.0) / BLOCK);
+        match self.params(g, l).and_then(|p| simulate(&p, &run.rec, run.parts.first.1)) {
+            Ok(trace) => residuals_of(&run.rec, &trace, run.parts.first),
+            Err(_) => vec![FAILED; n],
+        }
+    }
+}
+
+/// Relative finite-difference step, in units of a parameter's scale.
+const STEP: f64 = 3e-3;
+
+impl LeastSquares for Calibration<'_> {
+    fn residuals(&self, g: &[f64], l: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, String> {
+        Ok(least_squares::par_map(self.runs.len(), least_squares::cores(), |i| self.run_residuals(i, g, &l[i])))
+    }
+
+    fn linearise(&self, g: &[f64], l: &[Vec<f64>], r: &[Vec<f64>], free_globals: bool) -> Result<Vec<Block>, String> {
+        let ng = if free_globals { g.len() } else { 0 };
+        let nl = self.locals.len();
+        // one task per (run, unknown): the 2 cores stay busy however few runs there are
+        let tasks: Vec<(usize, usize)> = (0..self.runs.len()).flat_map(|i| (0..ng + nl).map(move |j| (i, j))).collect();
+        let columns = least_squares::par_map(tasks.len(), least_squares::cores(), |t| {
+            let (i, j) = tasks[t];
+            let (mut gp, mut lp) = (g.to_vec(), l[i].clone());
+            if j < ng { gp[j] += STEP } else { lp[j - ng] += STEP }
+            self.run_residuals(i, &gp, &lp).iter().zip(&r[i]).map(|(a, b)| (a - b) / STEP).collect::<Vec<f64>>()
+        });
+        let mut blocks = Vec::with_capacity(self.runs.len());
+        for (i, ri) in r.iter().enumerate() {
+            let column = |j: usize| &columns[i * (ng + nl) + j];
+            let jg = DMatrix::from_fn(ri.len(), ng, |row, j| column(j)[row]);
+            let jl = DMatrix::from_fn(ri.len(), nl, |row, j| column(ng + j)[row]);
+            blocks.push(Block { r: ri.clone(), jl, jg });
+        }
+        Ok(blocks)
+    }
+
+    fn bound(&self, g: &mut [f64]) {
+        for (v, row) in g.iter_mut().zip(self.globals) {
+            *v = v.clamp(row.lower / row.scale, row.upper / row.scale);
+        }
+    }
+}
+
+const OPTIONS: Options = Options { max_iterations: 25, lambda: 1e-2, lambda_down: 0.3, lambda_min: 1e-9, tries: 8, stop: Stop::Relative(1e-4) };
+
+/// A fitted value with its 95 % interval.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Value(pub f64, pub f64, pub f64);
+
+/// 95 % intervals from the fit's covariance, scaled by its residual variance and by the
+/// residuals' correlation along the run (an effective number of independent residuals from
+/// their lag-1 autocorrelation): the 20 ms means of a misfit are far from independent.
+fn intervals(solution: &least_squares::Solution, n_unknowns: usize) -> f64 {
+    let n = solution.n_residuals() as f64;
+    let s2 = solution.chi2 / (n - n_unknowns as f64).max(1.0);
+    let (mut num, mut den) = (0.0, 0.0);
+    for r in &solution.residuals {
+        for w in r.windows(2) {
+            num += w[0] * w[1];
+        }
+        den += r.iter().map(|v| v * v).sum::<f64>();
+    }
+    let rho = (num / den.max(1e-300)).clamp(0.0, 0.99);
+    s2 * (1.0 + rho) / (1.0 - rho)
+}
+
+fn value(row: &FreeParam, v: f64, variance: f64) -> Value {
+    let half = 1.96 * variance.max(0.0).sqrt() * row.scale;
+    let v = (v * row.scale).clamp(row.lower, row.upper);
+    Value(v, (v - half).max(row.lower), (v + half).min(row.upper))
+}
+
+/// The conditions of one run, fitted on its first move with the rig's parameters held.
+fn fit_conditions(run: &Run, base: &EhaParams, locals: &[FreeParam]) -> Result<(EhaParams, BTreeMap<String, Value>), String> {
+    let runs = std::slice::from_ref(run);
+    let problem = Calibration { runs, base, globals: &[], locals };
+    let start: Vec<f64> = locals.iter().map(|row| row.start / row.scale).collect();
+    let solution = least_squares::minimise(&problem, vec![], vec![start], false, &OPTIONS)?;
+    let blocks = problem.linearise(&[], &solution.locals, &solution.residuals, false)?;
+    let a = &blocks[0].jl;
+    let cov = (a.transpose() * a).try_inverse().unwrap_or_else(|| DMatrix::from_element(locals.len(), locals.len(), f64::INFINITY));
+    let scale = intervals(&solution, locals.len());
+    let l = &solution.locals[0];
+    let conditions = locals.iter().enumerate().map(|(j, row)| (row.name.to_string(), value(row, l[j], cov[(j, j)] * scale))).collect();
+    Ok((problem.params(&[], l)?, conditions))
+}
+
+/// One recording's result: its conditions, the held-out NRMSE of the documented model and
+/// of the final one.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunResult {
+    pub recording: String,
+    /// Fitted first move and held-out second move [s].
+    pub fitted: [f64; 2],
+    pub held_out: [f64; 2],
+    pub conditions: BTreeMap<String, Value>,
+    /// The documented model's load force: the documented one of the recording's level
+    /// (`documented`), or fitted on the first move where the name gives no level.
+    pub baseline_load: BaselineLoad,
+    pub nrmse: Nrmse,
+    /// The documented model with its load force fitted on the first move, for comparison:
+    /// how much of the documented model's miss a fitted load level hides.
+    pub nrmse_documented_fitted_load: BTreeMap<String, f64>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct BaselineLoad {
+    pub documented: Option<f64>,
+    pub fitted: Value,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Nrmse {
+    pub baseline: BTreeMap<String, f64>,
+    #[serde(rename = "final")]
+    pub final_: BTreeMap<String, f64>,
+}
+
+/// A run of the bench on its recordings: calibrated (the rig's parameters fitted over every
+/// recording) or predicted with a given calibration (conditions only).
+#[derive(Debug, Clone, Serialize)]
+pub struct EhaResult {
+    pub preset: &'static str,
+    /// `calibration` (fitted here) or `prediction` (the rig's values from a calibration file).
+    pub mode: &'static str,
+    pub effects: Vec<&'static str>,
+    /// Every rig parameter fitted, by its row name: [value, lo95, hi95].
+    pub final_params: BTreeMap<String, Value>,
+    /// The documented values of those rows.
+    pub documented: BTreeMap<String, f64>,
+    pub recordings: Vec<RunResult>,
+    pub iterations: usize,
+}
+
+/// Each run predicted with rig `rig`: conditions refitted on its first move, both the
+/// documented model (`base`, its load level alone) and `rig` on the second move.
+fn predict(runs: &[Run], base: &EhaParams, rig: &EhaParams) -> Result<Vec<RunResult>, String> {
+    let mut out = Vec::with_capacity(runs.len());
+    for run in runs {
+        let (base_fit, baseline_conditions) = fit_conditions(run, base, BASELINE_CONDITIONS)?;
+        let (final_fit, conditions) = fit_conditions(run, rig, CONDITIONS)?;
+        let end = run.parts.held_out.1;
+        let documented = effects::documented_load(&run.rec.name);
+        let fitted_load = nrmse(&run.rec, &simulate(&base_fit, &run.rec, end)?, run.parts.held_out);
+        let baseline = match documented {
+            Some(f) => {
+                let mut p = base.clone();
+                p.load.f = f;
+                nrmse(&run.rec, &simulate(&p, &run.rec, end)?, run.parts.held_out)
+            }
+            None => fitted_load.clone(),
+        };
+        let final_ = nrmse(&run.rec, &simulate(&final_fit, &run.rec, end)?, run.parts.held_out);
+        let t = |k: usize| run.rec.time[k.min(run.rec.time.len() - 1)];
+        out.push(RunResult {
+            recording: run.rec.name.clone(),
+            fitted: [t(run.parts.first.0), t(run.parts.first.1)],
+            held_out: [t(run.parts.held_out.0), t(run.parts.held_out.1 - 1)],
+            conditions,
+            baseline_load: BaselineLoad { documented, fitted: baseline_conditions["load.F"] },
+            nrmse: Nrmse { baseline, final_ },
+            nrmse_documented_fitted_load: fitted_load,
+        });
+    }
+    Ok(out)
+}
+
+/// Calibrates the rig on `runs` with the effects `ids` freed, from the documented `base`.
+pub fn calibrate(runs: &[Run], base: &EhaParams, ids: &[&'static str]) -> Result<EhaResult, String> {
+    let globals: Vec<FreeParam> = ids.iter().map(|id| effects::effect(id).ok_or_else(|| format!("unknown effect '{id}'"))).collect::<Result<Vec<_>, _>>()?.iter().flat_map(|e| e.params.iter().copied()).collect();
+    let problem = Calibration { runs, base, globals: &globals, locals: CONDITIONS };
+    let start: Vec<f64> = globals.iter().map(|row| row.start / row.scale).collect();
+    let locals: Vec<Vec<f64>> = runs.iter().map(|_| CONDITIONS.iter().map(|row| row.start / row.scale).collect()).collect();
+    let solution = least_squares::minimise(&problem, start, locals, true, &OPTIONS)?;
+    let cov = solution.information.covariance();
+    let scale = intervals(&solution, globals.len() + runs.len() * CONDITIONS.len());
+    let final_params: BTreeMap<String, Value> = globals.iter().enumerate().map(|(j, row)| (row.name.to_string(), value(row, solution.globals[j], cov[(j, j)] * scale))).collect();
+    let rig = problem.params(&solution.globals, &[])?;
+    Ok(EhaResult {
+        preset: "eha_bench",
+        mode: "calibration",
+        effects: ids.to_vec(),
+        documented: globals.iter().map(|row| (row.name.to_string(), effects::get(base, row.name))).collect(),
+        final_params,
+        recordings: predict(runs, base, &rig)?,
+        iterations: solution.iterations,
+    })
+}
+
+/// Predicts `runs` with the rig of a calibration's `final_params` (conditions refitted).
+pub fn predict_with(runs: &[Run], base: &EhaParams, calibration: &EhaResult) -> Result<EhaResult, String> {
+    let mut rig = base.clone();
+    for (name, v) in &calibration.final_params {
+        effects::set(&mut rig, name, v.0)?;
+    }
+    Ok(EhaResult { mode: "prediction", recordings: predict(runs, base, &rig)?, iterations: 0, ..calibration.clone() })
+}
+
+/// Reads the recordings and calibrates over them, or predicts them with the rig of
+/// `calibration` (the JSON of an earlier calibration).
+pub fn diagnose(paths: &[std::path::PathBuf], p_amb: f64, calibration: Option<&std::path::Path>) -> Result<EhaResult, String> {
+    let runs: Vec<Run> = paths.iter().map(|path| EhaRecording::read(path, p_amb).and_then(Run::new)).collect::<Result<_, _>>()?;
+    let base = EhaParams::default();
+    match calibration {
+        None => calibrate(&runs, &base, effects::CALIBRATED),
+        Some(file) => predict_with(&runs, &base, &read_calibration(file)?),
+    }
+}
+
+/// The rig of a calibration JSON: its fitted rows.
+fn read_calibration(file: &std::path::Path) -> Result<EhaResult, String> {
+    let shown = file.display();
+    let text = std::fs::read_to_string(file).map_err(|e| format!("--calibration {shown}: {e}"))?;
+    let json: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("--calibration {shown}: not JSON: {e}"))?;
+    let rows = json.get("final_params").and_then(|v| v.as_object()).ok_or_else(|| format!("--calibration {shown}: no final_params"))?;
+    let mut final_params = BTreeMap::new();
+    let mut documented = BTreeMap::new();
+    let base = EhaParams::default();
+    for (name, v) in rows {
+        let triple: Vec<f64> = v.as_array().map(|a| a.iter().filter_map(|x| x.as_f64()).collect()).unwrap_or_default();
+        let [value, lo, hi] = triple[..] else {
+            return Err(format!("--calibration {shown}: final_params.{name} is not [value, lo95, hi95]"));
+        };
+        let mut check = base.clone();
+        effects::set(&mut check, name, value).map_err(|e| format!("--calibration {shown}: {e}"))?;
+        final_params.insert(name.clone(), Value(value, lo, hi));
+        documented.insert(name.clone(), effects::get(&base, name));
+    }
+    let effects = effects::EFFECTS.iter().filter(|e| e.params.iter().any(|p| final_params.contains_key(p.name))).map(|e| e.id).collect();
+    Ok(EhaResult { preset: "eha_bench", mode: "calibration", effects, final_params, documented, recordings: vec![], iterations: 0 })
+}
+
+/// The result in words: the rig's values against the documented ones, and per recording the
+/// held-out NRMSE of both models.
+pub fn summary(r: &EhaResult) -> String {
+    let mut out = format!("eha_bench {} over {} recording(s); effects: {}\n", r.mode, r.recordings.len(), r.effects.join("+"));
+    for (name, Value(v, lo, hi)) in &r.final_params {
+        out += &format!("  {name} = {v:.4e} [{lo:.4e}, {hi:.4e}] (documented {:.4e})\n", r.documented[name]);
+    }
+    out += "held-out NRMSE (second move), documented -> final:\n";
+    for run in &r.recordings {
+        let cells: Vec<String> = SIGNALS.iter().map(|s| format!("{s} {:.3} -> {:.3}", run.nrmse.baseline[*s], run.nrmse.final_[*s])).collect();
+        out += &format!("  {}: {}\n", run.recording, cells.join(", "));
+    }
+    out
+}
