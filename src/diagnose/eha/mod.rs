@@ -243,6 +243,12 @@ pub struct RunResult {
     /// (`documented`), or fitted on the first move where the name gives no level.
     pub baseline_load: BaselineLoad,
     pub nrmse: Nrmse,
+    /// NRMSE of the transducers' noise on the held-out part (the signal less its 25 ms
+    /// running mean): what a perfect model scores.
+    pub noise_nrmse: BTreeMap<String, f64>,
+    /// Where the documented model misses beyond the noise: per phase of the run and signal,
+    /// the equation that decides it there.
+    pub mismatch_windows: Vec<MismatchWindow>,
     /// The documented model with its load force fitted on the first move, for comparison:
     /// how much of the documented model's miss a fitted load level hides.
     pub nrmse_documented_fitted_load: BTreeMap<String, f64>,
@@ -275,7 +281,29 @@ pub struct EhaResult {
     pub documented: BTreeMap<String, f64>,
     pub recordings: Vec<RunResult>,
     pub iterations: usize,
+    /// Per effect freed: whether its documented value lies outside its 95 % interval.
+    pub evidence: Vec<Evidence>,
+    /// The supported effects joined by `+`, `none`, or `unexplained` when the final model
+    /// still misses a held-out signal by more than [`UNEXPLAINED`] times its noise and more
+    /// than [`VISIBLE`] of its range.
+    pub verdict: String,
+    /// Per signal, the worst held-out NRMSE of the final model and the noise's.
+    pub remaining: BTreeMap<String, [f64; 2]>,
 }
+
+/// An effect's evidence: the documented values of its parameters outside their intervals.
+#[derive(Debug, Clone, Serialize)]
+pub struct Evidence {
+    pub effect: &'static str,
+    pub describe: &'static str,
+    pub supported: bool,
+}
+
+/// A held-out NRMSE this many times the noise's is a miss the model leaves unexplained.
+pub const UNEXPLAINED: f64 = 4.0;
+/// ... and a held-out NRMSE above this is a miss one sees on the plot (the encoder's noise is
+/// some micrometres: beside it any model of these runs misses).
+pub const VISIBLE: f64 = 0.1;
 
 /// Each run predicted with rig `rig`: conditions refitted on its first move, both the
 /// documented model (`base`, its load level alone) and `rig` on the second move.
@@ -295,7 +323,16 @@ fn predict(runs: &[Run], base: &EhaParams, rig: &EhaParams) -> Result<Vec<RunRes
             }
             None => fitted_load.clone(),
         };
-        let final_ = nrmse(&run.rec, &simulate(&final_fit, &run.rec, end)?, run.parts.held_out);
+        let base_trace = {
+            let mut p = base.clone();
+            p.load.f = documented.unwrap_or(p.load.f);
+            simulate(if documented.is_some() { &p } else { &base_fit }, &run.rec, run.rec.time.len())?
+        };
+        let final_trace = simulate(&final_fit, &run.rec, run.rec.time.len())?;
+        let final_ = nrmse(&run.rec, &final_trace, run.parts.held_out);
+        let noise = noise_of(&run.rec);
+        let noise_nrmse = SIGNALS.iter().zip(measured(&run.rec)).zip(&noise).map(|((s, m), n)| (s.to_string(), n / range(&m[run.parts.held_out.0..run.parts.held_out.1]))).collect();
+        let mismatch_windows = mismatch_windows(&run.rec, &base_trace, &final_trace, &noise);
         let t = |k: usize| run.rec.time[k.min(run.rec.time.len() - 1)];
         out.push(RunResult {
             recording: run.rec.name.clone(),
@@ -304,6 +341,8 @@ fn predict(runs: &[Run], base: &EhaParams, rig: &EhaParams) -> Result<Vec<RunRes
             conditions,
             baseline_load: BaselineLoad { documented, fitted: baseline_conditions["load.F"] },
             nrmse: Nrmse { baseline, final_ },
+            noise_nrmse,
+            mismatch_windows,
             nrmse_documented_fitted_load: fitted_load,
         });
     }
@@ -321,15 +360,117 @@ pub fn calibrate(runs: &[Run], base: &EhaParams, ids: &[&'static str]) -> Result
     let scale = intervals(&solution, globals.len() + runs.len() * CONDITIONS.len());
     let final_params: BTreeMap<String, Value> = globals.iter().enumerate().map(|(j, row)| (row.name.to_string(), value(row, solution.globals[j], cov[(j, j)] * scale))).collect();
     let rig = problem.params(&solution.globals, &[])?;
-    Ok(EhaResult {
-        preset: "eha_bench",
-        mode: "calibration",
-        effects: ids.to_vec(),
-        documented: globals.iter().map(|row| (row.name.to_string(), effects::get(base, row.name))).collect(),
-        final_params,
-        recordings: predict(runs, base, &rig)?,
-        iterations: solution.iterations,
+    let documented = globals.iter().map(|row| (row.name.to_string(), effects::get(base, row.name))).collect();
+    Ok(concluded(ids.to_vec(), final_params, documented, predict(runs, base, &rig)?, "calibration", solution.iterations))
+}
+
+/// The result with its evidence, verdict and what remains.
+fn concluded(ids: Vec<&'static str>, final_params: BTreeMap<String, Value>, documented: BTreeMap<String, f64>, recordings: Vec<RunResult>, mode: &'static str, iterations: usize) -> EhaResult {
+    let evidence: Vec<Evidence> = ids
+        .iter()
+        .filter_map(|id| effects::effect(id))
+        .map(|e| Evidence {
+            effect: e.id,
+            describe: e.describe,
+            supported: e.params.iter().any(|p| final_params.get(p.name).is_some_and(|Value(_, lo, hi)| !(lo..=hi).contains(&&documented[p.name]))),
+        })
+        .collect();
+    let mut remaining = BTreeMap::new();
+    for s in SIGNALS {
+        let worst = recordings.iter().map(|r| [r.nrmse.final_[s], r.noise_nrmse[s]]).fold([0.0, 0.0], |a: [f64; 2], b| if b[0] > a[0] { b } else { a });
+        remaining.insert(s.to_string(), worst);
+    }
+    let supported: Vec<&str> = evidence.iter().filter(|e| e.supported).map(|e| e.effect).collect();
+    let verdict = if remaining.values().any(|[f, n]| *f > UNEXPLAINED * n && *f > VISIBLE) {
+        "unexplained".to_string()
+    } else if supported.is_empty() {
+        "none".to_string()
+    } else {
+        supported.join("+")
+    };
+    EhaResult { preset: "eha_bench", mode, effects: ids, final_params, documented, recordings, iterations, evidence, verdict, remaining }
+}
+
+/// Noise of each signal: RMS of the signal less its 25 ms running mean, over the whole run.
+fn noise_of(rec: &EhaRecording) -> [f64; 3] {
+    let half = ((0.0125 / rec.dt()).round() as usize).max(1);
+    measured(rec).map(|v| {
+        let n = v.len();
+        let mut prefix = vec![0.0; n + 1];
+        for k in 0..n {
+            prefix[k + 1] = prefix[k] + v[k];
+        }
+        let sq: f64 = (0..n)
+            .map(|k| {
+                let (a, b) = (k.saturating_sub(half), (k + half + 1).min(n));
+                (v[k] - (prefix[b] - prefix[a]) / (b - a) as f64).powi(2)
+            })
+            .sum();
+        (sq / n as f64).sqrt()
     })
+}
+
+/// A phase of the run where the documented model misses a signal beyond the noise.
+#[derive(Debug, Clone, Serialize)]
+pub struct MismatchWindow {
+    pub phase: &'static str,
+    pub t_start: f64,
+    pub t_end: f64,
+    pub signal: &'static str,
+    pub equation: &'static str,
+    /// RMS error of the documented and of the final model there, and the noise (SI).
+    pub rms_documented: f64,
+    pub rms_final: f64,
+    pub noise: f64,
+}
+
+/// The run's phases from its reference moves: (name, start, end, motion).
+fn phases(rec: &EhaRecording) -> Vec<(&'static str, usize, usize, i8)> {
+    let runs = rec.reference_runs();
+    let n = rec.time.len();
+    if runs.len() != 4 {
+        return vec![("run", 0, n, 0)];
+    }
+    vec![
+        ("rest before ramp 1", 0, runs[0].0, 0),
+        ("ramp 1", runs[0].0, runs[0].1, 1),
+        ("hold 1", runs[0].1, runs[1].0, 0),
+        ("return 1", runs[1].0, runs[1].1, -1),
+        ("rest", runs[1].1, runs[2].0, 0),
+        ("ramp 2", runs[2].0, runs[2].1, 1),
+        ("hold 2", runs[2].1, runs[3].0, 0),
+        ("return 2", runs[3].0, runs[3].1, -1),
+        ("rest after return 2", runs[3].1, n, 0),
+    ]
+}
+
+/// Which equation decides a signal in a phase of motion `motion` (+1 extending, -1 retracting, 0 at rest).
+fn equation(signal: &str, motion: i8) -> &'static str {
+    match (signal, motion) {
+        ("x", 1) => "continuity of line A: pump flow D n against A_A v",
+        ("x", -1) => "continuity of line B: pump flow D n against A_B v",
+        ("x", _) => "the piston at rest: stick against leakage",
+        (_, 0) => "continuity of the locked lines at rest: leakage and compliance",
+        _ => "force balance: A_A p_A - A_B p_B = load + friction",
+    }
+}
+
+fn mismatch_windows(rec: &EhaRecording, documented: &Trace, calibrated: &Trace, noise: &[f64; 3]) -> Vec<MismatchWindow> {
+    let mut out = vec![];
+    for (phase, a, b, motion) in phases(rec) {
+        if b <= a {
+            continue;
+        }
+        for (i, signal) in SIGNALS.iter().enumerate() {
+            let meas = measured(rec)[i];
+            let rms = |t: &Trace| ((a..b).map(|k| (t.signals[i][k] - meas[k]).powi(2)).sum::<f64>() / (b - a) as f64).sqrt();
+            let (doc, fin) = (rms(documented), rms(calibrated));
+            if doc > UNEXPLAINED * noise[i] {
+                out.push(MismatchWindow { phase, t_start: rec.time[a], t_end: rec.time[b - 1], signal, equation: equation(signal, motion), rms_documented: doc, rms_final: fin, noise: noise[i] });
+            }
+        }
+    }
+    out
 }
 
 /// Predicts `runs` with the rig of a calibration's `final_params` (conditions refitted).
@@ -338,7 +479,8 @@ pub fn predict_with(runs: &[Run], base: &EhaParams, calibration: &EhaResult) -> 
     for (name, v) in &calibration.final_params {
         effects::set(&mut rig, name, v.0)?;
     }
-    Ok(EhaResult { mode: "prediction", recordings: predict(runs, base, &rig)?, iterations: 0, ..calibration.clone() })
+    let c = calibration.clone();
+    Ok(concluded(c.effects, c.final_params, c.documented, predict(runs, base, &rig)?, "prediction", 0))
 }
 
 /// Reads the recordings and calibrates over them, or predicts them with the rig of
@@ -372,13 +514,16 @@ fn read_calibration(file: &std::path::Path) -> Result<EhaResult, String> {
         documented.insert(name.clone(), effects::get(&base, name));
     }
     let effects = effects::EFFECTS.iter().filter(|e| e.params.iter().any(|p| final_params.contains_key(p.name))).map(|e| e.id).collect();
-    Ok(EhaResult { preset: "eha_bench", mode: "calibration", effects, final_params, documented, recordings: vec![], iterations: 0 })
+    Ok(concluded(effects, final_params, documented, vec![], "calibration", 0))
 }
 
 /// The result in words: the rig's values against the documented ones, and per recording the
 /// held-out NRMSE of both models.
 pub fn summary(r: &EhaResult) -> String {
-    let mut out = format!("eha_bench {} over {} recording(s); effects: {}\n", r.mode, r.recordings.len(), r.effects.join("+"));
+    let mut out = format!("verdict: {}\neha_bench {} over {} recording(s); effects freed: {}\n", r.verdict, r.mode, r.recordings.len(), r.effects.join("+"));
+    for e in &r.evidence {
+        out += &format!("  {} ({}): {}\n", e.effect, e.describe, if e.supported { "supported (documented value outside its 95 % interval)" } else { "not supported" });
+    }
     for (name, Value(v, lo, hi)) in &r.final_params {
         out += &format!("  {name} = {v:.4e} [{lo:.4e}, {hi:.4e}] (documented {:.4e})\n", r.documented[name]);
     }
@@ -387,5 +532,13 @@ pub fn summary(r: &EhaResult) -> String {
         let cells: Vec<String> = SIGNALS.iter().map(|s| format!("{s} {:.3} -> {:.3}", run.nrmse.baseline[*s], run.nrmse.final_[*s])).collect();
         out += &format!("  {}: {}\n", run.recording, cells.join(", "));
     }
+    for run in r.recordings.iter().take(1) {
+        out += &format!("where the documented model misses in {} (beyond {UNEXPLAINED} x noise):\n", run.recording);
+        for w in &run.mismatch_windows {
+            out += &format!("  {} {:.2}-{:.2} s, {}: {} (rms {:.3e} documented, {:.3e} final, noise {:.1e})\n", w.phase, w.t_start, w.t_end, w.signal, w.equation, w.rms_documented, w.rms_final, w.noise);
+        }
+    }
+    let remaining: Vec<String> = r.remaining.iter().map(|(s, [f, n])| format!("{s} {f:.3} (noise {n:.3})")).collect();
+    out += &format!("remaining (worst held-out NRMSE of the final model): {}\n", remaining.join(", "));
     out
 }
