@@ -347,6 +347,12 @@ pub fn simulate(options: &SimulateOptions, input: &Path, out: &Path) -> Result<S
     registry::find(&mut Simulate { options, input, out }).unwrap_or_else(|| Err(bad(unknown_preset(&options.preset))))
 }
 
+/// The EHA bench on `recordings`: calibrated jointly, or predicted with the rig of the
+/// calibration JSON `calibration`; gauge pressures against `ambient`.
+pub fn diagnose_eha(recordings: &[std::path::PathBuf], ambient: f64, calibration: Option<&Path>) -> Result<crate::diagnose::eha::EhaResult, ApiError> {
+    crate::diagnose::eha::diagnose(recordings, ambient, calibration).map_err(bad)
+}
+
 /// The error of a preset no joint has.
 fn unknown_preset(name: &str) -> String {
     format!("unknown preset '{name}'; known presets: {}", registry::all_presets().join(", "))

@@ -5,6 +5,7 @@
 pub mod blocked_ports;
 pub mod continuous;
 pub mod descriptor;
+pub mod eha;
 pub mod flow_rotary;
 pub mod linear;
 mod linear_documentation;
