@@ -9,10 +9,10 @@ import subprocess
 
 import pytest
 
-from conftest import BINARY, SHARED
+from conftest import BINARY, REALDATA
 import eha_lolo  # noqa: E402 (beside this file)
 
-DATA = SHARED / "realdata" / "eha"
+DATA = REALDATA / "eha"
 pytestmark = pytest.mark.skipif(not DATA.is_dir(), reason=f"{DATA} is absent: the EHA bench's real recordings are not on this machine")
 
 
