@@ -315,8 +315,8 @@ fn diagnose_eha(recordings: &[PathBuf], ambient: f64, calibration: Option<&Path>
     println!("{}", crate::diagnose::eha::summary(&result));
     if let Some(json) = json {
         let text = serde_json::to_string_pretty(&result).expect("serializable");
-        if let Err(e) = std::fs::write(json, text) {
-            return cannot_write(json, e);
+        if let Err(code) = write_file(json, &text) {
+            return code;
         }
     }
     ExitCode::SUCCESS
