@@ -8,13 +8,13 @@ use crate::diagnose::rig::generator::{Logger, RigTruth, SAMPLE_TIME_RANGE};
 use crate::diagnose::sensors::Truth;
 use crate::joints::registry::{self, JointVisitor};
 use crate::joints::JointDescriptor;
-use crate::diagnose::valve::{self, effects::ValveEffect, ValveDiagnosis, VALVE_PRESET};
+use crate::diagnose::valve::{self, effects::ValveEffect, VALVE_PRESET};
 use crate::physics::pressure_valve::PvParams;
 use crate::physics::{BoundRow, ParamError};
 use crate::joints::Running;
 use crate::simulate::{self as sim, INPUT_REQUIRED};
 use crate::table::{show, InputError, Table, TableReader, TableWriter};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Why a command did not complete: bad input (the caller's to fix; exit code 2) or a
 /// failure of the work itself (exit code 1).
@@ -49,7 +49,13 @@ pub fn configure<D: JointDescriptor>(preset: &str, settings: &[String]) -> Resul
     let mut model = D::preset_named(preset)?;
     for text in settings {
         let (name, value) = setting(text)?;
-        model.set(name, value).map_err(|e: ParamError| format!("--set '{text}': {e}"))?;
+        model.set(name, value).map_err(|e: ParamError| {
+            let names: Vec<&str> = D::table().iter().map(|v| v.name.as_str()).collect();
+            match (&e, crate::diagnose::recording_reader::likely_meant(name, &names)) {
+                (ParamError::Unknown(_), Some(meant)) => format!("--set '{text}': {e}; did you mean {meant}?"),
+                _ => format!("--set '{text}': {e}"),
+            }
+        })?;
     }
     model.validate().map_err(|e| e.to_string())?;
     Ok(model)
@@ -160,38 +166,7 @@ fn configure_valve(settings: &[String]) -> Result<PvParams, String> {
     Ok(valve)
 }
 
-/// A diagnosis of either kind of recording; serialized, the machine-readable result
-/// (`waterjoint diagnose --json`).
-#[derive(serde::Serialize)]
-#[serde(untagged)]
-pub enum Diagnosed {
-    Rig(crate::diagnose::rig::Diagnosis),
-    Valve(ValveDiagnosis),
-}
-
-impl Diagnosed {
-    pub fn verdict(&self) -> &str {
-        match self {
-            Diagnosed::Rig(d) => &d.verdict,
-            Diagnosed::Valve(d) => &d.verdict,
-        }
-    }
-
-    pub fn summary(&self) -> &str {
-        match self {
-            Diagnosed::Rig(d) => &d.details.summary,
-            Diagnosed::Valve(d) => &d.summary,
-        }
-    }
-
-    /// Writes the report (index.html, report.md, SVG plots) into `dir`.
-    pub fn write_report(&self, dir: &Path, recording_name: &str) -> Result<(), String> {
-        match self {
-            Diagnosed::Rig(d) => crate::diagnose::rig::report::write_report(dir, d, recording_name),
-            Diagnosed::Valve(d) => valve::report::write_valve_report(dir, d, recording_name),
-        }
-    }
-}
+pub use crate::diagnose::joint_bench::Diagnosed;
 
 /// Ambient pressures `--ambient` takes [Pa]: sea level to some 10 km altitude, and a
 /// value in bar refused.
@@ -209,14 +184,40 @@ fn diagnose_valve(recording: &Path, options: &ReadOptions, preset: Option<&str>,
     valve::diagnose_valve(&rec, &valve).map(Diagnosed::Valve).map_err(ApiError::Failed)
 }
 
-/// Diagnoses the recording at `recording` (`waterjoint diagnose`): a joint rig recording
-/// against `preset` (default maestro_water) with `settings`, or a blocked-port recording
-/// of the pressure servovalve.
-pub fn diagnose(recording: &Path, options: &ReadOptions, preset: Option<&str>, settings: &[String]) -> Result<Diagnosed, ApiError> {
+/// Diagnoses `recordings` (`waterjoint diagnose`): a joint rig recording against `preset`
+/// (default: the joint whose recordings its header shows) with `settings`, a blocked-port
+/// recording of the pressure servovalve, or the recordings of a bench that calibrates its rig
+/// over them (several, or one with an earlier `calibration`'s JSON as its baseline).
+pub fn diagnose(recordings: &[PathBuf], options: &ReadOptions, preset: Option<&str>, settings: &[String], calibration: Option<&Path>) -> Result<Diagnosed, ApiError> {
     let [lo, hi] = AMBIENT_RANGE;
     if !(options.ambient >= lo && options.ambient <= hi) {
         return Err(bad(format!("--ambient {}: must be between {} and {} Pa", show(options.ambient), show(lo), show(hi))));
     }
+    // A bench whose recordings no header tells reads them under its own preset only.
+    struct Headerless<'a> {
+        preset: &'a str,
+        recordings: &'a [PathBuf],
+        options: &'a ReadOptions,
+        settings: &'a [String],
+        calibration: Option<&'a Path>,
+    }
+    impl BenchVisitor for Headerless<'_> {
+        type Answer = Result<Diagnosed, ApiError>;
+        fn visit<D: JointBench>(&mut self) -> Option<Self::Answer> {
+            (D::RECORDING.is_none() && D::PRESETS.contains(&self.preset)).then_some(())?;
+            Some(configure::<D>(self.preset, self.settings).map_err(bad).and_then(|joint| {
+                joint.diagnose_recordings(self.recordings, self.options, self.calibration).map_err(bad)
+            }))
+        }
+    }
+    if let Some(preset) = preset {
+        if let Some(answer) = joint_bench::find(&mut Headerless { preset, recordings, options, settings, calibration }) {
+            return answer;
+        }
+    }
+    let ([recording], None) = (recordings, calibration) else {
+        return Err(bad(format!("several recordings and --calibration are for a rig calibrated over its recordings ({})", calibrating_presets().join(", "))));
+    };
     let kind = RecordingKind::of_file(recording, options).map_err(bad)?;
     if kind == RecordingKind::ValveBench {
         return diagnose_valve(recording, options, preset, settings);
@@ -235,9 +236,7 @@ pub fn diagnose(recording: &Path, options: &ReadOptions, preset: Option<&str>, s
                 Some(p) => D::PRESETS.contains(&p).then_some(p)?,
                 None => (D::RECORDING == Some(self.kind)).then_some(D::PRESETS[0])?,
             };
-            Some(configure::<D>(preset, self.settings).map_err(bad).and_then(|joint| {
-                joint.diagnose_recording(self.recording, self.options).map(Diagnosed::Rig).map_err(bad)
-            }))
+            Some(configure::<D>(preset, self.settings).map_err(bad).and_then(|joint| joint.diagnose_recording(self.recording, self.options).map_err(bad)))
         }
     }
     // A header that is clearly another joint's recording is not read against this preset.
@@ -259,9 +258,31 @@ pub fn diagnose(recording: &Path, options: &ReadOptions, preset: Option<&str>, s
     joint_bench::find(&mut Diagnose { kind, recording, options, preset, settings }).unwrap_or_else(|| Err(unknown()))
 }
 
+/// Why a diagnosis under `preset` writes no report, if it does not.
+pub fn no_report(preset: &str) -> Option<&'static str> {
+    calibrating_presets().contains(&preset).then_some(joint_bench::NO_CALIBRATION_REPORT)
+}
+
+/// The presets of the benches whose recordings no header tells (they calibrate over several).
+fn calibrating_presets() -> Vec<&'static str> {
+    struct Presets(Vec<&'static str>);
+    impl BenchVisitor for Presets {
+        type Answer = std::convert::Infallible;
+        fn visit<D: JointBench>(&mut self) -> Option<Self::Answer> {
+            if D::RECORDING.is_none() {
+                self.0.extend(D::PRESETS);
+            }
+            None
+        }
+    }
+    let mut presets = Presets(vec![]);
+    let _ = joint_bench::find(&mut presets);
+    presets.0
+}
+
 /// [`diagnose`]'s machine-readable result, as JSON text.
-pub fn diagnose_json(recording: &Path, options: &ReadOptions, preset: Option<&str>, settings: &[String]) -> Result<String, ApiError> {
-    diagnose(recording, options, preset, settings).map(|d| serde_json::to_string(&d).expect("serializable"))
+pub fn diagnose_json(recordings: &[PathBuf], options: &ReadOptions, preset: Option<&str>, settings: &[String], calibration: Option<&Path>) -> Result<String, ApiError> {
+    diagnose(recordings, options, preset, settings, calibration).map(|d| serde_json::to_string(&d).expect("serializable"))
 }
 
 /// Options of `waterjoint simulate` besides its files.
@@ -318,7 +339,18 @@ fn open_input(path: &Path, optional: &[&str]) -> Result<TableReader, InputError>
         std::io::Seek::rewind(&mut spool).map_err(cannot)?;
         Box::new(spool)
     };
-    TableReader::from_source(path, source, INPUT_REQUIRED, optional)
+    // the header's units as `diagnose` reads them (time[ms], p_S[bar], ...); absolute unless marked g
+    let known = [INPUT_REQUIRED, optional].concat();
+    let mut conversions = vec![];
+    let names = |header: &[&str]| {
+        let (names, c) = crate::diagnose::recording_units::resolve(header, &known, &ReadOptions::default())
+            .map_err(|(column, message)| InputError { file: path.to_path_buf(), line: 1, column, message })?;
+        conversions = names.iter().cloned().zip(c).collect::<Vec<_>>();
+        Ok(names)
+    };
+    let reader = TableReader::from_source_renamed(path, source, INPUT_REQUIRED, optional, names)?;
+    let per_column = reader.columns.iter().map(|c| conversions.iter().find(|(n, _)| n == c).map_or((1.0, 0.0), |(_, k)| (k.scale, k.offset))).collect();
+    Ok(reader.converted(per_column))
 }
 
 fn cannot_write(path: &Path, e: impl std::fmt::Display) -> ApiError {
@@ -345,12 +377,6 @@ pub fn simulate(options: &SimulateOptions, input: &Path, out: &Path) -> Result<S
         }
     }
     registry::find(&mut Simulate { options, input, out }).unwrap_or_else(|| Err(bad(unknown_preset(&options.preset))))
-}
-
-/// The EHA bench on `recordings`: calibrated jointly, or predicted with the rig of the
-/// calibration JSON `calibration`; gauge pressures against `ambient`.
-pub fn diagnose_eha(recordings: &[std::path::PathBuf], ambient: f64, calibration: Option<&Path>) -> Result<crate::diagnose::eha::EhaResult, ApiError> {
-    crate::diagnose::eha::diagnose(recordings, ambient, calibration).map_err(bad)
 }
 
 /// The error of a preset no joint has.
@@ -388,4 +414,40 @@ fn simulate_model<M: JointDescriptor>(options: &SimulateOptions, input: &Path, o
     writer.commit().map_err(|e| cannot_write(out, e))?;
     let stats = joint.stats();
     Ok(SimulationSummary { seconds: joint.time() - span.t0, rows, accepted: stats.accepted, rejected: stats.rejected, rhs_evals: stats.rhs_evals })
+}
+
+/// `waterjoint package --calibration RESULT.json`: the FMU of the joint whose preset the
+/// result names, starting at its `calibrated_parameters` (resolved from the diagnosis: what
+/// replaces a preset value and what adds to it); written to `out`, or next to the default
+/// FMUs as `fmu/<identifier>_calibrated.fmu`. The path and size written.
+pub fn package_calibrated(library: &Path, calibration: &Path, out: Option<&Path>) -> Result<(PathBuf, u64), ApiError> {
+    let shown = calibration.display();
+    let text = std::fs::read_to_string(calibration).map_err(|e| bad(format!("--calibration {shown}: {e}")))?;
+    let json: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(format!("--calibration {shown}: not JSON: {e}")))?;
+    let preset = json.get("preset").and_then(|p| p.as_str()).ok_or_else(|| bad(format!("--calibration {shown}: no \"preset\": not a diagnosis's --json")))?;
+    let values = json.get("calibrated_parameters").and_then(|v| v.as_object()).ok_or_else(|| bad(format!("--calibration {shown}: no \"calibrated_parameters\"")))?;
+    let mut settings = vec![];
+    for (name, value) in values {
+        let value = value.as_f64().ok_or_else(|| bad(format!("--calibration {shown}: calibrated_parameters.{name} is not a number")))?;
+        settings.push(format!("{name}={value:e}"));
+    }
+    struct Package<'a> {
+        library: &'a Path,
+        preset: &'a str,
+        settings: &'a [String],
+        out: Option<&'a Path>,
+        name: String,
+    }
+    impl JointVisitor for Package<'_> {
+        type Answer = Result<(PathBuf, u64), ApiError>;
+        fn visit<D: JointDescriptor>(&mut self) -> Option<Self::Answer> {
+            D::PRESETS.contains(&self.preset).then_some(())?;
+            let out = self.out.map_or_else(|| PathBuf::from(format!("fmu/{}_calibrated.fmu", D::IDENTIFIER)), Path::to_path_buf);
+            Some(configure::<D>(self.preset, self.settings).map_err(|e| bad(format!("calibrated_parameters: {e}"))).and_then(|model| {
+                crate::package::write_calibrated_fmu::<D>(self.library, &out, &model, &self.name).map(|size| (out, size)).map_err(ApiError::Failed)
+            }))
+        }
+    }
+    let name = calibration.file_stem().map_or_else(|| "calibration".to_string(), |s| s.to_string_lossy().into_owned());
+    registry::find(&mut Package { library, preset, settings: &settings, out, name }).unwrap_or_else(|| Err(bad(format!("--calibration {shown}: {}", unknown_preset(preset)))))
 }

@@ -50,11 +50,11 @@ enum Command {
         /// pressure servovalve's blocked-port recording: time,i,p_1,p_2[,p_S][,p_T] (i in mA); or the
         /// linear joint's: time,u,x[,v][,p_A][,p_B][,p_S][,p_T][,F_ext] (x in m, 0 at full retraction).
         /// A header column may give its unit in brackets: time[ms], theta[deg], x[mm], p_A[bar], p_B[barg].
-        /// With --preset eha_bench: one or more of the EHA bench's recordings, calibrated jointly.
+        /// With the preset of a rig calibrated over its recordings: one or more of them, calibrated jointly.
         #[arg(required = true, num_args = 1..)]
         recordings: Vec<PathBuf>,
-        /// With --preset eha_bench: the JSON of an earlier calibration, whose rig is the model
-        /// (each recording's conditions refitted).
+        /// For a rig calibrated over its recordings: the JSON of an earlier calibration, whose rig
+        /// is the model (each recording's conditions refitted).
         #[arg(long)]
         calibration: Option<PathBuf>,
         /// The pressure columns are gauge (the ambient pressure is added), unless their unit says `a`.
@@ -131,14 +131,19 @@ enum Command {
         #[arg(long, default_value = "out/pressure_valve")]
         out: PathBuf,
     },
-    /// Package every joint's FMI 2.0 Co-Simulation FMU (after cargo build --release).
+    /// Package every joint's FMI 2.0 FMU (Co-Simulation and Model Exchange; after cargo build --release),
+    /// or with --calibration the calibrated twin of one.
     Package {
         /// The default joint's FMU; every other joint's goes next to it as <modelIdentifier>.fmu.
-        #[arg(long, default_value = "fmu/WaterJoint.fmu")]
-        out: PathBuf,
+        /// With --calibration: the calibrated FMU [default: fmu/<modelIdentifier>_calibrated.fmu].
+        #[arg(long)]
+        out: Option<PathBuf>,
         /// The shared library to ship; default: libwaterjoint.so next to this executable.
         #[arg(long)]
         library: Option<PathBuf>,
+        /// A diagnosis's --json: writes its joint's FMU starting at its calibrated_parameters.
+        #[arg(long)]
+        calibration: Option<PathBuf>,
     },
 }
 
@@ -287,39 +292,38 @@ fn check_diagnose_outputs(recording: &Path, report: Option<&Path>, json: Option<
     Ok(())
 }
 
-fn diagnose(recording: &Path, options: &ReadOptions, preset: Option<&str>, settings: &[String], report: Option<&Path>, json: Option<&Path>) -> ExitCode {
-    if let Err(code) = check_diagnose_outputs(recording, report, json) {
-        return code;
+fn diagnose(recordings: &[PathBuf], options: &ReadOptions, preset: Option<&str>, settings: &[String], calibration: Option<&Path>, report: Option<&Path>, json: Option<&Path>) -> ExitCode {
+    for recording in recordings.iter().map(PathBuf::as_path).chain(calibration) {
+        if let Err(code) = check_diagnose_outputs(recording, report, json) {
+            return code;
+        }
     }
-    let result = match api::diagnose(recording, options, preset, settings) {
+    if let (Some(dir), Some(why)) = (report, preset.and_then(api::no_report)) {
+        return bad_input(format!("--report {}: {why}", dir.display()));
+    }
+    let result = match api::diagnose(recordings, options, preset, settings, calibration) {
         Ok(r) => r,
         Err(e) => return failed(e),
     };
     println!("verdict: {}\n{}", result.verdict(), result.summary());
-    write_outputs(recording, &result, json, report, |dir, name| result.write_report(dir, name))
+    write_outputs(&recordings[0], &result, json, report, |dir, name| result.write_report(dir, name))
 }
 
-/// The EHA bench: calibrates over `recordings` (or predicts them with `calibration`).
-fn diagnose_eha(recordings: &[PathBuf], ambient: f64, calibration: Option<&Path>, json: Option<&Path>) -> ExitCode {
-    for recording in recordings {
-        if let Some(json) = json {
-            if let Err(code) = distinct(("--json", json), ("a recording", recording)) {
+fn package_calibrated(library: &Path, calibration: &Path, out: Option<&Path>) -> ExitCode {
+    if let Some(out) = out {
+        for (what, path) in [("--library", library), ("--calibration", calibration)] {
+            if let Err(code) = distinct(("--out", out), (what, path)) {
                 return code;
             }
         }
     }
-    let result = match api::diagnose_eha(recordings, ambient, calibration) {
-        Ok(r) => r,
-        Err(e) => return failed(e),
-    };
-    println!("{}", crate::diagnose::eha::summary(&result));
-    if let Some(json) = json {
-        let text = serde_json::to_string_pretty(&result).expect("serializable");
-        if let Err(code) = write_file(json, &text) {
-            return code;
+    match api::package_calibrated(library, calibration, out) {
+        Ok((path, size)) => {
+            eprintln!("wrote {} ({size} bytes)", path.display());
+            ExitCode::SUCCESS
         }
+        Err(e) => failed(e),
     }
-    ExitCode::SUCCESS
 }
 
 /// The pressure servovalve's figures, built beside `out` and swapped in.
@@ -393,24 +397,22 @@ pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
         Command::PressureValve { out } => pressure_valve(&out),
         Command::Diagnose { recordings, calibration, gauge, ambient, columns, preset, settings, report, json } => {
-            if preset.as_deref() == Some(crate::joints::eha::EHA_PRESETS[0]) {
-                return diagnose_eha(&recordings, ambient, calibration.as_deref(), json.as_deref());
-            }
-            let ([recording], None) = (recordings.as_slice(), &calibration) else {
-                return bad_input("several recordings and --calibration are for --preset eha_bench only");
-            };
             let options = ReadOptions { gauge, ambient, columns };
-            diagnose(recording, &options, preset.as_deref(), &settings, report.as_deref(), json.as_deref())
+            diagnose(&recordings, &options, preset.as_deref(), &settings, calibration.as_deref(), report.as_deref(), json.as_deref())
         }
         Command::Record { preset, effects, physics, setup, params, seed, out, truth, duration, sample_time, jitter, lost, second_step, loop_time } => {
             let logger = Logger { jitter, lost, second_step, loop_time };
             let request = api::RecordRequest { preset, settings: vec![], effects, physics, setup, params, seed, duration, sample_time, logger };
             record(&request, &out, truth.as_deref())
         }
-        Command::Package { out, library } => {
+        Command::Package { out, library, calibration } => {
             let Some(library) = library.or_else(crate::package::default_library) else {
                 return bad_input("cannot locate libwaterjoint.so; pass --library");
             };
+            if let Some(calibration) = calibration {
+                return package_calibrated(&library, &calibration, out.as_deref());
+            }
+            let out = out.unwrap_or_else(|| PathBuf::from("fmu/WaterJoint.fmu"));
             // the default joint's FMU at --out, every other one's next to it
             let identifiers = crate::package::identifiers();
             let out_of = |identifier: &str| if identifier == identifiers[0] { out.clone() } else { out.with_file_name(format!("{identifier}.fmu")) };

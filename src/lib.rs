@@ -16,5 +16,6 @@ pub mod package;
 pub mod physics;
 pub mod valve_study;
 pub mod simulate;
+pub mod ssv;
 pub mod variables;
 pub mod table;

@@ -27,19 +27,12 @@ pub fn preset_ssv<D: JointDescriptor>(name: &str) -> Option<String> {
 
 /// The supply and the parameters `element` picks, by FMU name.
 fn ssv<M: JointDescriptor>(name: &str, model: &M, element: impl Fn(&str) -> bool) -> String {
-    let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    s += &format!(
-        "<ssv:ParameterSet xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" version=\"1.0\" name=\"{name}\">\n  <ssv:Parameters>\n"
-    );
-    let mut entry = |pname: &str, value: f64, unit: &str| {
-        let unit = if unit.is_empty() || unit == "1" { String::new() } else { format!(" unit=\"{}\"", escape(unit)) };
-        s += &format!("    <ssv:Parameter name=\"{pname}\"><ssv:Real value=\"{value:e}\"{unit}/></ssv:Parameter>\n");
-    };
-    for v in M::table().iter().filter(|v| v.name == "p_S" || v.name == "p_T" || element(&v.name)) {
-        entry(&v.name, v.number(model).expect("a Real parameter or input"), v.unit);
-    }
-    s += "  </ssv:Parameters>\n</ssv:ParameterSet>\n";
-    s
+    let entries: Vec<(String, f64, &str)> = M::table()
+        .iter()
+        .filter(|v| v.name == "p_S" || v.name == "p_T" || element(&v.name))
+        .map(|v| (v.name.clone(), v.number(model).expect("a Real parameter or input"), v.unit))
+        .collect();
+    crate::ssv::write(name, &entries)
 }
 
 /// The variables as HTML table rows.
@@ -73,6 +66,17 @@ fn variable_rows<M: JointDescriptor>() -> String {
     rows
 }
 
+/// Joint `M`'s documentation/index.html: its identifier as the title, the body its descriptor writes.
+fn documentation<M: JointDescriptor>() -> String {
+    let id = M::IDENTIFIER;
+    format!(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{id} FMU</title>\n\
+         <style>body{{font-family:sans-serif;max-width:70em;margin:auto}}td,th{{border-bottom:1px solid #ccc;padding:2px 6px;text-align:left}}pre{{background:#f4f4f4;padding:8px}}</style></head>\n\
+         <body>\n<h1>{id}</h1>\n{}</body></html>\n",
+        M::documentation(&variable_rows::<M>(), &preset_items::<M>())
+    )
+}
+
 /// The presets as HTML list items: what each changes from the first.
 fn preset_items<M: JointDescriptor>() -> String {
     let mut presets = String::new();
@@ -96,8 +100,26 @@ fn preset_items<M: JointDescriptor>() -> String {
 /// Joint `D`'s FMU: modelDescription, documentation and preset files around the shared
 /// library at `library`, written to `out`; its size in bytes.
 pub fn write_fmu<D: JointDescriptor>(library: &Path, out: &Path) -> Result<u64, String> {
-    let presets = D::PRESETS.iter().map(|name| (*name, preset_ssv::<D>(name).expect("listed preset"))).collect();
-    write_archive::<D>(library, out, D::documentation(&variable_rows::<D>(), &preset_items::<D>()), presets)
+    let presets = D::PRESETS.iter().map(|name| (format!("{name}.ssv"), preset_ssv::<D>(name).expect("listed preset"))).collect();
+    write_archive::<D>(library, out, model_description::xml_of::<D>(), documentation::<D>(), presets)
+}
+
+/// Joint `D`'s FMU starting at `model` (a calibration's values): its modelDescription's
+/// start values and GUID are `model`'s, and resources/calibration.ssv holds the values the
+/// library applies when it is instantiated with that GUID; the size in bytes.
+pub fn write_calibrated_fmu<D: JointDescriptor>(library: &Path, out: &Path, model: &D, name: &str) -> Result<u64, String> {
+    let base = D::default();
+    let changed: Vec<(String, f64, &str)> = D::table()
+        .iter()
+        .filter_map(|v| {
+            let (value, default) = (v.number(model)?, v.number(&base)?);
+            (v.start.is_some() && value != default).then(|| (v.name.clone(), value, v.unit))
+        })
+        .collect();
+    let mut presets: Vec<(String, String)> = D::PRESETS.iter().map(|p| (format!("{p}.ssv"), preset_ssv::<D>(p).expect("listed preset"))).collect();
+    presets.push((crate::ssv::CALIBRATION_FILE.to_string(), crate::ssv::write(name, &changed)));
+    let documentation = documentation::<D>();
+    write_archive::<D>(library, out, model_description::xml_starting_at(model).0, documentation, presets)
 }
 
 /// Every registered joint's FMU identifier, in registry order (the default joint's first).
@@ -143,7 +165,8 @@ pub fn write_all(library: &Path, out_of: impl Fn(&'static str) -> PathBuf) -> Re
     }
 }
 
-fn write_archive<M: JointDescriptor>(library: &Path, out: &Path, documentation: String, presets: Vec<(&str, String)>) -> Result<u64, String> {
+/// The archive: `description`, the library, `documentation` and the `resources` files (name, text).
+fn write_archive<M: JointDescriptor>(library: &Path, out: &Path, description: String, documentation: String, resources: Vec<(String, String)>) -> Result<u64, String> {
     let binary = std::fs::read(library).map_err(|e| format!("cannot read {}: {e} (run cargo build --release first)", library.display()))?;
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
@@ -152,12 +175,12 @@ fn write_archive<M: JointDescriptor>(library: &Path, out: &Path, documentation: 
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     let mut entries: Vec<(String, Vec<u8>)> = vec![
-        ("modelDescription.xml".into(), model_description::xml_of::<M>().into_bytes()),
+        ("modelDescription.xml".into(), description.into_bytes()),
         (format!("binaries/linux64/{}.so", M::IDENTIFIER), binary),
         ("documentation/index.html".into(), documentation.into_bytes()),
     ];
-    for (name, ssv) in presets {
-        entries.push((format!("resources/{name}.ssv"), ssv.into_bytes()));
+    for (name, text) in resources {
+        entries.push((format!("resources/{name}"), text.into_bytes()));
     }
     for (name, data) in entries {
         zip.start_file(name.as_str(), options).map_err(|e| format!("zip {name}: {e}"))?;

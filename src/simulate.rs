@@ -4,20 +4,32 @@
 
 use crate::joints::{JointDescriptor, Running};
 use crate::table::{show, InputError, TableReader, TableWriter};
+use crate::variables::Variable;
 use std::fmt;
 
 pub const INPUT_REQUIRED: &[&str] = &["time"];
 
-/// The inputs of one row: each column's value (`columns` in the order of the joint's
-/// `INPUT_COLUMNS`), or `fallback`'s where the column is absent.
-fn inputs_of<M: JointDescriptor>(row: &[f64], columns: &[Option<usize>], fallback: &M::Inputs) -> M::Inputs {
-    let mut values = M::input_values(fallback);
-    for (value, column) in values.iter_mut().zip(columns) {
-        if let Some(i) = column {
-            *value = row[*i];
-        }
+/// The joint's input rows that the table has a column for, with that column: a row's values
+/// are set through them, so the inputs are never mapped by position; an absent column keeps
+/// the preset's (or `--set`'s) value.
+struct InputColumns<M: JointDescriptor>(Vec<(Variable<M, M::Outputs>, usize)>);
+
+impl<M: JointDescriptor> InputColumns<M> {
+    fn of(reader: &TableReader) -> Self {
+        InputColumns(M::variables_named(M::INPUT_COLUMNS).into_iter().filter_map(|v| reader.column_index(&v.name).map(|i| (v, i))).collect())
     }
-    M::inputs_from(&values)
+
+    /// Sets `model`'s inputs from a data row; the error names the column out of range.
+    fn apply(&self, row: &[f64], model: &mut M) -> Result<(), (usize, String)> {
+        for (v, column) in &self.0 {
+            let value = row[*column];
+            if !v.admits(value) {
+                return Err((*column, v.outside_range(value)));
+            }
+            v.set_number(model, value).map_err(|e| (*column, e.to_string()))?;
+        }
+        Ok(())
+    }
 }
 
 /// Output rows and simulated seconds a run may take unless raised on the command line:
@@ -74,41 +86,25 @@ impl InputSpan {
     }
 }
 
-fn input_columns<M: JointDescriptor>(reader: &TableReader) -> Vec<Option<usize>> {
-    M::INPUT_COLUMNS.iter().map(|name| reader.column_index(name)).collect()
-}
-
-/// The check pass: every row's inputs within their declared ranges and a supply the model
-/// takes (p_S > p_T >= fluid.p_vap, with `model`'s values standing in for absent columns).
-/// Leaves the reader rewound.
+/// The check pass: every row's inputs within their declared ranges and what the joint needs
+/// of them besides ([`JointDescriptor::check_inputs`], with `model`'s values standing in for
+/// absent columns). Leaves the reader rewound.
 pub fn check_inputs<M: JointDescriptor>(reader: &mut TableReader, model: &M) -> Result<InputSpan, InputError> {
-    let columns = input_columns::<M>(reader);
-    let rows = M::variables_named(M::INPUT_COLUMNS);
-    let p_vap = model.p_vap();
+    let columns = InputColumns::<M>::of(reader);
+    let mut held = model.clone();
     let mut span: Option<InputSpan> = None;
-    while let Some(row) = reader.next_row()? {
-        let (time, inputs) = (row[0], inputs_of::<M>(row, &columns, &model.inputs()));
-        let line = reader.line();
-        let at = |name: &str, message: String| {
+    let (mut row, mut line) = (vec![], 0);
+    while read_ahead(reader, &mut row, &mut line)? {
+        let time = row[0];
+        columns.apply(&row, &mut held).map_err(|(column, message)| reader.error(line, column + 1, message))?;
+        held.check_inputs().map_err(|(name, message)| {
             let column = reader.column_index(name).map_or(0, |i| i + 1);
             let mut e = reader.error(line, column, message);
             if column == 0 {
                 e.message += &format!(" ({name} from the preset or --set)");
             }
             e
-        };
-        for (v, value) in rows.iter().zip(M::input_values(&inputs)) {
-            if !v.admits(value) {
-                return Err(at(&v.name, v.outside_range(value)));
-            }
-        }
-        let (p_s, p_t) = M::supply_of(&inputs);
-        if p_t < p_vap {
-            return Err(at("p_T", format!("p_T = {} Pa is below the vapour pressure fluid.p_vap = {} Pa (pressures are absolute, in Pa)", show(p_t), show(p_vap))));
-        }
-        if p_s <= p_t {
-            return Err(at("p_S", format!("p_S = {} Pa does not exceed p_T = {} Pa: the supply must be above the tank (pressures are absolute, in Pa)", show(p_s), show(p_t))));
-        }
+        })?;
         let s = span.get_or_insert(InputSpan { t0: time, t_last: time, rows: 0 });
         s.t_last = time;
         s.rows += 1;
@@ -153,23 +149,22 @@ pub fn simulate_stream<M: JointDescriptor>(
     rows: usize,
     out: &mut TableWriter,
 ) -> Result<(), SimError> {
-    let columns = input_columns::<M>(reader);
-    let fallback = model.inputs();
-    let mut next = || -> Result<Option<(f64, M::Inputs)>, SimError> {
-        Ok(reader.next_row().map_err(SimError::Input)?.map(|row| (row[0], inputs_of::<M>(row, &columns, &fallback))))
-    };
+    let columns = InputColumns::<M>::of(reader);
+    // the row read ahead (time first) and its line, applied when the joint reaches its time
+    let mut pending: Vec<f64> = vec![];
+    let mut pending_line = 0;
+    let mut more = read_ahead(reader, &mut pending, &mut pending_line).map_err(SimError::Input)?;
     // Times closer than this count as equal, so a 1 ms grid meets 1 ms input rows.
     let eps = 1e-9 * step;
-    let mut pending = next()?;
     let mut output = vec![0.0; 1 + M::OUTPUTS.len()];
     for k in 0..rows {
         let t_report = span.t0 + k as f64 * step;
         // Apply every input row up to the report time, integrating between them.
-        while let Some((time, inputs)) = pending.filter(|(time, _)| *time <= t_report + eps) {
-            advance(model, joint, time)?;
-            model.set_inputs(inputs);
+        while more && pending[0] <= t_report + eps {
+            advance(model, joint, pending[0])?;
+            columns.apply(&pending, model).map_err(|(column, message)| SimError::Input(reader.error(pending_line, column + 1, message)))?;
             joint.hold(model, false);
-            pending = next()?;
+            more = read_ahead(reader, &mut pending, &mut pending_line).map_err(SimError::Input)?;
         }
         advance(model, joint, t_report)?;
         output[0] = t_report;
@@ -180,6 +175,15 @@ pub fn simulate_stream<M: JointDescriptor>(
         out.write_row(&output).map_err(SimError::Write)?;
     }
     Ok(())
+}
+
+/// Reads the next data row into `row` and its file line into `line`; false at the end of the table.
+fn read_ahead(reader: &mut TableReader, row: &mut Vec<f64>, line: &mut u64) -> Result<bool, InputError> {
+    let Some(next) = reader.next_row()? else { return Ok(false) };
+    row.clear();
+    row.extend_from_slice(next);
+    *line = reader.line();
+    Ok(true)
 }
 
 fn advance<M: JointDescriptor>(model: &M, joint: &mut dyn Running<M, M::Outputs>, t: f64) -> Result<(), SimError> {

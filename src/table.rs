@@ -69,15 +69,33 @@ impl Table {
     }
 }
 
-/// True when the first line ends in CR LF; leaves `source` at its start.
-fn ends_lines_with_crlf(source: &mut Box<dyn Rewind>) -> std::io::Result<bool> {
-    let (mut previous, mut byte) = (0u8, [0u8]);
+/// What the header line tells of the file's form; leaves `source` at its start.
+struct Form {
+    /// Lines end in CR LF.
+    crlf: bool,
+    /// A spreadsheet export of a comma-decimal locale: ';' between the columns and ',' as
+    /// the decimal mark (the header has a ';' and no ',').
+    spreadsheet: bool,
+    /// The file holds nothing but white space.
+    empty: bool,
+}
+
+fn form_of(source: &mut Box<dyn Rewind>) -> std::io::Result<Form> {
+    let (mut header, mut byte) = (Vec::new(), [0u8]);
     // The header line is short: byte by byte reads no further than needed.
     while source.read(&mut byte)? == 1 && byte[0] != b'\n' {
-        previous = byte[0];
+        header.push(byte[0]);
+    }
+    let crlf = byte[0] == b'\n' && header.last() == Some(&b'\r');
+    let mut empty = !header.iter().any(|b| !b.is_ascii_whitespace());
+    if empty {
+        // a blank first line: empty only if nothing follows
+        let mut rest = Vec::new();
+        source.read_to_end(&mut rest)?;
+        empty = !rest.iter().any(|b| !b.is_ascii_whitespace());
     }
     source.rewind()?;
-    Ok(byte[0] == b'\n' && previous == b'\r')
+    Ok(Form { crlf, spreadsheet: header.contains(&b';') && !header.contains(&b','), empty })
 }
 
 /// The header's names as they are.
@@ -107,6 +125,10 @@ pub struct TableReader {
     pub rows_read: usize,
     /// Lines end in CR LF: the csv crate counts each record's LF with the next record.
     crlf: bool,
+    /// Read as a spreadsheet export: ';' between the columns, ',' as the decimal mark.
+    pub spreadsheet: bool,
+    /// Per column read, `raw * scale + offset` (the units a header gives); empty: as read.
+    conversions: Vec<(f64, f64)>,
 }
 
 impl TableReader {
@@ -117,6 +139,18 @@ impl TableReader {
     /// Reads `source`; errors name `path`.
     pub fn from_source(path: &Path, source: Box<dyn Rewind>, required: &[&str], optional: &[&str]) -> Result<TableReader, InputError> {
         Self::from_source_named(path, source, required, optional, own_names, false)
+    }
+
+    /// Reads `source` with the header's names passed through `names` first (its units
+    /// taken off); a column neither required nor optional is refused.
+    pub fn from_source_renamed(
+        path: &Path,
+        source: Box<dyn Rewind>,
+        required: &[&str],
+        optional: &[&str],
+        names: impl FnOnce(&[&str]) -> Result<Vec<String>, InputError>,
+    ) -> Result<TableReader, InputError> {
+        Self::from_source_named(path, source, required, optional, names, false)
     }
 
     /// Reads `path`, the header's names first passed through `names` (a recording's
@@ -143,8 +177,12 @@ impl TableReader {
         ignore_unknown: bool,
     ) -> Result<TableReader, InputError> {
         let err = |line: u64, column: usize, message: String| InputError { file: path.to_path_buf(), line, column, message };
-        let crlf = ends_lines_with_crlf(&mut source).map_err(|e| err(1, 0, format!("cannot read header: {e}")))?;
-        let mut reader = csv::ReaderBuilder::new().has_headers(true).trim(csv::Trim::All).from_reader(source);
+        let Form { crlf, spreadsheet, empty } = form_of(&mut source).map_err(|e| err(1, 0, format!("cannot read header: {e}")))?;
+        if empty {
+            return Err(err(1, 0, "empty file: no header and no data".into()));
+        }
+        let delimiter = if spreadsheet { b';' } else { b',' };
+        let mut reader = csv::ReaderBuilder::new().has_headers(true).delimiter(delimiter).trim(csv::Trim::All).from_reader(source);
         let header = reader.headers().map_err(|e| err(1, 0, format!("cannot read header: {e}")))?.clone();
         let all = names(&header.iter().collect::<Vec<_>>())?;
         let (mut columns, mut kept, mut ignored) = (Vec::new(), Vec::new(), Vec::new());
@@ -185,11 +223,20 @@ impl TableReader {
             previous_time: None,
             rows_read: 0,
             crlf,
+            spreadsheet,
+            conversions: vec![],
         })
     }
 
     pub fn column_index(&self, name: &str) -> Option<usize> {
         self.columns.iter().position(|c| c == name)
+    }
+
+    /// Rows converted, column by column in `columns` order, by `raw * scale + offset`.
+    pub fn converted(mut self, conversions: Vec<(f64, f64)>) -> Self {
+        assert_eq!(conversions.len(), self.columns.len(), "one conversion per column read");
+        self.conversions = conversions;
+        self
     }
 
     /// The 1-based file column of column `name` read (0 if there is none).
@@ -227,14 +274,18 @@ impl TableReader {
         self.row.clear();
         for (j, field) in self.record.iter().enumerate() {
             let Some(i) = self.kept[j] else { continue };
-            let value: f64 = match field.parse() {
+            let parsed = if self.spreadsheet { field.replace(',', ".").parse() } else { field.parse() };
+            let value: f64 = match parsed {
                 Ok(v) => v,
                 Err(_) => return Err(self.error(line, j + 1, format!("'{field}' in column '{}' is not a number", self.columns[i]))),
             };
             if !value.is_finite() {
                 return Err(self.error(line, j + 1, format!("value in column '{}' is not finite", self.columns[i])));
             }
-            self.row.push(value);
+            self.row.push(match self.conversions.get(i) {
+                Some((scale, offset)) => value * scale + offset,
+                None => value,
+            });
         }
         if let Some(previous) = self.previous_time {
             if self.row[0] == previous {

@@ -181,6 +181,10 @@ pub const UNITS: &[UnitDef] = &[
     UnitDef { name: "N.s/m", kg: 1, m: 0, s: -1, a: 0, rad: 0, factor: 1.0, display: &[] },
     UnitDef { name: "N/m", kg: 1, m: 0, s: -2, a: 0, rad: 0, factor: 1.0, display: &[] },
     UnitDef { name: "kg", kg: 1, m: 0, s: 0, a: 0, rad: 0, factor: 1.0, display: &[] },
+    UnitDef { name: "s", kg: 0, m: 0, s: 1, a: 0, rad: 0, factor: 1.0, display: &[("ms", 1e3)] },
+    UnitDef { name: "1/Pa", kg: -1, m: 1, s: 2, a: 0, rad: 0, factor: 1.0, display: &[] },
+    UnitDef { name: "rpm", kg: 0, m: 0, s: -1, a: 0, rad: 1, factor: std::f64::consts::PI / 30.0, display: &[] },
+    UnitDef { name: "m3/rev", kg: 0, m: 3, s: 0, a: 0, rad: -1, factor: 1.0 / std::f64::consts::TAU, display: &[("cm3/rev", 1e6)] },
 ];
 
 /// Units that are dimensionless and carry no unit attribute.

@@ -35,9 +35,9 @@ fn recorded_with(dir: &Path, name: &str, effects: Vec<(Effect, Vec<f64>)>, durat
 }
 
 fn diagnosed(path: &Path, options: &ReadOptions) -> Diagnosis {
-    match diagnose(path, options, Some(PRESET), &[]).unwrap() {
+    match diagnose(&[path.to_path_buf()], options, Some(PRESET), &[], None).unwrap() {
         Diagnosed::Rig(d) => d,
-        Diagnosed::Valve(_) => panic!("a rig recording"),
+        _ => panic!("a rig recording"),
     }
 }
 

@@ -1,11 +1,12 @@
 //! The committed model_description/*.xml are the ones the variables tables generate, so a
 //! review sees every change of an FMU's interface: modelDescription.xml (WaterJoint.fmu)
-//! and WaterLinearJoint.xml. Regenerate with
+//! WaterLinearJoint.xml and WaterEhaRig.xml. Regenerate with
 //! `WATERJOINT_BLESS=1 cargo test --release --test model_description`.
 
 use waterjoint::fmi::model_description::xml_of;
 use waterjoint::fmi::guid_of;
 use waterjoint::joints::JointDescriptor;
+use waterjoint::joints::eha_model::EhaModel;
 use waterjoint::joints::linear_model::LinearModel;
 use waterjoint::joints::rotary_model::RotaryModel;
 
@@ -33,6 +34,14 @@ fn committed_linear_model_description_is_current() {
 }
 
 #[test]
-fn the_two_fmus_have_distinct_guids() {
-    assert_ne!(guid_of::<RotaryModel>(), guid_of::<LinearModel>());
+fn committed_eha_model_description_is_current() {
+    check_committed::<EhaModel>("WaterEhaRig.xml");
+}
+
+#[test]
+fn the_fmus_have_distinct_guids() {
+    let guids = [guid_of::<RotaryModel>(), guid_of::<LinearModel>(), guid_of::<EhaModel>()];
+    for (k, guid) in guids.iter().enumerate() {
+        assert!(!guids[..k].contains(guid), "{guid} twice");
+    }
 }

@@ -34,7 +34,7 @@ fn diagnose_json(
     columns: Vec<String>,
 ) -> PyResult<String> {
     let options = ReadOptions { gauge, ambient, columns };
-    py.detach(|| api::diagnose_json(&path, &options, preset.as_deref(), &settings)).map_err(to_py)
+    py.detach(|| api::diagnose_json(std::slice::from_ref(&path), &options, preset.as_deref(), &settings, None)).map_err(to_py)
 }
 
 /// A test-rig-like recording (`waterjoint record`): its column names, its columns, and the

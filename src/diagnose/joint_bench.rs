@@ -3,14 +3,16 @@
 //! registered joint implements [`JointBench`] in its bench's module; `api` finds the bench of
 //! a preset or of a recording through the registry ([`find`]) and names no joint.
 
+use super::eha::EhaResult;
 use super::pipeline::Effect;
 use super::recording_reader::{ReadOptions, RecordingKind};
 use super::rig::generator::{Logger, Physics, RigTruth, Scenario, SetupError};
 use super::rig::Diagnosis;
+use super::valve::ValveDiagnosis;
 use crate::joints::JointDescriptor;
 use crate::table::Table;
 use crate::visit_each_joint;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// What `waterjoint record` asks of a joint's rig, as given (ids and `NAME=VALUE` texts).
 #[derive(Debug, Clone)]
@@ -25,13 +27,62 @@ pub struct ScenarioRequest<'a> {
     pub logger: Logger,
 }
 
+/// A diagnosis of any bench's recordings; serialized, the machine-readable result
+/// (`waterjoint diagnose --json`).
+#[derive(serde::Serialize)]
+#[serde(untagged)]
+pub enum Diagnosed {
+    Rig(Diagnosis),
+    Valve(ValveDiagnosis),
+    /// A rig calibrated over its recordings, or its recordings predicted with a calibration.
+    Calibrated(EhaResult),
+}
+
+impl Diagnosed {
+    pub fn verdict(&self) -> &str {
+        match self {
+            Diagnosed::Rig(d) => &d.verdict,
+            Diagnosed::Valve(d) => &d.verdict,
+            Diagnosed::Calibrated(d) => &d.verdict,
+        }
+    }
+
+    pub fn summary(&self) -> std::borrow::Cow<'_, str> {
+        match self {
+            Diagnosed::Rig(d) => d.details.summary.as_str().into(),
+            Diagnosed::Valve(d) => d.summary.as_str().into(),
+            Diagnosed::Calibrated(d) => super::eha::summary(d).into(),
+        }
+    }
+
+    /// Writes the report (index.html, report.md, SVG plots) into `dir`.
+    pub fn write_report(&self, dir: &Path, recording_name: &str) -> Result<(), String> {
+        match self {
+            Diagnosed::Rig(d) => super::rig::report::write_report(dir, d, recording_name),
+            Diagnosed::Valve(d) => super::valve::report::write_valve_report(dir, d, recording_name),
+            Diagnosed::Calibrated(_) => Err(NO_CALIBRATION_REPORT.into()),
+        }
+    }
+}
+
+/// Why a calibration's result has no report.
+pub const NO_CALIBRATION_REPORT: &str = "a calibration over recordings writes no HTML report yet: its findings are in the words and in --json";
+
 /// A joint's rig bench.
 pub trait JointBench: JointDescriptor {
     /// The kind of recording this joint's rig writes, when its header alone tells it; a
     /// joint without one is diagnosed only when one of its presets is named.
     const RECORDING: Option<RecordingKind>;
     /// Diagnoses the recording at `recording` against this configured joint.
-    fn diagnose_recording(&self, recording: &Path, options: &ReadOptions) -> Result<Diagnosis, String>;
+    fn diagnose_recording(&self, recording: &Path, options: &ReadOptions) -> Result<Diagnosed, String>;
+    /// Diagnoses several recordings at once, or with an earlier calibration (its JSON) as
+    /// the baseline: for a bench that calibrates its rig over recordings; others take one.
+    fn diagnose_recordings(&self, recordings: &[PathBuf], options: &ReadOptions, calibration: Option<&Path>) -> Result<Diagnosed, String> {
+        match (recordings, calibration) {
+            ([recording], None) => self.diagnose_recording(recording, options),
+            _ => Err(format!("several recordings and --calibration are for a rig calibrated over its recordings, not --preset {}", Self::PRESETS.join(" or "))),
+        }
+    }
     /// A generated recording of this joint (`preset` configured as `self`; `nominal` when no
     /// `--set` changed it) and what it conceals.
     fn record(&self, preset: &str, nominal: bool, request: &ScenarioRequest) -> Result<(Table, RigTruth), String>;

@@ -95,6 +95,9 @@ pub struct Reading {
     pub sampling: Sampling,
     /// The header's columns that are not read, as the header names them.
     pub ignored_columns: Vec<String>,
+    /// How the file was read where it is not a plain CSV (a spreadsheet export).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub read_as: Option<String>,
     #[serde(skip)]
     pub warnings: Vec<String>,
 }
@@ -104,6 +107,9 @@ impl Reading {
     /// ignored columns where there are any (nothing for a uniform file of known columns).
     pub fn in_words(&self) -> String {
         let mut s = self.sampling.in_words().map_or(String::new(), |line| line + "\n");
+        if let Some(read_as) = &self.read_as {
+            s += &format!("Read as {read_as}.\n");
+        }
         if !self.ignored_columns.is_empty() {
             s += &format!("Ignored columns (not used by the diagnosis): {}.\n", self.ignored_columns.join(", "));
         }
@@ -377,10 +383,10 @@ fn check_interval(dt: f64) -> Result<(), String> {
     Err(format!("sampling interval {} s: expected {}-{} ms; {hint}", show(dt), show(dt_min * 1e3), show(dt_max * 1e3)))
 }
 
-/// The known column a header name looks like misspelt, if any: the same letters but for case
-/// and separators (`pA`, `Theta`, `theta_`), or, in a name of four letters or more, one letter
-/// off or two swapped (`omgea`).
-fn likely_meant<'a>(name: &str, known: &[&'a str]) -> Option<&'a str> {
+/// The known name a given one looks like misspelt, if any: the same letters but for case
+/// and separators (`pA`, `Theta`, `theta_`, `load.j`), or, in a name of four letters or more,
+/// one letter off or two swapped (`omgea`).
+pub fn likely_meant<'a>(name: &str, known: &[&'a str]) -> Option<&'a str> {
     let letters = |s: &str| -> Vec<char> { s.chars().filter(char::is_ascii_alphanumeric).map(|c| c.to_ascii_lowercase()).collect() };
     let given = letters(name);
     let near = |k: &Vec<char>| k.len() >= 4 && given.len() >= 4 && edits_at_most_one(&given, k);
@@ -449,6 +455,7 @@ pub(super) fn read_checked(path: &Path, required: &[&str], optional: &[&str], pr
     let conversions: Vec<Conversion> = reader.columns.iter().map(|c| resolved.iter().find(|(n, _)| n == c).expect("a column read is resolved").1).collect();
     let file_columns: Vec<usize> = reader.columns.iter().map(|c| reader.file_column(c)).collect();
     let ignored_columns = reader.ignored.clone();
+    let read_as = reader.spreadsheet.then(|| "a spreadsheet export: ';' between the columns, ',' as the decimal mark".to_string());
     let mut rows: Vec<Vec<f64>> = Vec::new();
     while let Some(row) = reader.next_row()? {
         let row: Vec<f64> = row.iter().zip(&conversions).map(|(&raw, c)| c.apply(raw)).collect();
@@ -466,7 +473,7 @@ pub(super) fn read_checked(path: &Path, required: &[&str], optional: &[&str], pr
         }
         rows.push(row);
     }
-    let checked = Checked { table: Table { columns: reader.columns, rows }, file_columns, reading: Reading { sampling: Sampling::default(), ignored_columns, warnings } };
+    let checked = Checked { table: Table { columns: reader.columns, rows }, file_columns, reading: Reading { sampling: Sampling::default(), ignored_columns, read_as, warnings } };
     let table = &checked.table;
     let err = |row: usize, column: &str, message: String| checked.located(path, row, column, message);
     if table.rows.len() < MIN_SAMPLES {
@@ -483,7 +490,7 @@ pub(super) fn read_checked(path: &Path, required: &[&str], optional: &[&str], pr
         if let Some(values) = table.column(name) {
             let (imax, max) = values.iter().copied().enumerate().fold((0, f64::MIN), |a, b| if b.1 > a.1 { b } else { a });
             if max < 2000.0 {
-                return Err(err(imax, name, format!("{name} peaks at {max}: pressures must be absolute, in Pa (this looks like bar)")));
+                return Err(err(imax, name, format!("{name} peaks at {max}: pressures must be absolute, in Pa (this looks like bar: give the unit in the header, {name}[bar], or {name}[barg] for gauge readings)")));
             }
             // Readings a little below zero are sensor noise near the vapour pressure; far below is not absolute.
             if let Some((i, v)) = values.iter().copied().enumerate().find(|(_, v)| *v < -1e5) {
@@ -496,7 +503,12 @@ pub(super) fn read_checked(path: &Path, required: &[&str], optional: &[&str], pr
     }
     // The tank is at least at vacuum and the supply above it, sample by sample.
     if let Some((i, v)) = table.column("p_T").and_then(|p_t| p_t.into_iter().enumerate().find(|(_, v)| *v < 0.0)) {
-        return Err(err(i, "p_T", format!("p_T = {} Pa is below 0: the tank pressure must be absolute, in Pa", show(v))));
+        let hint = if options.gauge {
+            String::new()
+        } else {
+            format!(" (gauge readings? pass --gauge to add the ambient {} Pa, or mark the unit gauge in the header: p_T[barg], p_T[Pa(g)])", show(options.ambient))
+        };
+        return Err(err(i, "p_T", format!("p_T = {} Pa is below 0: the tank pressure must be absolute, in Pa{hint}", show(v))));
     }
     if let Some(p_s) = table.column("p_S") {
         let p_t = table.column("p_T");

@@ -49,6 +49,8 @@ enum Dimension {
     Length,
     Speed,
     Force,
+    /// A motor's speed as logged, in rpm.
+    MotorSpeed,
 }
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -68,6 +70,7 @@ const UNITS: &[(Dimension, &str, Units)] = &[
     (Dimension::Length, "a length", &[("m", 1.0), ("mm", 1e-3), ("cm", 1e-2)]),
     (Dimension::Speed, "a speed", &[("m/s", 1.0), ("mm/s", 1e-3)]),
     (Dimension::Force, "a force", &[("N", 1.0), ("kN", 1e3), ("daN", 10.0)]),
+    (Dimension::MotorSpeed, "a motor speed", &[("rpm", 1.0), ("1/min", 1.0)]),
 ];
 
 fn dimension(column: &str) -> Dimension {
@@ -78,9 +81,12 @@ fn dimension(column: &str) -> Dimension {
         "omega" => Dimension::AngularSpeed,
         "tau_ext" => Dimension::Torque,
         "i" => Dimension::Current,
-        "x" => Dimension::Length,
-        "v" => Dimension::Speed,
+        "x" | "x_in" => Dimension::Length,
+        "v" | "v_in" => Dimension::Speed,
         "F_ext" => Dimension::Force,
+        "theta_in" => Dimension::Angle,
+        "omega_in" => Dimension::AngularSpeed,
+        "n" => Dimension::MotorSpeed,
         _ => Dimension::Pressure,
     }
 }
@@ -187,7 +193,7 @@ fn columns<'a>(header: &[&'a str], known: &[&str], options: &'a ReadOptions) -> 
 }
 
 /// The expected name of each header column and its conversion to SI, absolute (see [`columns`]).
-pub(super) fn resolve(header: &[&str], known: &[&str], options: &ReadOptions) -> Result<(Vec<String>, Vec<Conversion>), (usize, String)> {
+pub(crate) fn resolve(header: &[&str], known: &[&str], options: &ReadOptions) -> Result<(Vec<String>, Vec<Conversion>), (usize, String)> {
     Ok(columns(header, known, options)?.into_iter().map(|(name, _, c)| (name.to_string(), c)).unzip())
 }
 

@@ -10,7 +10,7 @@
 use super::instance::Instance;
 use super::logging::log_raw;
 use super::saved_state::STATE_FORMAT_VERSION;
-use super::served::{instantiate, served};
+use super::served::{calibration_in, instantiate, served};
 use super::state_machine::{Call, Phase};
 use super::types::*;
 use crate::joints::JointDescriptor;
@@ -121,7 +121,7 @@ pub extern "C" fn fmi2Instantiate(
     instance_name: Fmi2String,
     fmu_type: c_int,
     fmu_guid: Fmi2String,
-    _resource_location: Fmi2String,
+    resource_location: Fmi2String,
     functions: *const CallbackFunctions,
     _visible: Fmi2Boolean,
     logging_on: Fmi2Boolean,
@@ -155,8 +155,13 @@ pub extern "C" fn fmi2Instantiate(
         let Some(guid) = (unsafe { string(fmu_guid) }) else {
             return refuse(format!("fmuGUID is NULL; this library's models have the GUIDs {}", served()));
         };
-        // fmuResourceLocation is not needed: the presets in resources/ are for the importer.
-        let c = instantiate(&guid, name.clone(), logger, env, logging_on != FMI2_FALSE)
+        // resources/ holds the presets for the importer, and a calibrated FMU's start values
+        let calibration = match unsafe { string(resource_location) }.map(|uri| calibration_in(&uri)) {
+            Some(Err(e)) => return refuse(format!("fmuResourceLocation: {e}")),
+            Some(Ok(values)) => values,
+            None => None,
+        };
+        let c = instantiate(&guid, name.clone(), logger, env, logging_on != FMI2_FALSE, calibration.as_deref())
             .unwrap_or_else(|| refuse(format!("GUID {guid:?} does not match this FMU's (this library's models: {})", served())));
         if fmu_type == FMI2_MODEL_EXCHANGE && !c.is_null() {
             fn set_model_exchange<M: JointDescriptor>(c: Fmi2Component, _: (), _: impl FnOnce(())) {
@@ -544,7 +549,7 @@ mod tests {
     #[test]
     fn a_panic_inside_an_entry_point_becomes_fatal() {
         // Without a logger fmi2Instantiate refuses, so the instance is built directly.
-        let instance = Box::into_raw(Box::new(Instance::<RotaryModel>::new("unit".into(), None, std::ptr::null_mut(), false)));
+        let instance = Box::into_raw(Box::new(Instance::<RotaryModel>::new("unit".into(), None, std::ptr::null_mut(), false, RotaryModel::default())));
         let c = instance as Fmi2Component;
         let status = with_instance(c, Call::FreeFmuState, |_| panic!("injected"));
         assert_eq!(status, Status::Fatal);

@@ -22,11 +22,14 @@ pub struct Instance<M: JointDescriptor> {
     pub logger: Logger,
     pub phase: Phase,
     pub state: InstanceState<M>,
+    /// The values the instance starts from and fmi2Reset returns to: the model's defaults,
+    /// or a calibrated FMU's (resources/calibration.ssv).
+    start: M,
 }
 
-fn start_values<M: JointDescriptor>() -> InstanceState<M> {
+fn start_values<M: JointDescriptor>(start: &M) -> InstanceState<M> {
     InstanceState {
-        model: M::default(),
+        model: start.clone(),
         tolerance: DEFAULT_TOLERANCE,
         start_time: 0.0,
         joint: None,
@@ -37,13 +40,14 @@ fn start_values<M: JointDescriptor>() -> InstanceState<M> {
 }
 
 impl<M: JointDescriptor> Instance<M> {
-    pub fn new(name: String, logger: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment, logging_on: bool) -> Self {
+    pub fn new(name: String, logger: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment, logging_on: bool, start: M) -> Self {
         Instance {
             magic: M::INSTANCE_MAGIC,
             call: Call::SetDebugLogging,
             logger: Logger::new(name, logger, environment, logging_on),
             phase: Phase::Instantiated,
-            state: start_values(),
+            state: start_values(&start),
+            start,
         }
     }
 
@@ -178,7 +182,7 @@ impl<M: JointDescriptor> Instance<M> {
 
     pub fn reset(&mut self) -> Status {
         let model_exchange = self.is_model_exchange();
-        self.state = start_values();
+        self.state = start_values(&self.start);
         self.state.continuous.model_exchange = model_exchange;
         self.phase = Phase::Instantiated;
         self.logger.log(Status::Ok, CAT_EVENTS, "reset to start values");

@@ -43,6 +43,26 @@ pub fn xml_of<M: JointDescriptor>() -> String {
     write_description::<M>(M::table(), guid_of::<M>())
 }
 
+/// The variables of `model` with its values as their start values: a calibrated FMU's.
+pub fn variables_starting_at<M: JointDescriptor>(model: &M) -> Vec<Variable<M, M::Outputs>> {
+    M::variables()
+        .into_iter()
+        .map(|mut v| {
+            if v.start.is_some() {
+                v.start = v.number(model).or(v.start);
+            }
+            v
+        })
+        .collect()
+}
+
+/// The description of an FMU that starts at `model`'s values, with its GUID.
+pub fn xml_starting_at<M: JointDescriptor>(model: &M) -> (String, String) {
+    let vars = variables_starting_at(model);
+    let guid = guid_for::<M>(&vars);
+    (write_description::<M>(&vars, &guid), guid)
+}
+
 /// The GUID of a variables table: a hash of its description.
 pub fn guid_for<M: JointDescriptor>(vars: &[Variable<M, M::Outputs>]) -> String {
     hash_guid(&write_description::<M>(vars, GUID_PLACEHOLDER))

@@ -6,6 +6,7 @@
 
 use super::instance::Instance;
 use super::types::{Fmi2CallbackLogger, Fmi2Component, Fmi2ComponentEnvironment};
+use super::model_description;
 use super::variables::guid_of;
 use crate::joints::registry::{self, JointVisitor};
 use crate::joints::JointDescriptor;
@@ -25,26 +26,81 @@ pub fn served() -> String {
     served.0.join(", ")
 }
 
-/// A new instance of the joint with this GUID, or None for a GUID of no joint served.
-pub fn instantiate(guid: &str, name: String, logger: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment, logging_on: bool) -> Option<Fmi2Component> {
+/// A new instance of the joint with this GUID, or None for a GUID of no joint served. A
+/// calibrated FMU's GUID is that of its description, which starts at `calibration`'s values
+/// (its resources/calibration.ssv): the joint whose model with them has that GUID serves it.
+pub fn instantiate(
+    guid: &str,
+    name: String,
+    logger: Fmi2CallbackLogger,
+    environment: Fmi2ComponentEnvironment,
+    logging_on: bool,
+    calibration: Option<&[(String, f64)]>,
+) -> Option<Fmi2Component> {
     struct Instantiate<'a> {
         guid: &'a str,
         name: Option<String>,
         logger: Fmi2CallbackLogger,
         environment: Fmi2ComponentEnvironment,
         logging_on: bool,
+        calibration: Option<&'a [(String, f64)]>,
+    }
+    impl Instantiate<'_> {
+        /// This joint's model with the calibration's values, if every name is its and in range.
+        fn calibrated<D: JointDescriptor>(&self) -> Option<D> {
+            let mut model = D::default();
+            for (name, value) in self.calibration? {
+                model.set(name, *value).ok()?;
+            }
+            (model_description::xml_starting_at(&model).1 == self.guid).then_some(model)
+        }
     }
     impl JointVisitor for Instantiate<'_> {
         type Answer = Fmi2Component;
         fn visit<D: JointDescriptor>(&mut self) -> Option<Fmi2Component> {
-            if self.guid != guid_of::<D>() {
-                return None;
-            }
+            let start = if self.guid == guid_of::<D>() { D::default() } else { self.calibrated::<D>()? };
             let name = self.name.take().expect("instantiated once");
-            Some(Box::into_raw(Box::new(Instance::<D>::new(name, self.logger, self.environment, self.logging_on))) as Fmi2Component)
+            Some(Box::into_raw(Box::new(Instance::<D>::new(name, self.logger, self.environment, self.logging_on, start))) as Fmi2Component)
         }
     }
-    registry::find(&mut Instantiate { guid, name: Some(name), logger, environment, logging_on })
+    registry::find(&mut Instantiate { guid, name: Some(name), logger, environment, logging_on, calibration })
+}
+
+/// The parameter set of a calibrated FMU in `resource_location` (a `file:` URI of its
+/// resources/ folder), if it has one; Err when it is there but cannot be read.
+pub fn calibration_in(resource_location: &str) -> Result<Option<Vec<(String, f64)>>, String> {
+    let Some(dir) = path_of_file_uri(resource_location) else { return Ok(None) };
+    let file = dir.join(crate::ssv::CALIBRATION_FILE);
+    match std::fs::read_to_string(&file) {
+        Ok(text) => crate::ssv::read(&text).map(Some).map_err(|e| format!("{}: {e}", file.display())),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(format!("{}: {e}", file.display())),
+    }
+}
+
+/// The local path of a `file:` URI (`file:///a/b`, `file:/a/b`, `file://localhost/a/b`),
+/// percent-escapes decoded; None for another scheme or host.
+fn path_of_file_uri(uri: &str) -> Option<std::path::PathBuf> {
+    let rest = uri.strip_prefix("file:")?;
+    let path = match rest.strip_prefix("//") {
+        Some(authority) => authority.strip_prefix("localhost").unwrap_or(authority).strip_prefix('/').map(|p| format!("/{p}"))?,
+        None => rest.to_string(),
+    };
+    let bytes = path.as_bytes();
+    let mut decoded = Vec::with_capacity(bytes.len());
+    let mut k = 0;
+    while k < bytes.len() {
+        if bytes[k] == b'%' && k + 2 < bytes.len() {
+            let hex = std::str::from_utf8(&bytes[k + 1..k + 3]).ok()?;
+            decoded.push(u8::from_str_radix(hex, 16).ok()?);
+            k += 3;
+        } else {
+            decoded.push(bytes[k]);
+            k += 1;
+        }
+    }
+    use std::os::unix::ffi::OsStringExt;
+    Some(std::path::PathBuf::from(std::ffi::OsString::from_vec(decoded)))
 }
 
 /// The first 8 bytes of a component, or None for NULL.

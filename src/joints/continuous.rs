@@ -44,6 +44,9 @@ pub trait Continuous<const N: usize>: Assembly<N> {
     /// The inputs the right-hand side reads, in the order of their FMU variables; the
     /// motion inputs (position, velocity) follow them in the FMU.
     const INPUTS: &'static [&'static str];
+    /// How many motion inputs follow: 2 (position, velocity) for a joint with motion
+    /// coupling, 0 for one without.
+    const MOTION_INPUTS: usize = 2;
     /// The chamber pressures with a cavitation floor (the states `project` floors).
     const FLOORS: &'static [usize];
 
@@ -209,7 +212,7 @@ impl<A: Continuous<N>, const N: usize> ContinuousJoint for Joint<A, N> {
     }
 
     fn input_count(&self) -> usize {
-        A::INPUTS.len() + 2
+        A::INPUTS.len() + A::MOTION_INPUTS
     }
 
     fn set_time(&mut self, t: f64) {

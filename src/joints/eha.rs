@@ -7,6 +7,7 @@
 //! accumulators' oil (V_fA, V_fB). The force balance takes gauge pressures: the rod side of
 //! the piston's annulus is vented.
 
+use super::continuous::{Continuous, Layout, MAX_INPUTS};
 use super::{Assembly, Joint};
 use crate::physics::chamber::{self, continuity_with_store, FluidParams};
 use crate::physics::cylinder::CylinderParams;
@@ -307,5 +308,50 @@ impl Assembly<{ EhaAssembly::N }> for EhaAssembly {
             v_fa: y[Self::VF_A],
             v_fb: y[Self::VF_B],
         }
+    }
+}
+
+/// The inputs the right-hand side reads (the command `u` acts through the valve's discrete
+/// position, set when the inputs are held).
+pub const CONTINUOUS_INPUTS: &[&str] = &["n", "p_amb"];
+
+/// WaterEhaRig.fmu's continuous states: the assembly's, in its order.
+pub static EHA_LAYOUT: Layout = Layout {
+    states: &EhaAssembly::STATE_NAMES,
+    variables: &[("state.p_A", "Pa"), ("state.p_B", "Pa"), ("state.x", "m"), ("state.v", "m/s"), ("state.V_fA", "m3"), ("state.V_fB", "m3")],
+    floors: &[EhaAssembly::P_A, EhaAssembly::P_B],
+};
+
+impl Continuous<{ EhaAssembly::N }> for EhaAssembly {
+    const LAYOUT: &'static Layout = &EHA_LAYOUT;
+    const SLOTS: [usize; EhaAssembly::N] = [0, 1, 2, 3, 4, 5];
+    const INPUTS: &'static [&'static str] = CONTINUOUS_INPUTS;
+    const MOTION_INPUTS: usize = 0;
+    const FLOORS: &'static [usize] = &[EhaAssembly::P_A, EhaAssembly::P_B];
+
+    fn input_values(i: &EhaInputs) -> [f64; MAX_INPUTS] {
+        [i.n, i.p_amb, 0.0, 0.0, 0.0]
+    }
+    fn with_input_values(i: &EhaInputs, &[n, p_amb, ..]: &[f64; MAX_INPUTS]) -> EhaInputs {
+        EhaInputs { n, p_amb, ..*i }
+    }
+    /// Pressures about a tenth of the pump's rated pressure, the position about the stroke,
+    /// the speed about the pump's flow at its rated speed over the cap side, the
+    /// accumulators' oil about their volume.
+    fn nominals(p: &EhaParams, _: &EhaInputs) -> State {
+        let pressure = 0.1 * p.pump.dp_nom;
+        let speed = p.pump.d * p.pump.speed_gain * p.pump.n_nom / 60.0 / p.cylinder.a_a;
+        [pressure, pressure, p.cylinder.stroke, speed, p.accumulator.v_c, p.accumulator.v_c]
+    }
+    fn vapour_pressure(p: &EhaParams) -> f64 {
+        p.fluid.p_vap
+    }
+    /// As the encoder reads them.
+    fn stops(p: &EhaParams) -> (f64, f64) {
+        (p.encoder.x_stop, p.encoder.x_stop + p.cylinder.stroke)
+    }
+    fn position_limits(p: &EhaParams) -> (f64, f64) {
+        let (lo, hi) = p.cylinder.volume_limits();
+        (lo + p.encoder.x_stop, hi + p.encoder.x_stop)
     }
 }

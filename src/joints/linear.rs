@@ -108,6 +108,10 @@ impl LinearInputs {
     pub fn supply(&self) -> Supply {
         Supply { p_s: self.p_s, p_t: self.p_t }
     }
+
+    pub fn with_supply(self, supply: Supply) -> Self {
+        LinearInputs { p_s: supply.p_s, p_t: supply.p_t, ..self }
+    }
 }
 
 /// Start values; `None` pressures mean the balance at rest ([`LinearInitial::pressures`]).

@@ -1,15 +1,10 @@
-//! The linear joint's FMU documentation (documentation/index.html), around its variables
+//! The linear joint's FMU documentation (the body of documentation/index.html), around its variables
 //! and presets as `package` renders them.
 
 /// WaterLinearJoint.fmu's documentation/index.html.
 pub fn documentation(rows: &str, presets: &str) -> String {
     format!(
-        r#"<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>WaterLinearJoint FMU</title>
-<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}td,th{{border-bottom:1px solid #ccc;padding:2px 6px;text-align:left}}pre{{background:#f4f4f4;padding:8px}}</style></head>
-<body>
-<h1>WaterLinearJoint</h1>
-<p>The water-hydraulic linear joint of CEA LIST (seed 000 §5) as an FMI 2.0 Co-Simulation FMU: a flow servovalve,
+        r#"<p>The water-hydraulic linear joint of CEA LIST (seed 000 §5) as an FMI 2.0 Co-Simulation FMU: a flow servovalve,
 fed from the power pack through the supply passive jack, drives a single-rod primary jack that moves the joint's
 section; two passive jacks carry supply and return through the joint and move with it. x = 0 at full retraction;
 positive u extends. Seven states (spool x_v, v_v; chambers p_A, p_B; supply node p_Sv; section x, v), integrated by
@@ -44,7 +39,6 @@ from fmpy import simulate_fmu
 result = simulate_fmu("WaterLinearJoint.fmu", stop_time=1.0, output_interval=1e-3, start_values={{"u": 0.5}})
 print(result["x"][-1])
 </pre>
-</body></html>
 "#
     )
 }

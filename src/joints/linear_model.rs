@@ -3,10 +3,9 @@
 //! the running joint it builds.
 
 use super::linear::{LinearAssembly, LinearInitial, LinearInputs, LinearJoint, LinearOutputs, LinearParams, LINEAR_PRESETS};
-use super::rotary::Supply;
 use super::model::{self, JointModel, ModelAssembly, OutputRow, Rows, PARAM_VR_BASE};
 use super::descriptor::JointDescriptor;
-use super::{Assembly, Joint, Motion, Running};
+use super::{Assembly, Motion};
 use crate::variables::VariableTable;
 use crate::physics::param::{ParamError, Parameters};
 use crate::variables::{Causality, Variable};
@@ -54,6 +53,9 @@ impl ModelAssembly<{ LinearAssembly::N }> for LinearAssembly {
     fn inputs_of(model: &LinearModel) -> LinearInputs {
         model.inputs
     }
+    fn initial_of(model: &LinearModel) -> LinearInitial {
+        model.initial()
+    }
     fn motion_of(model: &LinearModel) -> Option<Motion> {
         model.motion()
     }
@@ -78,10 +80,6 @@ impl Default for LinearModel {
 }
 
 impl LinearModel {
-    pub fn supply(&self) -> Supply {
-        self.inputs.supply()
-    }
-
     /// The imposed motion the next step starts from: `Some` in motion coupling.
     pub fn motion(&self) -> Option<Motion> {
         (self.coupling == LinearCoupling::Motion).then_some(self.motion_in)
@@ -97,7 +95,6 @@ impl LinearModel {
 /// The linear joint: WaterLinearJoint.fmu.
 impl JointDescriptor for LinearModel {
     type Running = LinearJoint;
-    type Inputs = LinearInputs;
     const IDENTIFIER: &'static str = "WaterLinearJoint";
     const DESCRIPTION: &'static str = "Water-hydraulic linear joint (seed 000 §5): a flow servovalve fed through a passive jack drives a single-rod primary jack moving the joint's section";
     const INSTANCE_MAGIC: u64 = 0x5741_5445_524c_494e; // "WATERLIN"
@@ -112,17 +109,15 @@ impl JointDescriptor for LinearModel {
     /// A preset (supply included); the start is mid-stroke at rest (x_0's default).
     fn preset(name: &str) -> Option<Self> {
         let (params, supply) = LinearAssembly::preset(name)?;
-        let mut model = LinearModel { params, ..LinearModel::default() };
-        model.inputs.p_s = supply.p_s;
-        model.inputs.p_t = supply.p_t;
-        Some(model)
+        let model = LinearModel::default();
+        Some(LinearModel { params, inputs: model.inputs.with_supply(supply), ..model })
     }
 
     /// Ranges, geometry, supply, the start inside the stroke and above the vapour pressure.
     fn validate(&self) -> Result<(), ParamError> {
         self.check_ranges()?;
         self.params.check_geometry()?;
-        self.supply().validate(self.params.fluid.p_vap)?;
+        self.inputs.supply().validate(self.params.fluid.p_vap)?;
         let stroke = self.params.cylinder.stroke;
         if !(self.start.x_0 >= 0.0 && self.start.x_0 <= stroke) {
             return Err(ParamError::OutOfRange { name: "x_0".into(), value: self.start.x_0, allowed: format!("inside the stroke [0, {stroke}] m") });
@@ -137,23 +132,19 @@ impl JointDescriptor for LinearModel {
     /// What a step of length `h` needs of the inputs held now: a supply above the tank, and
     /// in motion coupling an imposed extension that keeps both chamber volumes positive.
     fn check_step(&self, h: f64) -> Result<(), ParamError> {
-        self.supply().validate(self.params.fluid.p_vap)?;
+        self.inputs.supply().validate(self.params.fluid.p_vap)?;
         model::check_motion(self.motion(), h, self.params.cylinder.volume_limits(), ["x_in", "v_in"], ["m", "m/s"])
     }
 
     fn build(&self, rtol: f64, t0: f64) -> Result<LinearJoint, ParamError> {
         self.validate()?;
-        let mut joint = Joint::new(self.params.clone(), self.inputs, &self.initial(), rtol, t0)?;
-        joint.hold(self, true);
-        Ok(joint)
+        LinearAssembly::start(self, rtol, t0)
     }
 
     /// The causes looked for: a load beyond what the primary jack pushes, the section beyond its stroke.
-    fn explain_failure(&self, joint: &dyn Running<LinearModel, LinearOutputs>) -> String {
+    fn failure_causes(&self, names: &[&str], states: &[f64]) -> Vec<String> {
         let show = crate::table::show;
         let (p, i) = (&self.params, &self.inputs);
-        let point = joint.checkpoint();
-        let y = point.states();
         let mut causes = vec![];
         let largest = p.cylinder.a_a * (i.p_s - i.p_t);
         if i.f_ext.abs() > 10.0 * largest {
@@ -164,7 +155,7 @@ impl JointDescriptor for LinearModel {
                 show(largest)
             ));
         }
-        let x = y[LinearAssembly::X];
+        let x = model::state_named(names, states, "x").unwrap_or(self.start.x_0);
         let stroke = p.cylinder.stroke;
         if x > stroke + 0.01 || x < -0.01 {
             causes.push(format!(
@@ -175,8 +166,7 @@ impl JointDescriptor for LinearModel {
                 show(p.stop.k)
             ));
         }
-        let inputs = format!("u = {}, F_ext = {} N, p_S = {} Pa, p_T = {} Pa", show(i.u), show(i.f_ext), show(i.p_s), show(i.p_t));
-        model::failure_context(joint.state_names(), y, &inputs, causes)
+        causes
     }
 
     /// The supply and every element parameter.
@@ -188,23 +178,8 @@ impl JointDescriptor for LinearModel {
         super::linear_documentation::documentation(variable_rows, preset_items)
     }
 
-    fn inputs(&self) -> LinearInputs {
-        self.inputs
-    }
-    fn set_inputs(&mut self, inputs: LinearInputs) {
-        self.inputs = inputs;
-    }
-    fn input_values(i: &LinearInputs) -> Vec<f64> {
-        vec![i.u, i.f_ext, i.p_s, i.p_t]
-    }
-    fn inputs_from(v: &[f64]) -> LinearInputs {
-        LinearInputs { u: v[0], f_ext: v[1], p_s: v[2], p_t: v[3] }
-    }
-    fn supply_of(i: &LinearInputs) -> (f64, f64) {
-        (i.p_s, i.p_t)
-    }
-    fn p_vap(&self) -> f64 {
-        self.params.fluid.p_vap
+    fn check_inputs(&self) -> Result<(), (&'static str, String)> {
+        model::check_supply_inputs(self.inputs.p_s, self.inputs.p_t, self.params.fluid.p_vap)
     }
     fn command_column(&self) -> (&'static str, String) {
         ("u", String::new())
@@ -304,7 +279,7 @@ impl JointModel for LinearModel {
                 value(("p_T", "Pa", 1e5, [1.0, P_MAX / 2.0], 1e5, "Tank pressure (absolute); at least fluid.p_vap, below p_S"),
                     Input, |m| m.inputs.p_t, |m, v| m.inputs.p_t = v),
             ],
-            motion_inputs: [
+            motion_inputs: vec![
                 value(("x_in", "m", 0.0, [-100.0, 100.0], 0.1, "Imposed extension at the start of each step; used only when coupling = 1 (motion)"),
                     Input, |m| m.motion_in.position, |m, v| m.motion_in.position = v),
                 value(("v_in", "m/s", 0.0, [-1e3, 1e3], 0.1, "Imposed velocity, held over each step; used only when coupling = 1 (motion)"),

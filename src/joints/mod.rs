@@ -6,6 +6,8 @@ pub mod blocked_ports;
 pub mod continuous;
 pub mod descriptor;
 pub mod eha;
+pub mod eha_documentation;
+pub mod eha_model;
 pub mod flow_rotary;
 pub mod linear;
 mod linear_documentation;

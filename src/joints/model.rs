@@ -29,8 +29,8 @@ pub const MAX_PRESSURE: f64 = 1e11;
 /// its block's first value reference, in order.
 pub struct Rows<M: 'static, O: 'static> {
     pub inputs: Vec<Variable<M, O>>,
-    /// The imposed position and velocity of motion coupling.
-    pub motion_inputs: [Variable<M, O>; 2],
+    /// The imposed position and velocity of motion coupling (none for a joint without it).
+    pub motion_inputs: Vec<Variable<M, O>>,
     /// Integer and Boolean parameters, with their own value references.
     pub switches: Vec<Variable<M, O>>,
     pub start: Vec<Variable<M, O>>,
@@ -116,6 +116,18 @@ pub trait JointModel: Sized + 'static {
     }
 }
 
+/// A supply the joint takes, in the words of a file check (for [`super::JointDescriptor::check_inputs`]).
+pub fn check_supply_inputs(p_s: f64, p_t: f64, p_vap: f64) -> Result<(), (&'static str, String)> {
+    let show = crate::table::show;
+    if p_t < p_vap {
+        return Err(("p_T", format!("p_T = {} Pa is below the vapour pressure fluid.p_vap = {} Pa (pressures are absolute, in Pa)", show(p_t), show(p_vap))));
+    }
+    if p_s <= p_t {
+        return Err(("p_S", format!("p_S = {} Pa does not exceed p_T = {} Pa: the supply must be above the tank (pressures are absolute, in Pa)", show(p_s), show(p_t))));
+    }
+    Ok(())
+}
+
 /// Dependency lists joined, for [`JointModel::output_init_deps`].
 pub fn concat(parts: &[&[&'static str]]) -> Vec<&'static str> {
     parts.concat()
@@ -188,6 +200,7 @@ pub trait ModelAssembly<const N: usize>: Assembly<N> {
     type Model: JointModel<Outputs = Self::Outputs>;
     fn params_of(model: &Self::Model) -> Self::Params;
     fn inputs_of(model: &Self::Model) -> Self::Inputs;
+    fn initial_of(model: &Self::Model) -> Self::Initial;
     /// The imposed motion the next step starts from: `Some` in motion coupling.
     fn motion_of(model: &Self::Model) -> Option<Motion>;
     /// Whether `model` (its switches) builds this assembly.
@@ -196,6 +209,21 @@ pub trait ModelAssembly<const N: usize>: Assembly<N> {
     }
     /// The states inside their physical ranges.
     fn check_physical(params: &Self::Params, y: &[f64; N]) -> Result<(), String>;
+
+    /// This assembly running `model` from its start at `t0`, holding its inputs.
+    fn start(model: &Self::Model, rtol: f64, t0: f64) -> Result<Joint<Self, N>, ParamError>
+    where
+        Self: Sized,
+    {
+        let mut joint = Joint::new(Self::params_of(model), Self::inputs_of(model), &Self::initial_of(model), rtol, t0)?;
+        joint.hold(model, true);
+        Ok(joint)
+    }
+}
+
+/// The state `name` among `names` = `states`, if the assembly has it.
+pub fn state_named(names: &[&str], states: &[f64], name: &str) -> Option<f64> {
+    names.iter().position(|n| *n == name).map(|k| states[k])
 }
 
 impl<A: ModelAssembly<N>, const N: usize> Running<A::Model, A::Outputs> for Joint<A, N> {

@@ -8,7 +8,7 @@
 #[macro_export]
 macro_rules! each_joint {
     ($callback:ident ! ( $($args:tt)* )) => {
-        $callback!($($args)* ; $crate::joints::rotary_model::RotaryModel, $crate::joints::linear_model::LinearModel)
+        $callback!($($args)* ; $crate::joints::rotary_model::RotaryModel, $crate::joints::linear_model::LinearModel, $crate::joints::eha_model::EhaModel)
     };
 }
 

@@ -95,6 +95,10 @@ impl RotaryInputs {
     pub fn supply(&self) -> Supply {
         Supply { p_s: self.p_s, p_t: self.p_t }
     }
+
+    pub fn with_supply(self, supply: Supply) -> Self {
+        RotaryInputs { p_s: supply.p_s, p_t: supply.p_t, ..self }
+    }
 }
 
 /// Start values; `None` pressures mean the null-valve balance (p_S + p_T)/2.

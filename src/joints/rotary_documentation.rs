@@ -1,15 +1,10 @@
-//! The rotary joint's FMU documentation (documentation/index.html), around its variables
+//! The rotary joint's FMU documentation (the body of documentation/index.html), around its variables
 //! and presets as `package` renders them.
 
 /// WaterJoint.fmu's documentation/index.html: what the joint is, its equations, variables and presets, and fmpy usage.
 pub fn documentation(rows: &str, presets: &str) -> String {
     format!(
-        r#"<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>WaterJoint FMU</title>
-<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}td,th{{border-bottom:1px solid #ccc;padding:2px 6px;text-align:left}}pre{{background:#f4f4f4;padding:8px}}</style></head>
-<body>
-<h1>WaterJoint</h1>
-<p>A water-hydraulic robot joint as an FMI 2.0 Co-Simulation FMU: a servovalve drives a rotary
+        r#"<p>A water-hydraulic robot joint as an FMI 2.0 Co-Simulation FMU: a servovalve drives a rotary
 vane actuator carrying a load (the CEA LIST Maestro elbow on demineralised water; Conrad &amp; Roli's tap-water
 vane actuator). The Integer parameter <code>valve_type</code> chooses the valve: 0 (default) the four-way flow
 servovalve of spec v1, commanded by <code>u</code>; 1 CEA's pressure-control servovalve, commanded by the current
@@ -106,7 +101,6 @@ print(result["theta"][-1])
 <code>enterInitializationMode</code>, <code>exitInitializationMode</code>, then per step <code>setReal</code> the inputs and
 <code>doStep(t, h)</code>. A step the integrator cannot finish returns fmi2Discard with the state at the last good time
 (<code>fmi2GetRealStatus(fmi2LastSuccessfulTime)</code>).</p>
-</body></html>
 "#
     )
 }

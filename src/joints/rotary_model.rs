@@ -4,7 +4,7 @@
 
 use super::flow_rotary::{FlowJoint, FlowJointParams, FlowRotary};
 use super::pressure_rotary::{PressureJoint, PressureJointParams, PressureRotary, PressureRotaryReduced, ReducedPressureJoint};
-use super::rotary::{RotaryInitial, RotaryInputs, RotaryOutputs, RotaryParams, Supply, PRESETS};
+use super::rotary::{RotaryInitial, RotaryInputs, RotaryOutputs, RotaryParams, PRESETS};
 use super::model::{self, JointModel, ModelAssembly, OutputRow, Rows, PARAM_VR_BASE};
 use super::descriptor::JointDescriptor;
 use super::{Assembly, Joint, Motion, Running};
@@ -111,6 +111,9 @@ macro_rules! rotary_assembly {
             }
             fn inputs_of(model: &RotaryModel) -> RotaryInputs {
                 model.inputs
+            }
+            fn initial_of(model: &RotaryModel) -> RotaryInitial {
+                model.initial()
             }
             fn motion_of(model: &RotaryModel) -> Option<Motion> {
                 model.motion()
@@ -226,10 +229,6 @@ impl Default for RotaryModel {
 }
 
 impl RotaryModel {
-    pub fn supply(&self) -> Supply {
-        self.inputs.supply()
-    }
-
     /// The imposed motion the next step starts from: `Some` in motion coupling.
     pub fn motion(&self) -> Option<Motion> {
         (self.coupling == RotaryCoupling::Motion).then_some(self.motion_in)
@@ -251,7 +250,6 @@ impl RotaryModel {
 /// The rotary joint: WaterJoint.fmu.
 impl JointDescriptor for RotaryModel {
     type Running = RunningJoint;
-    type Inputs = RotaryInputs;
     const IDENTIFIER: &'static str = "WaterJoint";
     const DESCRIPTION: &'static str = "Water-hydraulic robot joint: a four-way flow servovalve (spec v1) or the CEA pressure servovalve (valve_type) driving a rotary vane actuator with its load";
     const INSTANCE_MAGIC: u64 = 0x5741_5445_524a_4f49; // "WATERJOI"
@@ -266,17 +264,15 @@ impl JointDescriptor for RotaryModel {
     /// A preset of the flow joint (supply included); the pressure servovalve keeps its design.
     fn preset(name: &str) -> Option<Self> {
         let (params, supply) = FlowRotary::preset(name)?;
-        let mut model = RotaryModel { params, ..RotaryModel::default() };
-        model.inputs.p_s = supply.p_s;
-        model.inputs.p_t = supply.p_t;
-        Some(model)
+        let model = RotaryModel::default();
+        Some(RotaryModel { params, inputs: model.inputs.with_supply(supply), ..model })
     }
 
     fn validate(&self) -> Result<(), ParamError> {
         self.check_ranges()?;
         // what remains are the cross-checks
         self.params.check_stroke()?;
-        self.supply().validate(self.params.fluid.p_vap)?;
+        self.inputs.supply().validate(self.params.fluid.p_vap)?;
         // the pressure valve's parameters are checked whichever valve runs, as the others are
         PvParams { p_s: self.inputs.p_s, p_t: self.inputs.p_t, ..self.pvalve.clone() }.validate().map_err(ParamError::Invalid)?;
         let a = &self.params.actuator;
@@ -297,19 +293,17 @@ impl JointDescriptor for RotaryModel {
     /// What a step of length `h` needs of the inputs held now: a supply above the tank, and
     /// in motion coupling an imposed angle that keeps both chamber volumes positive.
     fn check_step(&self, h: f64) -> Result<(), ParamError> {
-        self.supply().validate(self.params.fluid.p_vap)?;
+        self.inputs.supply().validate(self.params.fluid.p_vap)?;
         model::check_motion(self.motion(), h, self.params.actuator.volume_limits(), ["theta_in", "omega_in"], ["rad", "rad/s"])
     }
 
     /// The causes looked for: a load beyond what the vane holds, the vane beyond an end stop
     /// (compared with theta_0, the angle the run started from).
-    fn explain_failure(&self, joint: &dyn Running<RotaryModel, RotaryOutputs>) -> String {
+    fn failure_causes(&self, names: &[&str], states: &[f64]) -> Vec<String> {
         let theta_start = self.start.theta_0;
         let show = crate::table::show;
         let (p, i) = (&self.params, &self.inputs);
-        let point = joint.checkpoint();
-        let names = joint.state_names();
-        let theta = names.iter().position(|n| *n == "theta").map_or(theta_start, |k| point.y[k]);
+        let theta = model::state_named(names, states, "theta").unwrap_or(theta_start);
         let mut causes = vec![];
         let hydraulic = p.actuator.d * (i.p_s - i.p_t);
         if i.tau_ext.abs() > 10.0 * hydraulic {
@@ -336,22 +330,17 @@ impl JointDescriptor for RotaryModel {
                 show(a.v_0)
             ));
         }
-        let inputs = format!("u = {}, i = {} mA, tau_ext = {} N.m, p_S = {} Pa, p_T = {} Pa", show(i.u), show(i.i_ma), show(i.tau_ext), show(i.p_s), show(i.p_t));
-        model::failure_context(names, point.states(), &inputs, causes)
+        causes
     }
 
     /// Of the chosen valve type (and pilot model).
     fn build(&self, rtol: f64, t0: f64) -> Result<RunningJoint, ParamError> {
         self.validate()?;
-        let mut joint = match self.valve_type {
-            ValveType::Pressure if self.pilot_model == PilotModel::Reduced => {
-                RunningJoint::ReducedPressure(Joint::new(PressureRotaryReduced::params_of(self), self.inputs, &self.initial(), rtol, t0)?)
-            }
-            ValveType::Pressure => RunningJoint::Pressure(Joint::new(PressureRotary::params_of(self), self.inputs, &self.initial(), rtol, t0)?),
-            ValveType::Flow => RunningJoint::Flow(Joint::new(FlowRotary::params_of(self), self.inputs, &self.initial(), rtol, t0)?),
-        };
-        joint.get_mut().hold(self, true);
-        Ok(joint)
+        Ok(match self.valve_type {
+            ValveType::Pressure if self.pilot_model == PilotModel::Reduced => RunningJoint::ReducedPressure(PressureRotaryReduced::start(self, rtol, t0)?),
+            ValveType::Pressure => RunningJoint::Pressure(PressureRotary::start(self, rtol, t0)?),
+            ValveType::Flow => RunningJoint::Flow(FlowRotary::start(self, rtol, t0)?),
+        })
     }
 
     /// The supply and every element parameter of the flow joint (the pressure servovalve keeps its design).
@@ -363,23 +352,8 @@ impl JointDescriptor for RotaryModel {
         super::rotary_documentation::documentation(variable_rows, preset_items)
     }
 
-    fn inputs(&self) -> RotaryInputs {
-        self.inputs
-    }
-    fn set_inputs(&mut self, inputs: RotaryInputs) {
-        self.inputs = inputs;
-    }
-    fn input_values(i: &RotaryInputs) -> Vec<f64> {
-        vec![i.u, i.i_ma, i.tau_ext, i.p_s, i.p_t]
-    }
-    fn inputs_from(v: &[f64]) -> RotaryInputs {
-        RotaryInputs { u: v[0], i_ma: v[1], tau_ext: v[2], p_s: v[3], p_t: v[4] }
-    }
-    fn supply_of(i: &RotaryInputs) -> (f64, f64) {
-        (i.p_s, i.p_t)
-    }
-    fn p_vap(&self) -> f64 {
-        self.params.fluid.p_vap
+    fn check_inputs(&self) -> Result<(), (&'static str, String)> {
+        model::check_supply_inputs(self.inputs.p_s, self.inputs.p_t, self.params.fluid.p_vap)
     }
     fn command_column(&self) -> (&'static str, String) {
         let command = if self.valve_type == ValveType::Pressure { "i" } else { "u" };
@@ -481,7 +455,7 @@ impl JointModel for RotaryModel {
                     "Torque-motor current of the pressure servovalve (210 bar at 10 mA); used only when valve_type = 1"),
                     Input, |m| m.inputs.i_ma, |m, v| m.inputs.i_ma = v),
             ],
-            motion_inputs: [
+            motion_inputs: vec![
                 value(("theta_in", "rad", 0.0, [-100.0, 100.0], 1.0, "Imposed vane angle at the start of each step; used only when coupling = 1 (motion)"),
                     Input, |m| m.motion_in.position, |m, v| m.motion_in.position = v),
                 value(("omega_in", "rad/s", 0.0, [-1e4, 1e4], 1.0, "Imposed angular velocity, held over each step; used only when coupling = 1 (motion)"),

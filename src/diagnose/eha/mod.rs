@@ -7,10 +7,11 @@
 pub mod effects;
 pub mod recording;
 
-use crate::joints::eha::{EhaAssembly as E, EhaInitial, EhaInputs, EhaJoint, EhaParams};
+use crate::joints::eha::{EhaAssembly as E, EhaParams};
+use crate::joints::eha_model::{EhaCommand, EhaModel, EhaStart};
+use crate::joints::{JointDescriptor, Running};
+use crate::physics::Parameters;
 use crate::least_squares::{self, Block, LeastSquares, Options, Stop};
-use crate::physics::directional_valve::ValvePosition;
-use crate::physics::loading_device::LoadPhase;
 use effects::{FreeParam, BASELINE_CONDITIONS, CONDITIONS};
 use nalgebra::DMatrix;
 use recording::{EhaRecording, Parts};
@@ -31,39 +32,29 @@ pub struct Trace {
 /// How long the piston's start pressures are averaged: the first 200 ms, at rest.
 const START_AVERAGE: f64 = 0.2;
 
-/// Simulates `rec` open loop to sample `end` (exclusive) with `p`: the motor speed held per
-/// sample, the valve from `u` (dead band, switching time), the loading device holding from
-/// the valve's first extension and releasing at each switch to retract.
+/// Simulates `rec` open loop to sample `end` (exclusive) with `p`, as WaterEhaRig.fmu runs
+/// it stepped at the samples: the logged motor speed and valve command held per sample (the
+/// valve and the loading device follow the command, `joints::eha_model`).
 pub fn simulate(p: &EhaParams, rec: &EhaRecording, end: usize) -> Result<Trace, String> {
     let settle = ((START_AVERAGE / rec.dt()) as usize).clamp(1, rec.time.len());
     let mean = |v: &[f64]| v[..settle].iter().sum::<f64>() / settle as f64;
-    let init = EhaInitial { p_a: mean(&rec.p_a), p_b: mean(&rec.p_b), x: rec.x[0], v: 0.0 };
-    let mut inputs = EhaInputs { n: rec.n[0], valve: ValvePosition::Centre, load: LoadPhase::Released { t_released: f64::MAX }, p_amb: rec.p_amb };
-    let mut joint = EhaJoint::new(p.clone(), inputs, &init, RTOL, rec.time[0]).map_err(|e| e.to_string())?;
-    let delay = (p.valve.t_switch / rec.dt()).round() as usize;
-    let mut released_at: Option<f64> = None;
+    let mut model = EhaModel {
+        params: p.clone(),
+        inputs: EhaCommand { n: rec.n[0], u: rec.u[0], p_amb: rec.p_amb },
+        start: EhaStart { p_a_0: mean(&rec.p_a), p_b_0: mean(&rec.p_b), x_0: rec.x[0], v_0: 0.0 },
+    };
+    let mut rig = model.build(RTOL, rec.time[0]).map_err(|e| format!("{}: {e}", rec.name))?;
     let mut signals = [Vec::with_capacity(end), Vec::with_capacity(end), Vec::with_capacity(end)];
     for k in 0..end {
         if k > 0 {
-            joint.advance_to(rec.time[k]).map_err(|e| format!("{}: the simulation failed at t = {} s: {e}", rec.name, rec.time[k]))?;
+            rig.advance_to(rec.time[k]).map_err(|e| format!("{}: the simulation failed at t = {} s: {e}", rec.name, rec.time[k]))?;
         }
-        let y = &joint.state.y;
+        let y = &rig.joint.state.y;
         signals[0].push(y[E::X]);
         signals[1].push(y[E::P_A]);
         signals[2].push(y[E::P_B]);
-        let valve = p.valve.position(rec.u[k.saturating_sub(delay)]);
-        match valve {
-            ValvePosition::Extend => released_at = None,
-            ValvePosition::Retract if released_at.is_none() => released_at = Some(rec.time[k]),
-            _ => {}
-        }
-        let load = match (released_at, inputs.load) {
-            (Some(t0), _) => LoadPhase::Released { t_released: rec.time[k] - t0 },
-            (None, _) if valve == ValvePosition::Extend || inputs.load == LoadPhase::Holding => LoadPhase::Holding,
-            (None, held) => held,
-        };
-        inputs = EhaInputs { n: rec.n[k], valve, load, p_amb: rec.p_amb };
-        joint.inputs = inputs;
+        model.inputs = EhaCommand { n: rec.n[k], u: rec.u[k], p_amb: rec.p_amb };
+        rig.hold(&model, false);
     }
     Ok(Trace { signals })
 }
@@ -277,6 +268,10 @@ pub struct EhaResult {
     pub effects: Vec<&'static str>,
     /// Every rig parameter fitted, by its row name: [value, lo95, hi95].
     pub final_params: BTreeMap<String, Value>,
+    /// The final rig as values under WaterEhaRig.fmu's variable names: every parameter the
+    /// fit changed from the baseline (a fitted Coulomb friction sets its static peak too),
+    /// for `waterjoint package --calibration`.
+    pub calibrated_parameters: BTreeMap<String, f64>,
     /// The documented values of those rows.
     pub documented: BTreeMap<String, f64>,
     pub recordings: Vec<RunResult>,
@@ -289,6 +284,8 @@ pub struct EhaResult {
     pub verdict: String,
     /// Per signal, the worst held-out NRMSE of the final model and the noise's.
     pub remaining: BTreeMap<String, [f64; 2]>,
+    /// Fitted values that sit at a bound of their row: the fit may work only by pushing them there.
+    pub warnings: Vec<String>,
 }
 
 /// An effect's evidence: the documented values of its parameters outside their intervals.
@@ -361,11 +358,11 @@ pub fn calibrate(runs: &[Run], base: &EhaParams, ids: &[&'static str]) -> Result
     let final_params: BTreeMap<String, Value> = globals.iter().enumerate().map(|(j, row)| (row.name.to_string(), value(row, solution.globals[j], cov[(j, j)] * scale))).collect();
     let rig = problem.params(&solution.globals, &[])?;
     let documented = globals.iter().map(|row| (row.name.to_string(), effects::get(base, row.name))).collect();
-    Ok(concluded(ids.to_vec(), final_params, documented, predict(runs, base, &rig)?, "calibration", solution.iterations))
+    Ok(concluded(base, ids.to_vec(), final_params, documented, predict(runs, base, &rig)?, "calibration", solution.iterations))
 }
 
 /// The result with its evidence, verdict and what remains.
-fn concluded(ids: Vec<&'static str>, final_params: BTreeMap<String, Value>, documented: BTreeMap<String, f64>, recordings: Vec<RunResult>, mode: &'static str, iterations: usize) -> EhaResult {
+fn concluded(base: &EhaParams, ids: Vec<&'static str>, final_params: BTreeMap<String, Value>, documented: BTreeMap<String, f64>, recordings: Vec<RunResult>, mode: &'static str, iterations: usize) -> EhaResult {
     let evidence: Vec<Evidence> = ids
         .iter()
         .filter_map(|id| effects::effect(id))
@@ -388,7 +385,9 @@ fn concluded(ids: Vec<&'static str>, final_params: BTreeMap<String, Value>, docu
     } else {
         supported.join("+")
     };
-    EhaResult { preset: "eha_bench", mode, effects: ids, final_params, documented, recordings, iterations, evidence, verdict, remaining }
+    let calibrated_parameters = calibrated_parameters(base, &final_params);
+    let warnings = at_bounds(&final_params);
+    EhaResult { preset: "eha_bench", mode, effects: ids, final_params, calibrated_parameters, documented, recordings, iterations, evidence, verdict, remaining, warnings }
 }
 
 /// Noise of each signal: RMS of the signal less its 25 ms running mean, over the whole run.
@@ -480,29 +479,70 @@ pub fn predict_with(runs: &[Run], base: &EhaParams, calibration: &EhaResult) -> 
         effects::set(&mut rig, name, v.0)?;
     }
     let c = calibration.clone();
-    Ok(concluded(c.effects, c.final_params, c.documented, predict(runs, base, &rig)?, "prediction", 0))
+    Ok(concluded(base, c.effects, c.final_params, c.documented, predict(runs, base, &rig)?, "prediction", 0))
 }
 
 /// Reads the recordings and calibrates over them, or predicts them with the rig of
 /// `calibration` (the JSON of an earlier calibration).
-pub fn diagnose(paths: &[std::path::PathBuf], p_amb: f64, calibration: Option<&std::path::Path>) -> Result<EhaResult, String> {
+pub fn diagnose(paths: &[std::path::PathBuf], p_amb: f64, base: &EhaParams, calibration: Option<&std::path::Path>) -> Result<EhaResult, String> {
     let runs: Vec<Run> = paths.iter().map(|path| EhaRecording::read(path, p_amb).and_then(Run::new)).collect::<Result<_, _>>()?;
-    let base = EhaParams::default();
     match calibration {
-        None => calibrate(&runs, &base, effects::CALIBRATED),
-        Some(file) => predict_with(&runs, &base, &read_calibration(file)?),
+        None => calibrate(&runs, base, effects::CALIBRATED),
+        Some(file) => predict_with(&runs, base, &read_calibration(file, base)?),
     }
 }
 
+/// The EHA bench: its recordings read by their own columns (no header kind tells them),
+/// calibrated jointly or predicted with a calibration; it generates none.
+impl crate::diagnose::joint_bench::JointBench for EhaModel {
+    const RECORDING: Option<crate::diagnose::recording_reader::RecordingKind> = None;
+
+    fn diagnose_recording(&self, recording: &std::path::Path, options: &crate::diagnose::recording_reader::ReadOptions) -> Result<crate::diagnose::joint_bench::Diagnosed, String> {
+        self.diagnose_recordings(&[recording.to_path_buf()], options, None)
+    }
+
+    fn diagnose_recordings(
+        &self,
+        recordings: &[std::path::PathBuf],
+        options: &crate::diagnose::recording_reader::ReadOptions,
+        calibration: Option<&std::path::Path>,
+    ) -> Result<crate::diagnose::joint_bench::Diagnosed, String> {
+        diagnose(recordings, options.ambient, &self.params, calibration).map(crate::diagnose::joint_bench::Diagnosed::Calibrated)
+    }
+
+    fn record(&self, preset: &str, _nominal: bool, _request: &crate::diagnose::joint_bench::ScenarioRequest) -> Result<(crate::table::Table, crate::diagnose::rig::generator::RigTruth), String> {
+        Err(format!("--preset {preset} is a bench of measured recordings: it has no generator"))
+    }
+}
+
+/// A warning for each fitted value at a bound of its candidate row.
+fn at_bounds(final_params: &BTreeMap<String, Value>) -> Vec<String> {
+    let rows = effects::EFFECTS.iter().flat_map(|e| e.params.iter());
+    rows.filter_map(|row| {
+        let Value(v, ..) = final_params.get(row.name)?;
+        let bound = [row.lower, row.upper].into_iter().find(|b| (v - b).abs() <= 1e-6 * row.scale)?;
+        Some(format!("{} = {v:.4e} {} sits at its bound {bound:e}: the fit may work only by pushing it there, and its interval is cut there", row.name, row.unit))
+    })
+    .collect()
+}
+
+/// The parameters of `base` with `final_params` applied that differ from `base`, by row name.
+fn calibrated_parameters(base: &EhaParams, final_params: &BTreeMap<String, Value>) -> BTreeMap<String, f64> {
+    let mut fitted = base.clone();
+    for (name, Value(v, _, _)) in final_params {
+        effects::set(&mut fitted, name, *v).expect("fitted rows are the bench's, inside their bounds");
+    }
+    EhaParams::rows().into_iter().filter(|row| row.get(&fitted) != row.get(base)).map(|row| (row.name.clone(), row.get(&fitted))).collect()
+}
+
 /// The rig of a calibration JSON: its fitted rows.
-fn read_calibration(file: &std::path::Path) -> Result<EhaResult, String> {
+fn read_calibration(file: &std::path::Path, base: &EhaParams) -> Result<EhaResult, String> {
     let shown = file.display();
     let text = std::fs::read_to_string(file).map_err(|e| format!("--calibration {shown}: {e}"))?;
     let json: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("--calibration {shown}: not JSON: {e}"))?;
     let rows = json.get("final_params").and_then(|v| v.as_object()).ok_or_else(|| format!("--calibration {shown}: no final_params"))?;
     let mut final_params = BTreeMap::new();
     let mut documented = BTreeMap::new();
-    let base = EhaParams::default();
     for (name, v) in rows {
         let triple: Vec<f64> = v.as_array().map(|a| a.iter().filter_map(|x| x.as_f64()).collect()).unwrap_or_default();
         let [value, lo, hi] = triple[..] else {
@@ -511,16 +551,16 @@ fn read_calibration(file: &std::path::Path) -> Result<EhaResult, String> {
         let mut check = base.clone();
         effects::set(&mut check, name, value).map_err(|e| format!("--calibration {shown}: {e}"))?;
         final_params.insert(name.clone(), Value(value, lo, hi));
-        documented.insert(name.clone(), effects::get(&base, name));
+        documented.insert(name.clone(), effects::get(base, name));
     }
     let effects = effects::EFFECTS.iter().filter(|e| e.params.iter().any(|p| final_params.contains_key(p.name))).map(|e| e.id).collect();
-    Ok(concluded(effects, final_params, documented, vec![], "calibration", 0))
+    Ok(concluded(base, effects, final_params, documented, vec![], "calibration", 0))
 }
 
 /// The result in words: the rig's values against the documented ones, and per recording the
 /// held-out NRMSE of both models.
 pub fn summary(r: &EhaResult) -> String {
-    let mut out = format!("verdict: {}\neha_bench {} over {} recording(s); effects freed: {}\n", r.verdict, r.mode, r.recordings.len(), r.effects.join("+"));
+    let mut out = format!("eha_bench {} over {} recording(s); effects freed: {}\n", r.mode, r.recordings.len(), r.effects.join("+"));
     for e in &r.evidence {
         out += &format!("  {} ({}): {}\n", e.effect, e.describe, if e.supported { "supported (documented value outside its 95 % interval)" } else { "not supported" });
     }
@@ -540,5 +580,8 @@ pub fn summary(r: &EhaResult) -> String {
     }
     let remaining: Vec<String> = r.remaining.iter().map(|(s, [f, n])| format!("{s} {f:.3} (noise {n:.3})")).collect();
     out += &format!("remaining (worst held-out NRMSE of the final model): {}\n", remaining.join(", "));
+    for w in &r.warnings {
+        out += &format!("warning: {w}\n");
+    }
     out
 }

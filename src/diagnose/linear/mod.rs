@@ -9,7 +9,7 @@ pub mod generator;
 pub mod shooting;
 
 use super::pipeline;
-use super::joint_bench::{self, JointBench, ScenarioRequest};
+use super::joint_bench::{self, Diagnosed, JointBench, ScenarioRequest};
 use super::pipeline::Effect as _;
 use super::recording_reader::{Linear, LinearRecording, ReadOptions, RecordingKind};
 use super::report::PlotUnit;
@@ -122,11 +122,11 @@ pub fn table4_offset(p: &Params) -> f64 {
 impl JointBench for LinearModel {
     const RECORDING: Option<RecordingKind> = Some(RecordingKind::Linear);
 
-    fn diagnose_recording(&self, recording: &Path, options: &ReadOptions) -> Result<Diagnosis, String> {
+    fn diagnose_recording(&self, recording: &Path, options: &ReadOptions) -> Result<Diagnosed, String> {
         let rec = LinearRecording::read_with(recording, options, self.params.cylinder.stroke).map_err(|e| e.to_string())?;
-        let mut d = diagnose(&rec, &self.params, self.supply(), &Settings::default());
+        let mut d = diagnose(&rec, &self.params, self.inputs.supply(), &Settings::default());
         d.details.plot_units = PlotUnit::of_recording(RecordingKind::Linear, recording, options).map_err(|e| e.to_string())?;
-        Ok(d)
+        Ok(Diagnosed::Rig(d))
     }
 
     fn record(&self, preset: &str, _nominal: bool, request: &ScenarioRequest) -> Result<(Table, RigTruth), String> {

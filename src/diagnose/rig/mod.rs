@@ -13,7 +13,7 @@ pub mod setup;
 pub mod shooting;
 
 use super::evidence::Rule;
-use super::joint_bench::{self, JointBench, ScenarioRequest};
+use super::joint_bench::{self, Diagnosed, JointBench, ScenarioRequest};
 use super::noise::white_noise_sigma_at;
 use super::pipeline::{self, predictions, Bench, Effect as _, Outcome, Part, Plan, Signal, Step, Traces, Verdict, MAX_EFFECTS, TRAIN_FRACTION, UNEXPLAINED};
 use super::recording_reader::{JointKind, JointRecording, ReadOptions, Reading, RecordingKind, RigRecording, Rotary};
@@ -754,11 +754,11 @@ pub fn joint_diagnosis<B: Bench>(bench: &B, outcome: Outcome<B::Effect>, c: Conc
 impl JointBench for RotaryModel {
     const RECORDING: Option<RecordingKind> = Some(RecordingKind::Joint);
 
-    fn diagnose_recording(&self, recording: &Path, options: &ReadOptions) -> Result<Diagnosis, String> {
+    fn diagnose_recording(&self, recording: &Path, options: &ReadOptions) -> Result<Diagnosed, String> {
         let rec = RigRecording::read_with(recording, options).map_err(|e| e.to_string())?;
-        let mut d = diagnose(&rec, &self.params, self.supply(), &Settings::default());
+        let mut d = diagnose(&rec, &self.params, self.inputs.supply(), &Settings::default());
         d.details.plot_units = PlotUnit::of_recording(RecordingKind::Joint, recording, options).map_err(|e| e.to_string())?;
-        Ok(d)
+        Ok(Diagnosed::Rig(d))
     }
 
     fn record(&self, preset: &str, nominal: bool, request: &ScenarioRequest) -> Result<(Table, RigTruth), String> {
