@@ -6,6 +6,7 @@ use crate::diagnose::recording_reader::ReadOptions;
 use crate::diagnose::recording_units::DEFAULT_AMBIENT;
 use crate::diagnose::rig::generator::Logger;
 use crate::joints::{registry, DEFAULT_TOLERANCE};
+use crate::fmi::state_machine::Standard;
 use crate::simulate as sim;
 use crate::table::Table;
 use clap::{Parser, Subcommand};
@@ -413,8 +414,16 @@ pub fn run(cli: Cli) -> ExitCode {
             };
             // the default joint's FMU at --out, every other one's next to it
             let identifiers = crate::package::identifiers();
-            let out_of = |identifier: &str| if identifier == identifiers[0] { out.clone() } else { out.with_file_name(format!("{identifier}.fmu")) };
-            let outs: Vec<PathBuf> = identifiers.iter().map(|id| out_of(id)).collect();
+            // and each FMI 3.0 FMU beside its FMI 2.0 one, a 3 after its name (fmu/WaterJoint3.fmu)
+            let fmi2_of = |identifier: &str| if identifier == identifiers[0] { out.clone() } else { out.with_file_name(format!("{identifier}.fmu")) };
+            let out_of = |identifier: &str, standard: Standard| {
+                let fmi2 = fmi2_of(identifier);
+                match standard {
+                    Standard::Fmi2 => fmi2,
+                    Standard::Fmi3 => fmi2.with_file_name(format!("{}3.fmu", fmi2.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default())),
+                }
+            };
+            let outs: Vec<PathBuf> = identifiers.iter().flat_map(|id| [out_of(id, Standard::Fmi2), out_of(id, Standard::Fmi3)]).collect();
             for (k, path) in outs.iter().enumerate() {
                 if let Err(code) = distinct(("--out", path), ("--library", &library)) {
                     return code;

@@ -1,7 +1,8 @@
-//! Packaging: writes the FMU archive (modelDescription.xml, the shared library,
-//! documentation and preset parameter files).
+//! Packaging: writes the FMU archives, FMI 2.0 and FMI 3.0 (modelDescription.xml, the
+//! shared library, documentation and preset parameter files).
 
-use crate::fmi::model_description;
+use crate::fmi::state_machine::Standard;
+use crate::fmi::{model_description, model_description3};
 use crate::joints::registry::{self, JointVisitor};
 use crate::joints::JointDescriptor;
 use crate::variables::{Causality, ValueType, Variability};
@@ -93,11 +94,17 @@ fn preset_items<M: JointDescriptor>() -> String {
     presets
 }
 
-/// Joint `D`'s FMU: modelDescription, documentation and preset files around the shared
-/// library at `library`, written to `out`; its size in bytes.
-pub fn write_fmu<D: JointDescriptor>(library: &Path, out: &Path) -> Result<u64, String> {
+/// Joint `D`'s FMU of `standard`: modelDescription, documentation and preset files around
+/// the shared library at `library` (one library serves both standards), written to `out`;
+/// its size in bytes.
+pub fn write_fmu<D: JointDescriptor>(library: &Path, out: &Path, standard: Standard) -> Result<u64, String> {
     let presets = D::PRESETS.iter().map(|name| (*name, preset_ssv::<D>(name).expect("listed preset"))).collect();
-    write_archive::<D>(library, out, D::documentation(&variable_rows::<D>(), &preset_items::<D>()), presets)
+    let (description, binaries) = match standard {
+        Standard::Fmi2 => (model_description::xml_of::<D>(), "linux64"),
+        Standard::Fmi3 => (model_description3::xml3_of::<D>(), "x86_64-linux"),
+    };
+    let binary = format!("binaries/{binaries}/{}.so", D::IDENTIFIER);
+    write_archive(library, out, description, &binary, D::documentation(&variable_rows::<D>(), &preset_items::<D>()), presets)
 }
 
 /// Every registered joint's FMU identifier, in registry order (the default joint's first).
@@ -115,25 +122,25 @@ pub fn identifiers() -> Vec<&'static str> {
     all.0
 }
 
-/// Writes every registered joint's FMU, `<identifier>.fmu` at the path `out_of` gives it;
-/// the paths and sizes written. Stops at the first failure.
-pub fn write_all(library: &Path, out_of: impl Fn(&'static str) -> PathBuf) -> Result<Vec<(PathBuf, u64)>, String> {
+/// Writes every registered joint's FMUs, FMI 2.0 and FMI 3.0, at the paths `out_of` gives
+/// them; the paths and sizes written. Stops at the first failure.
+pub fn write_all(library: &Path, out_of: impl Fn(&'static str, Standard) -> PathBuf) -> Result<Vec<(PathBuf, u64)>, String> {
     struct Write<'a, F> {
         library: &'a Path,
         out_of: F,
         written: Vec<(PathBuf, u64)>,
     }
-    impl<F: Fn(&'static str) -> PathBuf> JointVisitor for Write<'_, F> {
+    impl<F: Fn(&'static str, Standard) -> PathBuf> JointVisitor for Write<'_, F> {
         type Answer = String;
         fn visit<D: JointDescriptor>(&mut self) -> Option<String> {
-            let out = (self.out_of)(D::IDENTIFIER);
-            match write_fmu::<D>(self.library, &out) {
-                Ok(size) => {
-                    self.written.push((out, size));
-                    None
+            for standard in [Standard::Fmi2, Standard::Fmi3] {
+                let out = (self.out_of)(D::IDENTIFIER, standard);
+                match write_fmu::<D>(self.library, &out, standard) {
+                    Ok(size) => self.written.push((out, size)),
+                    Err(e) => return Some(e),
                 }
-                Err(e) => Some(e),
             }
+            None
         }
     }
     let mut write = Write { library, out_of, written: vec![] };
@@ -143,7 +150,7 @@ pub fn write_all(library: &Path, out_of: impl Fn(&'static str) -> PathBuf) -> Re
     }
 }
 
-fn write_archive<M: JointDescriptor>(library: &Path, out: &Path, documentation: String, presets: Vec<(&str, String)>) -> Result<u64, String> {
+fn write_archive(library: &Path, out: &Path, description: String, binary_path: &str, documentation: String, presets: Vec<(&str, String)>) -> Result<u64, String> {
     let binary = std::fs::read(library).map_err(|e| format!("cannot read {}: {e} (run cargo build --release first)", library.display()))?;
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
@@ -152,8 +159,8 @@ fn write_archive<M: JointDescriptor>(library: &Path, out: &Path, documentation: 
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     let mut entries: Vec<(String, Vec<u8>)> = vec![
-        ("modelDescription.xml".into(), model_description::xml_of::<M>().into_bytes()),
-        (format!("binaries/linux64/{}.so", M::IDENTIFIER), binary),
+        ("modelDescription.xml".into(), description.into_bytes()),
+        (binary_path.to_string(), binary),
         ("documentation/index.html".into(), documentation.into_bytes()),
     ];
     for (name, ssv) in presets {

@@ -57,6 +57,15 @@ pub struct Variable<M, O> {
     pub step_deps: Vec<&'static str>,
     /// Knowns an output depends on at initialisation.
     pub init_deps: Vec<&'static str>,
+    /// An Integer switch that FMI 3.0 declares as an Enumeration (FMI 2.0: an Integer).
+    pub enumeration: Option<Enumeration>,
+}
+
+/// An Integer switch's enumeration type: its name and items (name, value), from `integer_switch!`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Enumeration {
+    pub type_name: &'static str,
+    pub items: &'static [(&'static str, i32)],
 }
 
 impl<M: 'static, O> Variable<M, O> {
@@ -89,6 +98,7 @@ impl<M: 'static, O> Variable<M, O> {
             description: description.to_string(),
             step_deps: vec![],
             init_deps: vec![],
+            enumeration: None,
         }
     }
 
@@ -206,6 +216,7 @@ impl<M: 'static, O> Variable<M, O> {
             description: String::new(),
             step_deps: vec![],
             init_deps: vec![],
+            enumeration: None,
         }
     }
 
@@ -241,6 +252,11 @@ impl<M: 'static, O> Variable<M, O> {
         }
     }
 
+    /// The switch as an enumeration in FMI 3.0.
+    pub fn enumerated(self, enumeration: Enumeration) -> Self {
+        Variable { enumeration: Some(enumeration), ..self }
+    }
+
     /// A Boolean fixed parameter, false at the start.
     pub fn flag(name: &str, vr: u32, get: fn(&M) -> bool, set: fn(&mut M, bool), description: &str) -> Self {
         Variable {
@@ -267,6 +283,7 @@ impl<M: 'static, O> Variable<M, O> {
             description: description.to_string(),
             step_deps,
             init_deps,
+            enumeration: None,
         }
     }
 }
@@ -291,6 +308,8 @@ impl ValueType {
 pub struct Table<M, O> {
     pub vars: Vec<Variable<M, O>>,
     pub guid: OnceLock<String>,
+    /// The FMI 3.0 FMU's instantiationToken, likewise.
+    pub instantiation_token: OnceLock<String>,
     by_vr: [Vec<Option<usize>>; 3],
 }
 
@@ -306,7 +325,7 @@ impl<M: 'static, O> Table<M, O> {
             assert!(slots[vr].is_none(), "value reference {vr} used twice in one type");
             slots[vr] = Some(k);
         }
-        Table { vars, guid: OnceLock::new(), by_vr }
+        Table { vars, guid: OnceLock::new(), instantiation_token: OnceLock::new(), by_vr }
     }
 
     pub fn find(&self, value_type: ValueType, vr: u32) -> Option<&Variable<M, O>> {
@@ -393,6 +412,9 @@ macro_rules! integer_switch {
 
         impl $name {
             const ALL: &'static [$name] = &[$($name::$variant),+];
+            /// Its FMI 3.0 enumeration type: the variants by name.
+            pub const ENUMERATION: $crate::variables::Enumeration =
+                $crate::variables::Enumeration { type_name: stringify!($name), items: &[$((stringify!($variant), $value)),+] };
             /// The first and last value on the wire.
             pub const WIRE_RANGE: [i32; 2] = [Self::ALL[0] as i32, Self::ALL[Self::ALL.len() - 1] as i32];
 

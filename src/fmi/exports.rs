@@ -11,7 +11,8 @@ use super::instance::Instance;
 use super::logging::log_raw;
 use super::saved_state::STATE_FORMAT_VERSION;
 use super::served::{instantiate, served};
-use super::state_machine::{Call, Phase};
+use super::logging::Callback;
+use super::state_machine::{Call, FmiCall, Phase, Standard};
 use super::types::*;
 use crate::joints::JointDescriptor;
 use std::any::Any;
@@ -37,7 +38,7 @@ macro_rules! dispatch_by_magic {
 /// Every entry point comes here through [`on_instance!`]. The instance takes `call` as the
 /// call it serves (its messages name it); a panic in `body` is caught and turned into
 /// fmi2Fatal with a log message, so that it never unwinds into the importer.
-fn serve<M: JointDescriptor>(c: Fmi2Component, call: Call, body: impl FnOnce(&mut Instance<M>) -> Status) -> Status {
+pub(super) fn serve<M: JointDescriptor>(c: Fmi2Component, call: impl FmiCall, body: impl FnOnce(&mut Instance<M>) -> Status) -> Status {
     let instance = c as *mut Instance<M>;
     let result = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: the magic says this is a live Instance<M> (FMI contract: not yet freed).
@@ -71,6 +72,7 @@ macro_rules! on_instance {
         $crate::each_joint!(dispatch_by_magic!($c, $call, serve, Status::Error, |$instance| $body))
     };
 }
+pub(super) use {dispatch_by_magic, on_instance};
 
 /// [`serve`] on any joint's instance with a body that needs no joint (tests inject a panic).
 #[doc(hidden)]
@@ -79,7 +81,7 @@ pub fn with_instance(c: Fmi2Component, call: Call, body: impl FnOnce(Phase) -> S
 }
 
 /// Borrows `n` elements at `ptr`; NULL is accepted only for n = 0.
-unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
+pub(super) unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
     if n == 0 {
         Some(&[])
     } else if ptr.is_null() {
@@ -89,7 +91,7 @@ unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
     }
 }
 
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
+pub(super) unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
     if n == 0 {
         Some(&mut [])
     } else if ptr.is_null() {
@@ -99,7 +101,7 @@ unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
     }
 }
 
-unsafe fn string(ptr: Fmi2String) -> Option<String> {
+pub(super) unsafe fn string(ptr: Fmi2String) -> Option<String> {
     (!ptr.is_null()).then(|| unsafe { CStr::from_ptr(ptr) }.to_string_lossy().into_owned())
 }
 
@@ -153,11 +155,11 @@ pub extern "C" fn fmi2Instantiate(
         }
         // the GUID names the model: one library serves both FMUs
         let Some(guid) = (unsafe { string(fmu_guid) }) else {
-            return refuse(format!("fmuGUID is NULL; this library's models have the GUIDs {}", served()));
+            return refuse(format!("fmuGUID is NULL; this library's models have the GUIDs {}", served(Standard::Fmi2)));
         };
         // fmuResourceLocation is not needed: the presets in resources/ are for the importer.
-        let c = instantiate(&guid, name.clone(), logger, env, logging_on != FMI2_FALSE)
-            .unwrap_or_else(|| refuse(format!("GUID {guid:?} does not match this FMU's (this library's models: {})", served())));
+        let c = instantiate(&guid, name.clone(), Callback::Fmi2(logger), env, logging_on != FMI2_FALSE)
+            .unwrap_or_else(|| refuse(format!("GUID {guid:?} does not match this FMU's (this library's models: {})", served(Standard::Fmi2))));
         if fmu_type == FMI2_MODEL_EXCHANGE && !c.is_null() {
             fn set_model_exchange<M: JointDescriptor>(c: Fmi2Component, _: (), _: impl FnOnce(())) {
                 // SAFETY: just created by instantiate as this joint's instance.
@@ -300,125 +302,159 @@ pub extern "C" fn fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueReference,
 /// instance's model (repr(C): the magic is the first 8 bytes, all that is read of a
 /// foreign pointer).
 #[repr(C)]
-struct StateBox {
+pub(super) struct StateBox {
     magic: u64,
-    snapshot: Box<dyn Any>,
+    pub(super) snapshot: Box<dyn Any>,
 }
 
-const STATE_BOX_MAGIC: u64 = 0x574a_5354_4154_4531; // "WJSTATE1"
+/// The magic of a state box by standard, so that a state of one standard's calls is not
+/// taken by the other's.
+const fn state_box_magic(standard: Standard) -> u64 {
+    match standard {
+        Standard::Fmi2 => 0x574a_5354_4154_4531, // "WJSTATE1"
+        Standard::Fmi3 => 0x574a_5354_4154_4533, // "WJSTATE3"
+    }
+}
 
-/// The snapshot behind an fmi2FMUstate, if it is one of ours.
-unsafe fn state_ref<'a>(state: Fmi2FmuState) -> Option<&'a mut StateBox> {
+/// The snapshot behind an FMU state of `standard`, if it is one of ours.
+pub(super) unsafe fn state_ref<'a>(state: Fmi2FmuState, standard: Standard) -> Option<&'a mut StateBox> {
     if state.is_null() {
         return None;
     }
     let boxed = unsafe { &mut *(state as *mut StateBox) };
-    (boxed.magic == STATE_BOX_MAGIC).then_some(boxed)
+    (boxed.magic == state_box_magic(standard)).then_some(boxed)
 }
 
-fn new_state(snapshot: Box<dyn Any>) -> Fmi2FmuState {
-    Box::into_raw(Box::new(StateBox { magic: STATE_BOX_MAGIC, snapshot })) as Fmi2FmuState
+pub(super) fn new_state(snapshot: Box<dyn Any>, standard: Standard) -> Fmi2FmuState {
+    Box::into_raw(Box::new(StateBox { magic: state_box_magic(standard), snapshot })) as Fmi2FmuState
 }
 
-#[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Status {
-    on_instance!(c, Call::GetFmuState, |inst| {
+/// Frees a state box made by [`new_state`] (checked by [`state_ref`]).
+pub(super) unsafe fn free_state(state: Fmi2FmuState) {
+    let mut boxed = unsafe { Box::from_raw(state as *mut StateBox) };
+    boxed.magic = 0;
+    drop(boxed);
+}
+
+/// The FMU-state calls' bodies, shared by both standards (the instance's standard picks
+/// the state box's magic and the serialized form's tag).
+pub(super) mod fmu_state {
+    use super::*;
+
+    pub fn get<M: JointDescriptor>(inst: &mut Instance<M>, state: *mut Fmi2FmuState) -> Status {
         if state.is_null() {
             return inst.fail("FMUstate pointer is NULL");
         }
         let snapshot = inst.snapshot();
         let existing = unsafe { *state };
         if existing.is_null() {
-            unsafe { *state = new_state(snapshot) };
+            unsafe { *state = new_state(snapshot, inst.standard) };
         } else {
-            match unsafe { state_ref(existing) } {
+            match unsafe { state_ref(existing, inst.standard) } {
                 Some(boxed) => boxed.snapshot = snapshot,
                 None => return inst.fail("*FMUstate is not NULL and not a state of this FMU"),
             }
         }
         Status::Ok
-    })
-}
+    }
 
-#[unsafe(no_mangle)]
-pub extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Status {
-    on_instance!(c, Call::SetFmuState, |inst| match unsafe { state_ref(state) }.and_then(|boxed| inst.restore(&*boxed.snapshot)) {
-        Some(status) => status,
-        None => inst.fail("FMUstate is NULL or not a state of this FMU"),
-    })
-}
+    pub fn set<M: JointDescriptor>(inst: &mut Instance<M>, state: Fmi2FmuState) -> Status {
+        match unsafe { state_ref(state, inst.standard) }.and_then(|boxed| inst.restore(&*boxed.snapshot)) {
+            Some(status) => status,
+            None => inst.fail("FMUstate is NULL or not a state of this FMU"),
+        }
+    }
 
-#[unsafe(no_mangle)]
-pub extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Status {
-    on_instance!(c, Call::FreeFmuState, |inst| {
+    pub fn free<M: JointDescriptor>(inst: &mut Instance<M>, state: *mut Fmi2FmuState) -> Status {
         if state.is_null() || unsafe { *state }.is_null() {
             return Status::Ok;
         }
-        if unsafe { state_ref(*state) }.is_none() {
+        if unsafe { state_ref(*state, inst.standard) }.is_none() {
             return inst.fail("FMUstate is not a state of this FMU");
         }
         // SAFETY: checked above to be a StateBox made by new_state.
-        let mut boxed = unsafe { Box::from_raw(*state as *mut StateBox) };
-        boxed.magic = 0;
-        drop(boxed);
+        unsafe { free_state(*state) };
         unsafe { *state = std::ptr::null_mut() };
         Status::Ok
-    })
-}
+    }
 
-#[unsafe(no_mangle)]
-pub extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Status {
-    on_instance!(c, Call::SerializedFmuStateSize, |inst| match unsafe { state_ref(state) }.and_then(|boxed| inst.state_bytes(&*boxed.snapshot)) {
-        Some(_) if size.is_null() => inst.fail("size pointer is NULL"),
-        Some(data) => {
-            unsafe { *size = data.len() };
-            Status::Ok
+    pub fn size<M: JointDescriptor>(inst: &mut Instance<M>, state: Fmi2FmuState, size: *mut usize) -> Status {
+        match unsafe { state_ref(state, inst.standard) }.and_then(|boxed| inst.state_bytes(&*boxed.snapshot)) {
+            Some(_) if size.is_null() => inst.fail("size pointer is NULL"),
+            Some(data) => {
+                unsafe { *size = data.len() };
+                Status::Ok
+            }
+            None => inst.fail("FMUstate is NULL or not a state of this FMU"),
         }
-        None => inst.fail("FMUstate is NULL or not a state of this FMU"),
-    })
-}
+    }
 
-#[unsafe(no_mangle)]
-pub extern "C" fn fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuState, bytes: *mut Fmi2Byte, size: usize) -> Status {
-    on_instance!(c, Call::SerializeFmuState, |inst| {
-        let Some(data) = unsafe { state_ref(state) }.and_then(|boxed| inst.state_bytes(&*boxed.snapshot)) else {
+    pub fn serialize<M: JointDescriptor>(inst: &mut Instance<M>, state: Fmi2FmuState, bytes: *mut u8, size: usize) -> Status {
+        let Some(data) = unsafe { state_ref(state, inst.standard) }.and_then(|boxed| inst.state_bytes(&*boxed.snapshot)) else {
             return inst.fail("FMUstate is NULL or not a state of this FMU");
         };
         if size < data.len() {
             return inst.fail(format!("buffer of {size} bytes is smaller than the state's {} bytes", data.len()));
         }
-        match unsafe { slice_mut(bytes as *mut u8, data.len()) } {
+        match unsafe { slice_mut(bytes, data.len()) } {
             Some(out) => {
                 out.copy_from_slice(&data);
                 Status::Ok
             }
             None => inst.fail("serializedState is NULL"),
         }
-    })
-}
+    }
 
-#[unsafe(no_mangle)]
-pub extern "C" fn fmi2DeSerializeFMUstate(c: Fmi2Component, bytes: *const Fmi2Byte, size: usize, state: *mut Fmi2FmuState) -> Status {
-    on_instance!(c, Call::DeSerializeFmuState, |inst| {
+    pub fn deserialize<M: JointDescriptor>(inst: &mut Instance<M>, bytes: *const u8, size: usize, state: *mut Fmi2FmuState) -> Status {
         if state.is_null() {
             return inst.fail("FMUstate pointer is NULL");
         }
-        let Some(data) = (unsafe { slice(bytes as *const u8, size) }) else {
+        let Some(data) = (unsafe { slice(bytes, size) }) else {
             return inst.fail("serializedState is NULL");
         };
         match inst.state_from_bytes(data) {
             Ok(snapshot) => {
-                // Like fmi2GetFMUstate, a non-NULL *FMUstate that is one of ours is reused (fmpy
+                // Like GetFMUstate, a non-NULL *FMUstate that is one of ours is reused (fmpy
                 // passes one for re-use); anything else is replaced by a new allocation.
-                match unsafe { state_ref(*state) } {
+                match unsafe { state_ref(*state, inst.standard) } {
                     Some(boxed) => boxed.snapshot = snapshot,
-                    None => unsafe { *state = new_state(snapshot) },
+                    None => unsafe { *state = new_state(snapshot, inst.standard) },
                 }
                 Status::Ok
             }
             Err(e) => inst.fail(format!("{e} (this FMU writes format version {STATE_FORMAT_VERSION})")),
         }
-    })
+    }
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Status {
+    on_instance!(c, Call::GetFmuState, |inst| fmu_state::get(inst, state))
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Status {
+    on_instance!(c, Call::SetFmuState, |inst| fmu_state::set(inst, state))
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Status {
+    on_instance!(c, Call::FreeFmuState, |inst| fmu_state::free(inst, state))
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Status {
+    on_instance!(c, Call::SerializedFmuStateSize, |inst| fmu_state::size(inst, state, size))
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuState, bytes: *mut Fmi2Byte, size: usize) -> Status {
+    on_instance!(c, Call::SerializeFmuState, |inst| fmu_state::serialize(inst, state, bytes as *mut u8, size))
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2DeSerializeFMUstate(c: Fmi2Component, bytes: *const Fmi2Byte, size: usize, state: *mut Fmi2FmuState) -> Status {
+    on_instance!(c, Call::DeSerializeFmuState, |inst| fmu_state::deserialize(inst, bytes as *const u8, size, state))
 }
 
 #[unsafe(no_mangle)]
@@ -544,7 +580,7 @@ mod tests {
     #[test]
     fn a_panic_inside_an_entry_point_becomes_fatal() {
         // Without a logger fmi2Instantiate refuses, so the instance is built directly.
-        let instance = Box::into_raw(Box::new(Instance::<RotaryModel>::new("unit".into(), None, std::ptr::null_mut(), false)));
+        let instance = Box::into_raw(Box::new(Instance::<RotaryModel>::new("unit".into(), crate::fmi::logging::Callback::Fmi2(None), std::ptr::null_mut(), false)));
         let c = instance as Fmi2Component;
         let status = with_instance(c, Call::FreeFmuState, |_| panic!("injected"));
         assert_eq!(status, Status::Fatal);

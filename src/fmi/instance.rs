@@ -2,9 +2,9 @@
 //! joint. Safe Rust; the C entry points in `exports.rs` check pointers and the state
 //! machine, then call these.
 
-use super::logging::{Logger, CAT_ALL, CAT_EVENTS};
+use super::logging::{Callback, Logger, CAT_ALL, CAT_EVENTS};
 use super::saved_state::{InstanceState, Snapshot};
-use super::state_machine::{Call, Phase};
+use super::state_machine::{FmiCall, Phase, Standard};
 use super::types::*;
 use super::variables::{find, unknown_vr};
 use crate::joints::{JointDescriptor, Running, DEFAULT_TOLERANCE};
@@ -16,12 +16,23 @@ use std::any::Any;
 #[repr(C)]
 pub struct Instance<M: JointDescriptor> {
     magic: u64,
-    /// The call being served: set by the entry point's dispatch once the call is allowed,
-    /// so that its body's messages name it without naming it again.
-    call: Call,
+    /// The name of the call being served: set by the entry point's dispatch once the call
+    /// is allowed, so that its body's messages name it without naming it again.
+    call: &'static str,
+    /// The standard it was instantiated through; calls of the other are refused.
+    pub standard: Standard,
     pub logger: Logger,
     pub phase: Phase,
     pub state: InstanceState<M>,
+    /// What fmi3InstantiateCoSimulation asked for (not part of an FMU state).
+    pub co_simulation: CoSimulationOptions,
+}
+
+/// FMI 3.0 Co-Simulation's options: Event Mode and early return at an event.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct CoSimulationOptions {
+    pub event_mode_used: bool,
+    pub early_return_allowed: bool,
 }
 
 fn start_values<M: JointDescriptor>() -> InstanceState<M> {
@@ -37,14 +48,25 @@ fn start_values<M: JointDescriptor>() -> InstanceState<M> {
 }
 
 impl<M: JointDescriptor> Instance<M> {
-    pub fn new(name: String, logger: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment, logging_on: bool) -> Self {
+    pub fn new(name: String, logger: Callback, environment: Fmi2ComponentEnvironment, logging_on: bool) -> Self {
+        let standard = match logger {
+            Callback::Fmi2(_) => Standard::Fmi2,
+            Callback::Fmi3(_) => Standard::Fmi3,
+        };
         Instance {
             magic: M::INSTANCE_MAGIC,
-            call: Call::SetDebugLogging,
+            call: "instantiate",
+            standard,
             logger: Logger::new(name, logger, environment, logging_on),
             phase: Phase::Instantiated,
             state: start_values(),
+            co_simulation: CoSimulationOptions::default(),
         }
+    }
+
+    /// The name of the call being served, for messages.
+    pub fn call_name(&self) -> &'static str {
+        self.call
     }
 
     pub fn is_valid(&self) -> bool {
@@ -64,7 +86,7 @@ impl<M: JointDescriptor> Instance<M> {
     /// Logs an error of the call being served and moves the instance to the error state, as
     /// FMI 2.0 prescribes.
     pub fn fail(&mut self, message: impl AsRef<str>) -> Status {
-        self.logger.log_status(Status::Error, &format!("{}: {}", self.call.name(), message.as_ref()));
+        self.logger.log_status(Status::Error, &format!("{}: {}", self.call, message.as_ref()));
         if self.phase != Phase::Fatal {
             self.phase = Phase::Error;
         }
@@ -72,7 +94,7 @@ impl<M: JointDescriptor> Instance<M> {
     }
 
     pub fn fatal(&mut self, message: impl AsRef<str>) -> Status {
-        self.logger.log_status(Status::Fatal, &format!("{}: {}", self.call.name(), message.as_ref()));
+        self.logger.log_status(Status::Fatal, &format!("{}: {}", self.call, message.as_ref()));
         self.phase = Phase::Fatal;
         Status::Fatal
     }
@@ -80,12 +102,16 @@ impl<M: JointDescriptor> Instance<M> {
     /// Takes `call` as the call being served and checks it against its allowed-state mask.
     /// An illegal call returns fmi2Error and moves the instance to Error; in Fatal it
     /// returns fmi2Fatal (the instance stays Fatal: only fmi2FreeInstance is left).
-    pub fn allowed(&mut self, call: Call) -> Result<(), Status> {
-        self.call = call;
+    pub fn allowed<C: FmiCall>(&mut self, call: C) -> Result<(), Status> {
+        self.call = call.name();
         if self.logger.enabled(CAT_ALL) {
             self.logger.log(Status::Ok, CAT_ALL, &format!("{} in state {:?}", call.name(), self.phase));
         }
-        if call.allowed_in(self.phase) {
+        if C::STANDARD != self.standard {
+            let message = format!("an instance of {} takes no {} calls", self.standard.name(), C::STANDARD.name());
+            return Err(if self.phase == Phase::Fatal { self.fatal(message) } else { self.fail(message) });
+        }
+        if call.allowed(self.phase, self.is_model_exchange()) {
             Ok(())
         } else if self.phase == Phase::Fatal {
             Err(self.fatal("illegal call sequence: not allowed in state Fatal; the instance must be freed"))
@@ -97,7 +123,7 @@ impl<M: JointDescriptor> Instance<M> {
     /// A status inquiry the FMU cannot answer: fmi2Discard, as FMI 2.0 prescribes for
     /// fmi2GetXXXStatus; the instance's state does not change.
     pub fn status_unavailable(&self, message: &str) -> Status {
-        self.logger.log_status(Status::Discard, &format!("{}: {message}", self.call.name()));
+        self.logger.log_status(Status::Discard, &format!("{}: {message}", self.call));
         Status::Discard
     }
 
@@ -384,9 +410,13 @@ impl<M: JointDescriptor> Instance<M> {
         self.state.last_successful_time = reached;
         self.phase = Phase::StepFailed;
         let message = format!(
-            "{}: cannot reach t = {} s: {why}; the state is kept at the last good point t = {reached} s (fmi2LastSuccessfulTime)\n{context}",
-            self.call.name(),
-            current + h
+            "{}: cannot reach t = {} s: {why}; the state is kept at the last good point t = {reached} s ({})\n{context}",
+            self.call,
+            current + h,
+            match self.standard {
+                Standard::Fmi2 => "fmi2LastSuccessfulTime",
+                Standard::Fmi3 => "lastSuccessfulTime",
+            }
         );
         self.logger.log_status(Status::Discard, &message);
         Status::Discard
@@ -408,11 +438,11 @@ impl<M: JointDescriptor> Instance<M> {
 
     /// None: `snapshot` is a state of another joint.
     pub fn state_bytes(&self, snapshot: &dyn Any) -> Option<Vec<u8>> {
-        snapshot.downcast_ref::<Snapshot<M>>().map(Snapshot::to_bytes)
+        snapshot.downcast_ref::<Snapshot<M>>().map(|s| s.to_bytes_of(self.standard))
     }
 
     pub fn state_from_bytes(&self, bytes: &[u8]) -> Result<Box<dyn Any>, String> {
-        Snapshot::<M>::from_bytes(bytes).map(|s| Box::new(s) as Box<dyn Any>)
+        Snapshot::<M>::from_bytes_of(bytes, self.standard).map(|s| Box::new(s) as Box<dyn Any>)
     }
 
     fn restore_snapshot(&mut self, snapshot: &Snapshot<M>) -> Status {
@@ -424,7 +454,8 @@ impl<M: JointDescriptor> Instance<M> {
             if snapshot.state.time() < limit {
                 status = Status::Warning;
                 self.logger.log_status(status, &format!(
-                    "fmi2SetFMUstate: restoring t = {} s although doStep was told noSetFMUStatePriorToCurrentPoint at t = {limit} s",
+                    "{}: restoring t = {} s although doStep was told noSetFMUStatePriorToCurrentPoint at t = {limit} s",
+                    self.call,
                     snapshot.state.time()
                 ));
             }

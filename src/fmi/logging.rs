@@ -1,6 +1,7 @@
 //! Logging to the importer's callback, by category.
 
 use super::types::*;
+use super::types3::{Fmi3InstanceEnvironment, Fmi3LogMessageCallback};
 use std::ffi::CString;
 
 /// Log categories the FMU reports under.
@@ -25,17 +26,32 @@ pub fn log_raw(logger: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment
     unsafe { logger(environment, name.as_ptr(), status as i32, category.as_ptr(), c"%s".as_ptr(), message.as_ptr()) };
 }
 
+/// Sends one message to an FMI 3.0 importer's logger, if it has one.
+pub fn log_raw3(logger: Fmi3LogMessageCallback, environment: Fmi3InstanceEnvironment, status: Status, category: &str, message: &str) {
+    let Some(logger) = logger else { return };
+    let clean = |s: &str| CString::new(s.replace('\0', " ")).expect("NULs removed");
+    let (category, message) = (clean(category), clean(message));
+    unsafe { logger(environment, status, category.as_ptr(), message.as_ptr()) };
+}
+
+/// The importer's logger, of the standard it instantiated the FMU through.
+#[derive(Clone, Copy)]
+pub enum Callback {
+    Fmi2(Fmi2CallbackLogger),
+    Fmi3(Fmi3LogMessageCallback),
+}
+
 /// An instance's logger: the importer's callback and the enabled categories.
 pub struct Logger {
     pub name: String,
-    callback: Fmi2CallbackLogger,
+    callback: Callback,
     environment: Fmi2ComponentEnvironment,
     /// Enabled log categories, in the order of `LOG_CATEGORIES`.
     categories: [bool; LOG_CATEGORIES.len()],
 }
 
 impl Logger {
-    pub fn new(name: String, callback: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment, logging_on: bool) -> Self {
+    pub fn new(name: String, callback: Callback, environment: Fmi2ComponentEnvironment, logging_on: bool) -> Self {
         let mut categories = [true; LOG_CATEGORIES.len()];
         categories[CAT_EVENTS] = logging_on;
         categories[CAT_ALL] = logging_on;
@@ -48,7 +64,11 @@ impl Logger {
 
     pub fn log(&self, status: Status, category: usize, message: &str) {
         if self.categories[category] {
-            log_raw(self.callback, self.environment, &self.name, status, LOG_CATEGORIES[category].0, message);
+            match self.callback {
+                Callback::Fmi2(callback) => log_raw(callback, self.environment, &self.name, status, LOG_CATEGORIES[category].0, message),
+                // FMI 3.0's logger has no instance name: the environment tells the instances apart
+                Callback::Fmi3(callback) => log_raw3(callback, self.environment, status, LOG_CATEGORIES[category].0, message),
+            }
         }
     }
 

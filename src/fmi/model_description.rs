@@ -48,16 +48,51 @@ pub fn guid_for<M: JointDescriptor>(vars: &[Variable<M, M::Outputs>]) -> String 
     hash_guid(&write_description::<M>(vars, GUID_PLACEHOLDER))
 }
 
-fn number(v: f64) -> String {
+pub(super) fn number(v: f64) -> String {
     if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e7) { format!("{v:e}") } else { format!("{v}") }
 }
 
-fn element(name: &str, attrs: &[(&str, String)]) -> BytesStart<'static> {
+pub(super) fn element(name: &str, attrs: &[(&str, String)]) -> BytesStart<'static> {
     let mut e = BytesStart::new(name.to_string());
     for (k, v) in attrs {
         e.push_attribute((*k, v.as_str()));
     }
     e
+}
+
+/// UnitDefinitions: the units the variables and the continuous states use (both standards).
+pub(super) fn unit_definitions<M: JointDescriptor>(vars: &[Variable<M, M::Outputs>]) -> Vec<Event<'static>> {
+    let layout = <M::Running as AsContinuous>::LAYOUT;
+    let mut events = vec![Event::Start(element("UnitDefinitions", &[]))];
+    let used = |name: &str| vars.iter().any(|v| v.unit == name) || layout.variables.iter().any(|(_, unit)| *unit == name);
+    for unit in UNITS.iter().filter(|u| used(u.name)) {
+        events.push(Event::Start(element("Unit", &[("name", unit.name.into())])));
+        let mut exps: Vec<(&str, String)> = [("kg", unit.kg), ("m", unit.m), ("s", unit.s), ("A", unit.a), ("rad", unit.rad)]
+            .into_iter()
+            .filter(|(_, e)| *e != 0)
+            .map(|(k, e)| (k, e.to_string()))
+            .collect();
+        if unit.factor != 1.0 {
+            exps.push(("factor", number(unit.factor)));
+        }
+        events.push(Event::Empty(element("BaseUnit", &exps)));
+        for (name, factor) in unit.display {
+            events.push(Event::Empty(element("DisplayUnit", &[("name", (*name).into()), ("factor", number(*factor))])));
+        }
+        events.push(Event::End(BytesEnd::new("Unit")));
+    }
+    events.push(Event::End(BytesEnd::new("UnitDefinitions")));
+    events
+}
+
+/// LogCategories (both standards).
+pub(super) fn log_categories() -> Vec<Event<'static>> {
+    let mut events = vec![Event::Start(element("LogCategories", &[]))];
+    for (name, description) in LOG_CATEGORIES {
+        events.push(Event::Empty(element("Category", &[("name", (*name).into()), ("description", (*description).into())])));
+    }
+    events.push(Event::End(BytesEnd::new("LogCategories")));
+    events
 }
 
 fn write_description<M: JointDescriptor>(vars: &[Variable<M, M::Outputs>], guid: &str) -> String {
@@ -107,31 +142,12 @@ fn write_description<M: JointDescriptor>(vars: &[Variable<M, M::Outputs>], guid:
         ],
     )));
 
-    put(Event::Start(element("UnitDefinitions", &[])));
-    let used = |name: &str| vars.iter().any(|v| v.unit == name) || layout.variables.iter().any(|(_, unit)| *unit == name);
-    for unit in UNITS.iter().filter(|u| used(u.name)) {
-        put(Event::Start(element("Unit", &[("name", unit.name.into())])));
-        let mut exps: Vec<(&str, String)> = [("kg", unit.kg), ("m", unit.m), ("s", unit.s), ("A", unit.a), ("rad", unit.rad)]
-            .into_iter()
-            .filter(|(_, e)| *e != 0)
-            .map(|(k, e)| (k, e.to_string()))
-            .collect();
-        if unit.factor != 1.0 {
-            exps.push(("factor", number(unit.factor)));
-        }
-        put(Event::Empty(element("BaseUnit", &exps)));
-        for (name, factor) in unit.display {
-            put(Event::Empty(element("DisplayUnit", &[("name", (*name).into()), ("factor", number(*factor))])));
-        }
-        put(Event::End(BytesEnd::new("Unit")));
+    for event in unit_definitions::<M>(vars) {
+        put(event);
     }
-    put(Event::End(BytesEnd::new("UnitDefinitions")));
-
-    put(Event::Start(element("LogCategories", &[])));
-    for (name, description) in LOG_CATEGORIES {
-        put(Event::Empty(element("Category", &[("name", (*name).into()), ("description", (*description).into())])));
+    for event in log_categories() {
+        put(event);
     }
-    put(Event::End(BytesEnd::new("LogCategories")));
 
     put(Event::Empty(element(
         "DefaultExperiment",

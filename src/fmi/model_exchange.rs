@@ -6,7 +6,7 @@
 use super::continuous_states::continuous_variable;
 use super::instance::Instance;
 use super::logging::CAT_EVENTS;
-use super::state_machine::Phase;
+use super::state_machine::{Phase, Standard};
 use super::types::*;
 use crate::joints::continuous::{AsContinuous, Layout, NotEvaluable};
 use crate::joints::Running;
@@ -26,7 +26,7 @@ pub struct ContinuousTime {
 
 impl ContinuousTime {
     /// A restored part is one this FMU could have produced in `phase`.
-    pub fn check<M: JointDescriptor>(&self, phase: Phase) -> Result<(), String> {
+    pub fn check<M: JointDescriptor>(&self, phase: Phase, standard: Standard) -> Result<(), String> {
         let layout = <M::Running as AsContinuous>::LAYOUT;
         if !(self.x.is_empty() || self.x.len() == layout.states.len()) {
             return Err(format!("serialized state has {} continuous states; the model has {}", self.x.len(), layout.states.len()));
@@ -37,7 +37,11 @@ impl ContinuousTime {
         if self.latches >> layout.floors.len() != 0 {
             return Err(format!("serialized state latches floors {:#x}; the model has {}", self.latches, layout.floors.len()));
         }
-        let me_phase = matches!(phase, Phase::EventMode | Phase::ContinuousTimeMode);
+        // FMI 3.0 Co-Simulation has an Event Mode too
+        let me_phase = match standard {
+            Standard::Fmi2 => matches!(phase, Phase::EventMode | Phase::ContinuousTimeMode),
+            Standard::Fmi3 => phase == Phase::ContinuousTimeMode,
+        };
         let cs_phase = matches!(phase, Phase::StepComplete | Phase::StepFailed);
         if (me_phase && !self.model_exchange) || (cs_phase && self.model_exchange) {
             return Err(format!("serialized state is in {phase:?}, a state of the other interface"));

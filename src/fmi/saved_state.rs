@@ -3,7 +3,7 @@
 //! tools can read and check it and a state of another format is refused, never misread.
 
 use super::model_exchange::ContinuousTime;
-use super::state_machine::Phase;
+use super::state_machine::{Phase, Standard};
 use crate::joints::{JointDescriptor, Running};
 use serde::{Deserialize, Serialize};
 
@@ -41,6 +41,15 @@ pub struct Snapshot<M: JointDescriptor> {
 }
 
 const STATE_MAGIC: &[u8; 8] = b"WJFMUST\0";
+/// The FMI 3.0 FMUs' tag: the same document, refused by the other standard's FMU.
+const STATE_MAGIC_FMI3: &[u8; 8] = b"WJFMU3S\0";
+
+const fn state_magic(standard: Standard) -> &'static [u8; 8] {
+    match standard {
+        Standard::Fmi2 => STATE_MAGIC,
+        Standard::Fmi3 => STATE_MAGIC_FMI3,
+    }
+}
 /// Version 4: Model Exchange's state vector and event latches (version 3: the model as
 /// element groups and the running joint as one generic joint type).
 pub const STATE_FORMAT_VERSION: u32 = 4;
@@ -49,11 +58,16 @@ fn fnv64(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf29ce484222325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x100000001b3))
 }
 
-/// Frames a payload as serialized-state bytes of format `version`, with its length and
-/// checksum (public so that tests and fuzzers can craft well-framed, bad payloads).
+/// Frames a payload as an FMI 2.0 FMU's serialized-state bytes of format `version`, with
+/// its length and checksum (public so that tests and fuzzers can craft well-framed, bad payloads).
 pub fn frame_state(version: u32, payload: &[u8]) -> Vec<u8> {
+    frame_state_of(Standard::Fmi2, version, payload)
+}
+
+/// [`frame_state`] with the tag of `standard`'s FMUs.
+pub fn frame_state_of(standard: Standard, version: u32, payload: &[u8]) -> Vec<u8> {
     let mut out = Vec::with_capacity(payload.len() + 28);
-    out.extend_from_slice(STATE_MAGIC);
+    out.extend_from_slice(state_magic(standard));
     out.extend_from_slice(&version.to_le_bytes());
     out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
     out.extend_from_slice(payload);
@@ -61,13 +75,20 @@ pub fn frame_state(version: u32, payload: &[u8]) -> Vec<u8> {
     out
 }
 
-/// The payload of framed bytes, checked: magic, version, length, checksum.
-fn unframe(bytes: &[u8]) -> Result<&[u8], String> {
+/// The payload of framed bytes of `standard`'s FMUs, checked: magic, version, length, checksum.
+fn unframe(bytes: &[u8], standard: Standard) -> Result<&[u8], String> {
     let header = 8 + 4 + 8;
     if bytes.len() < header + 8 {
         return Err(format!("serialized state too short ({} bytes)", bytes.len()));
     }
-    if &bytes[..8] != STATE_MAGIC {
+    if &bytes[..8] != state_magic(standard) {
+        let other = match standard {
+            Standard::Fmi2 => Standard::Fmi3,
+            Standard::Fmi3 => Standard::Fmi2,
+        };
+        if &bytes[..8] == state_magic(other) {
+            return Err(format!("this is a state of the {} FMU; this FMU is {} and reads only its own states", other.name(), standard.name()));
+        }
         return Err("not a WaterJoint FMU state (bad magic)".into());
     }
     let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
@@ -87,19 +108,31 @@ fn unframe(bytes: &[u8]) -> Result<&[u8], String> {
 }
 
 impl<M: JointDescriptor> Snapshot<M> {
+    /// The serialized form of the FMI 2.0 FMU.
     pub fn to_bytes(&self) -> Vec<u8> {
-        frame_state(STATE_FORMAT_VERSION, &serde_json::to_vec(self).expect("a snapshot always serializes"))
+        self.to_bytes_of(Standard::Fmi2)
     }
 
-    /// A state of this model; a state of another model is unreadable as this one.
+    /// The serialized form of `standard`'s FMU.
+    pub fn to_bytes_of(&self, standard: Standard) -> Vec<u8> {
+        frame_state_of(standard, STATE_FORMAT_VERSION, &serde_json::to_vec(self).expect("a snapshot always serializes"))
+    }
+
+    /// A state of this model written by the FMI 2.0 FMU.
     pub fn from_bytes(bytes: &[u8]) -> Result<Snapshot<M>, String> {
-        let snapshot: Snapshot<M> = serde_json::from_slice(unframe(bytes)?).map_err(|e| format!("serialized state unreadable: {e}"))?;
-        snapshot.check()?;
+        Self::from_bytes_of(bytes, Standard::Fmi2)
+    }
+
+    /// A state of this model written by `standard`'s FMU; a state of another model is
+    /// unreadable as this one, a state of the other standard's FMU refused.
+    pub fn from_bytes_of(bytes: &[u8], standard: Standard) -> Result<Snapshot<M>, String> {
+        let snapshot: Snapshot<M> = serde_json::from_slice(unframe(bytes, standard)?).map_err(|e| format!("serialized state unreadable: {e}"))?;
+        snapshot.check(standard)?;
         Ok(snapshot)
     }
 
     /// A restored state must be one this FMU could have produced.
-    fn check(&self) -> Result<(), String> {
+    fn check(&self, standard: Standard) -> Result<(), String> {
         let m = &self.state;
         let finite = [m.tolerance, m.start_time, m.last_successful_time].iter().all(|v| v.is_finite());
         if !finite || !m.no_restore_before.is_none_or(f64::is_finite) {
@@ -125,7 +158,7 @@ impl<M: JointDescriptor> Snapshot<M> {
         if matches!(self.phase, Phase::Error | Phase::Fatal) {
             return Err("serialized state is in an error state".into());
         }
-        m.continuous.check::<M>(self.phase)?;
+        m.continuous.check::<M>(self.phase, standard)?;
         let running = [Phase::StepComplete, Phase::StepFailed, Phase::Terminated, Phase::EventMode, Phase::ContinuousTimeMode];
         if m.joint.is_some() != running.contains(&self.phase) {
             return Err("serialized state is inconsistent (phase and integrator state disagree)".into());

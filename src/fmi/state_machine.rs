@@ -1,6 +1,7 @@
 //! The FMI 2.0 state machines of Co-Simulation and Model Exchange: the states, and each
 //! call with the mask of states it is allowed in. An entry point names its call; the mask comes with it, so no
-//! entry point can be given another's mask.
+//! entry point can be given another's mask. FMI 3.0's calls are `state_machine3::Call3`, over
+//! the same states.
 
 use serde::{Deserialize, Serialize};
 
@@ -61,7 +62,41 @@ pub mod mask {
     pub const STATUS: u32 = STEP_COMPLETE | STEP_FAILED | TERMINATED;
 }
 
-/// Every FMI call that acts on an instance.
+/// The standard an instance was instantiated through: its calls, its logger, its FMU states.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Standard {
+    Fmi2,
+    Fmi3,
+}
+
+impl Standard {
+    pub const fn name(self) -> &'static str {
+        match self {
+            Standard::Fmi2 => "FMI 2.0",
+            Standard::Fmi3 => "FMI 3.0",
+        }
+    }
+}
+
+/// A call of either standard: its name for messages and whether it may be made now.
+pub trait FmiCall: Copy {
+    const STANDARD: Standard;
+    fn name(self) -> &'static str;
+    /// Whether the call is allowed in `phase` on an instance of that interface.
+    fn allowed(self, phase: Phase, model_exchange: bool) -> bool;
+}
+
+impl FmiCall for Call {
+    const STANDARD: Standard = Standard::Fmi2;
+    fn name(self) -> &'static str {
+        Call::name(self)
+    }
+    fn allowed(self, phase: Phase, _model_exchange: bool) -> bool {
+        self.allowed_in(phase)
+    }
+}
+
+/// Every FMI 2.0 call that acts on an instance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Call {
     SetDebugLogging,

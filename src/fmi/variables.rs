@@ -16,6 +16,12 @@ pub fn guid_of<M: JointDescriptor>() -> &'static str {
     table.guid.get_or_init(|| guid_for::<M>(&table.vars))
 }
 
+/// The instantiationToken of joint `M`'s FMI 3.0 FMU (a hash of its modelDescription), computed once.
+pub fn instantiation_token_of<M: JointDescriptor>() -> &'static str {
+    let table = M::table();
+    table.instantiation_token.get_or_init(|| super::model_description3::token_for::<M>(&table.vars))
+}
+
 /// Frees the variables tables; the ELF loader runs it at dlclose and at exit. No FMI call
 /// can be in progress then (the importer has freed its instances before unloading).
 #[cfg(target_os = "linux")]

@@ -315,7 +315,7 @@ impl JointModel for LinearModel {
                     "false: p_Sv starts at p_S, p_B at (p_S+p_T)/2 and p_A where it holds the section at rest; true: at p_A_0, p_B_0, p_Sv_0"),
                 LinearVariable::switch("coupling", COUPLING_VR, LinearCoupling::WIRE_RANGE, LinearCoupling::Force as i32, |m| m.coupling as i32, |m, v| m.coupling = LinearCoupling::from_wire(v),
                     "0 = force coupling (the FMU integrates the section's motion; the arm supplies F_ext); \
-                     1 = motion coupling (the arm integrates the motion and supplies x_in, v_in; the FMU returns F_hyd)"),
+                     1 = motion coupling (the arm integrates the motion and supplies x_in, v_in; the FMU returns F_hyd)").enumerated(LinearCoupling::ENUMERATION),
             ],
             start: vec![
                 value(("x_v_0", "1", 0.0, [-1.0, 1.0], 1.0, "Initial spool position"), Parameter, |m| m.start.x_v_0, |m, v| m.start.x_v_0 = v),

@@ -492,10 +492,10 @@ impl JointModel for RotaryModel {
                     "false: both chambers start at the null-valve balance (p_S+p_T)/2; true: at p_A_0 and p_B_0"),
                 switch("valve_type", VALVE_TYPE_VR, ValveType::WIRE_RANGE, ValveType::Flow as i32, |m| m.valve_type as i32, |m, v| m.valve_type = ValveType::from_wire(v),
                     "0 = four-way flow servovalve (spec v1; command u); \
-                     1 = CEA pressure-control servovalve (seed 000 4; command i in mA, parameters pvalve.*)"),
+                     1 = CEA pressure-control servovalve (seed 000 4; command i in mA, parameters pvalve.*)").enumerated(ValveType::ENUMERATION),
                 switch("coupling", COUPLING_VR, RotaryCoupling::WIRE_RANGE, RotaryCoupling::Torque as i32, |m| m.coupling as i32, |m, v| m.coupling = RotaryCoupling::from_wire(v),
                     "0 = torque coupling (the FMU integrates the joint mechanics; the arm supplies tau_ext); \
-                     1 = motion coupling (the arm integrates the mechanics and supplies theta_in, omega_in; the FMU returns tau_hyd)"),
+                     1 = motion coupling (the arm integrates the mechanics and supplies theta_in, omega_in; the FMU returns tau_hyd)").enumerated(RotaryCoupling::ENUMERATION),
                 switch("pvalve.pilot_model", PILOT_MODEL_VR, PilotModel::WIRE_RANGE, PilotModel::Reduced as i32, |m| m.pilot_model as i32, |m, v| m.pilot_model = PilotModel::from_wire(v),
                     "Fidelity of the pressure servovalve's pilot stage: 0 = full (flapper, pilot chambers and spool dynamics, seed 000 eqs. 2-13); \
                      1 = reduced, the default (flapper, spool inertia and differential pilot pressure quasi-static: static figures unchanged, \
