@@ -153,9 +153,10 @@ impl<M: JointDescriptor> Instance<M> {
         if let Err(status) = self.check_count("nx", out.len(), layout::<M>().states.len()) {
             return status;
         }
-        let result = match &self.state.joint {
-            Some(joint) => joint.continuous().derivatives(out),
-            None => return self.fatal("internal error: no running joint after initialisation; the instance must be freed"),
+        // during initialisation (FMI 3.0 allows it), of the joint the start values build
+        let result = match self.joint_now() {
+            Ok(joint) => joint.continuous().derivatives(out),
+            Err(e) => return self.fail(e),
         };
         match result {
             Ok(()) => Status::Ok,

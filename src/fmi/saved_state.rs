@@ -150,7 +150,9 @@ impl<M: JointDescriptor> Snapshot<M> {
         }
         if let Some(joint) = &m.joint {
             m.model.validate().map_err(|e| format!("serialized state: {e}"))?;
-            joint.check(&m.model).map_err(|e| format!("serialized state: {e}"))?;
+            // Model Exchange's states are the importer's, set by fmi2/3SetContinuousStates: finite
+            // is all that asks of them (a solver may step past a floor before the event)
+            joint.check(&m.model, !m.continuous.model_exchange).map_err(|e| format!("serialized state: {e}"))?;
             if !M::outputs_finite(joint) {
                 return Err("serialized integrator state gives non-finite outputs".into());
             }

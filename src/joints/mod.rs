@@ -90,8 +90,9 @@ pub trait Running<M, O> {
     fn checkpoint(&self) -> Checkpoint;
     fn rollback(&mut self, point: &Checkpoint);
     fn stats(&self) -> Stats;
-    /// A restored joint is one the model could have built: valid, finite, inside its ranges.
-    fn check(&self, model: &M) -> Result<(), String>;
+    /// A restored joint is one the model could have built: valid, finite, and (`physical`)
+    /// its states inside their ranges.
+    fn check(&self, model: &M, physical: bool) -> Result<(), String>;
     fn state_names(&self) -> &'static [&'static str];
 }
 

@@ -227,7 +227,7 @@ impl<A: ModelAssembly<N>, const N: usize> Running<A::Model, A::Outputs> for Join
     fn stats(&self) -> Stats {
         self.stats
     }
-    fn check(&self, model: &A::Model) -> Result<(), String> {
+    fn check(&self, model: &A::Model, physical: bool) -> Result<(), String> {
         super::check_tolerance(self.rtol).map_err(|e| e.to_string())?;
         A::built_by(model)?;
         A::validate(&self.params, &self.inputs).map_err(|e| e.to_string())?;
@@ -235,7 +235,7 @@ impl<A: ModelAssembly<N>, const N: usize> Running<A::Model, A::Outputs> for Join
             return Err("the running joint's parameters, inputs or motion differ from the model's".into());
         }
         self.check_integrator_state()?;
-        A::check_physical(&self.params, &self.state.y)
+        if physical { A::check_physical(&self.params, &self.state.y) } else { Ok(()) }
     }
     fn state_names(&self) -> &'static [&'static str] {
         &A::STATE_NAMES

@@ -172,11 +172,11 @@ impl Running<RotaryModel, RotaryOutputs> for RunningJoint {
     fn stats(&self) -> Stats {
         self.get().stats()
     }
-    fn check(&self, model: &RotaryModel) -> Result<(), String> {
+    fn check(&self, model: &RotaryModel, physical: bool) -> Result<(), String> {
         if self.valve_type() != model.valve_type {
             return Err("inconsistent (valve_type and running joint disagree)".into());
         }
-        self.get().check(model)
+        self.get().check(model, physical)
     }
     fn state_names(&self) -> &'static [&'static str] {
         self.get().state_names()
