@@ -131,7 +131,7 @@ fn one_sequence(rng: &mut Rng, counts: &mut Counts) {
                 fmi3SetInt64(f.c, &r, 1, &v, 1)
             }),
             3 => ("fmi3SetBoolean", {
-                let (r, v) = (reference(rng, joint), rng.below(2) == 0);
+                let (r, v) = (reference(rng, joint), rng.next_u64() as u8);
                 fmi3SetBoolean(f.c, &r, 1, &v, 1)
             }),
             4 => ("fmi3EnterEventMode", fmi3EnterEventMode(f.c)),

@@ -176,9 +176,17 @@ fn table() -> Vec<Row> {
             fmi3GetInt32(f.c, &vr(f.joint, "coupling"), 1, &mut out, 1)
         }),
         row(CsStep, "fmi3GetBoolean", "explicit_start_pressures", OK, &[], |f| {
-            let mut out = true;
+            let mut out = 7u8;
             let status = fmi3GetBoolean(f.c, &vr(f.joint, "explicit_start_pressures"), 1, &mut out, 1);
-            assert!(!out);
+            assert_eq!(out, 0);
+            status
+        }),
+        row(CsInstantiated, "fmi3SetBoolean", "a byte other than 0 or 1 is true", OK, &[], |f| {
+            let r = vr(f.joint, "explicit_start_pressures");
+            let status = fmi3SetBoolean(f.c, &r, 1, &2, 1);
+            let mut out = 0u8;
+            assert_eq!(fmi3GetBoolean(f.c, &r, 1, &mut out, 1), Status::Ok);
+            assert_eq!(out, 1);
             status
         }),
         row(CsStep, "fmi3GetFloat32", "a type without variables", Error, &["the model has no Float32 variables"], |f| {

@@ -221,7 +221,7 @@ macro_rules! typed_access {
 typed_access!(fmi3GetFloat64, fmi3SetFloat64, Float64, f64, get_float64, set_float64);
 typed_access!(fmi3GetInt32, fmi3SetInt32, Int32, i32, get_int32, set_int32);
 typed_access!(fmi3GetInt64, fmi3SetInt64, Int64, i64, get_int64, set_int64);
-typed_access!(fmi3GetBoolean, fmi3SetBoolean, Boolean, bool, get_boolean3, set_boolean3);
+typed_access!(fmi3GetBoolean, fmi3SetBoolean, Boolean, Fmi3BooleanValue, get_boolean3, set_boolean3);
 
 /// fmi3Get<T>/fmi3Set<T> of the types the FMUs have no variables of: every reference is refused.
 macro_rules! no_variables {

@@ -227,7 +227,7 @@ impl<M: JointDescriptor> Instance<M> {
         })
     }
 
-    pub fn get_boolean3(&mut self, vrs: &[u32], values: &mut [bool]) -> Status {
+    pub fn get_boolean3(&mut self, vrs: &[u32], values: &mut [u8]) -> Status {
         let bools = match self.booleans(vrs) {
             Ok(bools) => bools,
             Err(status) => return status,
@@ -235,14 +235,14 @@ impl<M: JointDescriptor> Instance<M> {
         let mut got = vec![FMI2_FALSE; bools.len()];
         let status = self.get_boolean(&bools, &mut got);
         for (out, value) in values.iter_mut().zip(got) {
-            *out = value != FMI2_FALSE;
+            *out = (value != FMI2_FALSE) as u8;
         }
         status
     }
 
-    pub fn set_boolean3(&mut self, vrs: &[u32], values: &[bool]) -> Status {
+    pub fn set_boolean3(&mut self, vrs: &[u32], values: &[u8]) -> Status {
         match self.booleans(vrs) {
-            Ok(bools) => self.set_boolean(&bools, &values.iter().map(|&v| if v { FMI2_TRUE } else { FMI2_FALSE }).collect::<Vec<_>>()),
+            Ok(bools) => self.set_boolean(&bools, &values.iter().map(|&v| if v != 0 { FMI2_TRUE } else { FMI2_FALSE }).collect::<Vec<_>>()),
             Err(status) => status,
         }
     }
