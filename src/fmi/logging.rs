@@ -1,5 +1,8 @@
 //! Logging to the importer's callback, by category.
 
+// The environment pointer is the importer's, handed back to its callback, never dereferenced here.
+#![allow(clippy::not_unsafe_ptr_arg_deref)]
+
 use super::types::*;
 use super::types3::{Fmi3InstanceEnvironment, Fmi3LogMessageCallback};
 use std::ffi::CString;
