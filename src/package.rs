@@ -1,7 +1,8 @@
-//! Packaging: writes the FMU archive (modelDescription.xml, the shared library,
-//! documentation and preset parameter files).
+//! Packaging: writes the FMU archives, FMI 2.0 and FMI 3.0 (modelDescription.xml, the
+//! shared library, documentation and preset parameter files).
 
-use crate::fmi::model_description;
+use crate::fmi::state_machine::Standard;
+use crate::fmi::{model_description, model_description3};
 use crate::joints::registry::{self, JointVisitor};
 use crate::joints::JointDescriptor;
 use crate::variables::{Causality, ValueType, Variability};
@@ -97,16 +98,22 @@ fn preset_items<M: JointDescriptor>() -> String {
     presets
 }
 
-/// Joint `D`'s FMU: modelDescription, documentation and preset files around the shared
-/// library at `library`, written to `out`; its size in bytes.
-pub fn write_fmu<D: JointDescriptor>(library: &Path, out: &Path) -> Result<u64, String> {
+/// Joint `D`'s FMU of `standard`: modelDescription, documentation and preset files around
+/// the shared library at `library` (one library serves both standards), written to `out`;
+/// its size in bytes.
+pub fn write_fmu<D: JointDescriptor>(library: &Path, out: &Path, standard: Standard) -> Result<u64, String> {
     let presets = D::PRESETS.iter().map(|name| (format!("{name}.ssv"), preset_ssv::<D>(name).expect("listed preset"))).collect();
-    write_archive::<D>(library, out, model_description::xml_of::<D>(), documentation::<D>(), presets)
+    let (description, binaries) = match standard {
+        Standard::Fmi2 => (model_description::xml_of::<D>(), "linux64"),
+        Standard::Fmi3 => (model_description3::xml3_of::<D>(), "x86_64-linux"),
+    };
+    let binary = format!("binaries/{binaries}/{}.so", D::IDENTIFIER);
+    write_archive(library, out, description, &binary, documentation::<D>(), presets)
 }
 
-/// Joint `D`'s FMU starting at `model` (a calibration's values): its modelDescription's
-/// start values and GUID are `model`'s, and resources/calibration.ssv holds the values the
-/// library applies when it is instantiated with that GUID; the size in bytes.
+/// Joint `D`'s FMI 2.0 FMU starting at `model` (a calibration's values): its
+/// modelDescription's start values and GUID are `model`'s, and resources/calibration.ssv
+/// holds the values the library applies when it is instantiated with that GUID; the size in bytes.
 pub fn write_calibrated_fmu<D: JointDescriptor>(library: &Path, out: &Path, model: &D, name: &str) -> Result<u64, String> {
     let base = D::default();
     let changed: Vec<(String, f64, &str)> = D::table()
@@ -118,8 +125,8 @@ pub fn write_calibrated_fmu<D: JointDescriptor>(library: &Path, out: &Path, mode
         .collect();
     let mut presets: Vec<(String, String)> = D::PRESETS.iter().map(|p| (format!("{p}.ssv"), preset_ssv::<D>(p).expect("listed preset"))).collect();
     presets.push((crate::ssv::CALIBRATION_FILE.to_string(), crate::ssv::write(name, &changed)));
-    let documentation = documentation::<D>();
-    write_archive::<D>(library, out, model_description::xml_starting_at(model).0, documentation, presets)
+    let binary = format!("binaries/linux64/{}.so", D::IDENTIFIER);
+    write_archive(library, out, model_description::xml_starting_at(model).0, &binary, documentation::<D>(), presets)
 }
 
 /// Every registered joint's FMU identifier, in registry order (the default joint's first).
@@ -137,25 +144,25 @@ pub fn identifiers() -> Vec<&'static str> {
     all.0
 }
 
-/// Writes every registered joint's FMU, `<identifier>.fmu` at the path `out_of` gives it;
-/// the paths and sizes written. Stops at the first failure.
-pub fn write_all(library: &Path, out_of: impl Fn(&'static str) -> PathBuf) -> Result<Vec<(PathBuf, u64)>, String> {
+/// Writes every registered joint's FMUs, FMI 2.0 and FMI 3.0, at the paths `out_of` gives
+/// them; the paths and sizes written. Stops at the first failure.
+pub fn write_all(library: &Path, out_of: impl Fn(&'static str, Standard) -> PathBuf) -> Result<Vec<(PathBuf, u64)>, String> {
     struct Write<'a, F> {
         library: &'a Path,
         out_of: F,
         written: Vec<(PathBuf, u64)>,
     }
-    impl<F: Fn(&'static str) -> PathBuf> JointVisitor for Write<'_, F> {
+    impl<F: Fn(&'static str, Standard) -> PathBuf> JointVisitor for Write<'_, F> {
         type Answer = String;
         fn visit<D: JointDescriptor>(&mut self) -> Option<String> {
-            let out = (self.out_of)(D::IDENTIFIER);
-            match write_fmu::<D>(self.library, &out) {
-                Ok(size) => {
-                    self.written.push((out, size));
-                    None
+            for standard in [Standard::Fmi2, Standard::Fmi3] {
+                let out = (self.out_of)(D::IDENTIFIER, standard);
+                match write_fmu::<D>(self.library, &out, standard) {
+                    Ok(size) => self.written.push((out, size)),
+                    Err(e) => return Some(e),
                 }
-                Err(e) => Some(e),
             }
+            None
         }
     }
     let mut write = Write { library, out_of, written: vec![] };
@@ -165,8 +172,9 @@ pub fn write_all(library: &Path, out_of: impl Fn(&'static str) -> PathBuf) -> Re
     }
 }
 
-/// The archive: `description`, the library, `documentation` and the `resources` files (name, text).
-fn write_archive<M: JointDescriptor>(library: &Path, out: &Path, description: String, documentation: String, resources: Vec<(String, String)>) -> Result<u64, String> {
+/// The archive: `description`, the library at `binary_path`, `documentation` and the
+/// `resources` files (name, text).
+fn write_archive(library: &Path, out: &Path, description: String, binary_path: &str, documentation: String, resources: Vec<(String, String)>) -> Result<u64, String> {
     let binary = std::fs::read(library).map_err(|e| format!("cannot read {}: {e} (run cargo build --release first)", library.display()))?;
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
@@ -176,7 +184,7 @@ fn write_archive<M: JointDescriptor>(library: &Path, out: &Path, description: St
     let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     let mut entries: Vec<(String, Vec<u8>)> = vec![
         ("modelDescription.xml".into(), description.into_bytes()),
-        (format!("binaries/linux64/{}.so", M::IDENTIFIER), binary),
+        (binary_path.to_string(), binary),
         ("documentation/index.html".into(), documentation.into_bytes()),
     ];
     for (name, text) in resources {

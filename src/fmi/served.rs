@@ -5,42 +5,53 @@
 //! `Instance<M>`: a dispatch by magic to generic code, no trait object.
 
 use super::instance::Instance;
-use super::types::{Fmi2CallbackLogger, Fmi2Component, Fmi2ComponentEnvironment};
+use super::logging::Callback;
 use super::model_description;
-use super::variables::guid_of;
+use super::state_machine::Standard;
+use super::types::{Fmi2Component, Fmi2ComponentEnvironment};
+use super::variables::{guid_of, instantiation_token_of};
 use crate::joints::registry::{self, JointVisitor};
 use crate::joints::JointDescriptor;
 
-/// The identifiers and GUIDs of the joints served, for messages.
-pub fn served() -> String {
-    struct Served(Vec<String>);
+/// Joint `M`'s FMU's GUID (FMI 2.0) or instantiationToken (FMI 3.0): each standard's FMU has its own.
+pub fn token_of<M: JointDescriptor>(standard: Standard) -> &'static str {
+    match standard {
+        Standard::Fmi2 => guid_of::<M>(),
+        Standard::Fmi3 => instantiation_token_of::<M>(),
+    }
+}
+
+/// The identifiers and tokens of the joints served through `standard`, for messages.
+pub fn served(standard: Standard) -> String {
+    struct Served(Standard, Vec<String>);
     impl JointVisitor for Served {
         type Answer = ();
         fn visit<D: JointDescriptor>(&mut self) -> Option<()> {
-            self.0.push(format!("{} {}", D::IDENTIFIER, guid_of::<D>()));
+            self.1.push(format!("{} {}", D::IDENTIFIER, token_of::<D>(self.0)));
             None
         }
     }
-    let mut served = Served(vec![]);
+    let mut served = Served(standard, vec![]);
     registry::for_each(&mut served);
-    served.0.join(", ")
+    served.1.join(", ")
 }
 
-/// A new instance of the joint with this GUID, or None for a GUID of no joint served. A
-/// calibrated FMU's GUID is that of its description, which starts at `calibration`'s values
-/// (its resources/calibration.ssv): the joint whose model with them has that GUID serves it.
+/// A new instance of the joint with this GUID (FMI 2.0) or instantiation token (FMI 3.0,
+/// the standard of `logger`), or None for a token of no joint served. A calibrated FMI 2.0
+/// FMU's GUID is that of its description, which starts at `calibration`'s values (its
+/// resources/calibration.ssv): the joint whose model with them has that GUID serves it.
 pub fn instantiate(
-    guid: &str,
+    token: &str,
     name: String,
-    logger: Fmi2CallbackLogger,
+    logger: Callback,
     environment: Fmi2ComponentEnvironment,
     logging_on: bool,
     calibration: Option<&[(String, f64)]>,
 ) -> Option<Fmi2Component> {
     struct Instantiate<'a> {
-        guid: &'a str,
+        token: &'a str,
         name: Option<String>,
-        logger: Fmi2CallbackLogger,
+        logger: Callback,
         environment: Fmi2ComponentEnvironment,
         logging_on: bool,
         calibration: Option<&'a [(String, f64)]>,
@@ -52,18 +63,26 @@ pub fn instantiate(
             for (name, value) in self.calibration? {
                 model.set(name, *value).ok()?;
             }
-            (model_description::xml_starting_at(&model).1 == self.guid).then_some(model)
+            (model_description::xml_starting_at(&model).1 == self.token).then_some(model)
         }
     }
     impl JointVisitor for Instantiate<'_> {
         type Answer = Fmi2Component;
         fn visit<D: JointDescriptor>(&mut self) -> Option<Fmi2Component> {
-            let start = if self.guid == guid_of::<D>() { D::default() } else { self.calibrated::<D>()? };
+            let standard = match self.logger {
+                Callback::Fmi2(_) => Standard::Fmi2,
+                Callback::Fmi3(_) => Standard::Fmi3,
+            };
+            let start = match standard {
+                _ if self.token == token_of::<D>(standard) => D::default(),
+                Standard::Fmi2 => self.calibrated::<D>()?,
+                Standard::Fmi3 => return None,
+            };
             let name = self.name.take().expect("instantiated once");
             Some(Box::into_raw(Box::new(Instance::<D>::new(name, self.logger, self.environment, self.logging_on, start))) as Fmi2Component)
         }
     }
-    registry::find(&mut Instantiate { guid, name: Some(name), logger, environment, logging_on, calibration })
+    registry::find(&mut Instantiate { token, name: Some(name), logger, environment, logging_on, calibration })
 }
 
 /// The parameter set of a calibrated FMU in `resource_location` (a `file:` URI of its

@@ -146,7 +146,7 @@ impl Running<EhaModel, EhaOutputs> for EhaRunning {
     fn stats(&self) -> Stats {
         self.joint.stats
     }
-    fn check(&self, model: &EhaModel) -> Result<(), String> {
+    fn check(&self, model: &EhaModel, physical: bool) -> Result<(), String> {
         use super::Assembly;
         super::check_tolerance(self.joint.rtol).map_err(|e| e.to_string())?;
         EhaAssembly::validate(&self.joint.params, &self.joint.inputs).map_err(|e| e.to_string())?;
@@ -162,6 +162,9 @@ impl Running<EhaModel, EhaOutputs> for EhaRunning {
             return Err("the loading device's release time is not finite or after the rig's time".into());
         }
         self.joint.check_integrator_state()?;
+        if !physical {
+            return Ok(());
+        }
         let p = &self.joint.params;
         let (lo, hi) = p.cylinder.volume_limits();
         model::check_physical(&EhaAssembly::STATE_NAMES, &self.joint.state.y, p.fluid.p_vap, ("x", "m"), (lo + p.encoder.x_stop, hi + p.encoder.x_stop))
