@@ -13,7 +13,7 @@ TRUTH = json.loads((PRACTICE / "truth.json").read_text())
 PRACTICE2 = DATA / "recordings" / "practice2"
 TRUTH2 = json.loads((PRACTICE2 / "truth.json").read_text())
 # The keys the diagnosis issues added to the first version's.
-ADDED_KEYS = {"warnings", "effects", "remaining", "closure", "alternatives", "remaining_windows", "sampling", "ignored_columns"}
+ADDED_KEYS = {"warnings", "effects", "remaining", "remaining_bound", "closure", "alternatives", "remaining_windows", "sampling", "ignored_columns"}
 
 
 def diagnosed(recording, preset, tmp_path):

@@ -50,6 +50,11 @@ pub struct Rule {
     /// A model explains the recording when its chi-square per value is below these on the
     /// fitted and the held-out part; without them every significant candidate does.
     pub explained: Option<[f64; 2]>,
+    /// A model explains the recording only where, besides, every signal's held-out chi-square
+    /// per value lies within this many standard deviations of its noise-only distribution
+    /// (`noise_bound`): a remainder significantly above the noise is not "nothing but noise",
+    /// however small per value.
+    pub remainder_z: Option<f64>,
     /// Another set of effects that explains the recording is an alternative to the verdict's
     /// when its delta BIC is within this of the verdict's (without: whenever it explains).
     pub ambiguous_within: Option<f64>,
@@ -80,6 +85,7 @@ impl Rule {
         min_heldout_drop: 0.0,
         misfit_inflation: false,
         explained: None,
+        remainder_z: None,
         ambiguous_within: None,
         rank: Rank::HeldoutDelta,
     };
@@ -124,6 +130,24 @@ impl Rule {
         }
     }
 }
+
+/// The chi-square per value a signal's remainder of `values` residuals stays below, at `z`
+/// standard deviations of its noise-only distribution, when it is sensor noise alone. Noise
+/// of lag-1 autocorrelation `rho` (AR(1): its squares correlate as rho^2k) leaves a chi-square
+/// per value of mean 1 and variance 2/n_eff, n_eff = values (1 - rho^2)/(1 + rho^2); the
+/// noise's sigma, estimated from `sigma_samples` second differences, adds a relative variance
+/// of about 3.9/sigma_samples to the ratio (squared second differences of white noise
+/// correlate at lags 1 and 2 as 4/9 and 1/36: 2 (1 + 2 (16/36 + 1/36)) = 3.9). A systematic
+/// remainder raises rho only as its share of the chi-square: 1.24 per value leaves rho near 0.2.
+pub fn noise_bound(values: usize, rho: f64, sigma_samples: usize, z: f64) -> f64 {
+    let rho2 = rho.clamp(-0.999, 0.999).powi(2);
+    let n_eff = (values.max(1) as f64 * (1.0 - rho2) / (1.0 + rho2)).max(1.0);
+    1.0 + z * (2.0 / n_eff + SIGMA_ESTIMATE_VARIANCE / sigma_samples.max(1) as f64).sqrt()
+}
+
+/// Relative variance of the squared-second-difference estimate of a noise variance, times its
+/// number of samples (white Gaussian noise).
+const SIGMA_ESTIMATE_VARIANCE: f64 = 3.9;
 
 /// Per signal: lag-1 autocorrelation and mean square of the standardized residuals.
 #[derive(Debug, Clone)]
@@ -221,6 +245,24 @@ mod tests {
         assert!(good.significant && good.explains);
         let leaves_a_mismatch = RULE.weigh(chi2(1600.0, 1200.0), chi2(4000.0, 3000.0), 1, 1.0);
         assert!(leaves_a_mismatch.significant && !leaves_a_mismatch.explains);
+    }
+
+    #[test]
+    fn noise_bound_narrows_with_values_and_widens_with_correlation() {
+        // 4000 white values, sigma from 12000: 1 + 4 sqrt(2/4000 + 3.9/12000) = 1.115.
+        let white = noise_bound(4000, 0.0, 12000, 4.0);
+        assert!((white - 1.0 - 4.0 * (2.0f64 / 4000.0 + 3.9 / 12000.0).sqrt()).abs() < 1e-12);
+        assert!(noise_bound(40000, 0.0, 120000, 4.0) < white);
+        assert!(noise_bound(4000, 0.8, 12000, 4.0) > white);
+        // The case: 1.24 per value at thousands of held-out values is not noise.
+        assert!(1.24 > noise_bound(4000, 0.2, 12000, 4.0));
+        // White noise's chi-square per value over 4000 values: its spread is sqrt(2/4000).
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let normal = rand_distr::Normal::new(0.0, 1.0).unwrap();
+        use rand::SeedableRng;
+        use rand_distr::Distribution;
+        let exceed = (0..200).filter(|_| (0..4000).map(|_| normal.sample(&mut rng).powi(2)).sum::<f64>() / 4000.0 > noise_bound(4000, 0.0, usize::MAX, 3.0)).count();
+        assert!(exceed <= 2, "{exceed} of 200 noise-only remainders above the 3-sigma bound");
     }
 
     #[test]

@@ -4,7 +4,7 @@
 //! its signals, its simulation of any set of effects as least-squares problems, its
 //! candidate effects and its nuisance parameters.
 
-use super::evidence::{interval, Chi2, Evidence, Rule, Whiteness};
+use super::evidence::{interval, noise_bound, Chi2, Evidence, Rule, Whiteness};
 use super::noise::white_noise_sigma;
 use crate::least_squares::{minimise, par_map, LeastSquares, Options, Solution};
 use std::collections::BTreeMap;
@@ -508,9 +508,24 @@ fn misfit_of<'m, E: 'm>(models: impl Iterator<Item = &'m Fitted<E>>) -> f64 {
 }
 
 /// The model leaves nothing but noise: chi-square per value below the rule's thresholds
-/// overall and on every signal, on the fitted and the held-out part.
+/// overall and on every signal, on the fitted and the held-out part, and every signal's
+/// held-out remainder within its noise-only bound (`noise_bounds`).
 fn explains<B: Bench>(tested: &Tested) -> bool {
-    B::RULE.explains(tested.chi2().per_value()) && tested.per_signal.iter().all(|&c| B::RULE.explains(c))
+    B::RULE.explains(tested.chi2().per_value())
+        && tested.per_signal.iter().all(|&c| B::RULE.explains(c))
+        && tested.per_signal.iter().zip(noise_bounds::<B>(tested)).all(|(c, bound)| c[1] < bound)
+}
+
+/// Per signal, the held-out chi-square per value that sensor noise alone stays below, by the
+/// rule's `remainder_z` (infinite without one): for the signal's held-out count, with the
+/// effective count from the held-out residuals' lag-1 autocorrelation, and the noise's sigma
+/// estimated from every sample of the recording (`evidence::noise_bound`).
+pub fn noise_bounds<B: Bench>(tested: &Tested) -> Vec<f64> {
+    let ns = tested.per_signal.len();
+    let Some(z) = B::RULE.remainder_z else { return vec![f64::INFINITY; ns] };
+    let values = tested.heldout.n_residuals() / ns.max(1);
+    let recorded = (tested.train.n_residuals() + tested.heldout.n_residuals()) / ns.max(1);
+    Whiteness::of(&tested.heldout.residuals, ns).rho.iter().map(|&rho| noise_bound(values, rho, recorded, z)).collect()
 }
 
 /// Stages 3 to 5 on a bench: the baseline and each candidate alone, then forward selection

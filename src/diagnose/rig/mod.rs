@@ -106,6 +106,9 @@ pub struct Diagnosis {
     pub effects: Vec<&'static str>,
     /// Per signal, the held-out chi-square per value left after the final model (noise: 1).
     pub remaining: BTreeMap<String, f64>,
+    /// Per signal, the held-out chi-square per value that sensor noise alone stays below
+    /// (`pipeline::noise_bounds`): a `remaining` above it is a significant remainder.
+    pub remaining_bound: BTreeMap<String, f64>,
     /// When the verdict is "unexplained" (and the set-up is sound): a data-driven term fitted
     /// inside the model that closes the mismatch on held-out data; null otherwise.
     pub closure: Option<closure::Closure>,
@@ -472,7 +475,11 @@ impl<J: RigJoint> Bench for JointRig<'_, J> {
     /// the library or another rig than the preset leave 25 to 1e6). Chi-squares are in units
     /// of the measured noise, and a right model leaves 0.92-1.03 per value on generated linear
     /// recordings too.
-    const RULE: Rule = Rule { min_heldout_drop: 25.0, explained: Some([1.5, 2.0]), ..Rule::DEFAULT };
+    /// Besides, every signal's held-out remainder must lie within 4 standard deviations of its
+    /// noise-only distribution (`pipeline::noise_bounds`): about 1.1 per value at 4000 held-out
+    /// samples, where the fixed bound of 2 let a remainder many deviations above noise count as
+    /// explained.
+    const RULE: Rule = Rule { min_heldout_drop: 25.0, explained: Some([1.5, 2.0]), remainder_z: Some(REMAINDER_Z), ..Rule::DEFAULT };
 
     fn plan(&self) -> Plan {
         shooting_plan(self.settings.max_iterations, self.max_effects)
@@ -522,6 +529,10 @@ impl<J: RigJoint> Bench for JointRig<'_, J> {
         nrmse(&self.signals, self.windows(Part::Heldout), residuals)
     }
 }
+
+/// Standard deviations of its noise-only distribution a signal's held-out remainder may lie
+/// above 1 and still count as noise (the rig benches' rule).
+pub const REMAINDER_Z: f64 = 4.0;
 
 /// RMSE over the standard deviation of the held-out signal, per signal, from the held-out
 /// residuals of shooting `windows` (signals interleaved sample by sample).
@@ -724,6 +735,7 @@ pub fn joint_diagnosis<B: Bench>(bench: &B, outcome: Outcome<B::Effect>, c: Conc
         verdict: verdict_id,
         effects: outcome.effects.iter().map(|e| e.effect.id()).collect(),
         remaining: outcome.remaining(bench.signals()),
+        remaining_bound: bench.signals().iter().map(|s| s.name.to_string()).zip(pipeline::noise_bounds::<B>(&outcome.model.tested)).collect(),
         closure: c.closure,
         warnings: [c.reading.warnings.clone(), c.warnings].concat(),
         alternatives: if c.verdict == Verdict::Named { outcome.alternatives.clone() } else { vec![] },

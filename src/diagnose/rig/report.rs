@@ -93,7 +93,7 @@ fn nuisance_in_words(d: &Diagnosis, values: impl Iterator<Item = String>) -> Str
 pub fn in_words(d: &Diagnosis, rule: Rule) -> String {
     let duration = duration(d);
     let [train, heldout] = rule.explained.expect("a joint bench's rule has thresholds");
-    let threshold = format!("chi2 per value below {train} fitted and {heldout} held out on every signal; noise alone: 1");
+    let threshold = format!("chi2 per value below {train} fitted and {heldout} held out on every signal, and held out within what noise alone leaves ({}); noise alone: 1", per_signal(&d.remaining_bound));
     let in_model: Vec<&Finding> = d.findings.iter().filter(|f| f.in_model).collect();
     let mut s = String::new();
     match d.verdict.as_str() {
@@ -131,7 +131,11 @@ pub fn in_words(d: &Diagnosis, rule: Rule) -> String {
     }
     s += &format!("Baseline mismatch: {}.\n", located(&d.mismatch_windows, duration));
     if d.verdict != "none" {
-        s += &format!("What remains after the final model: held-out chi2 per value {}", per_signal(&d.remaining));
+        s += &format!("What remains after the final model: held-out chi2 per value {} (noise alone stays below {})", per_signal(&d.remaining), per_signal(&d.remaining_bound));
+        let significant: Vec<&str> = d.remaining.iter().filter(|(k, v)| d.remaining_bound.get(*k).is_some_and(|b| *v >= b)).map(|(k, _)| k.as_str()).collect();
+        if !significant.is_empty() {
+            s += &format!("; significantly above the noise on {}", significant.join(", "));
+        }
         s += &if d.verdict == UNEXPLAINED { format!("; where: {}.\n", located(&d.remaining_windows, duration)) } else { " (noise).\n".to_string() };
     }
     if let Some(c) = &d.closure {
