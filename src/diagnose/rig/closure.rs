@@ -412,7 +412,7 @@ fn proposals(rig: &Rig, final_model: &Fitted<RotaryEffect>) -> Vec<Proposal> {
     let mut out = vec![];
 
     if let Some((eq, _)) = equations::equation_residuals(rig, &params) {
-        let states: Vec<[f64; FlowRotary::N]> = (0..n).map(|k| [eq.x[k], 0.0, eq.p_a[k], eq.p_b[k], eq.theta[k], eq.omega[k]]).collect();
+        let states: Vec<[f64; FlowRotary::N]> = (0..n).map(|k| [eq.x[k], 0.0, eq.p_a[k], eq.p_b[k], eq.position[k], eq.velocity[k]]).collect();
         let valve: Vec<f64> = (0..n).map(|k| 0.5 * (eq.chamber_a[k] - eq.chamber_b[k])).collect();
         for (equation, target) in [(Equation::Torque, eq.mechanics.clone()), (Equation::ChamberA, eq.chamber_a.clone()), (Equation::ChamberB, eq.chamber_b.clone()), (Equation::Valve, valve)] {
             out.extend(propose(equation, &states, &held, env, &train(target)));

@@ -1,10 +1,12 @@
-//! Where the rig's mismatch is, and in which equation: equation-level residuals computed from the measured
-//! signals (torque balance, chamber A and B continuity), each compared with the
-//! part of it that sensor noise explains; spans that exceed it are reported
-//! with the equation and the operating regime.
+//! Where a joint rig's mismatch is, and in which equation: equation-level residuals computed
+//! from the measured signals (the momentum balance: torque on the rotary joint, force on the
+//! linear one; chamber A and B continuity), each compared with the part of it that sensor
+//! noise explains; spans that exceed it are reported with the equation and the operating
+//! regime. Written once over `RigJoint`: a joint gives its rates, inertia, chamber volumes
+//! and regime words.
 
 use super::model;
-use super::{MismatchWindow, Rig};
+use super::{JointRig, MismatchWindow, RigJoint};
 use crate::diagnose::locate::spans;
 use crate::joints::flow_rotary::FlowJointParams as Params;
 use rand::SeedableRng;
@@ -60,56 +62,56 @@ impl Kernel {
     }
 }
 
-/// Equation residuals (torque balance in N.m, continuity A and B in m3/s).
+/// Equation residuals (momentum balance in N.m or N, continuity A and B in m3/s).
 pub struct EquationResiduals {
     pub mechanics: Vec<f64>,
     pub chamber_a: Vec<f64>,
     pub chamber_b: Vec<f64>,
-    /// Smoothed states: theta, omega, p_A, p_B and the spool position, for regimes.
-    pub theta: Vec<f64>,
-    pub omega: Vec<f64>,
+    /// Smoothed states: position (theta or x), velocity, p_A, p_B and the spool position, for regimes.
+    pub position: Vec<f64>,
+    pub velocity: Vec<f64>,
     pub p_a: Vec<f64>,
     pub p_b: Vec<f64>,
     pub x: Vec<f64>,
 }
 
-fn equations_at(rig: &Rig, params: &Params, theta: &[f64], p_a: &[f64], p_b: &[f64], floor_margin: f64) -> EquationResiduals {
+fn equations_at<J: RigJoint>(rig: &JointRig<J>, params: &J::Params, position: &[f64], p_a: &[f64], p_b: &[f64], floor_margin: f64) -> EquationResiduals {
     let rec = rig.rec;
     let dt = rec.dt();
     let kernel = Kernel::new(HALF_WIDTH, dt);
     let narrow = Kernel::new(VELOCITY_HALF_WIDTH, dt);
     let spool = rig.spool(params);
-    let omega_raw = narrow.apply(&narrow.k1, theta);
+    let velocity_raw = narrow.apply(&narrow.k1, position);
     let n = rec.len();
-    let (mut f_omega, mut f_pa, mut f_pb) = (vec![f64::NAN; n], vec![f64::NAN; n], vec![f64::NAN; n]);
+    let (mut f_velocity, mut f_pa, mut f_pb) = (vec![f64::NAN; n], vec![f64::NAN; n], vec![f64::NAN; n]);
     for k in 0..n {
-        if omega_raw[k].is_nan() {
+        if velocity_raw[k].is_nan() {
             continue;
         }
-        let tau_ext = rec.load.as_ref().map_or(0.0, |t| t[k]);
-        [f_omega[k], f_pa[k], f_pb[k]] = model::rates(params, rig.supply, rec.u[k], tau_ext, spool[k], [theta[k], omega_raw[k], p_a[k], p_b[k]]);
+        let load = rec.load.as_ref().map_or(0.0, |t| t[k]);
+        [f_velocity[k], f_pa[k], f_pb[k]] = J::rates(params, rig.supply, rec.u[k], load, spool[k], [position[k], velocity_raw[k], p_a[k], p_b[k]]);
     }
     // NaNs at the ends propagate through the kernel, which is what we want there.
     let smooth = |v: &[f64]| kernel.apply(&kernel.k0, v);
-    let alpha = kernel.apply(&kernel.k2, theta);
+    let acceleration = kernel.apply(&kernel.k2, position);
     let (dpa, dpb) = (kernel.apply(&kernel.k1, p_a), kernel.apply(&kernel.k1, p_b));
-    let (s_omega, s_pa, s_pb) = (smooth(&f_omega), smooth(&f_pa), smooth(&f_pb));
-    let theta_s = smooth(theta);
+    let (s_velocity, s_pa, s_pb) = (smooth(&f_velocity), smooth(&f_pa), smooth(&f_pb));
+    let position_s = smooth(position);
     let (p_a_s, p_b_s) = (smooth(p_a), smooth(p_b));
-    let scales = model::scales(params);
+    let (inertia, p_vap) = (J::inertia(params), J::vapour_pressure(params));
     // At the cavitation floor continuity is an inequality, and noise around the floor biases
     // the residual: a chamber within `floor_margin` of the vapour pressure is not judged.
-    let judged = |p: f64, r: f64| if p > scales.p_vap + floor_margin { r } else { f64::NAN };
-    let continuity = |k: usize| model::continuity_residuals(params, theta_s[k], [p_a_s[k], p_b_s[k]], [dpa[k], dpb[k]], [s_pa[k], s_pb[k]]);
+    let judged = |p: f64, r: f64| if p > p_vap + floor_margin { r } else { f64::NAN };
+    let continuity = |k: usize| J::continuity_residuals(params, position_s[k], [p_a_s[k], p_b_s[k]], [dpa[k], dpb[k]], [s_pa[k], s_pb[k]]);
     EquationResiduals {
-        mechanics: (0..n).map(|k| scales.j * (alpha[k] - s_omega[k])).collect(),
+        mechanics: (0..n).map(|k| inertia * (acceleration[k] - s_velocity[k])).collect(),
         chamber_a: (0..n).map(|k| judged(p_a_s[k], continuity(k)[0])).collect(),
         chamber_b: (0..n).map(|k| judged(p_b_s[k], continuity(k)[1])).collect(),
-        omega: kernel.apply(&kernel.k1, theta),
+        velocity: kernel.apply(&kernel.k1, position),
         p_a: p_a_s,
         p_b: p_b_s,
         x: spool.iter().map(|s| s[0].clamp(-1.0, 1.0)).collect(),
-        theta: theta_s,
+        position: position_s,
     }
 }
 
@@ -121,7 +123,7 @@ fn std_dev(v: impl Iterator<Item = f64>) -> f64 {
 
 /// Residuals and the noise level of each, from one Monte Carlo pass with
 /// synthetic sensor noise of the measured size.
-pub fn equation_residuals(rig: &Rig, params: &Params) -> Option<(EquationResiduals, [f64; 3])> {
+pub fn equation_residuals<J: RigJoint>(rig: &JointRig<J>, params: &J::Params) -> Option<(EquationResiduals, [f64; 3])> {
     let rec = rig.rec;
     let (p_a, p_b) = (rec.p_a.as_ref()?, rec.p_b.as_ref()?);
     let sigma = |name: &str| rig.signals.iter().find(|s| s.name == name).map_or(0.0, |s| s.sigma);
@@ -132,8 +134,8 @@ pub fn equation_residuals(rig: &Rig, params: &Params) -> Option<(EquationResidua
         let normal = Normal::new(0.0, s.max(1e-300)).expect("finite sigma");
         v.iter().map(|x| x + normal.sample(&mut rng)).collect::<Vec<f64>>()
     };
-    let (th, pa, pb) = (noisy(&rec.position, sigma("theta")), noisy(p_a, sigma("p_A")), noisy(p_b, sigma("p_B")));
-    let perturbed = equations_at(rig, params, &th, &pa, &pb, floor_margin);
+    let (position, pa, pb) = (noisy(&rec.position, sigma(J::COLUMNS.position)), noisy(p_a, sigma("p_A")), noisy(p_b, sigma("p_B")));
+    let perturbed = equations_at(rig, params, &position, &pa, &pb, floor_margin);
     let spread = |a: &[f64], b: &[f64]| std_dev(a.iter().zip(b).map(|(x, y)| x - y));
     let sigmas = [
         spread(&base.mechanics, &perturbed.mechanics),
@@ -143,22 +145,25 @@ pub fn equation_residuals(rig: &Rig, params: &Params) -> Option<(EquationResidua
     Some((base, sigmas))
 }
 
-/// Operating regime of samples [a, b), in words.
-fn regime(eq: &EquationResiduals, p_s: f64, a: usize, b: usize) -> String {
+/// Operating regime of samples [a, b), in words: the motion (`RigJoint::MOTION`), the valve
+/// near null, a low chamber pressure, a high load, and the joint's own words
+/// (`RigJoint::regime_words`).
+fn regime<J: RigJoint>(eq: &EquationResiduals, params: &J::Params, p_s: f64, a: usize, b: usize) -> String {
     let span = a..b;
     let mean = |v: &[f64]| v[span.clone()].iter().filter(|x| x.is_finite()).sum::<f64>() / (b - a) as f64;
     let mean_abs = |v: &[f64]| v[span.clone()].iter().filter(|x| x.is_finite()).map(|x| x.abs()).sum::<f64>() / (b - a) as f64;
     let mut words = vec![];
-    let omega_abs = mean_abs(&eq.omega);
-    let reverses = eq.omega[span.clone()].windows(2).any(|w| w[0] * w[1] < 0.0 && (w[0] - w[1]).abs() > 0.0);
+    let speed = mean_abs(&eq.velocity);
+    let reverses = eq.velocity[span.clone()].windows(2).any(|w| w[0] * w[1] < 0.0 && (w[0] - w[1]).abs() > 0.0);
+    let [positive, negative, at_rest] = J::MOTION;
     if reverses {
         words.push("velocity reversal");
-    } else if omega_abs < 0.02 {
-        words.push("near-zero velocity");
-    } else if mean(&eq.omega) > 0.0 {
-        words.push("moving in + direction");
+    } else if speed < AT_REST {
+        words.push(at_rest);
+    } else if mean(&eq.velocity) > 0.0 {
+        words.push(positive);
     } else {
-        words.push("moving in - direction");
+        words.push(negative);
     }
     if mean_abs(&eq.x) < 0.05 {
         words.push("valve near null");
@@ -171,12 +176,17 @@ fn regime(eq: &EquationResiduals, p_s: f64, a: usize, b: usize) -> String {
     if load > 0.4 * p_s {
         words.push("high load");
     }
+    words.extend(J::regime_words(params, eq, span));
     words.join(", ")
 }
 
+/// Mean speed (rad/s or m/s, from the smoothed position) below which a span is at rest: some
+/// sensor quanta per 100 ms on either joint.
+const AT_REST: f64 = 0.02;
+
 /// Equation a span belongs to: the one whose residual exceeds its noise most;
 /// both chambers at once with opposite signs is a flow path shared by both (the valve).
-fn equation(z: &[Vec<f64>; 3], a: usize, b: usize) -> &'static str {
+fn equation<J: RigJoint>(z: &[Vec<f64>; 3], a: usize, b: usize) -> &'static str {
     let energy = |s: usize| z[s][a..b].iter().filter(|x| x.is_finite()).map(|x| x * x).sum::<f64>();
     let e = [energy(0), energy(1), energy(2)];
     let corr = {
@@ -197,7 +207,7 @@ fn equation(z: &[Vec<f64>; 3], a: usize, b: usize) -> &'static str {
         return "valve";
     }
     match (0..3).max_by(|&i, &j| e[i].total_cmp(&e[j])).expect("three equations") {
-        0 => "mechanics",
+        0 => J::MECHANICS,
         1 => "chamber A continuity",
         _ => "chamber B continuity",
     }
@@ -233,7 +243,7 @@ pub fn flagged_spans(time: &[f64], flagged: &[bool]) -> Vec<(usize, usize)> {
 /// sample), each attributed to the equation whose residual is largest there.
 /// Prediction errors decide where: they are white noise when the model is right,
 /// even through fast transients that bias any derivative estimate.
-pub fn attributed_windows(rig: &Rig, params: &Params, shooting_z: &[Vec<f64>]) -> (Vec<MismatchWindow>, Option<(EquationResiduals, [f64; 3])>) {
+pub fn attributed_windows<J: RigJoint>(rig: &JointRig<J>, params: &J::Params, shooting_z: &[Vec<f64>]) -> (Vec<MismatchWindow>, Option<(EquationResiduals, [f64; 3])>) {
     let Some((eq, sigmas)) = equation_residuals(rig, params) else { return (vec![], None) };
     let z = [
         eq.mechanics.iter().map(|r| r / sigmas[0]).collect::<Vec<f64>>(),
@@ -255,8 +265,8 @@ pub fn attributed_windows(rig: &Rig, params: &Params, shooting_z: &[Vec<f64>]) -
             let window = MismatchWindow {
                 t_start: rec.time[start],
                 t_end: rec.time[end - 1],
-                equation: equation(&z, start, end).to_string(),
-                regime: regime(&eq, rig.supply.p_s, start, end),
+                equation: equation::<J>(&z, start, end).to_string(),
+                regime: regime::<J>(&eq, params, rig.supply.p_s, start, end),
             };
             match windows.last_mut() {
                 Some(last) if last.equation == window.equation && last.regime == window.regime && (last.t_end - window.t_start).abs() < 2.0 * dt => {
@@ -301,15 +311,15 @@ fn stlsq(features: &[(&'static str, Vec<f64>)], target: &[f64], cut: f64) -> Vec
 
 /// The best data-driven correction, as a hint when no candidate explains the mismatch.
 pub fn sparse_hint(eq: &EquationResiduals, sigmas: &[f64; 3], params: &Params) -> String {
-    let n = eq.theta.len();
+    let n = eq.position.len();
     let omega_reg = model::scales(params).omega_reg;
     let col = |f: &dyn Fn(usize) -> f64| (0..n).map(f).collect::<Vec<f64>>();
     let mechanics_features = vec![
         ("1", col(&|_| 1.0)),
-        ("omega", eq.omega.clone()),
-        ("tanh(omega/omega_reg)", col(&|k| (eq.omega[k] / omega_reg).tanh())),
-        ("sin(theta)", col(&|k| eq.theta[k].sin())),
-        ("cos(theta)", col(&|k| eq.theta[k].cos())),
+        ("omega", eq.velocity.clone()),
+        ("tanh(omega/omega_reg)", col(&|k| (eq.velocity[k] / omega_reg).tanh())),
+        ("sin(theta)", col(&|k| eq.position[k].sin())),
+        ("cos(theta)", col(&|k| eq.position[k].cos())),
         ("p_A - p_B", col(&|k| eq.p_a[k] - eq.p_b[k])),
     ];
     let flow_features = vec![
@@ -317,7 +327,7 @@ pub fn sparse_hint(eq: &EquationResiduals, sigmas: &[f64; 3], params: &Params) -
         ("x", eq.x.clone()),
         ("sign(x)", col(&|k| eq.x[k].signum())),
         ("p_A - p_B", col(&|k| eq.p_a[k] - eq.p_b[k])),
-        ("omega", eq.omega.clone()),
+        ("omega", eq.velocity.clone()),
     ];
     let anti_flow: Vec<f64> = (0..n).map(|k| 0.5 * (eq.chamber_a[k] - eq.chamber_b[k])).collect();
     let format = |terms: Vec<(&str, f64)>| {

@@ -6,7 +6,7 @@
 
 mod faults;
 
-pub use faults::{Physics, PhysicsParam, SetupError};
+pub use faults::{check_physics, Physics, PhysicsParam, SetupError, LINEAR_V_C, X_ZERO_ERROR};
 
 use super::effects::RotaryEffect;
 use super::closure::{held_after, Term};
@@ -293,6 +293,34 @@ pub fn with_effects<J: RigJoint>(nominal: &J::Params, effects: &[(J::Effect, Vec
     (params, values_by_name)
 }
 
+/// The truth of a joint's generated recording: the right verdict (`unexplained` with physics
+/// outside the library or a set-up error), what is in it, the nuisance of `params` as
+/// recorded, and the supply `p_s`; the presets are the caller's.
+pub fn scenario_truth<J: RigJoint>(scenario: &Scenario<J::Effect>, effect_params: BTreeMap<String, f64>, params: &J::Params, p_s: f64) -> RigTruth {
+    let mut notes: Vec<String> = scenario.physics.iter().map(|(k, v)| k.note(v)).collect();
+    notes.extend(scenario.setup.iter().map(|s| s.note().to_string()));
+    let ids: Vec<&str> = scenario.effects.iter().map(|(e, _)| e.id()).collect();
+    let effect = match (notes.is_empty(), ids.is_empty()) {
+        (false, _) => "unexplained".to_string(),
+        (true, true) => "none".to_string(),
+        (true, false) => ids.join("+"),
+    };
+    let mut nuisance: BTreeMap<String, f64> = J::NUISANCE.iter().zip(J::nuisance(params)).map(|(n, v)| (n.name.to_string(), v)).collect();
+    nuisance.insert("p_S".into(), p_s);
+    RigTruth {
+        preset: None,
+        recorded_preset: None,
+        effect,
+        effect_params,
+        physics_params: scenario.physics.iter().flat_map(|(k, v)| k.params().iter().zip(v).map(|(p, v)| (p.name.to_string(), *v))).collect(),
+        note: notes.join("; "),
+        nuisance,
+        seed: scenario.seed,
+        duration: scenario.duration,
+        sample_time: scenario.sample_time,
+    }
+}
+
 /// Simulates the rig `base` with everything `scenario` holds and returns the recording.
 /// The random draws do not depend on the scenario, so two scenarios with one seed share
 /// nuisance, supply, reference and sensor noise: a sensor fault or a set-up error changes
@@ -305,6 +333,9 @@ pub fn record_rig(base: &Params, scenario: &Scenario) -> Result<(Table, RigTruth
 /// model's equations (for tests of the closure, `closure.rs`).
 pub fn record_with(base: &Params, scenario: &Scenario, beyond: Option<Term>) -> Result<(Table, RigTruth), String> {
     check_scenario(scenario)?;
+    if let Some(other) = scenario.setup.iter().find(|s| !s.of_joint(false)) {
+        return Err(format!("set-up error {} is the linear rig's (--preset cea_linear_*)", other.id()));
+    }
     let physics = RigPhysics::new(&scenario.physics, scenario.logger.loop_time.unwrap_or(SAMPLE_TIME.max(scenario.sample_time)))?;
     let mut rng = ChaCha8Rng::seed_from_u64(scenario.seed);
     let mut params = base.clone();
@@ -313,30 +344,7 @@ pub fn record_with(base: &Params, scenario: &Scenario, beyond: Option<Term>) -> 
     let supply = Supply { p_s: rng.random_range(60e5..210e5), p_t: 1e5 };
     let (params, effect_params) = with_effects::<Rotary>(&params, &scenario.effects);
     params.validate().map_err(|e| e.to_string())?;
-    let mut notes: Vec<String> = scenario.physics.iter().map(|(k, v)| k.note(v)).collect();
-    notes.extend(scenario.setup.iter().map(|s| s.note().to_string()));
-    let ids: Vec<&str> = scenario.effects.iter().map(|(e, _)| e.id()).collect();
-    let effect = match (notes.is_empty(), ids.is_empty()) {
-        (false, _) => "unexplained".to_string(),
-        (true, true) => "none".to_string(),
-        (true, false) => ids.join("+"),
-    };
-    let mut truth = RigTruth {
-        preset: None,
-        recorded_preset: None,
-        effect,
-        effect_params,
-        physics_params: scenario.physics.iter().flat_map(|(k, v)| k.params().iter().zip(v).map(|(p, v)| (p.name.to_string(), *v))).collect(),
-        note: notes.join("; "),
-        nuisance: BTreeMap::new(),
-        seed: scenario.seed,
-        duration: scenario.duration,
-        sample_time: scenario.sample_time,
-    };
-    for (n, value) in Rotary::NUISANCE.iter().zip(Rotary::nuisance(&params)) {
-        truth.nuisance.insert(n.name.to_string(), value);
-    }
-    truth.nuisance.insert("p_S".into(), supply.p_s);
+    let truth = scenario_truth::<Rotary>(scenario, effect_params, &params, supply.p_s);
 
     let theta_0 = rng.random_range(-0.5..0.5);
     let reference = reference(&mut rng, scenario.duration, theta_0, &ROTARY_MOVES);

@@ -234,6 +234,15 @@ pub fn with_command_hold<J: RigJoint>(rec: &JointRecording<J>, base: &J::Params,
     (Settings { hold, ..settings.clone() }, Some(fitted))
 }
 
+/// The baseline's chi-square per value on the training part of `rec` against `base` (the
+/// nuisance recalibrated from nominal): how well the model, as it is, fits a recording.
+pub fn baseline_fit<J: RigJoint>(rec: &JointRecording<J>, base: &J::Params, supply: Supply, settings: &Settings) -> f64 {
+    let rig = JointRig::new(rec, base, supply, settings);
+    let model = Shooting::new(&rig, &[], Part::Train);
+    let fit = crate::least_squares::minimise(&model, J::nuisance(base), model.guess_locals(), true, &rig.plan().lm);
+    fit.map_or(f64::INFINITY, |f| f.chi2 / f.n_residuals() as f64)
+}
+
 /// A nuisance parameter of a joint's rig bench: recalibrated in every fit, within a band.
 pub struct Nuisance {
     pub name: &'static str,
@@ -247,7 +256,7 @@ pub struct Nuisance {
 /// What a joint's rig bench has of its own: the joint's physics, its parameters and candidate
 /// effects. The bench (`JointRig`), its windows and their multiple shooting
 /// (`shooting::Shooting`) are written once over it.
-pub trait RigJoint: JointKind + Sync + 'static {
+pub trait RigJoint: JointKind + Clone + Sync + 'static {
     type Params: Clone + PartialEq + Send + Sync;
     type Effect: pipeline::Effect<Params = Self::Params>;
     /// What a window is simulated with: the parameters and what the bench adds to them.
@@ -283,6 +292,34 @@ pub trait RigJoint: JointKind + Sync + 'static {
         budget: u64,
         visit: &mut dyn FnMut(usize, &dyn Fn(usize) -> f64),
     ) -> WindowSimulation;
+
+    /// The momentum equation's name in the mismatch windows (the torque or force balance).
+    const MECHANICS: &'static str;
+    /// The motion in words: in the positive direction, in the negative one, at rest.
+    const MOTION: [&'static str; 3];
+    /// The position sensor in words, and what to check of its direction.
+    const POSITION_SENSOR: [&'static str; 2];
+    /// The model's rates of the velocity, p_A and p_B at a measured state (position,
+    /// velocity, p_A, p_B) with the command `u`, the external `load` and the spool's state
+    /// (the equation residuals' right-hand sides).
+    fn rates(p: &Self::Params, supply: Supply, u: f64, load: f64, spool: [f64; 2], measured: [f64; 4]) -> [f64; 3];
+    /// The moving part's inertia: the momentum residual is inertia times the acceleration missed.
+    fn inertia(p: &Self::Params) -> f64;
+    fn vapour_pressure(p: &Self::Params) -> f64;
+    /// Continuity of chambers A and B as residuals [m3/s] from measured pressures and their
+    /// rates at `position`, against the model's rates.
+    fn continuity_residuals(p: &Self::Params, position: f64, pressures: [f64; 2], measured_rates: [f64; 2], model_rates: [f64; 2]) -> [f64; 2];
+    /// Regime words of the joint's own over samples `span` (a head, the supply node).
+    fn regime_words(p: &Self::Params, eq: &equations::EquationResiduals, span: std::ops::Range<usize>) -> Vec<&'static str>;
+    /// The ways the position sensor may be wired otherwise than the model reads it.
+    fn position_wirings(p: &Self::Params) -> Vec<setup::Wiring<Self>>;
+    /// Set-up warnings of the joint's own before the search (the rig of another preset).
+    fn preset_warnings(rig: &JointRig<'_, Self>) -> Vec<String>;
+    /// A data-driven term closing what the final model leaves, when the verdict is
+    /// "unexplained" on a sound set-up (None: none found, or the joint has none yet).
+    fn close(rig: &JointRig<'_, Self>, final_model: &pipeline::Fitted<Self::Effect>) -> Option<closure::Closure>;
+    /// A sparse regression of the equation residuals on physical features, as a hint.
+    fn hint(eq: &equations::EquationResiduals, sigmas: &[f64; 3], p: &Self::Params) -> Option<String>;
 }
 
 /// A window's simulation: the integrator's steps (accepted and rejected), and why it stopped
@@ -564,10 +601,19 @@ pub fn nrmse(signals: &[Signal], windows: &[(usize, usize)], residuals: &[Vec<f6
 /// Diagnoses a rig recording against `base` (the preset's model, with `preset_supply` where
 /// the recording has no supply pressures).
 pub fn diagnose(rec: &RigRecording, base: &Params, preset_supply: Supply, settings: &Settings) -> Diagnosis {
+    diagnose_joint(rec, base, preset_supply, settings)
+}
+
+/// Diagnoses a joint's rig recording against `base`: the set-up checks, the search (none on
+/// a set-up warning), then where each mismatch lies, the verdict and the result.
+pub fn diagnose_joint<J: RigJoint>(rec: &JointRecording<J>, base: &J::Params, preset_supply: Supply, settings: &Settings) -> Diagnosis {
     let (settings, hold_fit) = &with_command_hold(rec, base, preset_supply, settings);
-    let mut rig = Rig::new(rec, base, preset_supply, settings);
+    let mut rig = JointRig::new(rec, base, preset_supply, settings);
     rig.hold_fit = *hold_fit;
-    let setup = setup::check(rec, base, rig.supply, settings);
+    let mut setup = setup::check(rec, base, rig.supply, settings);
+    if setup.is_empty() {
+        setup = J::preset_warnings(&rig);
+    }
     // A recording wired otherwise than the model reads it has no missing physics to search
     // for; the candidates table still shows what each effect would absorb.
     if !setup.is_empty() {
@@ -577,11 +623,11 @@ pub fn diagnose(rec: &RigRecording, base: &Params, preset_supply: Supply, settin
     rig.conclude(outcome, setup)
 }
 
-impl Rig<'_> {
+impl<J: RigJoint> JointRig<'_, J> {
     /// Stages 6 and 7: where the baseline misses, where each effect acts and where the final
     /// model still misses (each with its equation and regime), the verdict and the result.
-    fn conclude(&self, outcome: Outcome<RotaryEffect>, setup_warnings: Vec<String>) -> Diagnosis {
-        let nuisance = Rotary::NUISANCE.len();
+    fn conclude(&self, outcome: Outcome<J::Effect>, setup_warnings: Vec<String>) -> Diagnosis {
+        let nuisance = J::NUISANCE.len();
         let baseline_params = self.model(&[], Part::Train).params_of(&outcome.baseline.train.globals);
         let baseline_pred: Vec<Vec<f64>> = outcome.traces.signals.iter().map(|t| t.baseline.clone()).collect();
         let baseline_z = shooting_z(&self.signals, &baseline_pred);
@@ -603,8 +649,8 @@ impl Rig<'_> {
         };
         let nuisance_warnings = self.nuisance_warnings(final_model.tested.nuisance(nuisance));
         let verdict = settled_verdict(&outcome, &setup_warnings, &nuisance_warnings, &mismatch_windows);
-        let hint = if verdict == Verdict::Unexplained { equations.as_ref().map(|(eq, s)| equations::sparse_hint(eq, s, &final_params)) } else { None };
-        let closure = (verdict == Verdict::Unexplained && setup_warnings.is_empty()).then(|| closure::close(self, final_model)).flatten();
+        let hint = if verdict == Verdict::Unexplained { equations.as_ref().and_then(|(eq, s)| J::hint(eq, s, &final_params)) } else { None };
+        let closure = (verdict == Verdict::Unexplained && setup_warnings.is_empty()).then(|| J::close(self, final_model)).flatten();
         let concluded = Concluded {
             verdict,
             warnings: [setup_warnings, nuisance_warnings, self.budget_warnings()].concat(),

@@ -5,7 +5,10 @@
 
 use super::closure::{self, Equation, Held, Term};
 use super::effects::RotaryEffect;
+use super::equations::{sparse_hint, EquationResiduals};
+use super::setup::Wiring;
 use super::{Nuisance, Rig, RigJoint, WindowSimulation, Stopped};
+use crate::diagnose::pipeline::Fitted;
 use crate::diagnose::recording_reader::Rotary;
 use crate::joints::flow_rotary::{FlowJointParams as Params, FlowRotary};
 use crate::joints::rotary::{RotaryInitial, RotaryInputs, RotaryOutputs, Supply};
@@ -60,6 +63,60 @@ impl RigJoint for Rotary {
 
     fn closure_name(closure: &Option<Term>) -> Option<String> {
         closure.as_ref().map(|t| t.equation.name())
+    }
+
+    const MECHANICS: &'static str = "mechanics";
+    const MOTION: [&'static str; 3] = ["moving in + direction", "moving in - direction", "near-zero velocity"];
+    const POSITION_SENSOR: [&'static str; 2] = ["angle sensor", "the resolver's direction"];
+
+    fn rates(p: &Params, supply: Supply, u: f64, tau_ext: f64, spool: [f64; 2], measured: [f64; 4]) -> [f64; 3] {
+        rates(p, supply, u, tau_ext, spool, measured)
+    }
+
+    fn inertia(p: &Params) -> f64 {
+        p.load.j
+    }
+
+    fn vapour_pressure(p: &Params) -> f64 {
+        p.fluid.p_vap
+    }
+
+    fn continuity_residuals(p: &Params, theta: f64, pressures: [f64; 2], measured_rates: [f64; 2], model_rates: [f64; 2]) -> [f64; 2] {
+        continuity_residuals(p, theta, pressures, measured_rates, model_rates)
+    }
+
+    fn regime_words(_: &Params, _: &EquationResiduals, _: std::ops::Range<usize>) -> Vec<&'static str> {
+        vec![]
+    }
+
+    fn position_wirings(_: &Params) -> Vec<Wiring<Rotary>> {
+        vec![Wiring {
+            what: "the angle sensor counts the other way (theta reversed)".into(),
+            check: "the resolver's direction and the sign of theta (and omega) in the logger",
+            apply: Box::new(|r| {
+                r.position.iter_mut().for_each(|t| *t = -*t);
+                if let Some(omega) = &mut r.velocity {
+                    omega.iter_mut().for_each(|w| *w = -*w);
+                }
+            }),
+            continuity_only: false,
+            better_by: super::setup::BETTER_BY,
+            confirmed_by_fit: false,
+        }]
+    }
+
+    /// The rotary rig's other presets are told apart by the search (a nuisance at its bound,
+    /// the step budget).
+    fn preset_warnings(_: &Rig<'_>) -> Vec<String> {
+        vec![]
+    }
+
+    fn close(rig: &Rig<'_>, final_model: &Fitted<RotaryEffect>) -> Option<closure::Closure> {
+        closure::close(rig, final_model)
+    }
+
+    fn hint(eq: &EquationResiduals, sigmas: &[f64; 3], p: &Params) -> Option<String> {
+        Some(sparse_hint(eq, sigmas, p))
     }
 
     fn simulate(

@@ -19,6 +19,11 @@ const fn p(name: &'static str, unit: &'static str, lower: f64, upper: f64) -> Ph
 /// torque, held over each 1 ms controller tick, cannot chatter (J / (b_pos / OMEGA_C) >> 1 ms).
 const OMEGA_C: f64 = 0.02;
 
+/// Regularising speed [m/s] of the linear generator's pressure-loaded seal friction, for the
+/// same reason: its force, held over each 1 ms tick, cannot chatter (m / (F / V_C) >> 1 ms
+/// for 1000 N on 50 kg).
+pub const LINEAR_V_C: f64 = 0.05;
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Physics {
     PressureGain,
@@ -29,10 +34,17 @@ pub enum Physics {
     DeadTime,
     PositionFriction,
     SealFriction,
+    /// The linear rig's (`linear::generator`): friction of the section's seals loaded by the
+    /// load pressure, a spring along the stroke, viscous friction drifting over the test
+    /// (seals warming), a Stribeck peak of the passive jack's seals (stick-slip).
+    LoadedSealFriction,
+    PositionSpring,
+    FrictionDrift,
+    StickSlip,
 }
 
 impl Physics {
-    pub const ALL: [Physics; 8] = [
+    pub const ALL: [Physics; 12] = [
         Physics::PressureGain,
         Physics::PressureOffset,
         Physics::PressureDrift,
@@ -41,7 +53,16 @@ impl Physics {
         Physics::DeadTime,
         Physics::PositionFriction,
         Physics::SealFriction,
+        Physics::LoadedSealFriction,
+        Physics::PositionSpring,
+        Physics::FrictionDrift,
+        Physics::StickSlip,
     ];
+
+    /// The linear rig's physics; the others are the rotary rig's.
+    pub fn linear(self) -> bool {
+        matches!(self, Physics::LoadedSealFriction | Physics::PositionSpring | Physics::FrictionDrift | Physics::StickSlip)
+    }
 
     pub fn id(self) -> &'static str {
         match self {
@@ -53,6 +74,10 @@ impl Physics {
             Physics::DeadTime => "dead_time",
             Physics::PositionFriction => "position_friction",
             Physics::SealFriction => "seal_friction",
+            Physics::LoadedSealFriction => "loaded_seal_friction",
+            Physics::PositionSpring => "position_spring",
+            Physics::FrictionDrift => "friction_drift",
+            Physics::StickSlip => "stick_slip",
         }
     }
 
@@ -70,6 +95,10 @@ impl Physics {
         const DELAY: [PhysicsParam; 1] = [p("delay", "s", 0.0, 0.05)];
         const POSITION: [PhysicsParam; 2] = [p("b_pos", "N.m", 0.0, 1e4), p("lambda", "rad", 0.01, 10.0)];
         const SEAL: [PhysicsParam; 1] = [p("c_seal", "N.m.s/(rad.Pa)", 0.0, 1e-2)];
+        const LOADED_SEAL: [PhysicsParam; 1] = [p("k_seal", "N/Pa", 0.0, 1e-2)];
+        const SPRING: [PhysicsParam; 2] = [p("k_spring", "N/m", -1e6, 1e6), p("x_spring", "m", -10.0, 10.0)];
+        const DRIFT_B: [PhysicsParam; 1] = [p("b_drift", "N.s/m/s", -1e5, 1e5)];
+        const STICK: [PhysicsParam; 2] = [p("F_stick", "N", 0.0, 1e5), p("v_stick", "m/s", 1e-4, 1.0)];
         match self {
             Physics::PressureGain => &GAIN,
             Physics::PressureOffset => &OFFSET,
@@ -79,6 +108,10 @@ impl Physics {
             Physics::DeadTime => &DELAY,
             Physics::PositionFriction => &POSITION,
             Physics::SealFriction => &SEAL,
+            Physics::LoadedSealFriction => &LOADED_SEAL,
+            Physics::PositionSpring => &SPRING,
+            Physics::FrictionDrift => &DRIFT_B,
+            Physics::StickSlip => &STICK,
         }
     }
 
@@ -95,6 +128,14 @@ impl Physics {
             Physics::PositionFriction => vec![40.0, 0.4],
             // 200 N.m.s/rad of extra viscous friction at 50 bar across the vane.
             Physics::SealFriction => vec![4e-5],
+            // The linear rig (0.15 bar transducers, 0.2 mm potentiometer): 1000 N of seal
+            // friction at 100 bar of load pressure; 2000 N/m about mid-stroke (1200 N at the
+            // heads); the viscous friction growing by 200 N.s/m every second (a tenth of the
+            // preset's in 10 s); a 600 N Stribeck peak below 5 mm/s.
+            Physics::LoadedSealFriction => vec![1e-4],
+            Physics::PositionSpring => vec![2000.0, 0.6],
+            Physics::FrictionDrift => vec![200.0],
+            Physics::StickSlip => vec![600.0, 0.005],
         }
     }
 
@@ -111,6 +152,10 @@ impl Physics {
                 format!("position-dependent friction {:.1}*(1+sin(2 pi theta/{:.3}))*tanh(omega/{OMEGA_C}) N.m (out of library)", v[0], v[1])
             }
             Physics::SealFriction => format!("pressure-loaded seal friction {:.3e}*|p_A-p_B|*omega N.m (out of library)", v[0]),
+            Physics::LoadedSealFriction => format!("pressure-loaded seal friction {:.3e}*|p_A-p_B|*tanh(v/{LINEAR_V_C}) N (out of library)", v[0]),
+            Physics::PositionSpring => format!("a spring along the stroke -{:.1}*(x - {:.3}) N (out of library)", v[0], v[1]),
+            Physics::FrictionDrift => format!("viscous friction drifting by {:+.1} N.s/m per s (out of library)", v[0]),
+            Physics::StickSlip => format!("stick-slip of the passive jack: a Stribeck peak of {:.0} N below {:.4} m/s (out of library)", v[0], v[1]),
         }
     }
 }
@@ -126,10 +171,27 @@ pub enum SetupError {
     SwappedChambers,
     /// Recorded on the other preset's rig than the one the user names.
     OtherRig,
+    /// The linear rig's position column counts from the other head (x = stroke - x).
+    XSign,
+    /// The linear rig's position sensor zeroed `X_ZERO_ERROR` away from full retraction.
+    XZero,
 }
 
+/// The zero error of set-up error `x_zero` [m]: the potentiometer reads x - 0.1.
+pub const X_ZERO_ERROR: f64 = 0.1;
+
 impl SetupError {
-    pub const ALL: [SetupError; 4] = [SetupError::CommandSign, SetupError::ThetaSign, SetupError::SwappedChambers, SetupError::OtherRig];
+    pub const ALL: [SetupError; 6] = [SetupError::CommandSign, SetupError::ThetaSign, SetupError::SwappedChambers, SetupError::OtherRig, SetupError::XSign, SetupError::XZero];
+
+    /// The set-up errors of a joint's rig: the command, the chambers and the other preset are
+    /// every rig's; theta's sign the rotary rig's; x's sign and zero the linear rig's.
+    pub fn of_joint(self, linear: bool) -> bool {
+        match self {
+            SetupError::ThetaSign => !linear,
+            SetupError::XSign | SetupError::XZero => linear,
+            _ => true,
+        }
+    }
 
     pub fn id(self) -> &'static str {
         match self {
@@ -137,6 +199,8 @@ impl SetupError {
             SetupError::ThetaSign => "theta_sign",
             SetupError::SwappedChambers => "swapped_chambers",
             SetupError::OtherRig => "other_rig",
+            SetupError::XSign => "x_sign",
+            SetupError::XZero => "x_zero",
         }
     }
 
@@ -150,8 +214,25 @@ impl SetupError {
             SetupError::ThetaSign => "theta column sign reversed (set-up error)",
             SetupError::SwappedChambers => "p_A and p_B columns swapped (set-up error)",
             SetupError::OtherRig => "recorded on another rig than the preset named (set-up error)",
+            SetupError::XSign => "x column counted from full extension (set-up error)",
+            SetupError::XZero => "position sensor zeroed 0.1 m out: x reads x - 0.1 m (set-up error)",
         }
     }
+}
+
+/// Each physics with as many values as it has parameters, each inside its range.
+pub fn check_physics(physics: &[(Physics, Vec<f64>)]) -> Result<(), String> {
+    for (kind, v) in physics {
+        if v.len() != kind.params().len() {
+            return Err(format!("physics {} takes {} parameters", kind.id(), kind.params().len()));
+        }
+        for (param, value) in kind.params().iter().zip(v) {
+            if !(*value >= param.lower && *value <= param.upper) {
+                return Err(format!("{} = {value}: must be within {} .. {} {}", param.name, param.lower, param.upper, param.unit));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Out-of-library physics merged into one set of magnitudes, neutral where not switched on.
@@ -171,16 +252,9 @@ pub struct RigPhysics {
 impl RigPhysics {
     /// From `(kind, values)`, values in the order of `params()`; `tick` is the controller period [s].
     pub fn new(physics: &[(Physics, Vec<f64>)], tick: f64) -> Result<RigPhysics, String> {
+        check_physics(physics)?;
         let mut r = RigPhysics { lambda: 1.0, ..RigPhysics::default() };
         for (kind, v) in physics {
-            if v.len() != kind.params().len() {
-                return Err(format!("physics {} takes {} parameters", kind.id(), kind.params().len()));
-            }
-            for (param, value) in kind.params().iter().zip(v) {
-                if !(*value >= param.lower && *value <= param.upper) {
-                    return Err(format!("{} = {value}: must be within {} .. {} {}", param.name, param.lower, param.upper, param.unit));
-                }
-            }
             match kind {
                 Physics::PressureGain => r.gain_a = v[0],
                 Physics::PressureOffset => r.offset_b = v[0],
@@ -190,6 +264,7 @@ impl RigPhysics {
                 Physics::DeadTime => r.delay_ticks = (v[0] / tick).round() as usize,
                 Physics::PositionFriction => (r.b_pos, r.lambda) = (v[0], v[1]),
                 Physics::SealFriction => r.c_seal = v[0],
+                linear => return Err(format!("physics {} is the linear rig's (--preset cea_linear_*)", linear.id())),
             }
         }
         Ok(r)
