@@ -5,7 +5,8 @@ table. Anyone can rerun it:
     .venv/bin/python python_checks/evaluate_diagnosis.py [--count N] [--seed S] [--out FILE]
 
 Without --family: the first version's evaluation (one library effect or none per recording,
-1 kHz, 12 s). With --family single|pair|outside|setup|none|jitter|lost|rate|columns|coarse|all: the
+1 kHz, 12 s). With --family single|pair|outside|setup|none|jitter|lost|rate|columns|coarse|all (and the linear rig's
+linear_single|linear_pair|linear_outside|linear_setup|linear_none, or linear for all five): the
 recording families of the "diagnosis for real rigs" issue (random magnitudes, pairs of library effects, physics
 outside the library, set-up errors, recordings without effect; both presets, several sample
 rates and durations), judged on the diagnosis JSON keys verdict, effects, closure, warnings
@@ -135,7 +136,11 @@ def acceptance(summary):
 
 # ---- Recording families of the "diagnosis for real rigs" issue (--family) ----
 
-FAMILIES = ["single", "pair", "outside", "setup", "none", "jitter", "lost", "rate", "columns", "coarse"]
+FAMILIES = ["single", "pair", "outside", "setup", "none", "jitter", "lost", "rate", "columns", "coarse",
+            "linear_single", "linear_pair", "linear_outside", "linear_setup", "linear_none"]
+# The linear joint's rig (docs/linear-joint.md): its own library, physics outside it (clear, and
+# weak down to about 2 sigma RMS of p_A against the clean twin), set-up errors, both presets.
+LINEAR_FAMILIES = [f for f in FAMILIES if f.startswith("linear_")]
 # A logger's own files (issue 24): each case is one library effect at 1 kHz, read through the
 # logger's departure; it must give the verdict of its clean twin (same seed, effect and
 # magnitude, logged plainly) with the true values inside their intervals.
@@ -165,6 +170,47 @@ EXTRA_COLUMNS = [("T_oil[degC]", "41.5"), ("Q_pump[l/min]", "12.0"), ("status", 
 MISSPELT = ("p_A", "pA")
 # A closure term counts where the held-out chi-square it leaves is at most half the library's.
 CLOSURE_DROP = 0.5
+
+LINEAR_LIBRARY = ["coulomb_friction", "viscous_friction", "force_offset", "internal_leakage", "valve_offset", "valve_overlap",
+                  "entrained_air", "gravity_load"]
+LINEAR_PRESETS = ["cea_linear_with_passive", "cea_linear_without_passive"]
+LINEAR_PAIRS = [(a, b) for i, a in enumerate(LINEAR_LIBRARY) for b in LINEAR_LIBRARY[i + 1:]]
+LINEAR_OUTSIDE = ["loaded_seal_friction", "position_spring", "friction_drift", "stick_slip"]
+LINEAR_SETUP = ["command_sign", "swapped_chambers", "other_rig", "x_sign", "x_zero"]
+# Sample time and duration of a linear recording: the seed's 1 kHz loop, 8-12 s.
+LINEAR_VARIANTS = [(1e-3, 8.0), (1e-3, 12.0), (2e-3, 12.0), (5e-4, 6.0)]
+# Each physics' magnitude at `waterjoint record`'s default (clearly visible: 1-2 bar RMS of p_A)
+# and where it moves p_A by about 2 sigma (0.3 bar RMS, seed 3, 12 s): the weak cases lie
+# between 1 and 1.5 times that.
+LINEAR_OUTSIDE_SIZES = {
+    "loaded_seal_friction": ({"k_seal": 1e-4}, {"k_seal": 1.5e-5}),
+    "position_spring": ({"k_spring": 2000.0}, {"k_spring": 600.0}),
+    "friction_drift": ({"b_drift": 200.0}, {"b_drift": 35.0}),
+    "stick_slip": ({"F_stick": 1500.0}, {"F_stick": 400.0}),
+}
+
+
+def linear_random_params(effect, rng):
+    """Plausible magnitudes of each linear effect (names as `waterjoint record --param`; both
+    presets' friction.F_c is 214 N and friction.b_v 20,600 N.s/m)."""
+    sign = rng.choice([-1.0, 1.0])
+    return {
+        "coulomb_friction": {"F_c": 214.0 + rng.uniform(150, 700)},
+        "viscous_friction": {"b_v": 20600.0 + sign * rng.uniform(1500, 6000)},
+        "force_offset": {"dF": sign * rng.uniform(200, 900)},
+        "internal_leakage": {"C_L": rng.uniform(1e-12, 4e-12)},
+        "valve_offset": {"u0": sign * rng.uniform(0.01, 0.04)},
+        "valve_overlap": {"x_d": rng.uniform(0.02, 0.06)},
+        "entrained_air": {"alpha": rng.uniform(0.02, 0.08)},
+        "gravity_load": {"dm": rng.uniform(15, 45)},
+    }.get(effect, {})
+
+
+def linear_outside_params(kind, weak, rng):
+    """A physics' magnitudes: clear (0.8-1.6 times the default) or weak (1-1.5 times the 2 sigma size)."""
+    clear, two_sigma = LINEAR_OUTSIDE_SIZES[kind]
+    scale = rng.uniform(1.0, 1.5) if weak else rng.uniform(0.8, 1.6)
+    return {k: v * scale for k, v in (two_sigma if weak else clear).items()}
 
 
 def outside_params(kind, rng):
@@ -202,6 +248,8 @@ def family_cases(family, seed, quick):
         specs = [{} for _ in range(2 if quick else 6)]
     elif family in READER_FAMILIES or family == "coarse":
         specs = [{"effects": [e]} for e in (rng.sample(LIBRARY, 1) if quick else LIBRARY)]
+    if family in LINEAR_FAMILIES:
+        return linear_family_cases(family, seed, quick, rng)
     cases = []
     for i, spec in enumerate(specs):
         sample_time, duration = rng.choice(VARIANTS)
@@ -229,6 +277,36 @@ def family_cases(family, seed, quick):
                       "setup": spec.get("setup", []), "params": params, "preset": preset,
                       "seed": seed * 1000 + FAMILIES.index(family) * 100 + i,
                       "sample_time": sample_time, "duration": duration, "logger": logger})
+    return cases
+
+
+def linear_family_cases(family, seed, quick, rng):
+    """The cases of a linear family, reproducible from `seed`: both presets alternately."""
+    base = family.removeprefix("linear_")
+    if base == "single":
+        specs = [{"effects": [e]} for e in LINEAR_LIBRARY for _ in range(1 if quick else 2)]
+        specs = rng.sample(specs, 3) if quick else specs
+    elif base == "pair":
+        specs = [{"effects": list(p)} for p in (rng.sample(LINEAR_PAIRS, 3) if quick else LINEAR_PAIRS)]
+    elif base == "outside":
+        kinds = [(k, weak) for k in LINEAR_OUTSIDE for weak in (False, True) for _ in LINEAR_PRESETS]
+        specs = [{"physics": [k], "weak": weak} for k, weak in (rng.sample(kinds, 4) if quick else kinds)]
+    elif base == "setup":
+        specs = [{"setup": [k]} for k in (LINEAR_SETUP if quick else [k for k in LINEAR_SETUP for _ in LINEAR_PRESETS])]
+    else:
+        specs = [{} for _ in range(2 if quick else 6)]
+    cases = []
+    for i, spec in enumerate(specs):
+        sample_time, duration = rng.choice(LINEAR_VARIANTS)
+        params = {}
+        for e in spec.get("effects", []):
+            params.update(linear_random_params(e, rng))
+        for k in spec.get("physics", []):
+            params.update(linear_outside_params(k, spec["weak"], rng))
+        cases.append({"family": family, "effects": spec.get("effects", []), "physics": spec.get("physics", []),
+                      "setup": spec.get("setup", []), "params": params, "preset": LINEAR_PRESETS[i % 2],
+                      "seed": seed * 1000 + FAMILIES.index(family) * 100 + i, "weak": spec.get("weak", False),
+                      "sample_time": sample_time, "duration": duration, "logger": []})
     return cases
 
 
@@ -304,7 +382,8 @@ def covered(case, truth, diagnosis):
     inside = total = 0
     for effect in named(truth["effect"]) & named(diagnosis.get("verdict", "")):
         f = finding_of(diagnosis, effect)
-        for name in random_params(effect, random.Random(0)):
+        names = linear_random_params(effect, random.Random(0)) if case["family"] in LINEAR_FAMILIES else random_params(effect, random.Random(0))
+        for name in names:
             total += 1
             value = truth["effect_params"][name]
             lo_hi = (f or {}).get("ci95", {}).get(name)
@@ -320,7 +399,7 @@ def chi2_proxy(nrmse, floor):
 def judge(case, truth, d, floor):
     """What the family's acceptance asks of one case."""
     verdict = d.get("verdict", "error")
-    family = case["family"]
+    family = case["family"].removeprefix("linear_")
     r = {"verdict": verdict, "right": False, "warned": bool(d.get("warnings")), "closure": None, "inside": (0, 0), "remaining": None}
     if "error" in d:
         r["verdict"] = "error"
@@ -365,6 +444,7 @@ def family_summary(results):
             continue
         n = len(rs)
         s = {"cases": n, "right": sum(r["right"] for r in rs), "errors": sum(r["verdict"] == "error" for r in rs)}
+        joint_family, family = family, family.removeprefix("linear_")
         # A recorder slower than the 1 kHz controller misses commands between its samples: apart.
         slow = [r for c, _, _, r, _ in results if c["family"] == family and c["sample_time"] > 1e-3]
         s["slow_cases"], s["slow_right"] = len(slow), sum(r["right"] for r in slow)
@@ -377,14 +457,17 @@ def family_summary(results):
         if family == "setup":
             s["library_verdict"] = sum(bool(named(r["verdict"])) for r in rs)
             s["warned"] = sum(r["warned"] for r in rs)
+        if joint_family == "linear_outside":
+            weak = [r for c, _, _, r, _ in results if c["family"] == joint_family and c.get("weak")]
+            s["weak_cases"], s["weak_right"] = len(weak), sum(r["right"] for r in weak)
         target = TARGETS[family]
         passes = s["right"] >= target * n
         if family == "outside":
-            passes = passes and s["closure"] >= TARGETS["closure"] * n
+            passes = passes and s["closure"] >= TARGETS["closure"] * n and s["misattributed"] == 0
         s["pass"] = passes
-        out[family] = s
+        out[joint_family] = s
     # The intervals of the single and pair families (the others judge their own).
-    counted = [s for f, s in out.items() if f in ("single", "pair")]
+    counted = [s for f, s in out.items() if f in ("single", "pair", "linear_single", "linear_pair")]
     named_params = sum(s.get("params", 0) for s in counted)
     if named_params:
         inside = sum(s.get("inside", 0) for s in counted)
@@ -415,6 +498,7 @@ def family_table(results, summary):
                          f"| >= {TARGETS['coverage']:.0%} | {'yes' if s['pass'] else 'NO'} |")
             continue
         n = s["cases"]
+        joint_family, family = family, family.removeprefix("linear_")
         figures = {"single": f"{pct(s['right'], n)} right",
                    "pair": f"{pct(s['right'], n)} with both named (exactly)",
                    "outside": f"{pct(s['right'], n)} unexplained, {s.get('misattributed', 0)} misattributed; "
@@ -428,7 +512,9 @@ def family_table(results, summary):
         errors = f"; {s['errors']} refused or failed" if s["errors"] else ""
         fast = n - s["slow_cases"]
         errors += f"; sampled at 0.5-1 ms {s['right'] - s['slow_right']}/{fast}, at 2-5 ms {s['slow_right']}/{s['slow_cases']}"
-        lines.append(f"| {family} | {n} | {s['right']} | {figures}{errors} | {target} | {'yes' if s['pass'] else 'NO'} |")
+        if "weak_cases" in s:
+            errors += f"; weak (about 2 sigma) {s['weak_right']}/{s['weak_cases']} unexplained"
+        lines.append(f"| {joint_family} | {n} | {s['right']} | {figures}{errors} | {target} | {'yes' if s['pass'] else 'NO'} |")
     return "\n".join(lines)
 
 
@@ -456,13 +542,13 @@ def main():
     parser.add_argument("--count", type=int, default=42)
     parser.add_argument("--seed", type=int, default=7)
     parser.add_argument("--out", type=pathlib.Path)
-    parser.add_argument("--family", choices=list(FAMILIES) + ["all"])
+    parser.add_argument("--family", choices=list(FAMILIES) + ["all", "linear"], help="all: every family; linear: the linear rig's")
     parser.add_argument("--quick", action="store_true", help="a few cases per family (with --family)")
     parser.add_argument("--jobs", type=int, default=2, help="diagnoses run at once (with --family; 1 for the time of a single run)")
     parser.add_argument("--summary", type=pathlib.Path, help="figures and pass of each family as JSON (with --family)")
     args = parser.parse_args()
     if args.family:
-        chosen = list(FAMILIES) if args.family == "all" else [args.family]
+        chosen = {"all": list(FAMILIES), "linear": LINEAR_FAMILIES}.get(args.family, [args.family])
         return families_main(chosen, args.seed, args.quick, args.out, args.summary, args.jobs)
     rows, summary = evaluate(args.count, args.seed)
     text = table(rows, summary)

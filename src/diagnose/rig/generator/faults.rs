@@ -131,11 +131,13 @@ impl Physics {
             // The linear rig (0.15 bar transducers, 0.2 mm potentiometer): 1000 N of seal
             // friction at 100 bar of load pressure; 2000 N/m about mid-stroke (1200 N at the
             // heads); the viscous friction growing by 200 N.s/m every second (a tenth of the
-            // preset's in 10 s); a 600 N Stribeck peak below 5 mm/s.
+            // preset's in 10 s); a 1500 N Stribeck peak below 5 mm/s. Against the clean
+            // recording of the same seed (seed 3, 12 s, both presets) they move p_A by 1.9-2.1,
+            // 1.1, 1.8-1.9 and about 1 bar RMS (0.15 bar noise).
             Physics::LoadedSealFriction => vec![1e-4],
             Physics::PositionSpring => vec![2000.0, 0.6],
             Physics::FrictionDrift => vec![200.0],
-            Physics::StickSlip => vec![600.0, 0.005],
+            Physics::StickSlip => vec![1500.0, 0.005],
         }
     }
 
