@@ -444,9 +444,9 @@ def family_summary(results):
             continue
         n = len(rs)
         s = {"cases": n, "right": sum(r["right"] for r in rs), "errors": sum(r["verdict"] == "error" for r in rs)}
-        joint_family, family = family, family.removeprefix("linear_")
         # A recorder slower than the 1 kHz controller misses commands between its samples: apart.
         slow = [r for c, _, _, r, _ in results if c["family"] == family and c["sample_time"] > 1e-3]
+        joint_family, family = family, family.removeprefix("linear_")
         s["slow_cases"], s["slow_right"] = len(slow), sum(r["right"] for r in slow)
         if family in ("single", "pair", "coarse") or family in READER_FAMILIES:
             s["inside"] = sum(r["inside"][0] for r in rs)

@@ -173,7 +173,7 @@ fn record_and_diagnose_take_the_linear_presets() {
     assert_eq!(code, 0, "{stderr}");
     let (code, stderr) = waterjoint(&["record", "--preset", "cea_linear_with_passive", "--physics", "dead_time", "--out", rec_s]);
     assert_eq!(code, 2);
-    assert!(stderr.contains("library effects only"), "{stderr}");
+    assert!(stderr.contains("rotary rig's") && stderr.contains("loaded_seal_friction"), "{stderr}");
     let (code, stderr) = waterjoint(&["record", "--preset", "cea_linear_with_passive", "--effect", "pilot_leakage", "--out", rec_s]);
     assert_eq!(code, 2);
     assert!(stderr.contains("viscous_friction"), "{stderr}");

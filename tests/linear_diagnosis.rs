@@ -1,11 +1,12 @@
 //! The linear joint's diagnosis bench on generated rig recordings (`waterjoint record --preset
-//! cea_linear_*`): Table 4 identified with its intervals, the passive jack's friction named
-//! against the model without it, a valve offset named. Run with `--nocapture` for the table.
+//! cea_linear_*`): Table 4 identified with its intervals, the passive jack against the model
+//! without it (the other preset, its friction identified), a valve offset named, set-up errors
+//! warned, physics outside the library unexplained. Run with `--nocapture` for the table.
 
 use waterjoint::diagnose::linear::{self, effects::LinearEffect};
-use waterjoint::diagnose::pipeline::Effect as _;
+use waterjoint::diagnose::pipeline::{self, Effect as _};
 use waterjoint::diagnose::recording_reader::{LinearRecording, ReadOptions};
-use waterjoint::diagnose::rig::generator::{RigTruth, Scenario};
+use waterjoint::diagnose::rig::generator::{Physics, RigTruth, Scenario, SetupError};
 use waterjoint::diagnose::rig::{Diagnosis, Settings};
 use waterjoint::joints::linear::{LinearAssembly, LinearParams};
 
@@ -68,31 +69,70 @@ fn table_4_is_identified_with_intervals_from_both_presets() {
 }
 
 #[test]
-fn the_passive_jacks_friction_is_named_against_the_model_without_it() {
+fn the_passive_jack_against_the_model_without_it_is_the_other_preset_and_its_friction_is_identified() {
     let (rec, truth) = recording("cea_linear_with_passive", vec![], 51, SEARCHED);
     let d = diagnosed(&rec, "cea_linear_without_passive");
     println!("{}", d.details.summary);
-    let mut effects = d.effects.clone();
-    effects.sort();
-    assert_eq!(effects, ["coulomb_friction", "force_offset", "viscous_friction"], "{}", d.details.summary);
-    assert_ne!(d.verdict, "unexplained", "{}", d.details.summary);
+    // The set-up check names the other preset: no library verdict, no search.
+    assert_eq!(d.verdict, "unexplained", "{}", d.details.summary);
+    assert!(d.warnings.iter().any(|w| w.starts_with("set-up") && w.contains("cea_linear_with_passive")), "{:?}", d.warnings);
+    assert!(d.effects.is_empty(), "{:?}", d.effects);
+    // What the passive jack adds, identified against the model without it (the three effects
+    // fitted jointly): its friction, and the constant force that its pressure force at the
+    // recorded supply leaves beside the other test's offset.
     let (with, without) = (preset("cea_linear_with_passive"), preset("cea_linear_without_passive"));
-    // what the passive jack adds: its friction, and the constant force that its pressure
-    // force at the recorded supply leaves beside the other test's offset
+    let bench = linear::LinearRig::new(&rec, &without, waterjoint::joints::linear::LINEAR_SUPPLY, &Settings::default());
+    let fitted = pipeline::fit(&bench, &[LinearEffect::ViscousFriction, LinearEffect::CoulombFriction, LinearEffect::ForceOffset]).expect("fitted");
+    let estimates = fitted.estimates(&bench);
     let added_force = linear::table4_offset(&with) - linear::table4_offset(&without) + with.passive.a_s * (with_supply() - truth.nuisance["p_S"]);
-    for (effect, param, expected) in [
-        ("viscous_friction", "b_v", without.friction.b_v + with.passive.b_v),
-        ("coulomb_friction", "F_c", without.friction.f_c + with.passive.f_c),
-        ("force_offset", "dF", added_force),
+    for (e, expected) in estimates.iter().zip([without.friction.b_v + with.passive.b_v, without.friction.f_c + with.passive.f_c, added_force]) {
+        let param = e.effect.params()[0].name;
+        let (value, [lo, hi]) = (e.params[param], e.ci95[param]);
+        println!("{}: {param} = {value:.1} [{lo:.1}, {hi:.1}], the passive jack's {expected:.1}", e.effect.id());
+        assert!(lo <= expected && expected <= hi, "{}: {param} = {value} [{lo}, {hi}] leaves out {expected}", e.effect.id());
+    }
+}
+
+#[test]
+fn set_up_errors_are_warned_and_get_no_search() {
+    for (setup, preset_named) in [
+        (SetupError::CommandSign, "cea_linear_with_passive"),
+        (SetupError::SwappedChambers, "cea_linear_without_passive"),
+        (SetupError::OtherRig, "cea_linear_without_passive"),
+        (SetupError::XSign, "cea_linear_with_passive"),
+        (SetupError::XZero, "cea_linear_without_passive"),
     ] {
-        let (value, [lo, hi]) = named(&d, effect, param);
-        assert!(lo <= expected && expected <= hi, "{effect}: {param} = {value} [{lo}, {hi}] leaves out {expected}");
+        let scenario = Scenario { setup: vec![setup], ..Scenario::clean(61, SEARCHED) };
+        let rec = read_back(linear::generator::record_linear_preset(preset_named, &scenario).expect("recorded").0);
+        let d = diagnosed(&rec, preset_named);
+        assert_eq!(d.verdict, "unexplained", "{}: {}", setup.id(), d.details.summary);
+        assert!(d.warnings.iter().any(|w| w.starts_with("set-up")), "{}: {:?}", setup.id(), d.warnings);
+        assert!(d.effects.is_empty(), "{}: {:?}", setup.id(), d.effects);
     }
-    for f in d.findings.iter().filter(|f| f.in_model) {
-        for (signal, before) in &f.heldout_nrmse_before {
-            assert!(f.heldout_nrmse_after[signal] < *before, "{}: held-out {signal} not better", f.effect);
-        }
+}
+
+#[test]
+fn physics_outside_the_library_is_unexplained_and_located_by_equation() {
+    for physics in [Physics::LoadedSealFriction, Physics::PositionSpring, Physics::FrictionDrift, Physics::StickSlip] {
+        let scenario = Scenario { physics: vec![(physics, physics.typical())], ..Scenario::clean(62, SEARCHED) };
+        let rec = read_back(linear::generator::record_linear_preset("cea_linear_with_passive", &scenario).expect("recorded").0);
+        let d = diagnosed(&rec, "cea_linear_with_passive");
+        assert_eq!(d.verdict, "unexplained", "{}: {}", physics.id(), d.details.summary);
+        assert!(d.warnings.is_empty(), "{}: {:?}", physics.id(), d.warnings);
+        // Where the final model misses is named by an equation of the linear joint and a regime.
+        let equations = ["force balance", "chamber A continuity", "chamber B continuity", "valve"];
+        assert!(!d.remaining_windows.is_empty(), "{}", physics.id());
+        assert!(d.remaining_windows.iter().all(|w| equations.contains(&w.equation.as_str())), "{:?}", d.remaining_windows);
+        assert!(d.remaining.iter().any(|(s, v)| *v >= d.remaining_bound[s]), "{}: {:?} within {:?}", physics.id(), d.remaining, d.remaining_bound);
     }
+}
+
+/// A generated table read back as the diagnosis reads it.
+fn read_back(table: waterjoint::table::Table) -> LinearRecording {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let path = dir.path().join("rec.csv");
+    table.write(&path).expect("written");
+    LinearRecording::read_with(&path, &ReadOptions::default(), 1.2).expect("read")
 }
 
 fn with_supply() -> f64 {

@@ -151,8 +151,13 @@ impl RigJoint for Linear {
         let [own, other] = if with { ["cea_linear_with_passive", "cea_linear_without_passive"] } else { ["cea_linear_without_passive", "cea_linear_with_passive"] };
         let Some((other_params, _)) = LinearAssembly::preset(other) else { return vec![] };
         let fit = |base: &Params| baseline_fit(rig.rec, base, rig.supply, &rig.settings);
-        let (own_fit, other_fit) = (fit(&rig.base), fit(&other_params));
-        if other_fit * FITS_BETTER_BY < own_fit && other_fit < FITS {
+        // The own preset's fit only where the other's fits at all: most recordings need one fit.
+        let other_fit = fit(&other_params);
+        if other_fit >= FITS {
+            return vec![];
+        }
+        let own_fit = fit(&rig.base);
+        if other_fit * FITS_BETTER_BY < own_fit {
             vec![format!(
                 "set-up: the recording fits the {other} rig's model {:.0}x better than this preset's (baseline chi2 per value {other_fit:.2} against {own_fit:.2}): was it recorded {} the passive jack? check the preset named (here {own}'s parameters)",
                 own_fit / other_fit,

@@ -512,10 +512,11 @@ impl<J: RigJoint> Bench for JointRig<'_, J> {
     /// the library or another rig than the preset leave 25 to 1e6). Chi-squares are in units
     /// of the measured noise, and a right model leaves 0.92-1.03 per value on generated linear
     /// recordings too.
-    /// Besides, every signal's held-out remainder must lie within 4 standard deviations of its
-    /// noise-only distribution (`pipeline::noise_bounds`): about 1.1 per value at 4000 held-out
+    /// Besides, every signal's held-out remainder must lie within 3 standard deviations of its
+    /// noise-only distribution (`pipeline::noise_bounds`): about 1.09 per value at 4000 held-out
     /// samples, where the fixed bound of 2 let a remainder many deviations above noise count as
-    /// explained.
+    /// explained. Right models of both joints left at most 2.5 deviations on the evaluation's
+    /// generated recordings; a pressure-loaded seal friction of 2 sigma RMS in p_A left 3.5.
     const RULE: Rule = Rule { min_heldout_drop: 25.0, explained: Some([1.5, 2.0]), remainder_z: Some(REMAINDER_Z), ..Rule::DEFAULT };
 
     fn plan(&self) -> Plan {
@@ -569,7 +570,7 @@ impl<J: RigJoint> Bench for JointRig<'_, J> {
 
 /// Standard deviations of its noise-only distribution a signal's held-out remainder may lie
 /// above 1 and still count as noise (the rig benches' rule).
-pub const REMAINDER_Z: f64 = 4.0;
+pub const REMAINDER_Z: f64 = 3.0;
 
 /// RMSE over the standard deviation of the held-out signal, per signal, from the held-out
 /// residuals of shooting `windows` (signals interleaved sample by sample).
