@@ -61,7 +61,8 @@ def test_practice2_recording_gets_the_right_verdict(case, tmp_path):
             assert lo <= value <= hi, (name, value, lo, hi)
         assert all(v < 2.0 for v in d["remaining"].values()), d["remaining"]
     else:
-        assert not any(f["in_model"] for f in d["findings"]) or max(d["remaining"].values()) >= 2.0 or d["warnings"]
+        # Effects shown beside an unexplained verdict leave a remainder above the noise's bound.
+        assert not any(f["in_model"] for f in d["findings"]) or any(v >= d["remaining_bound"][s] for s, v in d["remaining"].items()) or d["warnings"]
 
 
 def test_generated_recordings_meet_the_acceptance(tmp_path):
@@ -77,7 +78,7 @@ def test_generated_recordings_meet_the_acceptance(tmp_path):
 # families whose target is 100 % are gated; the ratio targets (pairs >= 90 %, closure >= 75 %,
 # intervals >= 90 %) cannot be judged on the quick form's 3-5 cases, so they are printed and a
 # failure is a warning: the full evaluation (`--family all`) judges them.
-FAMILIES_GATED = {"single", "setup", "none"}
+FAMILIES_GATED = {"single", "setup", "none", "linear_single", "linear_setup", "linear_none"}
 
 
 def test_recording_families_are_reported(tmp_path):
