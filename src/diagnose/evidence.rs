@@ -258,7 +258,7 @@ mod tests {
         assert!(1.24 > noise_bound(4000, 0.2, 12000, 4.0));
         // White noise's chi-square per value over 4000 values: its spread is sqrt(2/4000).
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
-        let normal = rand_distr::Normal::new(0.0, 1.0).unwrap();
+        let normal = rand_distr::Normal::<f64>::new(0.0, 1.0).unwrap();
         use rand::SeedableRng;
         use rand_distr::Distribution;
         let exceed = (0..200).filter(|_| (0..4000).map(|_| normal.sample(&mut rng).powi(2)).sum::<f64>() / 4000.0 > noise_bound(4000, 0.0, usize::MAX, 3.0)).count();
