@@ -184,6 +184,11 @@ pub trait Bench: Sync {
     fn predict(&self, model: &Self::Model<'_>, solution: &Solution) -> Vec<Vec<f64>>;
     /// Normalised RMS errors the report gives, from held-out residuals.
     fn nrmse(&self, heldout_residuals: &[Vec<f64>]) -> BTreeMap<String, f64>;
+    /// The signals' noise estimates are as exact as `evidence::noise_bound` takes them (a
+    /// remainder is then judged against its noise-only distribution).
+    fn noise_is_exact(&self) -> bool {
+        true
+    }
 }
 
 /// A model fitted on the training part and evaluated on the held-out part (globals frozen,
@@ -491,7 +496,7 @@ fn judge<B: Bench>(bench: &B, bigger: &Fitted<B::Effect>, smaller: &Fitted<B::Ef
     // significant on the fitted part and explains the recording with every nuisance inside its
     // range (and, as always, no held-out signal is worse).
     let n = bench.nuisance_names().len();
-    let frees_nuisance = bench.nuisance_at_bound(smaller.tested.nuisance(n)) && !bench.nuisance_at_bound(bigger.tested.nuisance(n)) && explains::<B>(&bigger.tested);
+    let frees_nuisance = bench.nuisance_at_bound(smaller.tested.nuisance(n)) && !bench.nuisance_at_bound(bigger.tested.nuisance(n)) && explains(bench, &bigger.tested);
     let significant = evidence.significant || (frees_nuisance && evidence.delta_bic < B::RULE.max_delta_bic);
     let promising = significant && excludes;
     Judged { accepted: promising && worse.is_empty(), promising, evidence, worse }
@@ -510,19 +515,20 @@ fn misfit_of<'m, E: 'm>(models: impl Iterator<Item = &'m Fitted<E>>) -> f64 {
 /// The model leaves nothing but noise: chi-square per value below the rule's thresholds
 /// overall and on every signal, on the fitted and the held-out part, and every signal's
 /// held-out remainder within its noise-only bound (`noise_bounds`).
-fn explains<B: Bench>(tested: &Tested) -> bool {
+fn explains<B: Bench>(bench: &B, tested: &Tested) -> bool {
     B::RULE.explains(tested.chi2().per_value())
         && tested.per_signal.iter().all(|&c| B::RULE.explains(c))
-        && tested.per_signal.iter().zip(noise_bounds::<B>(tested)).all(|(c, bound)| c[1] < bound)
+        && tested.per_signal.iter().zip(noise_bounds(bench, tested)).all(|(c, bound)| c[1] < bound)
 }
 
 /// Per signal, the held-out chi-square per value that sensor noise alone stays below, by the
 /// rule's `remainder_z` (infinite without one): for the signal's held-out count, with the
 /// effective count from the held-out residuals' lag-1 autocorrelation, and the noise's sigma
-/// estimated from every sample of the recording (`evidence::noise_bound`).
-pub fn noise_bounds<B: Bench>(tested: &Tested) -> Vec<f64> {
+/// estimated from every sample of the recording (`evidence::noise_bound`); infinite too where
+/// the bench's noise estimates are not exact enough for it (`Bench::noise_is_exact`).
+pub fn noise_bounds<B: Bench>(bench: &B, tested: &Tested) -> Vec<f64> {
     let ns = tested.per_signal.len();
-    let Some(z) = B::RULE.remainder_z else { return vec![f64::INFINITY; ns] };
+    let Some(z) = B::RULE.remainder_z.filter(|_| bench.noise_is_exact()) else { return vec![f64::INFINITY; ns] };
     let values = tested.heldout.n_residuals() / ns.max(1);
     let recorded = (tested.train.n_residuals() + tested.heldout.n_residuals()) / ns.max(1);
     Whiteness::of(&tested.heldout.residuals, ns).rho.iter().map(|&rho| noise_bound(values, rho, recorded, z)).collect()
@@ -618,7 +624,7 @@ impl<'b, B: Bench> Search<'b, B> {
 
     /// The model explains the recording with no nuisance at its bound: nothing left to add.
     fn settled(&self, model: &Fitted<B::Effect>) -> bool {
-        explains::<B>(&model.tested) && !self.bench.nuisance_at_bound(model.tested.nuisance(self.bench.nuisance_names().len()))
+        explains(self.bench, &model.tested) && !self.bench.nuisance_at_bound(model.tested.nuisance(self.bench.nuisance_names().len()))
     }
 
     /// `model` with each candidate it does not hold added, in the pool's order.
@@ -689,7 +695,7 @@ impl<'b, B: Bench> Search<'b, B> {
         let Some((best, best_judged)) = accepted.first() else { return Ok(false) };
         self.alternatives = accepted[1..]
             .iter()
-            .filter(|(f, j)| j.accepted && explains::<B>(&f.tested) && B::RULE.ambiguous_within.is_none_or(|m| j.evidence.delta_bic - best_judged.evidence.delta_bic < m))
+            .filter(|(f, j)| j.accepted && explains(self.bench, &f.tested) && B::RULE.ambiguous_within.is_none_or(|m| j.evidence.delta_bic - best_judged.evidence.delta_bic < m))
             .map(|(f, _)| f.ids())
             .collect();
         if let Some(s) = self.steps.iter_mut().rev().find(|s| s.model == best.ids()) {
@@ -768,8 +774,8 @@ impl<'b, B: Bench> Search<'b, B> {
     /// candidate is significant; the final model's effects when it explains it.
     fn verdict(&self) -> Verdict {
         if self.current.effects.is_empty() {
-            if explains::<B>(&self.baseline.tested) && !self.candidates.iter().any(|c| c.significant) { Verdict::Nothing } else { Verdict::Unexplained }
-        } else if explains::<B>(&self.current.tested) {
+            if explains(self.bench, &self.baseline.tested) && !self.candidates.iter().any(|c| c.significant) { Verdict::Nothing } else { Verdict::Unexplained }
+        } else if explains(self.bench, &self.current.tested) {
             Verdict::Named
         } else {
             Verdict::Unexplained

@@ -566,6 +566,13 @@ impl<J: RigJoint> Bench for JointRig<'_, J> {
     fn nrmse(&self, residuals: &[Vec<f64>]) -> BTreeMap<String, f64> {
         nrmse(&self.signals, self.windows(Part::Heldout), residuals)
     }
+
+    /// Only where the sampling is uniform: the noise of irregular samples (each against the
+    /// line through its neighbours) is biased on a quantised signal, and a right model of a
+    /// jittered recording leaves 1.3 per value on the resolver's theta.
+    fn noise_is_exact(&self) -> bool {
+        self.rec.reading.sampling.uniform
+    }
 }
 
 /// Standard deviations of its noise-only distribution a signal's held-out remainder may lie
@@ -782,7 +789,7 @@ pub fn joint_diagnosis<B: Bench>(bench: &B, outcome: Outcome<B::Effect>, c: Conc
         verdict: verdict_id,
         effects: outcome.effects.iter().map(|e| e.effect.id()).collect(),
         remaining: outcome.remaining(bench.signals()),
-        remaining_bound: bench.signals().iter().map(|s| s.name.to_string()).zip(pipeline::noise_bounds::<B>(&outcome.model.tested)).collect(),
+        remaining_bound: bench.signals().iter().map(|s| s.name.to_string()).zip(pipeline::noise_bounds(bench, &outcome.model.tested)).collect(),
         closure: c.closure,
         warnings: [c.reading.warnings.clone(), c.warnings].concat(),
         alternatives: if c.verdict == Verdict::Named { outcome.alternatives.clone() } else { vec![] },
